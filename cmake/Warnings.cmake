@@ -1,0 +1,26 @@
+# Warnings are errors in our code. Third-party headers come in as SYSTEM includes so that
+# their warnings (OpenCV under C++20, for one) do not fail our build.
+function(interceptor_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Werror)
+endfunction()
+
+# interceptor_library(NAME SOURCES... [DEPS ...]) : one library target per folder of src/.
+function(interceptor_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(interceptor::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  interceptor_warnings(${name})
+endfunction()
+
+# interceptor_test(NAME SOURCE DEPS...) : one gtest program per unit, discovered by ctest.
+function(interceptor_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  interceptor_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

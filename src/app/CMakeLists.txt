@@ -1,0 +1,9 @@
+add_library(app_lib STATIC plot.cc cmd_config.cc cmd_design.cc)
+target_include_directories(app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(app_lib PUBLIC interceptor::core interceptor::guidance CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PkgConfig::PLPLOT)
+interceptor_warnings(app_lib)
+
+add_executable(interceptor main.cc)
+target_link_libraries(interceptor PRIVATE app_lib)
+interceptor_warnings(interceptor)

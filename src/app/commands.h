@@ -1,0 +1,12 @@
+// The `interceptor` command line: each file cmd_*.cc registers one command group on the app.
+// Commands throw InputError for bad input; main() turns it into exit status 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace interceptor {
+
+void RegisterConfigCommands(CLI::App& app);
+void RegisterDesignCommands(CLI::App& app);
+
+}  // namespace interceptor

@@ -1,0 +1,37 @@
+// interceptor: the command-line entry point. Exit 0 on success, 2 on bad input (the message
+// names the file, line, column and key), 1 on an internal error.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/log.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"interceptor: find, track and intercept aerial targets with a team of UAVs (MBZIRC 2020 Challenge 1)",
+               "interceptor"};
+  app.require_subcommand(1);
+  std::string log_level = "warn";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  app.parse_complete_callback([&] { interceptor::InitLogging(log_level); });
+  interceptor::RegisterConfigCommands(app);
+  interceptor::RegisterDesignCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const interceptor::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,23 @@
+#include "core/clock.h"
+
+#include <cmath>
+
+namespace interceptor {
+
+std::int64_t SecondsToMicros(double s) {
+  return static_cast<std::int64_t>(std::llround(s * SimClock::kMicrosPerSecond));
+}
+
+void SimClock::Advance(double dt) { now_us_ += SecondsToMicros(dt); }
+
+bool SimClock::Due(double period, std::int64_t& last_us) const {
+  const std::int64_t period_us = SecondsToMicros(period);
+  if (last_us < 0 || now_us_ - last_us >= period_us) {
+    // Keep the phase: fire at multiples of the period, not at the tick that was late.
+    last_us = last_us < 0 ? now_us_ : last_us + period_us * ((now_us_ - last_us) / period_us);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace interceptor

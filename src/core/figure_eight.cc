@@ -1,0 +1,150 @@
+#include "core/figure_eight.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace interceptor {
+
+const char* ToString(PathShape shape) { return shape == PathShape::kLemniscate ? "lemniscate" : "racetrack"; }
+
+bool ParsePathShape(const std::string& text, PathShape& shape) {
+  if (text == "lemniscate") {
+    shape = PathShape::kLemniscate;
+    return true;
+  }
+  if (text == "racetrack") {
+    shape = PathShape::kRacetrack;
+    return true;
+  }
+  return false;
+}
+
+std::string FigureEightInvalidReason(const FigureEightParams& p) {
+  if (!(p.length > 0) || !(p.width > 0)) return "length and width must be positive";
+  if (!std::isfinite(p.length) || !std::isfinite(p.width)) return "length and width must be finite";
+  if (p.shape == PathShape::kRacetrack && !(p.length > 2 * p.width))
+    return "a racetrack eight needs length_m > 2 * width_m (two arcs of radius width/2 side by side)";
+  return {};
+}
+
+namespace {
+
+// Racetrack: arcs of radius r centred at (+-c, 0); legs through the origin at angle +-alpha.
+void AppendRacetrack(double length, double width, int samples, std::vector<Vec3>& out) {
+  const double r = width / 2;
+  const double c = length / 2 - r;
+  const double alpha = std::asin(r / c);
+  const double d = std::sqrt(c * c - r * r);  // origin to tangent point
+  const double arc_sweep = std::numbers::pi + 2 * alpha;
+  const double leg = 2 * d;
+  const double total = 2 * leg + 2 * arc_sweep * r;
+  const double ds = total / samples;
+  // Piece 1: leg from T4 = d(-cos, -sin) to T1 = d(cos, sin) through the origin.
+  // Piece 2: right arc clockwise from T1 to T2 = d(cos, -sin).
+  // Piece 3: leg from T2 through the origin to T3 = d(-cos, sin).
+  // Piece 4: left arc counter-clockwise from T3 to T4.
+  const Vec3 u1(std::cos(alpha), std::sin(alpha), 0), u2(-std::cos(alpha), std::sin(alpha), 0);
+  // Angles of the tangent points seen from each arc centre.
+  const double a_t1 = std::numbers::pi / 2 + alpha;  // T1 from (c,0): normal points up-left
+  const double a_t3 = std::numbers::pi / 2 - alpha;  // T3 from (-c,0): normal points up-right
+  for (int i = 0; i < samples; ++i) {
+    double s = i * ds;
+    if (s < leg) {
+      out.push_back(-d * u1 + s * u1);
+      continue;
+    }
+    s -= leg;
+    if (s < arc_sweep * r) {
+      const double a = a_t1 - s / r;
+      out.push_back(Vec3(c + r * std::cos(a), r * std::sin(a), 0));
+      continue;
+    }
+    s -= arc_sweep * r;
+    if (s < leg) {
+      out.push_back(Vec3(d * std::cos(alpha), -d * std::sin(alpha), 0) + s * u2);
+      continue;
+    }
+    s -= leg;
+    const double a = a_t3 + s / r;
+    out.push_back(Vec3(-c + r * std::cos(a), r * std::sin(a), 0));
+  }
+}
+
+}  // namespace
+
+std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double width, int samples) {
+  std::vector<Vec3> pts;
+  pts.reserve(static_cast<size_t>(samples));
+  if (shape == PathShape::kLemniscate) {
+    for (int i = 0; i < samples; ++i) {
+      const double t = 2 * std::numbers::pi * i / samples;
+      pts.push_back(Vec3(length / 2 * std::cos(t), width / 2 * std::sin(2 * t), 0));
+    }
+  } else {
+    AppendRacetrack(length, width, samples, pts);
+  }
+  return pts;
+}
+
+FigureEightPath::FigureEightPath(const FigureEightParams& params, int samples) : params_(params) {
+  INTERCEPTOR_CHECK(FigureEightInvalidReason(params).empty(), "invalid figure-eight parameters");
+  INTERCEPTOR_CHECK(samples >= 16, "too few samples");
+  R_plane_ = RotationFromEulerZYX(params.orientation);
+  points_ = FigureEightPlanePoints(params.shape, params.length, params.width, samples);
+  for (Vec3& p : points_) p = params.center + R_plane_ * p;
+  cumulative_.resize(points_.size() + 1, 0.0);
+  for (size_t i = 0; i < points_.size(); ++i)
+    cumulative_[i + 1] = cumulative_[i] + (points_[(i + 1) % points_.size()] - points_[i]).norm();
+}
+
+int FigureEightPath::SegmentAt(double s, double& frac) const {
+  const double lap = length();
+  s = std::fmod(s, lap);
+  if (s < 0) s += lap;
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
+  const int i = std::clamp(static_cast<int>(it - cumulative_.begin()) - 1, 0, static_cast<int>(points_.size()) - 1);
+  const double seg = cumulative_[static_cast<size_t>(i) + 1] - cumulative_[static_cast<size_t>(i)];
+  frac = seg > 0 ? (s - cumulative_[static_cast<size_t>(i)]) / seg : 0.0;
+  return i;
+}
+
+Vec3 FigureEightPath::Position(double s) const {
+  double frac = 0;
+  const int i = SegmentAt(s, frac);
+  const Vec3& a = points_[static_cast<size_t>(i)];
+  const Vec3& b = points_[(static_cast<size_t>(i) + 1) % points_.size()];
+  return a + frac * (b - a);
+}
+
+Vec3 FigureEightPath::Tangent(double s) const {
+  double frac = 0;
+  const int i = SegmentAt(s, frac);
+  const Vec3& a = points_[static_cast<size_t>(i)];
+  const Vec3& b = points_[(static_cast<size_t>(i) + 1) % points_.size()];
+  return (b - a).normalized();
+}
+
+double FigureEightPath::DistanceTo(const Vec3& p, double* s_nearest) const {
+  double best = std::numeric_limits<double>::infinity();
+  double best_s = 0;
+  const size_t n = points_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& a = points_[i];
+    const Vec3 ab = points_[(i + 1) % n] - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (a + t * ab - p).norm();
+    if (dist < best) {
+      best = dist;
+      best_s = cumulative_[i] + t * std::sqrt(len2);
+    }
+  }
+  if (s_nearest) *s_nearest = best_s;
+  return best;
+}
+
+}  // namespace interceptor

@@ -1,0 +1,69 @@
+// The target's figure-eight path, in the two families of ARCHITECTURE.md:
+//
+//   lemniscate  the smooth eight of Gerono, x = L/2 cos t, y = W/2 sin 2t
+//   racetrack   two arcs of radius W/2 centred at (+-(L-W)/2, 0), joined by straight legs that
+//               cross at the centre, tangent to both arcs (needs L > 2 W)
+//
+// Both lie in a plane frame P (x along the length, y along the width, origin at the centre of
+// the eight). The plane is placed in the arena frame A by a centre and ZYX angles. The path is
+// stored as a dense closed polyline with an arc-length table, so that a body can be driven at a
+// given speed (position by arc length s) and a fit can measure distances to it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/frames.h"
+
+namespace interceptor {
+
+enum class PathShape { kLemniscate, kRacetrack };
+
+const char* ToString(PathShape shape);
+// Parses "lemniscate" / "racetrack"; returns false for anything else.
+bool ParsePathShape(const std::string& text, PathShape& shape);
+
+struct FigureEightParams {
+  PathShape shape = PathShape::kLemniscate;
+  Vec3 center = {0, 0, 10};  // [m] centre of the eight in the frame it is placed in
+  double length = 50;        // [m] extent along the plane's x
+  double width = 20;         // [m] extent along the plane's y
+  EulerZYX orientation;      // [rad] of the plane frame P relative to the placing frame
+};
+
+// Why a set of parameters cannot make a path; empty when they can.
+std::string FigureEightInvalidReason(const FigureEightParams& params);
+
+class FigureEightPath {
+ public:
+  static constexpr int kDefaultSamples = 4096;
+
+  // Requires FigureEightInvalidReason(params) to be empty (checked; aborts otherwise).
+  explicit FigureEightPath(const FigureEightParams& params, int samples = kDefaultSamples);
+
+  double length() const { return cumulative_.back(); }  // [m] one lap
+  // Position at arc length s [m] (wrapped to one lap), in the placing frame.
+  Vec3 Position(double s) const;
+  // Unit tangent at arc length s.
+  Vec3 Tangent(double s) const;
+  // The point of the path in the plane frame P (z = 0) for a sample index.
+  const std::vector<Vec3>& points() const { return points_; }
+  const FigureEightParams& params() const { return params_; }
+  // Distance from p to the polyline [m], and the arc length of the nearest point.
+  double DistanceTo(const Vec3& p, double* s_nearest = nullptr) const;
+  // Rotation R_XP of the plane frame into the placing frame.
+  const Mat3& R_plane() const { return R_plane_; }
+
+ private:
+  int SegmentAt(double s, double& frac) const;
+
+  FigureEightParams params_;
+  Mat3 R_plane_;
+  std::vector<Vec3> points_;        // in the placing frame, closed: back() != front()
+  std::vector<double> cumulative_;  // arc length at points_[i]; size points_.size() + 1
+};
+
+// Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.
+std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double width, int samples);
+
+}  // namespace interceptor

@@ -1,0 +1,689 @@
+#include "core/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/units.h"
+
+namespace interceptor {
+
+// ----- small pieces of the scenario model ----------------------------------------------------
+
+bool TakeoffZone::Contains(const Vec2& p, double margin) const {
+  return std::abs(p.x() - center.x()) <= size.x() / 2 - margin && std::abs(p.y() - center.y()) <= size.y() / 2 - margin;
+}
+
+Pose ArenaConfig::X_WA() const {
+  // A x points at heading yaw_from_north (clockwise from north); its ENU yaw is pi/2 - heading.
+  return {RotZ(YawNedToEnu(yaw_from_north)), Vec3::Zero()};
+}
+
+bool ArenaConfig::Contains(const Vec3& p, double margin) const {
+  return std::abs(p.x()) <= size.x() / 2 - margin && std::abs(p.y()) <= size.y() / 2 - margin && p.z() >= margin &&
+         p.z() <= size.z() - margin;
+}
+
+double TargetConfig::SpeedAt(double t) const {
+  for (const SpeedSegment& seg : speed_schedule)
+    if (t < seg.until) return seg.speed;
+  return speed_schedule.empty() ? 0.0 : speed_schedule.back().speed;
+}
+
+const char* ToString(UavRole role) { return role == UavRole::kGrabber ? "grabber" : "popper"; }
+
+const char* ToString(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kDead: return "dead";
+    case FaultKind::kCommLoss: return "comm_loss";
+    case FaultKind::kCameraBlackout: return "camera_blackout";
+  }
+  return "?";
+}
+
+const UavConfig* Scenario::FindUav(const std::string& id) const {
+  for (const UavConfig& u : uavs)
+    if (u.id == id) return &u;
+  return nullptr;
+}
+
+// ----- the reader: typed access with positions, collected errors -----------------------------
+
+namespace {
+
+constexpr size_t kMaxInputBytes = 1 << 20;  // a scenario is a few kB; refuse megabytes of YAML
+constexpr double kMaxDistance = 10000;      // [m] bound on any length in a scenario
+constexpr double kMaxDuration = 24 * 3600;  // [s]
+constexpr double kMaxSpeed = 50;            // [m/s] target and wind speeds
+constexpr int kMaxBalloons = 50;
+constexpr int kMaxUavs = 16;
+constexpr double kUavFootprint = 1.2;       // [m] the challenge's size limit on the ground
+constexpr double kRandomBalloonSeparation = 4.0;  // [m] between randomly placed balloons
+constexpr double kRandomBalloonWallMargin = 3.0;  // [m] from the net
+constexpr int kRandomPlacementTries = 10000;
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+struct Location {
+  int line = 0;  // 1-based; 0 when unknown
+  int column = 0;
+};
+
+Location LocationOf(const YAML::Node& node) {
+  if (!node.IsDefined()) return {};
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  void Error(Location loc, const std::string& path, const std::string& what) {
+    if (loc.line == 0) loc = LocationFor(path);
+    std::ostringstream os;
+    os << source_ << ":" << std::max(loc.line, 1) << ":" << std::max(loc.column, 1) << ": "
+       << (path.empty() ? "(top-level)" : path) << ": " << what;
+    errors_.push_back(os.str());
+  }
+  void Error(const std::string& path, const std::string& what) { Error(Location{}, path, what); }
+
+  void Remember(const std::string& path, Location loc) {
+    if (loc.line > 0) locations_[path] = loc;
+  }
+  // The location of a path, or of its nearest ancestor that was seen.
+  Location LocationFor(std::string path) const {
+    while (true) {
+      auto it = locations_.find(path);
+      if (it != locations_.end()) return it->second;
+      const size_t cut = path.find_last_of(".[");
+      if (cut == std::string::npos) break;
+      path = path.substr(0, cut);
+    }
+    return {1, 1};
+  }
+
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  std::string source_;
+  std::vector<std::string> errors_;
+  std::map<std::string, Location> locations_;
+};
+
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string Index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+// One YAML mapping being read: every key asked for is "known"; Finish() reports the others.
+class MapReader {
+ public:
+  MapReader(Reader& r, const YAML::Node& node, std::string path) : r_(r), node_(node), path_(std::move(path)) {
+    r_.Remember(path_, LocationOf(node_));
+    valid_ = node_.IsMap();
+    if (!node_.IsDefined() || node_.IsNull()) {
+      valid_ = false;
+      null_ = true;
+    } else if (!valid_) {
+      r_.Error(LocationOf(node_), path_, "expected a mapping of keys to values");
+    }
+    if (valid_) {
+      std::set<std::string> seen;
+      for (auto it = node_.begin(); it != node_.end(); ++it) {
+        if (!it->first.IsScalar()) {
+          r_.Error(LocationOf(it->first), path_, "keys must be plain names");
+          continue;
+        }
+        const std::string key = it->first.Scalar();
+        if (!seen.insert(key).second) r_.Error(LocationOf(it->first), Join(path_, key), "duplicate key");
+        r_.Remember(Join(path_, key), LocationOf(it->second));
+        key_locations_[key] = LocationOf(it->first);
+      }
+    }
+  }
+
+  bool valid() const { return valid_; }
+  bool absent() const { return null_; }
+  const std::string& path() const { return path_; }
+
+  // The child node for key (undefined if absent); marks the key known.
+  YAML::Node Child(const std::string& key, bool required) {
+    known_.push_back(key);
+    if (!valid_) {
+      // An absent optional section takes its defaults; its required keys are not asked for.
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    for (auto it = node_.begin(); it != node_.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+    if (required) r_.Error(LocationOf(node_), path_, "missing required key '" + key + "'");
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+
+  bool Number(const std::string& key, double& out, double lo, double hi, bool required = false) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined()) return false;
+    return ReadNumber(n, Join(path_, key), out, lo, hi);
+  }
+  bool Angle(const std::string& key, double& out_rad, double lo_deg, double hi_deg, bool required = false) {
+    double deg = RadToDeg(out_rad);
+    if (!Number(key, deg, lo_deg, hi_deg, required)) return false;
+    out_rad = DegToRad(deg);
+    return true;
+  }
+  bool Integer(const std::string& key, long long& out, long long lo, long long hi, bool required = false) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined()) return false;
+    const std::string p = Join(path_, key);
+    long long v = 0;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
+      r_.Error(LocationOf(n), p, "expected a whole number");
+      return false;
+    }
+    if (v < lo || v > hi) {
+      r_.Error(LocationOf(n), p, "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
+                                     std::to_string(hi) + "]");
+      return false;
+    }
+    out = v;
+    return true;
+  }
+  bool Bool(const std::string& key, bool& out, bool required = false) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined()) return false;
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      r_.Error(LocationOf(n), Join(path_, key), "expected true or false");
+      return false;
+    }
+    out = v;
+    return true;
+  }
+  bool String(const std::string& key, std::string& out, bool required = false) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined()) return false;
+    if (!n.IsScalar() || n.Scalar().empty()) {
+      r_.Error(LocationOf(n), Join(path_, key), "expected a non-empty string");
+      return false;
+    }
+    out = n.Scalar();
+    return true;
+  }
+  bool Choice(const std::string& key, std::string& out, const std::vector<std::string>& choices, bool required = false) {
+    std::string v;
+    if (!String(key, v, required)) return false;
+    if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+      r_.Error(LocationOf(Child(key, false)), Join(path_, key), "'" + v + "' is not one of: " + list);
+      return false;
+    }
+    out = v;
+    return true;
+  }
+  // A fixed-size list of numbers, e.g. size_m: [100, 60, 20].
+  template <int N>
+  bool Vector(const std::string& key, Eigen::Matrix<double, N, 1>& out, double lo, double hi, bool required = false) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined()) return false;
+    return ReadVector<N>(r_, n, Join(path_, key), out, lo, hi);
+  }
+
+  template <int N>
+  static bool ReadVector(Reader& r, const YAML::Node& n, const std::string& p, Eigen::Matrix<double, N, 1>& out,
+                         double lo, double hi) {
+    if (!n.IsSequence() || n.size() != static_cast<size_t>(N)) {
+      r.Error(LocationOf(n), p, "expected a list of " + std::to_string(N) + " numbers");
+      return false;
+    }
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i)
+      if (!ReadNumber(r, n[static_cast<size_t>(i)], Index(p, static_cast<size_t>(i)), v[i], lo, hi)) return false;
+    out = v;
+    return true;
+  }
+
+  static bool ReadNumber(Reader& r, const YAML::Node& n, const std::string& p, double& out, double lo, double hi) {
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+      r.Error(LocationOf(n), p, "expected a number");
+      return false;
+    }
+    if (!std::isfinite(v)) {
+      r.Error(LocationOf(n), p, "must be a finite number");
+      return false;
+    }
+    if (v < lo || v > hi) {
+      std::ostringstream os;
+      os << "value " << v << " is out of range [" << lo << ", " << hi << "]";
+      r.Error(LocationOf(n), p, os.str());
+      return false;
+    }
+    out = v;
+    return true;
+  }
+  bool ReadNumber(const YAML::Node& n, const std::string& p, double& out, double lo, double hi) {
+    return ReadNumber(r_, n, p, out, lo, hi);
+  }
+
+  // A nested mapping; absent means "all defaults".
+  MapReader Sub(const std::string& key, bool required = false) {
+    return MapReader(r_, Child(key, required), Join(path_, key));
+  }
+
+  // A list of mappings; calls f(MapReader&, index) for each.
+  template <class F>
+  void List(const std::string& key, bool required, F f) {
+    const YAML::Node n = Child(key, required);
+    if (!n.IsDefined() || n.IsNull()) return;
+    const std::string p = Join(path_, key);
+    if (!n.IsSequence()) {
+      r_.Error(LocationOf(n), p, "expected a list");
+      return;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      MapReader item(r_, n[i], Index(p, i));
+      if (item.valid()) {
+        f(item, i);
+        item.Finish();
+      } else if (item.absent()) {
+        r_.Error(LocationOf(n), Index(p, i), "empty list item");
+      }
+    }
+  }
+
+  // Reports every key that was never asked for, with the nearest known key as a suggestion.
+  void Finish() {
+    if (!valid_) return;
+    for (const auto& [key, loc] : key_locations_) {
+      if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+      std::string best;
+      size_t best_d = std::string::npos;
+      for (const auto& k : known_) {
+        const size_t d = EditDistance(key, k);
+        if (d < best_d) {
+          best_d = d;
+          best = k;
+        }
+      }
+      std::string msg = "unknown key '" + key + "'";
+      if (!best.empty() && best_d <= std::max<size_t>(2, key.size() / 3)) msg += "; did you mean '" + best + "'?";
+      r_.Error(loc, Join(path_, key), msg);
+    }
+  }
+
+ private:
+  Reader& r_;
+  YAML::Node node_;
+  std::string path_;
+  bool valid_ = false;
+  bool null_ = false;
+  std::vector<std::string> known_;
+  std::map<std::string, Location> key_locations_;
+};
+
+// ----- reading each section ------------------------------------------------------------------
+
+void ReadArena(MapReader m, ArenaConfig& a) {
+  m.Vector<3>("size_m", a.size, 1, kMaxDistance);
+  m.Angle("yaw_from_north_deg", a.yaw_from_north, -360, 360);
+  MapReader tz = m.Sub("takeoff_zone");
+  tz.Vector<2>("center_m", a.takeoff_zone.center, -kMaxDistance, kMaxDistance);
+  tz.Vector<2>("size_m", a.takeoff_zone.size, 1, kMaxDistance);
+  tz.Finish();
+  m.Finish();
+}
+
+void ReadTarget(Reader& r, MapReader m, TargetConfig& t) {
+  MapReader p = m.Sub("path");
+  std::string shape = ToString(t.path.shape);
+  if (p.Choice("shape", shape, {"lemniscate", "racetrack"})) ParsePathShape(shape, t.path.shape);
+  p.Vector<3>("center_m", t.path.center, -kMaxDistance, kMaxDistance);
+  p.Number("length_m", t.path.length, 1, kMaxDistance);
+  p.Number("width_m", t.path.width, 0.5, kMaxDistance);
+  p.Angle("yaw_deg", t.path.orientation.yaw, -360, 360);
+  p.Angle("pitch_deg", t.path.orientation.pitch, -90, 90);
+  p.Angle("roll_deg", t.path.orientation.roll, -90, 90);
+  p.Finish();
+
+  if (m.Child("speed_schedule", false).IsDefined()) {
+    std::vector<SpeedSegment> schedule;
+    m.List("speed_schedule", false, [&](MapReader& s, size_t) {
+      SpeedSegment seg;
+      s.Number("until_s", seg.until, 0, kMaxDuration, true);
+      s.Number("speed_mps", seg.speed, 0.1, kMaxSpeed, true);
+      schedule.push_back(seg);
+    });
+    if (schedule.empty()) r.Error(Join(m.path(), "speed_schedule"), "needs at least one segment");
+    for (size_t i = 1; i < schedule.size(); ++i)
+      if (!(schedule[i].until > schedule[i - 1].until))
+        r.Error(Index(Join(m.path(), "speed_schedule"), i) + ".until_s", "times must increase along the schedule");
+    if (!schedule.empty()) t.speed_schedule = schedule;
+  }
+
+  MapReader b = m.Sub("ball");
+  b.Number("diameter_m", t.ball.diameter, 0.01, 1);
+  b.Number("mass_kg", t.ball.mass, 0.001, 2);
+  b.Number("tether_m", t.ball.tether, 0.1, 10);
+  b.Number("release_force_n", t.ball.release_force, 0.1, 200);
+  b.Finish();
+  m.Finish();
+}
+
+void ReadBalloons(Reader& r, MapReader m, BalloonsConfig& b) {
+  long long count = b.count;
+  const bool has_count = m.Integer("count", count, 0, kMaxBalloons);
+  b.count = static_cast<int>(count);
+  m.Number("diameter_m", b.diameter, 0.05, 5);
+  m.Number("pole_height_m", b.pole_height, 0, 100);
+  m.Bool("random", b.random);
+  const YAML::Node pos = m.Child("positions_m", false);
+  const std::string ppath = Join(m.path(), "positions_m");
+  if (pos.IsDefined() && !pos.IsNull()) {
+    if (b.random) {
+      r.Error(LocationOf(pos), ppath, "give either positions_m or random: true, not both");
+    } else if (!pos.IsSequence()) {
+      r.Error(LocationOf(pos), ppath, "expected a list of [x, y] positions");
+    } else {
+      b.positions.clear();
+      for (size_t i = 0; i < pos.size(); ++i) {
+        Vec2 v;
+        if (MapReader::ReadVector<2>(r, pos[i], Index(ppath, i), v, -kMaxDistance, kMaxDistance)) b.positions.push_back(v);
+        r.Remember(Index(ppath, i), LocationOf(pos[i]));
+      }
+      if (!has_count) b.count = static_cast<int>(pos.size());
+      if (static_cast<size_t>(b.count) != pos.size())
+        r.Error(LocationOf(pos), ppath,
+                "lists " + std::to_string(pos.size()) + " positions but count is " + std::to_string(b.count));
+    }
+  } else if (m.valid() && !b.random && has_count && b.count > 0 &&
+             static_cast<size_t>(b.count) != b.positions.size()) {
+    r.Error(Join(m.path(), "count"), "needs positions_m with that many positions, or random: true");
+  }
+  m.Finish();
+}
+
+void ReadWind(MapReader m, WindConfig& w) {
+  m.Vector<3>("mean_mps", w.mean, -kMaxSpeed, kMaxSpeed);
+  m.Number("gust_mps", w.gust, 0, kMaxSpeed);
+  m.Finish();
+}
+
+void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
+  uavs.clear();
+  top.List("uavs", true, [&](MapReader& u, size_t) {
+    UavConfig c;
+    u.String("id", c.id, true);
+    std::string role;
+    if (u.Choice("role", role, {"grabber", "popper"}, true)) c.role = role == "grabber" ? UavRole::kGrabber : UavRole::kPopper;
+    u.Vector<2>("start_m", c.start, -kMaxDistance, kMaxDistance, true);
+    uavs.push_back(c);
+  });
+  (void)r;
+}
+
+void ReadFaults(MapReader& top, std::vector<FaultConfig>& faults) {
+  faults.clear();
+  top.List("faults", false, [&](MapReader& f, size_t) {
+    FaultConfig c;
+    f.Number("at_s", c.at, 0, kMaxDuration, true);
+    double until = 0;
+    if (f.Number("until_s", until, 0, kMaxDuration)) c.until = until;
+    f.String("uav", c.uav);
+    std::string kind;
+    if (f.Choice("kind", kind, {"dead", "comm_loss", "camera_blackout"}, true))
+      c.kind = kind == "dead" ? FaultKind::kDead : kind == "comm_loss" ? FaultKind::kCommLoss : FaultKind::kCameraBlackout;
+    faults.push_back(c);
+  });
+}
+
+// ----- consistency and geometry --------------------------------------------------------------
+
+Vec3 BalloonTopCentre(const BalloonsConfig& b, const Vec2& p) { return Vec3(p.x(), p.y(), b.pole_height + b.diameter / 2); }
+
+void DrawRandomBalloons(Scenario& s) {
+  Rng rng = Rng(s.seed).Fork("balloons");
+  s.balloons.positions.clear();
+  const double hx = s.arena.size.x() / 2 - kRandomBalloonWallMargin;
+  const double hy = s.arena.size.y() / 2 - kRandomBalloonWallMargin;
+  for (int tries = 0; tries < kRandomPlacementTries && static_cast<int>(s.balloons.positions.size()) < s.balloons.count;
+       ++tries) {
+    // Drawn to the centimetre, so that `config show` prints positions that reload exactly.
+    const Vec2 p(std::round(rng.Uniform(-hx, hx) * 100) / 100, std::round(rng.Uniform(-hy, hy) * 100) / 100);
+    if (s.arena.takeoff_zone.Contains(p, -(s.balloons.diameter / 2 + kRandomBalloonWallMargin))) continue;
+    bool clear = true;
+    for (const Vec2& q : s.balloons.positions) clear = clear && (p - q).norm() >= kRandomBalloonSeparation;
+    if (clear) s.balloons.positions.push_back(p);
+  }
+}
+
+void CheckGeometry(Reader& r, Scenario& s) {
+  const ArenaConfig& a = s.arena;
+  // Take-off zone inside the arena.
+  const Vec2 tz_half = a.takeoff_zone.size / 2;
+  if (std::abs(a.takeoff_zone.center.x()) + tz_half.x() > a.size.x() / 2 ||
+      std::abs(a.takeoff_zone.center.y()) + tz_half.y() > a.size.y() / 2)
+    r.Error("arena.takeoff_zone", "the take-off zone does not fit inside the arena");
+
+  // The path, and the ball hanging below it, inside the arena.
+  const std::string why = FigureEightInvalidReason(s.target.path);
+  if (!why.empty()) {
+    r.Error("target.path", why);
+  } else {
+    const FigureEightPath path(s.target.path, 512);
+    const double hang = s.target.ball.tether + s.target.ball.diameter;
+    for (const Vec3& p : path.points()) {
+      if (!a.Contains(p) || p.z() - hang <= 0) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "the target path leaves the arena (at [" << p.x() << ", " << p.y() << ", " << p.z()
+           << "] m, with the ball " << hang << " m below it)";
+        r.Error("target.path", os.str());
+        break;
+      }
+    }
+  }
+  const double last_until = s.target.speed_schedule.empty() ? 0 : s.target.speed_schedule.back().until;
+  (void)last_until;
+
+  // Balloons: inside, out of the take-off zone, apart from each other.
+  const BalloonsConfig& b = s.balloons;
+  if (b.pole_height + b.diameter > a.size.z()) r.Error("balloons.pole_height_m", "balloons on these poles would reach above the arena");
+  if (b.random) {
+    DrawRandomBalloons(s);
+    if (static_cast<int>(b.positions.size()) < b.count)
+      r.Error("balloons.count", "cannot place " + std::to_string(b.count) + " balloons at random in this arena");
+  }
+  for (size_t i = 0; i < b.positions.size(); ++i) {
+    const std::string p = Index("balloons.positions_m", i);
+    const Vec2& q = b.positions[i];
+    if (!a.Contains(BalloonTopCentre(b, q), 0) || std::abs(q.x()) > a.size.x() / 2 - b.diameter / 2 ||
+        std::abs(q.y()) > a.size.y() / 2 - b.diameter / 2)
+      r.Error(p, "the balloon does not fit inside the arena");
+    if (a.takeoff_zone.Contains(q, -b.diameter / 2)) r.Error(p, "the balloon is inside the take-off zone");
+    for (size_t j = 0; j < i; ++j)
+      if ((q - b.positions[j]).norm() < b.diameter)
+        r.Error(p, "the balloon overlaps balloon " + std::to_string(j) + " (closer than its diameter)");
+  }
+
+  // UAVs: unique ids, inside the take-off zone, not on top of each other.
+  if (s.uavs.empty()) r.Error("uavs", "at least one UAV is needed");
+  if (static_cast<int>(s.uavs.size()) > kMaxUavs) r.Error("uavs", "at most " + std::to_string(kMaxUavs) + " UAVs");
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    const UavConfig& u = s.uavs[i];
+    if (u.id.empty()) continue;
+    for (size_t j = 0; j < i; ++j)
+      if (s.uavs[j].id == u.id) r.Error(Index("uavs", i) + ".id", "duplicate UAV id '" + u.id + "'");
+    if (!a.takeoff_zone.Contains(u.start, kUavFootprint / 2))
+      r.Error(Index("uavs", i) + ".start_m", "the UAV must start inside the take-off zone");
+    for (size_t j = 0; j < i; ++j)
+      if ((u.start - s.uavs[j].start).norm() < kUavFootprint * std::numbers::sqrt2)
+        r.Error(Index("uavs", i) + ".start_m", "starts too close to " + s.uavs[j].id);
+  }
+
+  for (size_t i = 0; i < s.faults.size(); ++i) {
+    const FaultConfig& f = s.faults[i];
+    const std::string p = Index("faults", i);
+    if (!f.uav.empty() && !s.FindUav(f.uav)) r.Error(p + ".uav", "no UAV with id '" + f.uav + "'");
+    if (f.uav.empty() && f.kind != FaultKind::kCommLoss) r.Error(p + ".uav", "this fault needs a uav");
+    if (f.until && *f.until <= f.at) r.Error(p + ".until_s", "must be after at_s");
+    if (f.at > s.duration) r.Error(p + ".at_s", "is after the end of the mission (duration_s)");
+  }
+}
+
+}  // namespace
+
+Scenario LoadScenarioFromString(const std::string& yaml, const std::string& source_name) {
+  Reader r(source_name);
+  Scenario s;
+  if (yaml.size() > kMaxInputBytes) throw InputError(source_name + ":1:1: (top level): file is larger than 1 MiB");
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (yaml): syntax error: " << e.msg;
+    throw InputError(os.str());
+  }
+  MapReader top(r, root, "");
+  if (!top.valid()) {
+    if (top.absent()) r.Error("", "the scenario is empty");
+    throw InputError(r.errors().front());
+  }
+  top.String("name", s.name);
+  long long seed = static_cast<long long>(s.seed);
+  if (top.Integer("seed", seed, 0, (1LL << 53))) s.seed = static_cast<std::uint64_t>(seed);
+  top.Number("duration_s", s.duration, 1, kMaxDuration);
+  ReadArena(top.Sub("arena"), s.arena);
+  ReadTarget(r, top.Sub("target"), s.target);
+  ReadBalloons(r, top.Sub("balloons"), s.balloons);
+  ReadWind(top.Sub("wind"), s.wind);
+  ReadUavs(r, top, s.uavs);
+  ReadFaults(top, s.faults);
+  top.Finish();
+  if (r.errors().empty()) CheckGeometry(r, s);
+
+  if (!r.errors().empty()) {
+    std::string msg;
+    for (const auto& e : r.errors()) msg += (msg.empty() ? "" : "\n") + e;
+    throw InputError(msg);
+  }
+  return s;
+}
+
+Scenario LoadScenarioFromFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ":1:1: (file): cannot open the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return LoadScenarioFromString(os.str(), path);
+}
+
+Scenario LoadDefaultScenario() { return LoadScenarioFromString(DefaultScenarioYaml(), "<embedded challenge1.yaml>"); }
+
+// ----- writing back --------------------------------------------------------------------------
+
+namespace {
+// yaml-cpp formats doubles with max_digits10 (0.1 -> 0.10000000000000001); 10 significant digits
+// round-trip every value a person writes.
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+YAML::Node Flow(YAML::Node n) {
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+template <int N>
+YAML::Node VecNode(const Eigen::Matrix<double, N, 1>& v) {
+  YAML::Node n;
+  for (int i = 0; i < N; ++i) n.push_back(Num(v[i]));
+  return Flow(n);
+}
+}  // namespace
+
+std::string ScenarioToYaml(const Scenario& s) {
+  YAML::Node root;
+  root["name"] = s.name;
+  root["seed"] = s.seed;
+  root["duration_s"] = Num(s.duration);
+  YAML::Node arena;
+  arena["size_m"] = VecNode<3>(s.arena.size);
+  arena["yaw_from_north_deg"] = Num(RadToDeg(s.arena.yaw_from_north));
+  arena["takeoff_zone"]["center_m"] = VecNode<2>(s.arena.takeoff_zone.center);
+  arena["takeoff_zone"]["size_m"] = VecNode<2>(s.arena.takeoff_zone.size);
+  root["arena"] = arena;
+  YAML::Node path;
+  path["shape"] = ToString(s.target.path.shape);
+  path["center_m"] = VecNode<3>(s.target.path.center);
+  path["length_m"] = Num(s.target.path.length);
+  path["width_m"] = Num(s.target.path.width);
+  path["yaw_deg"] = Num(RadToDeg(s.target.path.orientation.yaw));
+  path["pitch_deg"] = Num(RadToDeg(s.target.path.orientation.pitch));
+  path["roll_deg"] = Num(RadToDeg(s.target.path.orientation.roll));
+  root["target"]["path"] = path;
+  for (const SpeedSegment& seg : s.target.speed_schedule) {
+    YAML::Node n;
+    n["until_s"] = Num(seg.until);
+    n["speed_mps"] = Num(seg.speed);
+    root["target"]["speed_schedule"].push_back(Flow(n));
+  }
+  YAML::Node ball;
+  ball["diameter_m"] = Num(s.target.ball.diameter);
+  ball["mass_kg"] = Num(s.target.ball.mass);
+  ball["tether_m"] = Num(s.target.ball.tether);
+  ball["release_force_n"] = Num(s.target.ball.release_force);
+  root["target"]["ball"] = ball;
+  YAML::Node balloons;
+  balloons["count"] = s.balloons.count;
+  balloons["diameter_m"] = Num(s.balloons.diameter);
+  balloons["pole_height_m"] = Num(s.balloons.pole_height);
+  // The resolved positions are written out (also when drawn at random), so the output reloads
+  // to the same balloons.
+  YAML::Node positions(YAML::NodeType::Sequence);
+  for (const Vec2& p : s.balloons.positions) positions.push_back(VecNode<2>(p));
+  balloons["positions_m"] = positions;
+  root["balloons"] = balloons;
+  root["wind"]["mean_mps"] = VecNode<3>(s.wind.mean);
+  root["wind"]["gust_mps"] = Num(s.wind.gust);
+  for (const UavConfig& u : s.uavs) {
+    YAML::Node n;
+    n["id"] = u.id;
+    n["role"] = ToString(u.role);
+    n["start_m"] = VecNode<2>(u.start);
+    root["uavs"].push_back(Flow(n));
+  }
+  root["faults"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const FaultConfig& f : s.faults) {
+    YAML::Node n;
+    n["at_s"] = Num(f.at);
+    if (f.until) n["until_s"] = Num(*f.until);
+    if (!f.uav.empty()) n["uav"] = f.uav;
+    n["kind"] = ToString(f.kind);
+    root["faults"].push_back(Flow(n));
+  }
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace interceptor

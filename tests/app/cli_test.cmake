@@ -1,0 +1,56 @@
+# The command line as a user meets it. Run by ctest: cmake -DBIN=... -DSRC=... -DOUT=... -P cli_test.cmake
+file(MAKE_DIRECTORY ${OUT})
+
+function(expect_run expected_rc)
+  cmake_parse_arguments(A "" "STDOUT_MATCH;STDERR_MATCH" "ARGS" ${ARGN})
+  execute_process(COMMAND ${BIN} ${A_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "interceptor ${A_ARGS}: exit ${rc}, expected ${expected_rc}\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  if(A_STDOUT_MATCH AND NOT out MATCHES "${A_STDOUT_MATCH}")
+    message(FATAL_ERROR "interceptor ${A_ARGS}: stdout does not match '${A_STDOUT_MATCH}':\n${out}")
+  endif()
+  if(A_STDERR_MATCH AND NOT err MATCHES "${A_STDERR_MATCH}")
+    message(FATAL_ERROR "interceptor ${A_ARGS}: stderr does not match '${A_STDERR_MATCH}':\n${err}")
+  endif()
+endfunction()
+
+# Every command has --help.
+foreach(cmd "" "config" "config check" "config show" "design" "design gripper")
+  separate_arguments(words UNIX_COMMAND "${cmd}")
+  expect_run(0 ARGS ${words} --help STDOUT_MATCH "Usage")
+endforeach()
+
+# config check: the shipped scenarios pass; a bad one exits 2 naming FILE:LINE:COL: key.
+file(GLOB scenarios ${SRC}/config/*.yaml)
+foreach(s ${scenarios})
+  expect_run(0 ARGS config check ${s} STDOUT_MATCH ": ok")
+endforeach()
+file(WRITE ${OUT}/bad.yaml "name: x\narena: {size_m: [100, 60, 20], yaw_deg: 3}\nuavs: []\n")
+expect_run(2 ARGS config check ${OUT}/bad.yaml
+           STDERR_MATCH "bad.yaml:2:[0-9]+: arena.yaw_deg: unknown key 'yaw_deg'; did you mean 'yaw_from_north_deg'")
+expect_run(2 ARGS config check ${OUT}/does-not-exist.yaml STDERR_MATCH "cannot open")
+expect_run(2 ARGS config frobnicate)
+
+# config show prints a scenario that config check accepts.
+execute_process(COMMAND ${BIN} config show OUTPUT_FILE ${OUT}/shown.yaml RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "config show failed")
+endif()
+expect_run(0 ARGS config check ${OUT}/shown.yaml)
+
+# design gripper: the paper's head-on case, as text and as JSON.
+expect_run(0 ARGS design gripper --target-speed 8 --interceptor-speed 2 --misalignment-deg 5 --range 0.5
+           --engagement head-on STDOUT_MATCH "R_eq: 34.9 mm")
+expect_run(0 ARGS design gripper --target-speed 4 --interceptor-speed 6 --misalignment-deg 5 --range 0.5
+           --engagement tail-chase --target-radius 0.1 --json
+           STDOUT_MATCH "\"gripper_radius_m\": 0.185[0-9]*,.*\"r_eq_m\": 0.085")
+expect_run(0 ARGS design gripper --interceptor-speed 2 --misalignment-deg 25 --engagement stationary --json
+           STDOUT_MATCH "\"v_r_mps\": -1.81")
+expect_run(2 ARGS design gripper --target-speed 4 --interceptor-speed 6 --engagement sideways)
+expect_run(2 ARGS design gripper --interceptor-speed 2 --engagement head-on STDERR_MATCH "target-speed")
+file(REMOVE ${OUT}/sweep.png)
+expect_run(0 ARGS design gripper --interceptor-speed 2 --sweep ${OUT}/sweep.png)
+if(NOT EXISTS ${OUT}/sweep.png)
+  message(FATAL_ERROR "--sweep wrote no PNG")
+endif()
