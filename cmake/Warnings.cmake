@@ -3,6 +3,11 @@
 function(interceptor_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Werror)
+  if(INTERCEPTOR_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's flow analysis reports false maybe-uninitialized warnings inside libstdc++'s
+    # <regex> and <functional> once ASan instruments them; the plain build keeps the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # interceptor_library(NAME SOURCES... [DEPS ...]) : one library target per folder of src/.
