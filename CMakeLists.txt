@@ -31,6 +31,7 @@ endif()
 
 add_subdirectory(src/core)
 add_subdirectory(src/guidance)
+add_subdirectory(src/sim)
 add_subdirectory(src/app)
 
 if(INTERCEPTOR_BUILD_TESTS)

@@ -8,3 +8,5 @@ interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor
 # The command line as a user meets it: exit codes, messages, --help, --json.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor> -DSRC=${PROJECT_SOURCE_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
+interceptor_test(world_test sim/world_test.cc interceptor::sim)
+interceptor_test(autopilot_test sim/autopilot_test.cc interceptor::sim)

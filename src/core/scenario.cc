@@ -427,6 +427,36 @@ void ReadWind(MapReader m, WindConfig& w) {
   m.Finish();
 }
 
+void ReadCamera(MapReader m, CameraConfig& c) {
+  long long w = c.width, h = c.height;
+  if (m.Integer("width_px", w, 16, 4096)) c.width = static_cast<int>(w);
+  if (m.Integer("height_px", h, 16, 4096)) c.height = static_cast<int>(h);
+  m.Angle("hfov_deg", c.hfov, 5, 170);
+  m.Number("rate_hz", c.rate, 0.1, 240);
+  m.Angle("tilt_deg", c.tilt_down, -90, 90);
+  m.Finish();
+}
+
+void ReadCameras(MapReader m, CamerasConfig& c) {
+  ReadCamera(m.Sub("hand"), c.hand);
+  ReadCamera(m.Sub("gimbal"), c.gimbal);
+  ReadCamera(m.Sub("down"), c.down);
+  m.Finish();
+}
+
+void ReadVehicle(MapReader m, VehicleConfig& v) {
+  m.Number("mass_kg", v.mass, 0.1, 100);
+  m.Number("max_speed_mps", v.max_speed, 0.5, 50);
+  m.Number("max_climb_mps", v.max_climb, 0.1, 20);
+  m.Number("max_descent_mps", v.max_descent, 0.1, 20);
+  m.Angle("max_tilt_deg", v.max_tilt, 5, 60);
+  m.Angle("max_yaw_rate_deg", v.max_yaw_rate, 5, 720);
+  m.Number("velocity_rise_s", v.velocity_rise, 0.2, 10);
+  m.Number("arm_reach_m", v.arm_reach, 0.1, 2);
+  m.Number("command_timeout_s", v.command_timeout, 0.05, 10);
+  m.Finish();
+}
+
 void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
   uavs.clear();
   top.List("uavs", true, [&](MapReader& u, size_t) {
@@ -576,6 +606,8 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& sour
   ReadTarget(r, top.Sub("target"), s.target);
   ReadBalloons(r, top.Sub("balloons"), s.balloons);
   ReadWind(top.Sub("wind"), s.wind);
+  ReadCameras(top.Sub("cameras"), s.cameras);
+  ReadVehicle(top.Sub("vehicle"), s.vehicle);
   ReadUavs(r, top, s.uavs);
   ReadFaults(top, s.faults);
   top.Finish();
@@ -681,6 +713,29 @@ std::string ScenarioToYaml(const Scenario& s) {
     n["kind"] = ToString(f.kind);
     root["faults"].push_back(Flow(n));
   }
+  auto camera = [](const CameraConfig& c) {
+    YAML::Node n;
+    n["width_px"] = c.width;
+    n["height_px"] = c.height;
+    n["hfov_deg"] = Num(RadToDeg(c.hfov));
+    n["rate_hz"] = Num(c.rate);
+    n["tilt_deg"] = Num(RadToDeg(c.tilt_down));
+    return Flow(n);
+  };
+  root["cameras"]["hand"] = camera(s.cameras.hand);
+  root["cameras"]["gimbal"] = camera(s.cameras.gimbal);
+  root["cameras"]["down"] = camera(s.cameras.down);
+  YAML::Node v;
+  v["mass_kg"] = Num(s.vehicle.mass);
+  v["max_speed_mps"] = Num(s.vehicle.max_speed);
+  v["max_climb_mps"] = Num(s.vehicle.max_climb);
+  v["max_descent_mps"] = Num(s.vehicle.max_descent);
+  v["max_tilt_deg"] = Num(RadToDeg(s.vehicle.max_tilt));
+  v["max_yaw_rate_deg"] = Num(RadToDeg(s.vehicle.max_yaw_rate));
+  v["velocity_rise_s"] = Num(s.vehicle.velocity_rise);
+  v["arm_reach_m"] = Num(s.vehicle.arm_reach);
+  v["command_timeout_s"] = Num(s.vehicle.command_timeout);
+  root["vehicle"] = v;
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";

@@ -85,6 +85,36 @@ struct FaultConfig {
   FaultKind kind = FaultKind::kDead;
 };
 
+struct CameraConfig {
+  int width = 640;        // [px]
+  int height = 480;       // [px]
+  double hfov = 1.745;    // [rad] horizontal field of view
+  double rate = 10;       // [Hz]
+  double tilt_down = 0;   // [rad] below the horizon (gimbal) or below body x (fixed mounts)
+};
+
+struct CamerasConfig {
+  // The eye-in-hand camera at the end effector, looking along the manipulator.
+  CameraConfig hand{1280, 720, 1.2217304763960306, 30, 0};
+  // The exploration camera on a roll/pitch-stabilised gimbal that follows the vehicle's yaw.
+  CameraConfig gimbal{640, 480, 1.7453292519943295, 10, 0.17453292519943295};
+  // The downward landing camera.
+  CameraConfig down{320, 240, 1.5707963267948966, 5, 1.5707963267948966};
+};
+
+// The interceptor airframe and its autopilot's limits (M600-class by default).
+struct VehicleConfig {
+  double mass = 10;              // [kg]
+  double max_speed = 30 / 3.6;   // [m/s] horizontal: the challenge's 30 km/h cap
+  double max_climb = 3;          // [m/s]
+  double max_descent = 2;        // [m/s]
+  double max_tilt = 0.6108652381980153;  // [rad] 35 deg
+  double max_yaw_rate = 1.5707963267948966;  // [rad/s] 90 deg/s
+  double velocity_rise = 1.0;    // [s] time for a velocity step to reach 90 %
+  double arm_reach = 0.6;        // [m] end effector from the centre of mass, extended
+  double command_timeout = 0.5;  // [s] an older command makes the vehicle hold
+};
+
 struct Scenario {
   std::string name = "challenge1";
   std::uint64_t seed = 1;
@@ -95,6 +125,8 @@ struct Scenario {
   WindConfig wind;
   std::vector<UavConfig> uavs;
   std::vector<FaultConfig> faults;
+  CamerasConfig cameras;
+  VehicleConfig vehicle;
 
   const UavConfig* FindUav(const std::string& id) const;
 };

@@ -1,0 +1,107 @@
+#include "sim/renderer.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "sim/mjcf.h"
+
+namespace interceptor::sim {
+
+namespace {
+constexpr int kMaxSceneGeoms = 4000;
+}
+
+struct Renderer::Impl {
+  mjvScene scene;
+  mjvOption option;
+  mjrContext context;
+  std::vector<std::uint8_t> flipped;
+};
+
+Renderer::Renderer(World& world) : world_(world) {}
+
+std::unique_ptr<Renderer> Renderer::Create(World& world, GlBackend backend, std::string* error) {
+  int w = 0, h = 0;
+  for (CameraKind k : {CameraKind::kHand, CameraKind::kGimbal, CameraKind::kDown}) {
+    const CameraIntrinsics K = world.Intrinsics(k);
+    w = std::max(w, K.width);
+    h = std::max(h, K.height);
+  }
+  auto r = std::unique_ptr<Renderer>(new Renderer(world));
+  r->gl_ = GlContext::Create(backend, w, h, error);
+  if (!r->gl_) return nullptr;
+  const mjModel* m = world.model().m();
+  if (m->vis.global.offwidth < w || m->vis.global.offheight < h) {
+    *error = "the model's offscreen buffer is smaller than the largest camera";
+    return nullptr;
+  }
+  r->impl_ = std::make_unique<Impl>();
+  Impl& I = *r->impl_;
+  mjv_defaultScene(&I.scene);
+  mjv_defaultOption(&I.option);
+  mjr_defaultContext(&I.context);
+  mjv_makeScene(m, &I.scene, kMaxSceneGeoms);
+  mjr_makeContext(m, &I.context, mjFONTSCALE_50);
+  mjr_setBuffer(mjFB_OFFSCREEN, &I.context);
+  if (I.context.currentBuffer != mjFB_OFFSCREEN) {
+    *error = "no offscreen framebuffer";
+    return nullptr;
+  }
+  I.scene.flags[mjRND_SHADOW] = 0;
+  I.scene.flags[mjRND_REFLECTION] = 0;
+  I.scene.flags[mjRND_SKYBOX] = 1;
+  for (int g = 0; g < mjNGROUP; ++g) I.option.geomgroup[g] = 1;
+  return r;
+}
+
+Renderer::~Renderer() {
+  if (impl_) {
+    mjr_freeContext(&impl_->context);
+    mjv_freeScene(&impl_->scene);
+  }
+}
+
+void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& out) {
+  mjModel* m = world_.model().m();
+  mjData* d = world_.model().d();
+  Impl& I = *impl_;
+  const int cam = mj_name2id(m, mjOBJ_CAMERA, names::Camera(uav, ToString(kind)).c_str());
+  INTERCEPTOR_CHECK(cam >= 0, "camera missing from the model");
+  out.uav = uav;
+  out.kind = kind;
+  out.t_capture = d->time;
+  out.K = world_.Intrinsics(kind);
+  out.X_WC = world_.CameraPose(uav, kind);
+  // MuJoCo's cameras look along their -z with y up; ours (optical) along +z with y down.
+  const Mat3 R_WG = out.X_WC.R * R_GlFromOptical().transpose();
+  for (int k = 0; k < 3; ++k) d->cam_xpos[3 * cam + k] = out.X_WC.p[k];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) d->cam_xmat[9 * cam + 3 * r + c] = R_WG(r, c);
+  m->cam_fovy[cam] = RadToDeg(out.K.VerticalFov());
+
+  mjvCamera camera;
+  mjv_defaultCamera(&camera);
+  camera.type = mjCAMERA_FIXED;
+  camera.fixedcamid = cam;
+  mjv_updateScene(m, d, &I.option, nullptr, &camera, mjCAT_ALL, &I.scene);
+  const mjrRect viewport{0, 0, out.K.width, out.K.height};
+  mjr_render(viewport, &I.scene, &I.context);
+
+  const size_t row = static_cast<size_t>(out.K.width) * 3;
+  const size_t bytes = row * static_cast<size_t>(out.K.height);
+  I.flipped.resize(bytes);
+  mjr_readPixels(I.flipped.data(), nullptr, viewport, &I.context);
+  out.image.width = out.K.width;
+  out.image.height = out.K.height;
+  out.image.rgb.resize(bytes);
+  // OpenGL returns rows bottom-up.
+  for (int y = 0; y < out.K.height; ++y)
+    std::memcpy(out.image.rgb.data() + static_cast<size_t>(y) * row,
+                I.flipped.data() + static_cast<size_t>(out.K.height - 1 - y) * row, row);
+}
+
+}  // namespace interceptor::sim

@@ -1,0 +1,554 @@
+#include "sim/world.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "sim/mjcf.h"
+
+namespace interceptor::sim {
+
+namespace {
+constexpr double kUavDrag = 0.6;            // [N s/m] linear drag of an interceptor
+constexpr double kBallDrag = 0.004;         // [N s/m]
+constexpr double kBalloonLift = 0.15;       // [N] net lift of the gas above the skin's weight
+constexpr double kBalloonSwayForce = 0.06;  // [N] amplitude of the sinusoidal sway
+constexpr double kBalloonSwayHz = 0.25;     // [Hz]
+constexpr double kGustHz = 0.1;             // [Hz] gust cycle
+constexpr double kGustDrag = 0.6;           // [N s/m] how gusts push (same drag as the mean wind)
+constexpr int kMagnetOverSteps = 2;         // steps over the release force before the link breaks
+constexpr double kLimitSwitchLoad = 0.050 * kGravity;  // [N] 50 g on the switches
+constexpr double kLimitSwitchFilter = 0.05;             // [s] low-pass on the switch force
+constexpr double kGrabConfirm = 0.2;                    // [s] ball released and resting this long
+constexpr double kHardLandingSpeed = 1.5;               // [m/s] skid touchdown faster than this is a crash
+constexpr double kCrashTilt = 0.8;                      // [rad] lying on the ground at this tilt
+constexpr double kContactDebounce = 1.0;                // [s] one event per pair per second
+constexpr double kTakeoffAltitude = 0.5;                // [m] above which the vehicle is airborne
+constexpr double kVehicleHalfSize = 0.6;                // [m] footprint half-size (1.2 m box)
+constexpr double kSkidHeight = 0.26;                    // [m]
+}  // namespace
+
+const char* ToString(CameraKind k) {
+  switch (k) {
+    case CameraKind::kHand: return "hand";
+    case CameraKind::kGimbal: return "gimbal";
+    case CameraKind::kDown: return "down";
+  }
+  return "?";
+}
+
+const CameraConfig& CameraConfigOf(const Scenario& s, CameraKind k) {
+  switch (k) {
+    case CameraKind::kHand: return s.cameras.hand;
+    case CameraKind::kGimbal: return s.cameras.gimbal;
+    case CameraKind::kDown: return s.cameras.down;
+  }
+  return s.cameras.hand;
+}
+
+// ----- the model handle ------------------------------------------------------------------------
+
+MujocoModel::MujocoModel(const std::string& mjcf) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* kName = "scenario.xml";
+  INTERCEPTOR_CHECK(mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(mjcf.size())) == 0, "VFS full");
+  const int idx = mj_findFileVFS(vfs.get(), kName);
+  std::memcpy(vfs->filedata[idx], mjcf.data(), mjcf.size());
+  char error[1024] = "";
+  m_ = mj_loadXML(kName, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!m_) throw InputError(std::string("the generated MuJoCo model does not compile: ") + error);
+  d_ = mj_makeData(m_);
+}
+
+MujocoModel::~MujocoModel() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+// ----- one interceptor -------------------------------------------------------------------------
+
+struct World::Uav {
+  UavConfig cfg;
+  int body = -1, arm_body = -1, qpos = -1, qvel = -1, actuator = -1;
+  int basket_bottom = -1, needles = -1;
+  std::vector<int> skids;
+  std::unique_ptr<AutopilotEmulator> autopilot;
+  VehicleCommand cmd;
+  AutopilotOutput out;
+  bool on_ground = true;
+  bool was_armed = false;
+  bool airborne_reported = false;
+  bool crashed = false;
+  bool dead = false;
+  double switch_force = 0;  // [N] filtered
+  double grab_since = -1;
+  bool grab_reported = false;
+  double min_vz_on_touch = 0;
+};
+
+World::World(const Scenario& scenario, const SimOptions& options)
+    : scenario_(scenario),
+      options_(options),
+      mjcf_(BuildMjcf(scenario, MjcfOptions{options.physics_dt, options.render_net, 1280, 720})),
+      model_(std::make_unique<MujocoModel>(mjcf_)),
+      path_(scenario.target.path),
+      X_WA_(scenario.arena.X_WA()),
+      rng_(Rng(scenario.seed).Fork("world")) {
+  mjModel* m = model_->m();
+  const auto id = [m](int type, const std::string& name) {
+    const int i = mj_name2id(m, type, name.c_str());
+    INTERCEPTOR_CHECK(i >= 0, name.c_str());
+    return i;
+  };
+  target_body_ = id(mjOBJ_BODY, names::kTarget);
+  target_mocap_ = m->body_mocapid[target_body_];
+  tether_body_ = id(mjOBJ_BODY, names::kTether);
+  ball_body_ = id(mjOBJ_BODY, names::kBall);
+  ball_geom_ = id(mjOBJ_GEOM, names::kBallGeom);
+  ground_geom_ = id(mjOBJ_GEOM, names::kGround);
+  magnet_eq_ = id(mjOBJ_EQUALITY, names::kMagnet);
+  for (const char* wall : {"net/north", "net/south", "net/east", "net/west", "net/ceiling"})
+    net_geoms_.push_back(id(mjOBJ_GEOM, wall));
+  for (size_t i = 0; i < scenario.balloons.positions.size(); ++i) {
+    balloon_bodies_.push_back(id(mjOBJ_BODY, names::Balloon(static_cast<int>(i))));
+    balloon_geoms_.push_back(id(mjOBJ_GEOM, names::BalloonGeom(static_cast<int>(i))));
+    const double a = rng_.Uniform(0, 2 * std::numbers::pi);
+    balloon_sway_dir_.push_back(Vec3(std::cos(a), std::sin(a), 0));
+    balloon_sway_phase_.push_back(rng_.Uniform(0, 2 * std::numbers::pi));
+  }
+  gust_phase_ = rng_.Uniform(0, 2 * std::numbers::pi);
+  const double ga = rng_.Uniform(0, 2 * std::numbers::pi);
+  gust_dir_ = Vec3(std::cos(ga), std::sin(ga), 0);
+
+  for (const UavConfig& c : scenario.uavs) {
+    auto u = std::make_unique<Uav>();
+    u->cfg = c;
+    u->body = id(mjOBJ_BODY, names::Uav(c.id));
+    u->arm_body = id(mjOBJ_BODY, names::UavArm(c.id));
+    const int free = id(mjOBJ_JOINT, names::UavFree(c.id));
+    u->qpos = m->jnt_qposadr[free];
+    u->qvel = m->jnt_dofadr[free];
+    u->actuator = id(mjOBJ_ACTUATOR, names::UavArmActuator(c.id));
+    if (c.role == UavRole::kGrabber) u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
+    else u->needles = id(mjOBJ_GEOM, names::Needles(c.id));
+    for (int k = 0; k < 2; ++k) u->skids.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/skid" + std::to_string(k)));
+    const Mat3 J = Eigen::Vector3d(m->body_inertia[3 * u->body], m->body_inertia[3 * u->body + 1],
+                                   m->body_inertia[3 * u->body + 2])
+                       .asDiagonal();
+    u->autopilot = std::make_unique<AutopilotEmulator>(scenario.vehicle, J);
+    uav_ids_.push_back(c.id);
+    uavs_.push_back(std::move(u));
+  }
+  mj_forward(m, model_->d());
+  DriveTarget(0);
+  mj_forward(m, model_->d());
+  UpdateTruth();
+}
+
+World::~World() = default;
+
+double World::time() const { return model_->d()->time; }
+
+World::Uav& World::Find(const std::string& id) {
+  for (auto& u : uavs_)
+    if (u->cfg.id == id) return *u;
+  INTERCEPTOR_CHECK(false, ("unknown UAV " + id).c_str());
+  return *uavs_.front();
+}
+const World::Uav& World::Find(const std::string& id) const { return const_cast<World*>(this)->Find(id); }
+
+void World::SetCommand(const std::string& uav, const VehicleCommand& cmd) {
+  Uav& u = Find(uav);
+  if (!u.dead) u.cmd = cmd;
+}
+
+void World::KillVehicle(const std::string& uav) {
+  Uav& u = Find(uav);
+  if (u.dead) return;
+  u.dead = true;
+  u.autopilot->Kill();
+  Emit({time(), "fault", uav, "dead"});
+}
+
+BodyTruth World::Body(int b) const {
+  const mjModel* m = model_->m();
+  const mjData* d = model_->d();
+  BodyTruth t;
+  t.p_W = Vec3(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+  t.R_WB = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+  mjtNum vel[6];
+  mj_objectVelocity(m, d, mjOBJ_BODY, b, vel, 0);  // [angular; linear] at the body origin, world axes
+  t.v_W = Vec3(vel[3], vel[4], vel[5]);
+  return t;
+}
+
+VehicleState World::MakeState(const Uav& u) const {
+  const mjData* d = model_->d();
+  VehicleState s;
+  s.stamp = d->time;
+  const BodyTruth b = Body(u.body);
+  s.p_W = b.p_W;
+  s.R_WB = b.R_WB;
+  s.v_W = Vec3(d->qvel[u.qvel], d->qvel[u.qvel + 1], d->qvel[u.qvel + 2]);
+  s.w_B = Vec3(d->qvel[u.qvel + 3], d->qvel[u.qvel + 4], d->qvel[u.qvel + 5]);
+  s.yaw = std::atan2(s.R_WB(1, 0), s.R_WB(0, 0));
+  s.armed = u.autopilot->armed();
+  s.airborne = !u.on_ground;
+  const mjModel* m = model_->m();
+  const int arm_joint = m->body_jntadr[u.arm_body];
+  s.arm_extended = d->qpos[m->jnt_qposadr[arm_joint]] > 0.9 * AirframeGeometry::kArmStroke;
+  s.limit_switch = u.switch_force >= kLimitSwitchLoad;
+  s.dead = u.dead;
+  return s;
+}
+
+VehicleState World::State(const std::string& uav) const { return MakeState(Find(uav)); }
+
+bool World::LimitSwitch(const std::string& uav) const { return Find(uav).switch_force >= kLimitSwitchLoad; }
+
+void World::Emit(SimEvent e) { events_.push_back(std::move(e)); }
+
+std::vector<SimEvent> World::TakeEvents() {
+  std::vector<SimEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+// ----- stepping ------------------------------------------------------------------------------
+
+void World::Advance(double dt) {
+  const int steps = std::max(1, static_cast<int>(std::lround(dt / options_.physics_dt)));
+  for (int i = 0; i < steps; ++i) Step();
+  UpdateTruth();
+}
+
+void World::DriveTarget(double dt) {
+  mjData* d = model_->d();
+  const double speed = target_frozen_ ? 0.0 : scenario_.target.SpeedAt(d->time);
+  target_s_ += speed * dt;
+  const Vec3 p_W = X_WA_.apply(path_.Position(target_s_));
+  const Vec3 t_W = X_WA_.R * path_.Tangent(target_s_);
+  const double yaw = std::atan2(t_W.y(), t_W.x());
+  for (int k = 0; k < 3; ++k) d->mocap_pos[3 * target_mocap_ + k] = p_W[k];
+  QuatToMujoco(Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())), d->mocap_quat + 4 * target_mocap_);
+}
+
+void World::ApplyEnvironment() {
+  mjData* d = model_->d();
+  std::fill(d->xfrc_applied, d->xfrc_applied + 6 * model_->m()->nbody, 0.0);
+  const double t = d->time;
+  const Vec3 wind = scenario_.wind.mean + scenario_.wind.gust * std::sin(2 * std::numbers::pi * kGustHz * t + gust_phase_) *
+                                              gust_dir_;
+  const auto push = [d](int body, const Vec3& f) {
+    for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * body + k] += f[k];
+  };
+  for (const auto& u : uavs_) {
+    const Vec3 v(d->qvel[u->qvel], d->qvel[u->qvel + 1], d->qvel[u->qvel + 2]);
+    if (!u->on_ground) push(u->body, (u->cfg.role == UavRole::kGrabber ? kUavDrag : kUavDrag) * (wind - v) +
+                                         (kGustDrag - kUavDrag) * Vec3::Zero());
+  }
+  const BodyTruth ball = Body(ball_body_);
+  push(ball_body_, kBallDrag * (wind - ball.v_W) + ball_external_force_);
+  const mjModel* m = model_->m();
+  for (size_t i = 0; i < balloon_bodies_.size(); ++i) {
+    if (m->geom_contype[balloon_geoms_[i]] == 0) continue;  // popped
+    const double sway = kBalloonSwayForce * std::sin(2 * std::numbers::pi * kBalloonSwayHz * t + balloon_sway_phase_[i]);
+    const double weight = m->body_mass[balloon_bodies_[i]] * kGravity;
+    // Lift acts at the balloon's centre (the geom), sway and wind too: it floats above its pole.
+    const int b = balloon_bodies_[i];
+    const Vec3 f = Vec3(0, 0, weight + kBalloonLift) + sway * balloon_sway_dir_[i] + 0.02 * wind;
+    // xfrc_applied acts at the body's centre of mass, which is the balloon's centre.
+    push(b, f);
+  }
+}
+
+void World::ApplyAutopilots(double dt) {
+  mjData* d = model_->d();
+  for (auto& u : uavs_) {
+    const VehicleState s = MakeState(*u);
+    u->out = u->autopilot->Update(s, u->cmd, d->time, u->on_ground, dt);
+    for (int k = 0; k < 3; ++k) {
+      d->xfrc_applied[6 * u->body + k] += u->out.force_W[k];
+      d->xfrc_applied[6 * u->body + 3 + k] += u->out.torque_W[k];
+    }
+    d->ctrl[u->actuator] = u->out.arm_target;
+    // Take-off and landing events from the autopilot's arming.
+    const bool armed = u->autopilot->armed();
+    if (armed && !u->airborne_reported && s.p_W.z() - kSkidHeight > kTakeoffAltitude) {
+      u->airborne_reported = true;
+      Emit({d->time, "takeoff", u->cfg.id});
+    }
+    if (u->was_armed && !armed && u->on_ground && !u->crashed) {
+      const Vec3 p_A = X_WA_.inverse().apply(s.p_W);
+      SimEvent e(d->time, "landing", u->cfg.id);
+      e.in_zone = scenario_.arena.takeoff_zone.Contains(p_A.head<2>());
+      Emit(e);
+      u->airborne_reported = false;
+    }
+    u->was_armed = armed;
+  }
+}
+
+void World::Step() {
+  mjModel* m = model_->m();
+  mjData* d = model_->d();
+  const double dt = m->opt.timestep;
+  DriveTarget(dt);
+  ApplyEnvironment();
+  ApplyAutopilots(dt);
+  mj_step(m, d);
+  ProcessContacts();
+
+  // The magnetic link: its translational constraint force against the release threshold.
+  if (m->eq_active[magnet_eq_]) {
+    double f2 = 0;
+    int rows = 0;
+    for (int i = 0; i < d->nefc && rows < 3; ++i)
+      if (d->efc_type[i] == mjCNSTR_EQUALITY && d->efc_id[i] == magnet_eq_) {
+        f2 += d->efc_force[i] * d->efc_force[i];
+        ++rows;
+      }
+    magnet_force_ = std::sqrt(f2);
+    magnet_over_steps_ = magnet_force_ > scenario_.target.ball.release_force ? magnet_over_steps_ + 1 : 0;
+    if (magnet_over_steps_ >= kMagnetOverSteps) {
+      m->eq_active[magnet_eq_] = 0;
+      SimEvent e(d->time, "ball_released", last_basket_touch_);
+      e.value = magnet_force_;
+      Emit(e);
+    }
+  } else {
+    magnet_force_ = 0;
+  }
+}
+
+void World::ProcessContacts() {
+  mjModel* m = model_->m();
+  mjData* d = model_->d();
+  const double t = d->time;
+  const double dt = m->opt.timestep;
+  // Which UAV (index) owns a geom's body; -2 for the target drone.
+  const auto owner = [&](int geom) -> int {
+    int b = m->geom_bodyid[geom];
+    while (b > 0) {
+      if (b == target_body_) return -2;
+      for (size_t i = 0; i < uavs_.size(); ++i)
+        if (uavs_[i]->body == b) return static_cast<int>(i);
+      b = m->body_parentid[b];
+    }
+    return -1;
+  };
+  const auto debounce = [&](const std::string& key) {
+    auto it = last_pair_event_.find(key);
+    if (it != last_pair_event_.end() && t - it->second < kContactDebounce) return false;
+    last_pair_event_[key] = t;
+    return true;
+  };
+  std::vector<double> switch_force(uavs_.size(), 0.0);
+  std::vector<bool> on_ground(uavs_.size(), false);
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.exclude != 0) continue;
+    const int g1 = c.geom1, g2 = c.geom2;
+    const int o1 = owner(g1), o2 = owner(g2);
+    mjtNum f6[6];
+    mj_contactForce(m, d, i, f6);
+    // Ball and baskets.
+    for (int k = 0; k < 2; ++k) {
+      const int ga = k ? g2 : g1, gb = k ? g1 : g2, ob = k ? o1 : o2;
+      if (ga != ball_geom_ || ob < 0) continue;
+      Uav& u = *uavs_[static_cast<size_t>(ob)];
+      last_basket_touch_ = u.cfg.id;
+      if (gb == u.basket_bottom) switch_force[static_cast<size_t>(ob)] += std::abs(f6[0]);
+    }
+    // Needles and balloons.
+    for (size_t b = 0; b < balloon_geoms_.size(); ++b) {
+      const int bg = balloon_geoms_[b];
+      if (g1 != bg && g2 != bg) continue;
+      const int other = g1 == bg ? g2 : g1;
+      const int ou = owner(other);
+      if (ou < 0 || other != uavs_[static_cast<size_t>(ou)]->needles) continue;
+      if (m->geom_contype[bg] == 0) continue;
+      m->geom_contype[bg] = 0;
+      m->geom_conaffinity[bg] = 0;
+      m->geom_rgba[4 * bg + 3] = 0;  // gone
+      SimEvent e(t, "pop", uavs_[static_cast<size_t>(ou)]->cfg.id);
+      e.index = static_cast<int>(b);
+      Emit(e);
+    }
+    // UAV against UAV (the target drone included).
+    if (o1 != -1 && o2 != -1 && o1 != o2) {
+      const std::string a = o1 == -2 ? "target" : uavs_[static_cast<size_t>(o1)]->cfg.id;
+      const std::string b = o2 == -2 ? "target" : uavs_[static_cast<size_t>(o2)]->cfg.id;
+      const bool ball_involved = g1 == ball_geom_ || g2 == ball_geom_;
+      if (!ball_involved && debounce("collision:" + std::min(a, b) + ":" + std::max(a, b)))
+        Emit({t, "uav_collision", o1 == -2 ? b : a, o1 == -2 ? a : b});
+    }
+    // UAV against the world: the ground (landing or crash) and the net.
+    for (int k = 0; k < 2; ++k) {
+      const int ga = k ? g2 : g1, gb = k ? g1 : g2, oa = k ? o2 : o1;
+      if (oa < 0) continue;
+      Uav& u = *uavs_[static_cast<size_t>(oa)];
+      if (gb == ground_geom_) {
+        const bool skid = std::find(u.skids.begin(), u.skids.end(), ga) != u.skids.end();
+        const double vz = d->qvel[u.qvel + 2];
+        if (skid) on_ground[static_cast<size_t>(oa)] = true;
+        if (!u.crashed && (!skid || (!u.on_ground && vz < -kHardLandingSpeed))) {
+          u.crashed = true;
+          SimEvent e(t, "crash", u.cfg.id, skid ? "hard_landing" : "ground");
+          e.value = vz;
+          Emit(e);
+        }
+      }
+      if (std::find(net_geoms_.begin(), net_geoms_.end(), gb) != net_geoms_.end() && debounce("net:" + u.cfg.id))
+        Emit({t, "net_contact", u.cfg.id, m->names + m->name_geomadr[gb]});
+    }
+    // The ball on the ground: a lost ball.
+    if ((g1 == ball_geom_ && g2 == ground_geom_) || (g2 == ball_geom_ && g1 == ground_geom_))
+      if (debounce("ball_ground")) Emit({t, "ball_dropped", "", ""});
+  }
+  const double alpha = std::min(1.0, dt / kLimitSwitchFilter);
+  for (size_t i = 0; i < uavs_.size(); ++i) {
+    Uav& u = *uavs_[i];
+    u.on_ground = on_ground[i];
+    u.switch_force += alpha * (switch_force[i] - u.switch_force);
+    const bool released = !m->eq_active[magnet_eq_];
+    if (released && u.switch_force >= kLimitSwitchLoad) {
+      if (u.grab_since < 0) u.grab_since = t;
+      if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
+        u.grab_reported = true;
+        Emit({t, "grab", u.cfg.id});
+      }
+    } else {
+      u.grab_since = -1;
+    }
+    // Lying on its side on the ground is a crash too.
+    if (!u.crashed && u.on_ground) {
+      const BodyTruth b = Body(u.body);
+      if (std::acos(std::clamp(b.R_WB(2, 2), -1.0, 1.0)) > kCrashTilt) {
+        u.crashed = true;
+        Emit({t, "crash", u.cfg.id, "tipped_over"});
+      }
+    }
+  }
+}
+
+void World::UpdateTruth() {
+  const mjModel* m = model_->m();
+  const mjData* d = model_->d();
+  truth_.t = d->time;
+  truth_.target = Body(target_body_);
+  const double speed = target_frozen_ ? 0.0 : scenario_.target.SpeedAt(d->time);
+  truth_.target.v_W = speed * (X_WA_.R * path_.Tangent(target_s_));
+  truth_.target_path_s = target_s_;
+  truth_.ball = Body(ball_body_);
+  truth_.ball_attached = m->eq_active[magnet_eq_] != 0;
+  truth_.ball_in_basket = false;
+  truth_.ball_holder.clear();
+  for (const auto& u : uavs_) {
+    truth_.uavs[u->cfg.id] = Body(u->body);
+    if (u->grab_reported && u->switch_force >= kLimitSwitchLoad) {
+      truth_.ball_in_basket = true;
+      truth_.ball_holder = u->cfg.id;
+    }
+  }
+  truth_.balloons_W.resize(balloon_geoms_.size());
+  truth_.balloon_popped.resize(balloon_geoms_.size());
+  for (size_t i = 0; i < balloon_geoms_.size(); ++i) {
+    const int g = balloon_geoms_[i];
+    truth_.balloons_W[i] = Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+    truth_.balloon_popped[i] = m->geom_contype[g] == 0;
+  }
+}
+
+void World::TeleportBall(const Vec3& p_W, const Vec3& v_W) {
+  mjModel* m = model_->m();
+  mjData* d = model_->d();
+  m->eq_active[magnet_eq_] = 0;
+  const int j = m->body_jntadr[ball_body_];
+  const int qa = m->jnt_qposadr[j], va = m->jnt_dofadr[j];
+  for (int k = 0; k < 3; ++k) {
+    d->qpos[qa + k] = p_W[k];
+    d->qvel[va + k] = v_W[k];
+  }
+  mj_forward(m, d);
+}
+
+void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended) {
+  mjModel* m = model_->m();
+  mjData* d = model_->d();
+  Uav& u = Find(uav);
+  const auto q = QuatToMujocoArray(Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())));
+  for (int k = 0; k < 3; ++k) d->qpos[u.qpos + k] = p_W[k];
+  for (int k = 0; k < 4; ++k) d->qpos[u.qpos + 3 + k] = q[static_cast<size_t>(k)];
+  for (int k = 0; k < 6; ++k) d->qvel[u.qvel + k] = 0;
+  const int arm_joint = m->body_jntadr[u.arm_body];
+  d->qpos[m->jnt_qposadr[arm_joint]] = arm_extended ? AirframeGeometry::kArmStroke : 0.0;
+  u.autopilot->ArmInAir(yaw);
+  u.was_armed = true;
+  u.airborne_reported = true;
+  u.on_ground = false;
+  VehicleCommand hold;
+  hold.mode = FlightMode::kVelocity;
+  hold.stamp = d->time;
+  hold.extend_arm = arm_extended;
+  u.cmd = hold;
+  mj_forward(m, d);
+  UpdateTruth();
+}
+
+// ----- cameras -------------------------------------------------------------------------------
+
+CameraIntrinsics World::Intrinsics(CameraKind kind) const {
+  const CameraConfig& c = CameraConfigOf(scenario_, kind);
+  return CameraIntrinsics::FromHorizontalFov(c.width, c.height, c.hfov);
+}
+
+Pose World::CameraPose(const std::string& uav, CameraKind kind) const {
+  const Uav& u = Find(uav);
+  const CameraConfig& c = CameraConfigOf(scenario_, kind);
+  switch (kind) {
+    case CameraKind::kHand: {
+      // At the back of the end effector, looking out along the manipulator.
+      const BodyTruth arm = Body(u.arm_body);
+      const double back = scenario_.vehicle.arm_reach - AirframeGeometry::kArmStroke - AirframeGeometry::kBasketRadius;
+      const Vec3 p = arm.p_W + arm.R_WB * Vec3(back + 0.03, 0, 0.05);
+      return {arm.R_WB * R_BodyFromOptical(0, c.tilt_down), p};
+    }
+    case CameraKind::kGimbal: {
+      // Roll and pitch stabilised; yaw follows the vehicle.
+      const BodyTruth b = Body(u.body);
+      const double yaw = std::atan2(b.R_WB(1, 0), b.R_WB(0, 0));
+      return {RotZ(yaw) * R_BodyFromOptical(0, c.tilt_down), b.p_W + b.R_WB * Vec3(0.15, 0, -0.12)};
+    }
+    case CameraKind::kDown: {
+      const BodyTruth b = Body(u.body);
+      return {b.R_WB * R_BodyFromOptical(0, c.tilt_down), b.p_W + b.R_WB * Vec3(0, 0, -0.1)};
+    }
+  }
+  return {};
+}
+
+bool World::LineOfSightClear(const Vec3& from_W, const Vec3& to_W, const std::string& exclude_uav,
+                             const std::string& target_body) const {
+  const mjModel* m = model_->m();
+  const mjData* d = model_->d();
+  const Vec3 dir = to_W - from_W;
+  const mjtByte groups[mjNGROUP] = {1, 1, 0, 0, 1, 1};  // not the baskets/needles (2) nor the net (3)
+  const int exclude = exclude_uav.empty() ? -1 : Find(exclude_uav).body;
+  int geom = -1;
+  const mjtNum x = mj_ray(m, d, from_W.data(), dir.data(), groups, 1, exclude, &geom);
+  if (x < 0 || x >= 1.0 - 1e-6) return true;
+  // Hitting the target itself (or its subtree) is a clear view of it.
+  const int want = mj_name2id(m, mjOBJ_BODY, target_body.c_str());
+  for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
+    if (b == want) return true;
+  return false;
+}
+
+}  // namespace interceptor::sim

@@ -1,0 +1,164 @@
+// The simulated arena: MuJoCo physics at 500 Hz, the target driven along its path, the ball on
+// its tether and magnetic link, swaying balloons, wind, interceptors flown by the autopilot
+// emulation, contact events and ground truth. It knows the scenario (core) and nothing of the
+// autonomy: the runner hands it VehicleCommands and reads VehicleStates, events and truth.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "core/rng.h"
+#include "core/scenario.h"
+#include "core/vehicle.h"
+#include "sim/autopilot.h"
+
+struct mjModel_;
+struct mjData_;
+
+namespace interceptor::sim {
+
+struct SimOptions {
+  double physics_dt = 0.002;  // [s]
+  bool render_net = true;
+};
+
+// One discrete happening, as the run folder's events.jsonl records it.
+struct SimEvent {
+  SimEvent() = default;
+  SimEvent(double t_, std::string kind_, std::string uav_ = "", std::string other_ = "")
+      : t(t_), kind(std::move(kind_)), uav(std::move(uav_)), other(std::move(other_)) {}
+  double t = 0;           // [s]
+  std::string kind;       // grab, pop, ball_released, ball_dropped, uav_collision, net_contact, crash,
+                          // landing, takeoff, geofence_breach, fault
+  std::string uav;        // the vehicle concerned ("" for none)
+  std::string other;      // the other party (a UAV id, "target", a net wall, a fault kind)
+  int index = -1;         // balloon index for pop
+  bool in_zone = false;   // landing inside the take-off zone
+  double value = 0;       // a number that goes with it (contact speed, force)
+};
+
+struct BodyTruth {
+  Vec3 p_W = Vec3::Zero();
+  Vec3 v_W = Vec3::Zero();
+  Mat3 R_WB = Mat3::Identity();
+};
+
+struct GroundTruth {
+  double t = 0;
+  BodyTruth target;
+  BodyTruth ball;
+  bool ball_attached = true;  // the magnetic link holds
+  bool ball_in_basket = false;
+  std::string ball_holder;    // UAV whose basket holds the ball
+  std::map<std::string, BodyTruth> uavs;
+  std::vector<Vec3> balloons_W;  // balloon centres
+  std::vector<bool> balloon_popped;
+  double target_path_s = 0;   // [m] arc length travelled along the path
+};
+
+enum class CameraKind { kHand, kGimbal, kDown };
+const char* ToString(CameraKind k);
+const CameraConfig& CameraConfigOf(const Scenario& s, CameraKind k);
+
+// RAII owner of a compiled MuJoCo model and its data.
+class MujocoModel {
+ public:
+  // Compiles MJCF text; throws InputError with MuJoCo's message when it does not compile.
+  explicit MujocoModel(const std::string& mjcf);
+  ~MujocoModel();
+  MujocoModel(const MujocoModel&) = delete;
+  MujocoModel& operator=(const MujocoModel&) = delete;
+  mjModel_* m() const { return m_; }
+  mjData_* d() const { return d_; }
+
+ private:
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+};
+
+class World {
+ public:
+  World(const Scenario& scenario, const SimOptions& options = {});
+  ~World();
+
+  // Steps physics until `dt` more seconds have passed.
+  void Advance(double dt);
+  double time() const;
+
+  void SetCommand(const std::string& uav, const VehicleCommand& cmd);
+  VehicleState State(const std::string& uav) const;
+  const GroundTruth& Truth() const { return truth_; }
+  std::vector<SimEvent> TakeEvents();
+
+  // Camera pose X_WC (optical frame C) of a UAV's camera now, from the vehicle's pose and mount.
+  Pose CameraPose(const std::string& uav, CameraKind kind) const;
+  CameraIntrinsics Intrinsics(CameraKind kind) const;
+  // True when nothing but `ignore_body_name`'s subtree lies between two points (mj_ray).
+  bool LineOfSightClear(const Vec3& from_W, const Vec3& to_W, const std::string& exclude_uav,
+                        const std::string& target_body) const;
+
+  // Faults that act on the vehicle: dead (its autopilot lands it and it takes no more commands).
+  void KillVehicle(const std::string& uav);
+
+  // Test hooks that a scripted scenario needs.
+  void SetTargetFrozen(bool frozen) { target_frozen_ = frozen; }
+  void TeleportBall(const Vec3& p_W, const Vec3& v_W);  // for scripted link tests (releases the link)
+  // Puts a UAV at p_W facing yaw, at rest, armed in the air, its manipulator out or in.
+  void PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended);
+  // A steady external force on the ball [N] in W (until changed), for link tests.
+  void SetBallExternalForce(const Vec3& f_W) { ball_external_force_ = f_W; }
+  double MagnetForce() const { return magnet_force_; }    // [N] last step's link force
+  bool LimitSwitch(const std::string& uav) const;
+
+  const Scenario& scenario() const { return scenario_; }
+  const std::string& mjcf() const { return mjcf_; }
+  MujocoModel& model() { return *model_; }
+  const std::vector<std::string>& uav_ids() const { return uav_ids_; }
+
+ private:
+  struct Uav;
+  void Step();
+  void DriveTarget(double dt);
+  void ApplyEnvironment();
+  void ApplyAutopilots(double dt);
+  void ProcessContacts();
+  void UpdateTruth();
+  void Emit(SimEvent e);
+  Uav& Find(const std::string& id);
+  const Uav& Find(const std::string& id) const;
+  BodyTruth Body(int body_id) const;
+  VehicleState MakeState(const Uav& u) const;
+
+  Scenario scenario_;
+  SimOptions options_;
+  std::string mjcf_;
+  std::unique_ptr<MujocoModel> model_;
+  FigureEightPath path_;
+  Pose X_WA_;
+  Rng rng_;
+  std::vector<std::unique_ptr<Uav>> uavs_;
+  std::vector<std::string> uav_ids_;
+  GroundTruth truth_;
+  std::vector<SimEvent> events_;
+
+  int target_body_ = -1, tether_body_ = -1, ball_body_ = -1, ball_geom_ = -1, ground_geom_ = -1;
+  int target_mocap_ = -1, magnet_eq_ = -1;
+  std::vector<int> balloon_bodies_, balloon_geoms_;
+  std::vector<Vec3> balloon_sway_dir_;
+  std::vector<double> balloon_sway_phase_;
+  std::vector<int> net_geoms_;
+  double target_s_ = 0;
+  bool target_frozen_ = false;
+  double magnet_force_ = 0;
+  Vec3 ball_external_force_ = Vec3::Zero();
+  int magnet_over_steps_ = 0;
+  std::string last_basket_touch_;
+  double gust_phase_ = 0;
+  Vec3 gust_dir_ = Vec3::UnitX();
+  std::map<std::string, double> last_pair_event_;  // debounce of contact events
+};
+
+}  // namespace interceptor::sim

@@ -1,0 +1,256 @@
+// The simulator against closed forms: path and speed, pendulum period, velocity response,
+// the magnetic link, grabs, pops, collisions and determinism.
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/scenario.h"
+#include "core/units.h"
+
+namespace interceptor::sim {
+namespace {
+
+Scenario Default() { return LoadDefaultScenario(); }
+
+bool HasEvent(const std::vector<SimEvent>& events, const std::string& kind, const std::string& uav = "") {
+  for (const auto& e : events)
+    if (e.kind == kind && (uav.empty() || e.uav == uav)) return true;
+  return false;
+}
+
+TEST(World, TargetFollowsItsCurveAtTheScheduledSpeed) {
+  Scenario s = Default();
+  s.target.path.shape = PathShape::kRacetrack;
+  s.target.path.length = 60;
+  s.target.path.width = 20;
+  s.target.path.orientation = {DegToRad(20), DegToRad(10), 0};
+  s.target.speed_schedule = {{10, 3}, {900, 7}};
+  World w(s);
+  const FigureEightPath path(s.target.path);
+  const Pose X_AW = s.arena.X_WA().inverse();
+  double max_dev = 0;
+  Vec3 prev = w.Truth().target.p_W;
+  double prev_t = w.time();
+  std::vector<double> speeds_slow, speeds_fast;
+  for (int i = 0; i < 1000; ++i) {
+    w.Advance(0.02);
+    const Vec3 p = w.Truth().target.p_W;
+    max_dev = std::max(max_dev, path.DistanceTo(X_AW.apply(p)));
+    const double v = (p - prev).norm() / (w.time() - prev_t);
+    if (w.time() > 1 && w.time() < 9.9) speeds_slow.push_back(v);
+    if (w.time() > 11) speeds_fast.push_back(v);
+    prev = p;
+    prev_t = w.time();
+  }
+  EXPECT_LT(max_dev, 0.1);
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  EXPECT_NEAR(mean(speeds_slow), 3.0, 0.02 * 3.0);
+  EXPECT_NEAR(mean(speeds_fast), 7.0, 0.02 * 7.0);
+}
+
+TEST(World, BallSwingsWithItsTethersPendulumPeriod) {
+  Scenario s = Default();
+  s.target.speed_schedule = {{900, 0.3}};
+  World w(s);
+  w.Advance(4.0);
+  const Vec3 travel = w.Truth().target.v_W;
+  w.SetTargetFrozen(true);  // a sudden stop starts a small swing
+  const BallConfig& b = s.target.ball;
+  // Physical pendulum: a 5 g rod of length L and the ball welded below it.
+  const double L = b.tether, r = b.diameter / 2, mt = 0.005, mb = b.mass;
+  const double I = mt * L * L / 3 + mb * ((L + r) * (L + r) + 0.4 * r * r);
+  const double md = mt * L / 2 + mb * (L + r);
+  const double expected = 2 * std::numbers::pi * std::sqrt(I / (md * kGravity));
+  // Zero crossings of the ball's horizontal offset from the hook along the direction of travel.
+  const Vec3 dir = travel.normalized();
+  std::vector<double> crossings;
+  double prev = 0;
+  for (int i = 0; i < 5000; ++i) {
+    w.Advance(0.002);
+    const double x = (w.Truth().ball.p_W - w.Truth().target.p_W).dot(dir);
+    if (i > 0 && ((prev < 0) != (x < 0))) crossings.push_back(w.time());
+    prev = x;
+  }
+  ASSERT_GE(crossings.size(), 6u);
+  const double period = 2 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  EXPECT_NEAR(period, expected, 0.05 * expected) << "expected " << expected;
+}
+
+TEST(World, VelocityStepRisesInTheConfiguredTimeAndRespectsTheCap) {
+  Scenario s = Default();
+  World w(s);
+  w.PlaceUav("uav1", Vec3(0, 0, 6), 0, false);
+  VehicleCommand c;
+  c.mode = FlightMode::kVelocity;
+  const double v_step = 5.0;
+  double t90 = -1, vmax = 0;
+  const double t0 = w.time();
+  for (int i = 0; i < 300; ++i) {
+    c.stamp = w.time();
+    c.v_W = Vec3(i < 200 ? v_step : 20.0, 0, 0);  // then ask for far more than the cap
+    w.SetCommand("uav1", c);
+    w.Advance(0.02);
+    const VehicleState st = w.State("uav1");
+    if (t90 < 0 && st.v_W.x() >= 0.9 * v_step) t90 = w.time() - t0;
+    vmax = std::max(vmax, st.v_W.head<2>().norm());
+  }
+  EXPECT_GT(t90, 0.5 * s.vehicle.velocity_rise);
+  EXPECT_LT(t90, 1.25 * s.vehicle.velocity_rise);
+  EXPECT_LE(vmax, s.vehicle.max_speed * 1.01);
+  EXPECT_GT(vmax, s.vehicle.max_speed * 0.95);
+}
+
+TEST(World, StaleCommandsMakeTheVehicleHold) {
+  World w(Default());
+  w.PlaceUav("uav1", Vec3(0, 0, 6), 0, false);
+  VehicleCommand c;
+  c.mode = FlightMode::kVelocity;
+  c.v_W = Vec3(3, 0, 0);
+  c.stamp = w.time();
+  w.SetCommand("uav1", c);  // sent once, never refreshed
+  w.Advance(6.0);
+  EXPECT_LT(w.State("uav1").v_W.norm(), 0.3);
+}
+
+TEST(World, MagneticLinkHoldsBelowAndReleasesAboveTheThreshold) {
+  Scenario s = Default();
+  s.target.speed_schedule = {{900, 0.1}};
+  for (double fraction : {0.8, 1.5}) {
+    World w(s);
+    w.SetTargetFrozen(true);
+    w.Advance(1.0);
+    // Ramp a horizontal pull slowly (quasi-static), so the link tension is the pull itself.
+    const double peak = fraction * s.target.ball.release_force;
+    for (int i = 0; i < 1500; ++i) {  // a 12 s ramp: five swing periods
+      w.SetBallExternalForce(Vec3(peak * std::min(1.0, i / 1200.0), 0, 0));
+      w.Advance(0.01);
+    }
+    const auto ev = w.TakeEvents();
+    if (fraction < 1) {
+      EXPECT_TRUE(w.Truth().ball_attached);
+      EXPECT_FALSE(HasEvent(ev, "ball_released"));
+    } else {
+      EXPECT_FALSE(w.Truth().ball_attached);
+      EXPECT_TRUE(HasEvent(ev, "ball_released"));
+    }
+  }
+}
+
+TEST(World, BasketPassThroughTheBallGrabsItAndTripsTheSwitch) {
+  Scenario s = Default();
+  s.target.speed_schedule = {{900, 0.1}};
+  World w(s);
+  w.SetTargetFrozen(true);
+  w.Advance(2.0);
+  const Vec3 ball = w.Truth().ball.p_W;
+  // Come in along +x at the ball's height; the basket centre is 0.6 m ahead and 0.04 m below the CoM.
+  w.PlaceUav("uav1", ball + Vec3(-3.0, 0, 0.04), 0, true);
+  VehicleCommand c;
+  c.mode = FlightMode::kVelocity;
+  c.extend_arm = true;
+  bool grabbed = false;
+  std::vector<SimEvent> all;
+  for (int i = 0; i < 250 && !grabbed; ++i) {
+    c.stamp = w.time();
+    const double dx = (ball - w.State("uav1").p_W).x();
+    c.v_W = Vec3(dx > 0.0 ? 1.5 : 0.0, 0, 0.5 * (ball.z() + 0.04 - w.State("uav1").p_W.z()));
+    w.SetCommand("uav1", c);
+    w.Advance(0.02);
+    for (auto& e : w.TakeEvents()) all.push_back(e);
+    grabbed = HasEvent(all, "grab", "uav1");
+  }
+  EXPECT_TRUE(HasEvent(all, "ball_released"));
+  EXPECT_TRUE(grabbed);
+  EXPECT_TRUE(w.LimitSwitch("uav1"));
+  EXPECT_TRUE(w.State("uav1").limit_switch);
+}
+
+TEST(World, NeedlesPopABalloon) {
+  Scenario s = Default();
+  World w(s);
+  w.Advance(0.5);
+  const Vec3 balloon = w.Truth().balloons_W[0];
+  const double yaw = 0.3;
+  const Vec3 dir(std::cos(yaw), std::sin(yaw), 0);
+  w.PlaceUav("uav3", balloon - 4.0 * dir + Vec3(0, 0, 0.04), yaw, true);
+  VehicleCommand c;
+  c.mode = FlightMode::kVelocity;
+  c.extend_arm = true;
+  bool popped = false;
+  for (int i = 0; i < 300 && !popped; ++i) {
+    c.stamp = w.time();
+    c.v_W = 2.0 * dir;
+    w.SetCommand("uav3", c);
+    w.Advance(0.02);
+    popped = HasEvent(w.TakeEvents(), "pop", "uav3");
+  }
+  EXPECT_TRUE(popped);
+  EXPECT_TRUE(w.Truth().balloon_popped[0]);
+}
+
+TEST(World, TwoVehiclesFlownIntoEachOtherCollide) {
+  World w(Default());
+  w.PlaceUav("uav1", Vec3(-3, 10, 6), 0, false);
+  w.PlaceUav("uav2", Vec3(3, 10, 6), std::numbers::pi, false);
+  VehicleCommand a, b;
+  a.mode = b.mode = FlightMode::kVelocity;
+  bool collided = false;
+  for (int i = 0; i < 200 && !collided; ++i) {
+    a.stamp = b.stamp = w.time();
+    a.v_W = Vec3(2, 0, 0);
+    b.v_W = Vec3(-2, 0, 0);
+    w.SetCommand("uav1", a);
+    w.SetCommand("uav2", b);
+    w.Advance(0.02);
+    collided = HasEvent(w.TakeEvents(), "uav_collision");
+  }
+  EXPECT_TRUE(collided);
+}
+
+TEST(World, TakeoffAndLandingInTheZone) {
+  World w(Default());
+  VehicleCommand c;
+  c.mode = FlightMode::kTakeoff;
+  c.takeoff_altitude = 4;
+  std::vector<SimEvent> all;
+  for (int i = 0; i < 400; ++i) {
+    if (i == 250) c.mode = FlightMode::kLand;
+    c.stamp = w.time();
+    w.SetCommand("uav2", c);
+    w.Advance(0.05);
+    for (auto& e : w.TakeEvents()) all.push_back(e);
+  }
+  EXPECT_TRUE(HasEvent(all, "takeoff", "uav2"));
+  bool landed_in_zone = false;
+  for (const auto& e : all) landed_in_zone |= e.kind == "landing" && e.uav == "uav2" && e.in_zone;
+  EXPECT_TRUE(landed_in_zone);
+  EXPECT_FALSE(HasEvent(all, "crash"));
+}
+
+TEST(World, IdenticalSeedsGiveIdenticalGroundTruth) {
+  Scenario s = Default();
+  s.wind.gust = 2;
+  World a(s), b(s);
+  VehicleCommand c;
+  c.mode = FlightMode::kTakeoff;
+  for (int i = 0; i < 200; ++i) {
+    c.stamp = a.time();
+    a.SetCommand("uav1", c);
+    b.SetCommand("uav1", c);
+    a.Advance(0.02);
+    b.Advance(0.02);
+  }
+  EXPECT_EQ(a.Truth().ball.p_W, b.Truth().ball.p_W);
+  EXPECT_EQ(a.Truth().uavs.at("uav1").p_W, b.Truth().uavs.at("uav1").p_W);
+  EXPECT_EQ(a.Truth().balloons_W, b.Truth().balloons_W);
+}
+
+}  // namespace
+}  // namespace interceptor::sim
