@@ -10,3 +10,4 @@ add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
 interceptor_test(world_test sim/world_test.cc interceptor::sim)
 interceptor_test(autopilot_test sim/autopilot_test.cc interceptor::sim)
+interceptor_test(render_test sim/render_test.cc interceptor::sim)

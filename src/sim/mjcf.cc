@@ -119,7 +119,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     << "    <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height << "\"/>\n"
     << "    <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
     << "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\" specular=\"0 0 0\"/>\n"
-    << "    <map znear=\"0.02\" zfar=\"200\"/>\n"
+
     << "  </visual>\n"
     << "  <asset>\n"
     << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.7 0.9\" rgb2=\"0.85 0.9 0.97\" "

@@ -13,6 +13,8 @@ namespace interceptor::sim {
 
 namespace {
 constexpr int kMaxSceneGeoms = 4000;
+constexpr double kNearClip = 0.03;  // [m]
+constexpr double kFarClip = 300.0;  // [m]
 }
 
 struct Renderer::Impl {
@@ -39,6 +41,10 @@ std::unique_ptr<Renderer> Renderer::Create(World& world, GlBackend backend, std:
     *error = "the model's offscreen buffer is smaller than the largest camera";
     return nullptr;
   }
+  // MuJoCo scales the clip planes by the model's extent (about 100 m here): set them in metres.
+  mjModel* mm = world.model().m();
+  mm->vis.map.znear = static_cast<float>(kNearClip / mm->stat.extent);
+  mm->vis.map.zfar = static_cast<float>(kFarClip / mm->stat.extent);
   r->impl_ = std::make_unique<Impl>();
   Impl& I = *r->impl_;
   mjv_defaultScene(&I.scene);
