@@ -8,3 +8,4 @@ endfunction()
 
 interceptor_bench(core_bench core_bench.cc interceptor::core)
 interceptor_bench(guidance_bench guidance_bench.cc interceptor::guidance)
+interceptor_bench(sim_bench sim_bench.cc interceptor::sim)

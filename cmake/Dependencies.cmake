@@ -13,3 +13,16 @@ endif()
 if(INTERCEPTOR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# OpenCV: Debian splits it into per-module -dev packages; only the meta package libopencv-dev
+# (which drags in every module, viz and contrib included) ships OpenCVConfig.cmake. We install
+# the modules we use and make imported targets for them here.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs video ml dnn)
+  find_library(OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
+  add_library(OpenCV::${module} SHARED IMPORTED)
+  set_target_properties(OpenCV::${module} PROPERTIES IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}
+                        INTERFACE_SYSTEM_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR}
+                        INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
+endforeach()
+find_package(mujoco REQUIRED)

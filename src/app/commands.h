@@ -8,5 +8,6 @@ namespace interceptor {
 
 void RegisterConfigCommands(CLI::App& app);
 void RegisterDesignCommands(CLI::App& app);
+void RegisterSimCommands(CLI::App& app);
 
 }  // namespace interceptor

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { interceptor::InitLogging(log_level); });
   interceptor::RegisterConfigCommands(app);
   interceptor::RegisterDesignCommands(app);
+  interceptor::RegisterSimCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,4 +1,3 @@
-find_package(mujoco REQUIRED)
 interceptor_library(sim
   SOURCES autopilot.cc gl_context.cc mjcf.cc oracle.cc renderer.cc world.cc
   PUBLIC_DEPS interceptor::core

@@ -114,7 +114,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
   x << "<mujoco model=\"" << s.name << "\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
     << "  <option timestep=\"" << F(o.timestep) << "\" gravity=\"0 0 " << F(-kGravity) << "\"/>\n"
-    << "  <size njmax=\"2000\" nconmax=\"400\"/>\n"
+    << "  <size njmax=\"400\" nconmax=\"100\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height << "\"/>\n"
     << "    <quality shadowsize=\"0\" offsamples=\"0\"/>\n"

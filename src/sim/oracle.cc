@@ -123,6 +123,7 @@ Detections OraclePerception::Truth(const World& world, const std::string& uav, C
 
 Detections OraclePerception::Observe(const World& world, const std::string& uav, CameraKind kind) {
   Detections truth = Truth(world, uav, kind);
+  if (world.CameraBlackout(uav)) truth.items.clear();  // nothing is seen in a black frame
   Detections noisy = truth;
   noisy.items.clear();
   const auto p_detect = [&](double range, double full, double max) {

@@ -104,6 +104,10 @@ void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& ou
   out.image.width = out.K.width;
   out.image.height = out.K.height;
   out.image.rgb.resize(bytes);
+  if (world_.CameraBlackout(uav)) {  // a camera fault: the frame comes, black
+    std::fill(out.image.rgb.begin(), out.image.rgb.end(), std::uint8_t{0});
+    return;
+  }
   // OpenGL returns rows bottom-up.
   for (int y = 0; y < out.K.height; ++y)
     std::memcpy(out.image.rgb.data() + static_cast<size_t>(y) * row,

@@ -222,7 +222,33 @@ std::vector<SimEvent> World::TakeEvents() {
 
 // ----- stepping ------------------------------------------------------------------------------
 
+void World::ApplyScenarioFaults() {
+  fault_started_.resize(scenario_.faults.size(), false);
+  fault_ended_.resize(scenario_.faults.size(), false);
+  const double t = time();
+  for (size_t i = 0; i < scenario_.faults.size(); ++i) {
+    const FaultConfig& f = scenario_.faults[i];
+    if (!fault_started_[i] && t >= f.at) {
+      fault_started_[i] = true;
+      if (f.kind == FaultKind::kDead) KillVehicle(f.uav);
+      else if (f.kind == FaultKind::kCameraBlackout) Emit({t, "fault", f.uav, "camera_blackout"});
+    }
+    if (fault_started_[i] && !fault_ended_[i] && f.until && t >= *f.until) {
+      fault_ended_[i] = true;
+      if (f.kind == FaultKind::kCameraBlackout) Emit({t, "fault_cleared", f.uav, "camera_blackout"});
+    }
+  }
+}
+
+bool World::CameraBlackout(const std::string& uav) const {
+  const double t = time();
+  for (const FaultConfig& f : scenario_.faults)
+    if (f.kind == FaultKind::kCameraBlackout && f.uav == uav && t >= f.at && (!f.until || t < *f.until)) return true;
+  return false;
+}
+
 void World::Advance(double dt) {
+  ApplyScenarioFaults();
   const int steps = std::max(1, static_cast<int>(std::lround(dt / options_.physics_dt)));
   for (int i = 0; i < steps; ++i) Step();
   UpdateTruth();

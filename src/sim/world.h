@@ -101,7 +101,10 @@ class World {
                         const std::string& target_body) const;
 
   // Faults that act on the vehicle: dead (its autopilot lands it and it takes no more commands).
+  // The scenario's `dead` faults are applied by Advance at their time; KillVehicle applies one now.
   void KillVehicle(const std::string& uav);
+  // True while a scenario `camera_blackout` fault covers this UAV's cameras.
+  bool CameraBlackout(const std::string& uav) const;
 
   // Test hooks that a scripted scenario needs.
   void SetTargetFrozen(bool frozen) { target_frozen_ = frozen; }
@@ -121,6 +124,7 @@ class World {
  private:
   struct Uav;
   void Step();
+  void ApplyScenarioFaults();
   void DriveTarget(double dt);
   void ApplyEnvironment();
   void ApplyAutopilots(double dt);
@@ -159,6 +163,7 @@ class World {
   double gust_phase_ = 0;
   Vec3 gust_dir_ = Vec3::UnitX();
   std::map<std::string, double> last_pair_event_;  // debounce of contact events
+  std::vector<bool> fault_started_, fault_ended_;
 };
 
 }  // namespace interceptor::sim

@@ -234,6 +234,45 @@ TEST(World, TakeoffAndLandingInTheZone) {
   EXPECT_FALSE(HasEvent(all, "crash"));
 }
 
+TEST(World, ScenarioFaultsKillAVehicleAndBlackOutACamera) {
+  Scenario s = Default();
+  FaultConfig dead;
+  dead.at = 3;
+  dead.uav = "uav2";
+  dead.kind = FaultKind::kDead;
+  FaultConfig dark;
+  dark.at = 1;
+  dark.until = 2;
+  dark.uav = "uav1";
+  dark.kind = FaultKind::kCameraBlackout;
+  s.faults = {dead, dark};
+  World w(s);
+  VehicleCommand c;
+  c.mode = FlightMode::kTakeoff;
+  c.takeoff_altitude = 5;
+  std::vector<SimEvent> all;
+  bool dark_seen = false, dark_after = true;
+  for (int i = 0; i < 1000; ++i) {
+    c.stamp = w.time();
+    w.SetCommand("uav1", c);
+    w.SetCommand("uav2", c);
+    w.Advance(0.02);
+    if (w.time() > 1.1 && w.time() < 1.9) dark_seen |= w.CameraBlackout("uav1");
+    if (w.time() > 2.1) dark_after &= !w.CameraBlackout("uav1");
+    for (auto& e : w.TakeEvents()) all.push_back(e);
+  }
+  EXPECT_TRUE(dark_seen);
+  EXPECT_TRUE(dark_after);
+  EXPECT_TRUE(w.State("uav2").dead);
+  // A dead vehicle's autopilot lands it where it is and it stays down, whatever it is told.
+  EXPECT_FALSE(w.State("uav2").armed);
+  EXPECT_LT(w.State("uav2").p_W.z(), 0.5);
+  EXPECT_GT(w.State("uav1").p_W.z(), 4.0);
+  bool landed = false;
+  for (const auto& e : all) landed |= e.kind == "landing" && e.uav == "uav2";
+  EXPECT_TRUE(landed);
+}
+
 TEST(World, IdenticalSeedsGiveIdenticalGroundTruth) {
   Scenario s = Default();
   s.wind.gust = 2;

@@ -1,0 +1,199 @@
+// interceptor sim: the simulator alone. Scripted or hovering vehicles, camera snapshots,
+// labelled datasets, and the world as MJCF.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/commands.h"
+#include "core/clock.h"
+#include "core/error.h"
+#include "core/scenario.h"
+#include "sim/oracle.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
+
+namespace interceptor {
+
+namespace {
+
+constexpr double kControlDt = 0.02;       // [s] the scripted pilots' rate
+constexpr double kWatchAltitude = 6.0;    // [m] take-off altitude of the scripted flights
+constexpr double kWatchGain = 0.8;        // [1/s] position gain of the scripted pilot
+constexpr double kYawGain = 1.5;          // [1/s]
+constexpr double kRangeSweepPeriod = 60;  // [s] the watch script sweeps its range over this period
+
+struct SimCliOptions {
+  std::string scenario, out, dataset, export_mjcf, gl = "auto", script = "watch";
+  double duration = 60, snapshot_every = 0, dataset_every = 0.5;
+  bool json = false;
+};
+
+// A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
+// between near and far (each vehicle with its own phase), so that datasets see the ball, the
+// target and each other at every range. "hover" takes off and stays.
+VehicleCommand ScriptedCommand(const std::string& script, const sim::World& w, const std::string& id, int index) {
+  VehicleCommand c;
+  c.stamp = w.time();
+  const VehicleState s = w.State(id);
+  if (w.time() < 4.0 || script == "hover" || !s.airborne) {
+    c.mode = FlightMode::kTakeoff;
+    c.takeoff_altitude = kWatchAltitude;
+    c.extend_arm = true;
+    return c;
+  }
+  const sim::GroundTruth& gt = w.Truth();
+  const double phase = 2 * std::numbers::pi * (w.time() / kRangeSweepPeriod + index / 3.0);
+  const double range = 9.0 + 7.0 * std::sin(phase);  // 2 .. 16 m
+  const Vec3 to_ball = gt.ball.p_W - s.p_W;
+  const Vec3 horiz(to_ball.x(), to_ball.y(), 0);
+  const Vec3 dir = horiz.norm() > 1e-3 ? Vec3(horiz.normalized()) : Vec3::UnitX();
+  Vec3 goal = gt.ball.p_W - range * dir;
+  goal.z() = std::max(2.0, gt.ball.p_W.z() + 0.5 * std::sin(phase * 3));
+  c.mode = FlightMode::kVelocity;
+  c.v_W = kWatchGain * (goal - s.p_W);
+  c.yaw_rate = kYawGain * WrapAngle(std::atan2(dir.y(), dir.x()) - s.yaw);
+  c.extend_arm = true;
+  return c;
+}
+
+cv::Mat ToBgr(const sim::Image& img) {
+  cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+nlohmann::json LabelJson(const Detections& truth, const sim::World& w) {
+  nlohmann::json j;
+  j["t"] = truth.t_capture;
+  j["uav"] = truth.uav;
+  j["camera"] = truth.camera;
+  j["intrinsics"] = {{"width", truth.K.width}, {"height", truth.K.height}, {"fx", truth.K.fx},
+                     {"fy", truth.K.fy},       {"cx", truth.K.cx},         {"cy", truth.K.cy}};
+  const Quat q(truth.X_WC.R);
+  j["X_WC"] = {{"p", {truth.X_WC.p.x(), truth.X_WC.p.y(), truth.X_WC.p.z()}}, {"q_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  j["uavs"] = nlohmann::json::array();
+  j["balloons"] = nlohmann::json::array();
+  j["ball"] = nullptr;
+  for (const Detection& d : truth.items) {
+    const nlohmann::json box = {d.center_px.x() - d.box_px.x() / 2, d.center_px.y() - d.box_px.y() / 2, d.box_px.x(),
+                                d.box_px.y()};
+    if (d.cls == DetectionClass::kBall)
+      j["ball"] = {{"center_px", {d.center_px.x(), d.center_px.y()}}, {"radius_px", d.radius_px}, {"range_m", d.range}};
+    else if (d.cls == DetectionClass::kUav)
+      j["uavs"].push_back({{"id", d.track_id}, {"box_xywh_px", box}, {"range_m", d.range}});
+    else if (d.cls == DetectionClass::kBalloon)
+      j["balloons"].push_back({{"id", d.track_id},
+                               {"box_xywh_px", box},
+                               {"center_px", {d.center_px.x(), d.center_px.y()}},
+                               {"radius_px", d.radius_px},
+                               {"range_m", d.range},
+                               {"p_C_m", {d.p_C().x(), d.p_C().y(), d.p_C().z()}}});
+  }
+  j["ball_attached"] = w.Truth().ball_attached;
+  return j;
+}
+
+void RunSim(const SimCliOptions& o) {
+  const Scenario scenario = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+  if (o.script != "watch" && o.script != "hover") throw InputError("sim: --script must be watch or hover");
+  sim::World world(scenario);
+  if (!o.export_mjcf.empty()) {
+    std::ofstream f(o.export_mjcf);
+    if (!f) throw InputError(o.export_mjcf + ": cannot write");
+    f << world.mjcf();
+    std::cout << "wrote " << o.export_mjcf << "\n";
+    if (o.duration <= 0) return;
+  }
+  const bool need_render = o.snapshot_every > 0 || !o.dataset.empty();
+  std::unique_ptr<sim::Renderer> renderer;
+  if (need_render) {
+    sim::GlBackend backend = sim::GlBackend::kAuto;
+    if (!sim::ParseGlBackend(o.gl, backend)) throw InputError("sim: --gl must be auto, egl or osmesa");
+    std::string error;
+    renderer = sim::Renderer::Create(world, backend, &error);
+    if (!renderer) throw std::runtime_error("no headless OpenGL: " + error);
+  }
+  const std::string snap_dir = o.out.empty() ? "sim-snapshots" : o.out;
+  if (o.snapshot_every > 0) std::filesystem::create_directories(snap_dir);
+  if (!o.dataset.empty()) std::filesystem::create_directories(o.dataset + "/frames");
+  std::ofstream index;
+  if (!o.dataset.empty()) index.open(o.dataset + "/index.jsonl");
+
+  std::int64_t last_snap = -1, last_data = -1;
+  SimClock clock;
+  int frames = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::vector<sim::SimEvent> events;
+  sim::RenderedFrame frame;
+  while (world.time() < o.duration - 1e-9) {
+    for (size_t i = 0; i < world.uav_ids().size(); ++i) {
+      const std::string& id = world.uav_ids()[i];
+      world.SetCommand(id, ScriptedCommand(o.script, world, id, static_cast<int>(i)));
+    }
+    world.Advance(kControlDt);
+    clock.Reset(SecondsToMicros(world.time()));
+    for (auto& e : world.TakeEvents()) events.push_back(e);
+    if (o.snapshot_every > 0 && clock.Due(o.snapshot_every, last_snap)) {
+      for (const std::string& id : world.uav_ids())
+        for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
+          renderer->Render(id, k, frame);
+          char name[128];
+          std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir.c_str(), world.time(), id.c_str(), sim::ToString(k));
+          cv::imwrite(name, ToBgr(frame.image));
+          ++frames;
+        }
+    }
+    if (!o.dataset.empty() && world.time() > 4.0 && clock.Due(o.dataset_every, last_data)) {
+      for (const std::string& id : world.uav_ids()) {
+        renderer->Render(id, sim::CameraKind::kHand, frame);
+        const Detections truth = sim::OraclePerception::Truth(world, id, sim::CameraKind::kHand);
+        char stem[128];
+        std::snprintf(stem, sizeof stem, "%06d_%s_hand", frames, id.c_str());
+        cv::imwrite(o.dataset + "/frames/" + stem + ".png", ToBgr(frame.image));
+        nlohmann::json label = LabelJson(truth, world);
+        label["image"] = std::string("frames/") + stem + ".png";
+        std::ofstream(o.dataset + "/frames/" + stem + ".json") << label.dump(1) << "\n";
+        index << label.dump() << "\n";
+        ++frames;
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  nlohmann::json summary = {{"sim_time_s", world.time()}, {"wall_time_s", wall},
+                            {"real_time_factor", world.time() / std::max(wall, 1e-9)}, {"frames_written", frames},
+                            {"events", events.size()}};
+  if (o.json) {
+    std::cout << summary.dump(2) << "\n";
+  } else {
+    for (const auto& e : events) std::cout << e.t << " s  " << e.kind << " " << e.uav << " " << e.other << "\n";
+    std::cout << "simulated " << world.time() << " s in " << wall << " s (" << world.time() / std::max(wall, 1e-9)
+              << "x real time), " << frames << " frames written\n";
+  }
+}
+
+}  // namespace
+
+void RegisterSimCommands(CLI::App& app) {
+  auto o = std::make_shared<SimCliOptions>();
+  CLI::App* s = app.add_subcommand("sim", "The simulator alone: scripted flights, camera snapshots, labelled datasets, MJCF");
+  s->add_option("--scenario", o->scenario, "scenario YAML (default: the embedded challenge1)");
+  s->add_option("--duration", o->duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 86400.0));
+  s->add_option("--script", o->script, "watch (fly around the ball at sweeping ranges) or hover")->capture_default_str();
+  s->add_option("--snapshot-every", o->snapshot_every, "write every camera's frame each S simulated seconds")
+      ->check(CLI::Range(0.0, 3600.0));
+  s->add_option("--out", o->out, "folder for snapshots (default sim-snapshots)");
+  s->add_option("--dataset", o->dataset, "write a labelled dataset of hand-camera frames to this folder");
+  s->add_option("--dataset-every", o->dataset_every, "seconds between dataset frames")->capture_default_str();
+  s->add_option("--export-mjcf", o->export_mjcf, "write the world as MJCF (with --duration 0: and stop)");
+  s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")->capture_default_str();
+  s->add_flag("--json", o->json, "print a JSON summary on stdout");
+  s->callback([o] { RunSim(*o); });
+}
+
+}  // namespace interceptor
