@@ -11,3 +11,5 @@ add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor>
 interceptor_test(world_test sim/world_test.cc interceptor::sim)
 interceptor_test(autopilot_test sim/autopilot_test.cc interceptor::sim)
 interceptor_test(render_test sim/render_test.cc interceptor::sim)
+interceptor_test(geofence_test guidance/geofence_test.cc interceptor::guidance)
+interceptor_test(avoidance_test guidance/avoidance_test.cc interceptor::guidance)

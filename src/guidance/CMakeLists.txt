@@ -1,3 +1,4 @@
 interceptor_library(guidance
-  SOURCES collision_cone.cc gripper_design.cc
-  PUBLIC_DEPS interceptor::core)
+  SOURCES avoidance.cc collision_cone.cc geofence.cc gripper_design.cc
+  PUBLIC_DEPS interceptor::core
+  PRIVATE_DEPS Qhull::qhull_r)
