@@ -18,9 +18,12 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The default mission (the embedded challenge1 scenario), with cameras in the loop.
+# The default scenario (the embedded challenge1) in the simulator. Until the mission agent and the
+# OMS land, the vehicles fly the simulator's scripted `watch` flight around the ball, and every
+# camera is snapshotted every 10 s into runs/latest.
 run: build
-	./$(BUILD)/bin/interceptor run $(if $(SCENARIO),--scenario $(SCENARIO)) --out runs/latest $(RUN_ARGS)
+	./$(BUILD)/bin/interceptor sim $(if $(SCENARIO),--scenario $(SCENARIO)) --duration 60 --snapshot-every 10 \
+	  --out runs/latest $(RUN_ARGS)
 
 # The whole suite, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
 test: build

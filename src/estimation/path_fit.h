@@ -1,0 +1,51 @@
+// Path fitting for Algorithm 3 (step 5): first the plane of the eight, by total least squares
+// (the errors-in-variables fit: the normal is the direction of least spread), then the
+// figure-eight in that plane, by Levenberg-Marquardt on the distances of the points to the
+// curve, for both families (lemniscate and racetrack). The better family wins.
+//
+//   inputs  estimated target positions in W (tens to thousands)
+//   outputs the fitted FigureEightParams (in W), the RMS residual, the coverage of the curve by
+//           the data, and whether the fit is good enough to plan an interception on.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/figure_eight.h"
+
+namespace interceptor {
+
+struct PlaneFit {
+  Vec3 centroid = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit, pointing up (z >= 0)
+  Mat3 R_WP = Mat3::Identity(); // plane frame: x along the major axis, z the normal
+  double rms = 0;               // [m] out-of-plane residual
+  bool ok = false;
+};
+
+PlaneFit FitPlane(const std::vector<Vec3>& points_W);
+
+struct PathFitParams {
+  double good_rms = 0.6;        // [m] residual below which the fit is usable
+  double good_coverage = 0.8;   // share of the curve that has data near it
+  int min_points = 60;
+  int max_iterations = 60;
+};
+
+struct PathFit {
+  enum class Status { kOk, kTooFewPoints, kDegenerate, kNotConverged };
+  Status status = Status::kTooFewPoints;
+  std::string reason;
+  FigureEightParams params;     // in W: centre, size and the plane's orientation
+  double rms = 0;               // [m] distance of the points to the fitted curve
+  double coverage = 0;          // [0, 1]
+  int points = 0;
+  int iterations = 0;
+  bool good = false;            // rms and coverage good enough to use
+};
+
+PathFit FitFigureEight(const std::vector<Vec3>& points_W, const PathFitParams& params = {});
+// Fits one family only.
+PathFit FitFigureEightShape(const std::vector<Vec3>& points_W, PathShape shape, const PathFitParams& params = {});
+
+}  // namespace interceptor

@@ -1,0 +1,40 @@
+#include "estimation/standoff.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace interceptor {
+
+double PathCurvature(const FigureEightPath& path, double s, double ds) {
+  const Vec3 a = path.Tangent(s - ds), b = path.Tangent(s + ds);
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) / (2 * ds);
+}
+
+std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_target, double v_target,
+                                         const Vec3& p_int, const StandoffParams& prm) {
+  std::vector<StandoffPoint> out;
+  const double lap = path.length();
+  if (!(v_target > 0.05) || !(lap > 0)) return out;
+  for (int i = 0; i < prm.samples; ++i) {
+    StandoffPoint c;
+    c.s = lap * i / prm.samples;
+    c.curvature = PathCurvature(path, c.s);
+    if (c.curvature > prm.max_curvature) continue;
+    double ahead = std::fmod(c.s - s_target, lap);
+    if (ahead < 0) ahead += lap;
+    c.time_to_go = ahead / v_target;
+    c.p_W = path.Position(c.s) - Vec3(0, 0, prm.ball_drop);
+    Vec3 t = path.Tangent(c.s);
+    t.z() = 0;
+    c.facing_W = t.norm() > 1e-6 ? Vec3(-t.normalized()) : Vec3::UnitX();
+    c.feasible = (c.p_W - p_int).norm() / prm.interceptor_speed + prm.settle_time < c.time_to_go;
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end(), [](const StandoffPoint& a, const StandoffPoint& b) {
+    if (a.feasible != b.feasible) return a.feasible;
+    return a.time_to_go < b.time_to_go;
+  });
+  return out;
+}
+
+}  // namespace interceptor

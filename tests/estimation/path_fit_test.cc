@@ -1,0 +1,79 @@
+// (d) Path fit: RMS error <= 0.5 m after 60 s of measurements with 0.3 m noise, for both shapes
+// and a tilted plane.
+#include "estimation/path_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/units.h"
+
+namespace interceptor {
+namespace {
+
+struct FitCase {
+  const char* name;
+  FigureEightParams truth;
+  double speed;
+};
+
+class PathFitTest : public ::testing::TestWithParam<FitCase> {};
+
+TEST_P(PathFitTest, RecoversTheEightWithinHalfAMetre) {
+  const FitCase& c = GetParam();
+  const FigureEightPath truth(c.truth);
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> noise(0, 0.3);
+  std::vector<Vec3> pts;
+  for (double t = 0; t < 60; t += 0.1) pts.push_back(truth.Position(c.speed * t) + Vec3(noise(gen), noise(gen), noise(gen)));
+  const PathFit fit = FitFigureEight(pts);
+  ASSERT_EQ(fit.status, PathFit::Status::kOk) << fit.reason;
+  EXPECT_EQ(fit.params.shape, c.truth.shape);
+  // RMS distance of the true curve to the fitted one.
+  const FigureEightPath fitted(fit.params);
+  double sum = 0;
+  int n = 0;
+  for (const Vec3& p : truth.points()) {
+    if (n++ % 8) continue;
+    const double d = fitted.DistanceTo(p);
+    sum += d * d;
+  }
+  const double rms = std::sqrt(sum / (n / 8.0));
+  std::printf("%s: fit RMS error %.3f m (residual %.3f m, coverage %.2f, %d iterations)\n", c.name, rms, fit.rms,
+              fit.coverage, fit.iterations);
+  EXPECT_LE(rms, 0.5);
+  EXPECT_TRUE(fit.good);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, PathFitTest,
+    ::testing::Values(FitCase{"lemniscate", {PathShape::kLemniscate, Vec3(3, -2, 10), 50, 20, {0.3, 0, 0}}, 3.0},
+                      FitCase{"racetrack", {PathShape::kRacetrack, Vec3(-4, 5, 11), 60, 20, {-0.5, 0, 0}}, 3.0},
+                      FitCase{"tilted lemniscate", {PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20,
+                                                    {DegToRad(25), DegToRad(12), DegToRad(-8)}}, 7.0},
+                      FitCase{"tilted racetrack", {PathShape::kRacetrack, Vec3(0, 0, 10), 56, 18,
+                                                   {DegToRad(-40), DegToRad(-10), DegToRad(15)}}, 7.0}),
+    [](const ::testing::TestParamInfo<FitCase>& param_info) {
+      std::string n = param_info.param.name;
+      for (char& ch : n)
+        if (ch == ' ') ch = '_';
+      return n;
+    });
+
+TEST(PathFit, TooFewPointsSaysSo) {
+  const PathFit fit = FitFigureEight({Vec3(0, 0, 0), Vec3(1, 0, 0)});
+  EXPECT_EQ(fit.status, PathFit::Status::kTooFewPoints);
+  EXPECT_FALSE(fit.good);
+}
+
+TEST(PathFit, PlaneNormalOfATiltedSet) {
+  std::vector<Vec3> pts;
+  const Mat3 R = RotationFromEulerZYX({0.2, 0.3, 0.1});
+  for (int i = 0; i < 100; ++i) pts.push_back(R * Vec3(i % 10, i / 10, 0));
+  const PlaneFit p = FitPlane(pts);
+  EXPECT_NEAR(std::abs(p.normal.dot(R.col(2))), 1, 1e-9);
+  EXPECT_NEAR(p.rms, 0, 1e-6);
+}
+
+}  // namespace
+}  // namespace interceptor

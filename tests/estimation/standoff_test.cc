@@ -1,0 +1,34 @@
+#include "estimation/standoff.h"
+
+#include <gtest/gtest.h>
+
+namespace interceptor {
+namespace {
+
+TEST(Standoff, PointsLieOnStraightStretchesFacingTheOncomingTarget) {
+  const FigureEightPath path({PathShape::kRacetrack, Vec3(0, 0, 10), 60, 20, {}});
+  const auto pts = PlanStandoffs(path, 0.0, 7.0, Vec3(0, 0, 2));
+  ASSERT_FALSE(pts.empty());
+  for (const auto& p : pts) {
+    EXPECT_LT(p.curvature, 0.05);
+    EXPECT_NEAR(p.p_W.z(), 10 - 1.5, 1e-9);  // at the ball's height
+    // Facing against the target's direction of travel there: head-on.
+    EXPECT_LT(p.facing_W.dot(path.Tangent(p.s)), -0.9);
+    EXPECT_NEAR(p.time_to_go, std::fmod(p.s - 0.0 + path.length(), path.length()) / 7.0, 1e-9);
+  }
+  // Sorted: the first is feasible and the soonest of the feasible ones.
+  EXPECT_TRUE(pts.front().feasible);
+  for (size_t i = 1; i < pts.size(); ++i)
+    if (pts[i].feasible) EXPECT_GE(pts[i].time_to_go, pts.front().time_to_go);
+}
+
+TEST(Standoff, ArcsHaveTheirRadiusCurvature) {
+  const FigureEightPath path({PathShape::kRacetrack, Vec3::Zero(), 60, 20, {}});
+  // Find a point on an arc: the curvature is 1 / 10 m.
+  double max_k = 0;
+  for (double s = 0; s < path.length(); s += 1) max_k = std::max(max_k, PathCurvature(path, s));
+  EXPECT_NEAR(max_k, 0.1, 0.01);
+}
+
+}  // namespace
+}  // namespace interceptor
