@@ -9,5 +9,6 @@ namespace interceptor {
 void RegisterConfigCommands(CLI::App& app);
 void RegisterDesignCommands(CLI::App& app);
 void RegisterSimCommands(CLI::App& app);
+void RegisterRunCommands(CLI::App& app);
 
 }  // namespace interceptor

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   interceptor::RegisterConfigCommands(app);
   interceptor::RegisterDesignCommands(app);
   interceptor::RegisterSimCommands(app);
+  interceptor::RegisterRunCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

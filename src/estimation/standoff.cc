@@ -11,7 +11,8 @@ double PathCurvature(const FigureEightPath& path, double s, double ds) {
 }
 
 std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_target, double v_target,
-                                         const Vec3& p_int, const StandoffParams& prm) {
+                                         const Vec3& p_int, const StandoffParams& prm, double direction) {
+  const double dir = direction >= 0 ? 1.0 : -1.0;
   std::vector<StandoffPoint> out;
   const double lap = path.length();
   if (!(v_target > 0.05) || !(lap > 0)) return out;
@@ -20,11 +21,11 @@ std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_t
     c.s = lap * i / prm.samples;
     c.curvature = PathCurvature(path, c.s);
     if (c.curvature > prm.max_curvature) continue;
-    double ahead = std::fmod(c.s - s_target, lap);
+    double ahead = std::fmod(dir * (c.s - s_target), lap);
     if (ahead < 0) ahead += lap;
     c.time_to_go = ahead / v_target;
     c.p_W = path.Position(c.s) - Vec3(0, 0, prm.ball_drop);
-    Vec3 t = path.Tangent(c.s);
+    Vec3 t = dir * path.Tangent(c.s);
     t.z() = 0;
     c.facing_W = t.norm() > 1e-6 ? Vec3(-t.normalized()) : Vec3::UnitX();
     c.feasible = (c.p_W - p_int).norm() / prm.interceptor_speed + prm.settle_time < c.time_to_go;

@@ -34,7 +34,9 @@ struct StandoffPoint {
 // Curvature of the path at arc length s [1/m], from the turn of the tangent over +-ds.
 double PathCurvature(const FigureEightPath& path, double s, double ds = 1.0);
 
+// `direction` is +1 when the target travels with increasing arc length, -1 against it.
 std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path_W, double s_target, double target_speed,
-                                         const Vec3& p_interceptor_W, const StandoffParams& params = {});
+                                         const Vec3& p_interceptor_W, const StandoffParams& params = {},
+                                         double direction = 1.0);
 
 }  // namespace interceptor

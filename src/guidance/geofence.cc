@@ -13,6 +13,7 @@ namespace interceptor {
 
 namespace {
 constexpr double kCoplanarCos = 0.999999;  // faces whose normals agree this well are merged
+constexpr double kFloorNormal = 0.9;       // a face whose outward normal points this far down is the floor
 }
 
 Geofence::Geofence(const std::vector<Vec3>& points, const GeofenceParams& params) : params_(params) {
@@ -70,11 +71,14 @@ Vec3 Geofence::Filter(const Vec3& p, const Vec3& v_cmd) const {
   Vec3 v = v_cmd;
   for (const HullFace& f : faces_) {
     const double d = DistanceInside(f, p);
+    const bool floor = f.normal.z() < -kFloorNormal;
+    const double margin = floor ? params_.floor_margin : params_.margin;
+    const double keep_out = floor ? params_.floor_keep_out : params_.keep_out;
     // Repulsion from the nearest point of the face, inside the margin.
-    if (d < params_.margin) v -= params_.repulsion_gain * (params_.margin - d) * f.normal;
+    if (d < margin) v -= params_.repulsion_gain * (margin - d) * f.normal;
     // The fastest outward speed from which the vehicle still stops before keep_out: braking at
     // brake_accel after covering speed * lag while its autopilot responds.
-    const double room = std::max(0.0, d - params_.keep_out);
+    const double room = std::max(0.0, d - keep_out);
     const double a = params_.brake_accel, tau = params_.response_lag;
     const double v_max = -a * tau + std::sqrt(a * a * tau * tau + 2 * a * room);
     const double out = v.dot(f.normal);

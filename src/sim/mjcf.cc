@@ -78,7 +78,7 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
     // wall; pressed on, it cannot ride up over the wall, so the tether's tension rises until the
     // magnetic link lets go, and the ball comes to rest on the bottom's limit switches.
     const double c = ee_retracted, r = G::kBasketRadius, t = 0.012;
-    const std::string b = Contact(kBasketBit, kBallBit) + " group=\"2\"";
+    const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + " group=\"2\"";
     x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << t << " " << r << " " << r
       << "\" pos=\"" << F(c - r) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       << "        <geom name=\"" << names::BasketBottom(id) << "\" type=\"box\" size=\"" << r << " " << r << " " << t
@@ -175,7 +175,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
       << "        <joint name=\"balloon/" << i << "/sway\" type=\"ball\" damping=\"0.02\" stiffness=\"0.5\"/>\n"
       << "        <geom name=\"" << names::BalloonGeom(static_cast<int>(i)) << "\" type=\"sphere\" size=\"" << F(r)
       << "\" pos=\"0 0 " << F(r + 0.02) << "\" mass=\"" << kBalloonMass << "\" rgba=\"0.1 0.75 0.15 1\""
-      << Contact(kBalloonBit, kNeedleBit) << "/>\n"
+      << Contact(kBalloonBit, kNeedleBit | kBasketBit) << "/>\n"
       << "      </body>\n    </body>\n";
   }
 

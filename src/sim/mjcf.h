@@ -6,7 +6,8 @@
 //
 // Collision classes (contype = own bit, conaffinity = the bits it touches):
 //   static (ground, net)  1 | uav (frames, rotors, the target drone)  2 | ball  4 | basket  8
-//   balloon 16 | needles 32. The tether, poles and markings touch nothing.
+//   balloon 16 | needles 32. The tether, poles and markings touch nothing. A grabber's basket
+//   pops balloons too (a hybrid end effector).
 #pragma once
 
 #include <string>

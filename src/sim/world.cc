@@ -77,6 +77,7 @@ struct World::Uav {
   UavConfig cfg;
   int body = -1, arm_body = -1, qpos = -1, qvel = -1, actuator = -1;
   int basket_bottom = -1, needles = -1;
+  std::vector<int> poppers;  // geoms that pop a balloon: the needles, or the basket's walls
   std::vector<int> skids;
   std::unique_ptr<AutopilotEmulator> autopilot;
   VehicleCommand cmd;
@@ -135,8 +136,14 @@ World::World(const Scenario& scenario, const SimOptions& options)
     u->qpos = m->jnt_qposadr[free];
     u->qvel = m->jnt_dofadr[free];
     u->actuator = id(mjOBJ_ACTUATOR, names::UavArmActuator(c.id));
-    if (c.role == UavRole::kGrabber) u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
-    else u->needles = id(mjOBJ_GEOM, names::Needles(c.id));
+    if (c.role == UavRole::kGrabber) {
+      u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
+      for (const char* part : {"basket_back", "basket_bottom", "basket_lid", "basket_lip", "basket_side0", "basket_side1"})
+        u->poppers.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/" + part));
+    } else {
+      u->needles = id(mjOBJ_GEOM, names::Needles(c.id));
+      u->poppers.push_back(u->needles);
+    }
     for (int k = 0; k < 2; ++k) u->skids.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/skid" + std::to_string(k)));
     const Mat3 J = Eigen::Vector3d(m->body_inertia[3 * u->body], m->body_inertia[3 * u->body + 1],
                                    m->body_inertia[3 * u->body + 2])
@@ -398,7 +405,9 @@ void World::ProcessContacts() {
       if (g1 != bg && g2 != bg) continue;
       const int other = g1 == bg ? g2 : g1;
       const int ou = owner(other);
-      if (ou < 0 || other != uavs_[static_cast<size_t>(ou)]->needles) continue;
+      if (ou < 0) continue;
+      const auto& pop_geoms = uavs_[static_cast<size_t>(ou)]->poppers;
+      if (std::find(pop_geoms.begin(), pop_geoms.end(), other) == pop_geoms.end()) continue;
       if (m->geom_contype[bg] == 0) continue;
       m->geom_contype[bg] = 0;
       m->geom_conaffinity[bg] = 0;
@@ -436,7 +445,10 @@ void World::ProcessContacts() {
     }
     // The ball on the ground: a lost ball.
     if ((g1 == ball_geom_ && g2 == ground_geom_) || (g2 == ball_geom_ && g1 == ground_geom_))
-      if (debounce("ball_ground")) Emit({t, "ball_dropped", "", ""});
+      if (!ball_on_ground_) {
+        ball_on_ground_ = true;  // once: a lost ball
+        Emit({t, "ball_dropped", "", ""});
+      }
   }
   const double alpha = std::min(1.0, dt / kLimitSwitchFilter);
   for (size_t i = 0; i < uavs_.size(); ++i) {

@@ -157,6 +157,7 @@ class World {
   double target_s_ = 0;
   bool target_frozen_ = false;
   double magnet_force_ = 0;
+  bool ball_on_ground_ = false;
   Vec3 ball_external_force_ = Vec3::Zero();
   int magnet_over_steps_ = 0;
   std::string last_basket_touch_;

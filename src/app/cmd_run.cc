@@ -1,0 +1,64 @@
+// interceptor run: one whole mission.
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/runner.h"
+#include "core/error.h"
+#include "core/scenario.h"
+
+namespace interceptor {
+
+namespace {
+struct RunCliOptions {
+  std::string scenario, out = "runs/latest", perception = "oracle", guidance = "standoff";
+  long long seed = -1;
+  double duration = -1;
+  bool json = false, no_sac = false;
+};
+}  // namespace
+
+void RegisterRunCommands(CLI::App& app) {
+  auto o = std::make_shared<RunCliOptions>();
+  CLI::App* r = app.add_subcommand("run", "Fly one whole mission and write the run folder");
+  r->add_option("--scenario", o->scenario, "scenario YAML (default: the embedded challenge1)");
+  r->add_option("--out", o->out, "run folder")->capture_default_str();
+  r->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
+  r->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  r->add_option("--seed", o->seed, "override the scenario's seed");
+  r->add_option("--duration", o->duration, "override the scenario's duration [s]");
+  r->add_flag("--no-sac", o->no_sac, "fly without the adaptive add-on (Algorithm 4)");
+  r->add_flag("--json", o->json, "print summary.json on stdout");
+  r->callback([o] {
+    Scenario s = o->scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o->scenario);
+    if (o->seed >= 0) s.seed = static_cast<std::uint64_t>(o->seed);
+    if (o->duration > 0) s.duration = o->duration;
+    RunOptions ro;
+    ro.out_dir = o->out;
+    ro.perception = o->perception;
+    ro.adaptive_control = !o->no_sac;
+    if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
+    ro.progress = !o->json;
+    const nlohmann::json summary = RunMission(s, ro);
+    if (o->json) {
+      std::cout << summary.dump(2) << "\n";
+      return;
+    }
+    std::printf("%s seed %llu: %s in %.0f s simulated (%.1fx real time)\n", s.name.c_str(),
+                static_cast<unsigned long long>(s.seed), summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
+                summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
+    std::printf("  ball: %s", summary["ball"]["captured"].get<bool>() ? "captured" : "not captured");
+    if (summary["ball"]["captured"].get<bool>())
+      std::printf(" at %.1f s by %s", summary["ball"]["capture_time_s"].get<double>(),
+                  summary["ball"]["captured_by"].get<std::string>().c_str());
+    std::printf("\n  balloons: %d of %d popped\n  landed in zone: %d of %zu\n", summary["balloons"]["popped"].get<int>(),
+                summary["balloons"]["total"].get<int>(), summary["landed_in_zone"].get<int>(), s.uavs.size());
+    const auto& sf = summary["safety"];
+    std::printf("  safety: %d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m\n",
+                sf["uav_collisions"].get<int>(), sf["geofence_breaches"].get<int>(), sf["net_contacts"].get<int>(),
+                sf["crashes"].get<int>(), sf["min_separation_m"].get<double>());
+    std::printf("  run folder: %s\n", o->out.c_str());
+  });
+}
+
+}  // namespace interceptor

@@ -1,0 +1,3 @@
+interceptor_library(comms
+  SOURCES bus.cc
+  PUBLIC_DEPS interceptor::core)

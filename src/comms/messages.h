@@ -1,0 +1,77 @@
+// The messages agents and the master exchange (the paper's Section 6: agents share only position
+// and velocity among themselves; the master also gets task status and assigns tasks).
+// Plain structs; the DDS bus maps each to an IDL type of the same fields.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/frames.h"
+
+namespace interceptor {
+
+enum class TaskKind {
+  kIdle, kTakeoff, kExploreGrab, kTrack, kGrabStandby, kGrab, kExplorePop, kPop, kLand, kHold
+};
+const char* ToString(TaskKind k);
+
+struct UavStateMsg {
+  std::string uav;
+  double stamp = 0;            // [s]
+  Vec3 p_W = Vec3::Zero();     // [m]
+  Vec3 v_W = Vec3::Zero();     // [m/s]
+  double yaw = 0;              // [rad]
+  int priority = 0;            // for collision avoidance: higher is more important
+  bool airborne = false;
+};
+
+struct HeartbeatMsg {
+  std::string sender;
+  double stamp = 0;
+};
+
+// The master's word: which task a UAV runs now. `seq` increases with every assignment.
+struct TaskAssignmentMsg {
+  std::string uav;
+  int seq = 0;
+  TaskKind task = TaskKind::kIdle;
+  Vec3 point_W = Vec3::Zero();  // standby point or landing spot, where the task uses one
+  std::string reason;
+  double stamp = 0;
+};
+
+// An agent's report: what it runs, and what happened (ball_detected, ball_lost, path_estimated,
+// grabbed, popped, balloons_done, landed, task_done, task_failed).
+struct TaskStatusMsg {
+  std::string uav;
+  TaskKind task = TaskKind::kIdle;
+  int assignment_seq = 0;
+  std::string event;
+  int count = 0;               // popped balloons so far
+  double stamp = 0;
+};
+
+// A shared estimate of the ball's path, so that the other grabber can resume without refitting.
+struct TargetEstimateMsg {
+  std::string sender;
+  double stamp = 0;
+  Vec3 p_W = Vec3::Zero();
+  Vec3 v_W = Vec3::Zero();
+  bool path_valid = false;
+  int shape = 0;               // PathShape
+  Vec3 center_W = Vec3::Zero();
+  double length = 0, width = 0, yaw = 0, pitch = 0, roll = 0;
+  double path_s = 0;           // [m] arc length of the target now
+};
+
+using Message = std::variant<UavStateMsg, HeartbeatMsg, TaskAssignmentMsg, TaskStatusMsg, TargetEstimateMsg>;
+
+struct Envelope {
+  std::string from;
+  std::string to;     // empty: everyone
+  double sent = 0;    // [s]
+  Message msg;
+};
+
+}  // namespace interceptor

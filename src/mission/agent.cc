@@ -1,0 +1,183 @@
+#include "mission/agent.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace interceptor {
+
+namespace {
+constexpr double kStateEvery = 0.1;      // [s] 10 Hz state to the others
+constexpr double kHeartbeatEvery = 0.5;  // [s]
+constexpr double kNeighbourStale = 1.0;  // [s]
+const char* kMaster = "master";
+}  // namespace
+
+Agent::Agent(const MissionConfig& cfg, Geofence fence)
+    : cfg_(cfg),
+      mixer_(std::move(fence), CollisionAvoidance(), MixerLimits{cfg.max_speed, 3.0, 2.0, 1.5}),
+      task_(MakeTask(TaskKind::kIdle)) {}
+
+TaskKind Agent::NextOnEvent(TaskKind k, const std::string& e) const {
+  // The role's own plan, used whenever the master does not say otherwise.
+  if (e == "takeoff_done") return cfg_.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop;
+  if (e == "ball_detected") return know_.fit.good || cfg_.strategy == GrabStrategy::kPursuit ? TaskKind::kGrab : TaskKind::kTrack;
+  if (e == "path_estimated") return TaskKind::kGrab;
+  if (e == "ball_lost" || e == "grab_missed") return TaskKind::kExploreGrab;
+  if (e == "grabbed") return TaskKind::kLand;
+  if (e == "balloon_detected") return TaskKind::kPop;
+  if (e == "popped" || e == "pop_failed") return TaskKind::kExplorePop;
+  if (e == "balloons_done") return TaskKind::kLand;
+  if (e == "landed") return TaskKind::kIdle;
+  return k;
+}
+
+void Agent::Switch(TaskKind to, const std::string& reason, double t, const VehicleState& s, Outputs& out) {
+  const TaskKind from = task();
+  if (from == to) return;
+  task_->Deactivate();
+  task_ = MakeTask(to);
+  Percepts none;
+  const TaskContext ctx{t, 0.0, s, none, cfg_, know_, task_point_W_};
+  task_->Activate(ctx);
+  out.switches.push_back({t, cfg_.uav, from, to, reason});
+  TaskStatusMsg st;
+  st.uav = cfg_.uav;
+  st.task = to;
+  st.assignment_seq = assignment_seq_;
+  st.event = "task_started";
+  st.count = know_.popped;
+  st.stamp = t;
+  out.outbox.emplace_back(kMaster, st);
+}
+
+Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Percepts& p,
+                           const std::vector<Envelope>& inbox) {
+  Outputs out;
+  if (!started_) {
+    started_ = true;
+    Switch(TaskKind::kTakeoff, "mission start", t, s, out);
+  }
+  // The bus: the master's heartbeat and assignments, the others' states, shared estimates.
+  for (const Envelope& e : inbox) {
+    if (const auto* hb = std::get_if<HeartbeatMsg>(&e.msg); hb && hb->sender == kMaster) master_heard_ = t;
+    if (const auto* st = std::get_if<UavStateMsg>(&e.msg); st && st->uav != cfg_.uav) neighbours_[st->uav] = *st;
+    if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg); a && a->uav == cfg_.uav && a->seq > assignment_seq_) {
+      master_heard_ = t;
+      assignment_seq_ = a->seq;
+      const bool down = task() == TaskKind::kIdle && !s.airborne && started_ && t > 1.0;
+      if (!down && !(grabbed_ && a->task != TaskKind::kLand && a->task != TaskKind::kExplorePop)) {
+        task_point_W_ = a->point_W;
+        Switch(a->task, "master: " + a->reason, t, s, out);
+      }
+    }
+  }
+  // Perception into knowledge.
+  const BalloonPrior prior{cfg_.pole_height - 0.5, cfg_.pole_height + 2 * cfg_.balloon_radius + 1.5};
+  if (p.hand) AbsorbDetections(know_, *p.hand, s.p_W, true, prior);
+  if (p.gimbal) AbsorbDetections(know_, *p.gimbal, s.p_W, false, prior);
+  if (cfg_.role == UavRole::kGrabber && MaybeFitPath(know_, t)) out.events.push_back("path_fit_good");
+  if (know_.last_fit == t) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "path_fit %s rms %.2f coverage %.2f points %d", ToString(know_.fit.params.shape),
+                  know_.fit.rms, know_.fit.coverage, know_.fit.points);
+    out.events.push_back(buf);
+  }
+
+  // End of the mission's time: everyone lands.
+  if (t > cfg_.duration - cfg_.land_reserve && task() != TaskKind::kLand && task() != TaskKind::kIdle)
+    Switch(TaskKind::kLand, "mission time", t, s, out);
+
+  const TaskContext ctx{t, dt, s, p, cfg_, know_, task_point_W_};
+  TaskOutput o = task_->Update(ctx);
+  priority_ = o.priority;
+  if (!o.event.empty()) {
+    out.events.push_back(o.event);
+    if (o.event == "grabbed") grabbed_ = true;
+    TaskStatusMsg st;
+    st.uav = cfg_.uav;
+    st.task = task();
+    st.assignment_seq = assignment_seq_;
+    st.event = o.event;
+    st.count = know_.popped;
+    st.stamp = t;
+    out.outbox.emplace_back(kMaster, st);
+    if (o.done || o.failed) {
+      const TaskKind next = NextOnEvent(task(), o.event);
+      Switch(next, o.event, t, s, out);
+    }
+  }
+
+  // Safety layers on the mission's velocity, then the adaptive add-on.
+  std::vector<Neighbour> nbrs;
+  for (const auto& [id, st] : neighbours_)
+    if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
+  VehicleCommand cmd;
+  cmd.stamp = t;
+  cmd.mode = o.mode;
+  cmd.takeoff_altitude = o.takeoff_altitude;
+  cmd.extend_arm = o.extend_arm;
+  if (o.mode == FlightMode::kVelocity) {
+    // Only the lower-priority vehicle yields; equals share the manoeuvre.
+    const MixedCommand m = mixer_.Mix(o.v_W, o.yaw_rate, s.p_W, s.v_W, priority_, nbrs);
+    fenced_ += m.fenced;
+    Vec3 v = m.v_W;
+    double r = m.yaw_rate;
+    if (cfg_.adaptive_control && s.airborne && !m.held) {
+      const auto a = sac_.Update(v, r, s.v_W, s.w_B.z(), dt);
+      v = a.v_W;
+      r = a.yaw_rate;
+    } else {
+      sac_.Reset(s.v_W);
+    }
+    cmd.v_W = v;
+    cmd.yaw_rate = r;
+    if (m.held) cmd.mode = FlightMode::kHold;
+  } else {
+    sac_.Reset(s.v_W);
+  }
+  out.cmd = cmd;
+
+  // Shared state and heartbeat.
+  if (t - last_state_sent_ >= kStateEvery) {
+    last_state_sent_ = t;
+    UavStateMsg st;
+    st.uav = cfg_.uav;
+    st.stamp = t;
+    st.p_W = s.p_W;
+    st.v_W = s.v_W;
+    st.yaw = s.yaw;
+    st.priority = priority_;
+    st.airborne = s.airborne;
+    out.outbox.emplace_back("", st);
+  }
+  if (t - last_heartbeat_ >= kHeartbeatEvery) {
+    last_heartbeat_ = t;
+    out.outbox.emplace_back(kMaster, HeartbeatMsg{cfg_.uav, t});
+  }
+  return out;
+}
+
+AgentSnapshot Agent::Snapshot() const {
+  AgentSnapshot s;
+  s.task = task();
+  s.assignment_seq = assignment_seq_;
+  s.popped = know_.popped;
+  s.grabbed = grabbed_;
+  s.balloons = know_.balloons;
+  s.ball_track_W = know_.ball_track_W;
+  return s;
+}
+
+void Agent::Restore(const AgentSnapshot& snap, double t) {
+  assignment_seq_ = snap.assignment_seq;
+  know_.popped = snap.popped;
+  know_.balloons = snap.balloons;
+  know_.ball_track_W = snap.ball_track_W;
+  grabbed_ = snap.grabbed;
+  started_ = true;
+  task_ = MakeTask(snap.task);
+  master_heard_ = t;
+  (void)t;
+}
+
+}  // namespace interceptor

@@ -1,0 +1,80 @@
+#include "mission/knowledge.h"
+
+#include <cmath>
+
+namespace interceptor {
+
+namespace {
+constexpr double kPixelSigma = 1.0;        // [px]
+constexpr double kRangeSigma = 0.08;       // relative
+constexpr double kBalloonMerge = 2.5;      // [m] detections this close are the same balloon
+constexpr double kTrackSampleEvery = 0.1;  // [s]
+constexpr double kFitEvery = 4.0;          // [s]
+constexpr size_t kNewPointsToRefit = 20;
+constexpr size_t kFitWindow = 1200;        // 120 s of estimates at 10 Hz
+constexpr double kMaxBallRange = 35.0;     // [m] farther detections are too uncertain to use
+constexpr double kMaxBalloonRange = 40.0;  // [m]
+constexpr double kReacquireAfter = 2.0;    // [s] unseen this long: start the EKF afresh
+}  // namespace
+
+void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
+  bool ball = false;
+  for (const Detection& det : d.items) {
+    if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball) {
+      const PositionMeasurement z = PositionFromPixel(det.center_px, det.range, d.K, d.X_WC, kPixelSigma, kRangeSigma);
+      if (k.ball_ekf.initialised() && d.t_capture - k.last_ball_seen > kReacquireAfter) k.ball_ekf = TargetEkf();
+      if (k.ball_ekf.initialised()) k.ball_ekf.Predict(std::max(0.0, d.t_capture - k.last_ball_seen));
+      if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
+        ball = true;
+        k.last_ball_seen = d.t_capture;
+      }
+    }
+    if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange) {
+      const Vec3 p = d.X_WC.apply(det.range * det.los_C);
+      if (p.z() < prior.z_min || p.z() > prior.z_max) continue;
+      BalloonRecord* match = nullptr;
+      for (BalloonRecord& b : k.balloons)
+        if ((b.p_W - p).norm() < kBalloonMerge + 0.05 * det.range) match = &b;
+      // The range error grows with the range: weight each sighting by its inverse variance.
+      const double w = 1.0 / std::max(1.0, det.range * det.range);
+      if (match) {
+        match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
+        match->weight += w;
+        ++match->sightings;
+      } else {
+        BalloonRecord b;
+        b.p_W = p;
+        b.weight = w;
+        b.registered_W = p_uav;
+        b.sightings = 1;
+        k.balloons.push_back(b);
+      }
+    }
+  }
+  if (counts_hits) k.ball_hits = ball ? k.ball_hits + 1 : 0;
+  if (ball && d.t_capture - k.last_track_sample >= kTrackSampleEvery) {
+    k.ball_track_W.push_back(k.ball_ekf.position());
+    k.last_track_sample = d.t_capture;
+    k.ball_speed_estimate = 0.9 * k.ball_speed_estimate + 0.1 * std::abs(k.ball_ekf.state()(3));
+  }
+}
+
+bool MaybeFitPath(Knowledge& k, double t) {
+  if (t - k.last_fit < kFitEvery || k.ball_track_W.size() < 60 || k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
+    return false;
+  if (k.fit.good && k.path) return false;  // a good fit stays: the eight does not change
+  k.last_fit = t;
+  k.fitted_points = k.ball_track_W.size();
+  // The latest estimates only: two laps of the slow target are plenty.
+  const size_t n = k.ball_track_W.size();
+  const std::vector<Vec3> recent(k.ball_track_W.begin() + static_cast<long>(n > kFitWindow ? n - kFitWindow : 0),
+                                 k.ball_track_W.end());
+  const PathFit fit = FitFigureEight(recent);
+  if (fit.status != PathFit::Status::kOk) return false;
+  const bool was_good = k.fit.good;
+  k.fit = fit;
+  if (fit.good) k.path.emplace(fit.params);
+  return fit.good && !was_good;
+}
+
+}  // namespace interceptor

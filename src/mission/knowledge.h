@@ -1,0 +1,53 @@
+// What one agent knows about the targets: the ball's EKF and the path fitted to its estimates
+// (Algorithm 3), and the registry of balloons (position, popped, tries). Fed by the perception at
+// camera rate; read by the tasks.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "core/detections.h"
+#include "estimation/path_fit.h"
+#include "estimation/target_ekf.h"
+
+namespace interceptor {
+
+struct BalloonRecord {
+  Vec3 p_W = Vec3::Zero();      // estimated centre
+  Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
+  int sightings = 0;
+  double weight = 0;             // sum of the sightings' inverse variances (1 / range^2)
+  int attempts = 0;
+  bool popped = false;
+  bool abandoned = false;
+};
+
+struct Knowledge {
+  TargetEkf ball_ekf;
+  double last_ball_seen = -1e9;     // [s]
+  int ball_hits = 0;                // consecutive frames with the ball
+  std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
+  double last_track_sample = -1e9;
+  std::optional<FigureEightPath> path;   // the fitted path of the ball (where it can be caught)
+  PathFit fit;
+  double last_fit = -1e9;
+  size_t fitted_points = 0;      // ball_track_W size at the last fit
+  std::vector<BalloonRecord> balloons;
+  int popped = 0;
+  double ball_speed_estimate = 0;   // [m/s]
+};
+
+// Updates the ball EKF and the balloon registry from one camera's detections.
+// `counts_hits`: this camera's frames count toward the consecutive-detection counter (the
+// camera that searches); the others only feed the estimates. `balloon_z` bounds where a balloon
+// can be (its centre's height range), so that a false detection along a ray cannot register one
+// under the ground.
+struct BalloonPrior {
+  double z_min = 1.0, z_max = 4.0;  // [m]
+};
+void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bool counts_hits,
+                      const BalloonPrior& prior = {});
+// Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
+bool MaybeFitPath(Knowledge& k, double t);
+
+}  // namespace interceptor

@@ -1,0 +1,564 @@
+#include "mission/tasks.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimation/standoff.h"
+#include "guidance/los_laws.h"
+
+namespace interceptor {
+
+namespace {
+
+constexpr double kSkid = 0.26;               // [m] CoM above the ground when landed
+constexpr double kCruise = 3.0;              // [m/s] exploration speed
+constexpr double kGoToGain = 0.9;            // [1/s]
+constexpr double kYawGain = 1.5;             // [1/s]
+constexpr double kArrived = 0.8;             // [m]
+constexpr double kDetectHits = 3;            // consecutive frames to call a detection
+constexpr double kTrackLostAfter = 3.0;      // [s]
+constexpr double kGrabLostAfter = 1.5;       // [s]
+constexpr double kEngageLead = 1.4;          // [s] start the head-on push this long before the ball arrives
+constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
+constexpr double kEngageWindow = 3.5;        // [s] after which a missed pass is given up
+constexpr int kMaxGrabAttempts = 10;
+constexpr double kGrabConfirm = 0.5;         // [s] limit switches on this long
+constexpr double kCarryAccel = 0.8;          // [m/s^2] speed changes while carrying the ball
+constexpr double kCarrySpeed = 3.0;          // [m/s]
+constexpr double kAlignGain = 3.0;           // [1/s] lateral servo of the ball onto the camera's axis
+constexpr double kReplanEvery = 1.0;         // [s]
+constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
+constexpr double kLandingAligned = 0.4;      // [m]
+constexpr double kPopApproach = 5.0;         // [m] start the servo this far from the balloon
+constexpr double kPopSpeed = 1.8;            // [m/s]
+constexpr double kPopUnseenPass = 1.0;       // [s] the balloon out of view this long, and passed
+constexpr double kPopLook = 1.5;             // [s] looking for the balloon back at the registered point
+constexpr double kPopConfirmRadius = 2.0;    // [m] a balloon seen this close means it is still there
+constexpr double kPopConfirmAngle = 0.35;    // [rad] ... or seen in its direction
+constexpr double kPopConfirmRange = 15.0;    // [m] within this range
+constexpr int kMaxPopAttempts = 2;
+constexpr int kBalloonSightings = 3;         // sightings before a balloon is believed
+constexpr double kPopApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
+
+double Altitude(const VehicleState& s) { return s.p_W.z() - kSkid; }
+
+Vec3 GoTo(const Vec3& goal, const VehicleState& s, double v_max) {
+  Vec3 v = kGoToGain * (goal - s.p_W);
+  if (v.norm() > v_max) v *= v_max / v.norm();
+  return v;
+}
+
+double YawTo(double yaw_des, const VehicleState& s) { return std::clamp(kYawGain * WrapAngle(yaw_des - s.yaw), -1.2, 1.2); }
+double YawOf(const Vec3& d) { return std::atan2(d.y(), d.x()); }
+
+const Detection* Find(const Detections* d, DetectionClass cls, const Vec3* near_W = nullptr) {
+  if (!d) return nullptr;
+  const Detection* best = nullptr;
+  double best_score = 1e18;
+  for (const Detection& x : d->items) {
+    if (x.cls != cls) continue;
+    double score = -x.confidence;
+    if (near_W && x.range > 0) score = (d->X_WC.apply(x.range * x.los_C) - *near_W).norm();
+    if (score < best_score) {
+      best_score = score;
+      best = &x;
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+class TakeoffTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kTakeoff; }
+  void Activate(const TaskContext&) override {}
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    o.mode = FlightMode::kTakeoff;
+    o.takeoff_altitude = c.cfg.takeoff_altitude;
+    if (c.state.airborne && Altitude(c.state) > c.cfg.takeoff_altitude - 0.3 && c.state.arm_extended) {
+      o.done = true;
+      o.event = "takeoff_done";
+    }
+    return o;
+  }
+};
+
+class HoldTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kHold; }
+  void Activate(const TaskContext&) override {}
+  TaskOutput Update(const TaskContext&) override {
+    TaskOutput o;
+    o.mode = FlightMode::kHold;
+    return o;
+  }
+};
+
+class IdleTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kIdle; }
+  void Activate(const TaskContext&) override {}
+  TaskOutput Update(const TaskContext&) override {
+    TaskOutput o;
+    o.mode = FlightMode::kHold;
+    o.extend_arm = false;
+    return o;
+  }
+};
+
+// Grabbers: a horizontal scan between two points, camera facing into the arena.
+class ExploreGrabTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kExploreGrab; }
+  void Activate(const TaskContext& c) override {
+    // Start toward the nearer end.
+    next_ = (c.state.p_W - c.cfg.scan_W[0]).norm() < (c.state.p_W - c.cfg.scan_W[1]).norm() ? 0 : 1;
+  }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    const Vec3& goal = c.cfg.scan_W[static_cast<size_t>(next_)];
+    if ((goal - c.state.p_W).norm() < kArrived) next_ = 1 - next_;
+    o.v_W = GoTo(goal, c.state, kCruise);
+    o.yaw_rate = YawTo(YawOf(c.cfg.scan_facing_W), c.state);
+    if (c.know.ball_hits >= kDetectHits) {
+      o.event = "ball_detected";
+      o.done = true;
+    }
+    return o;
+  }
+
+ private:
+  int next_ = 0;
+};
+
+// Algorithm 1 on the ball in the hand camera, until the path is estimated.
+class TrackTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kTrack; }
+  void Activate(const TaskContext&) override { law_.Reset(); }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    o.priority = 2;
+    const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
+    if (ball) last_ = law_.Update(ball->center_px, ball->range, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+    if (c.t - c.know.last_ball_seen > kTrackLostAfter) {
+      o.event = "ball_lost";
+      o.failed = true;
+      return o;
+    }
+    if (last_.valid) {
+      o.v_W = last_.v_W;
+      o.yaw_rate = last_.yaw_rate;
+    }
+    // Stay out of the ground and the net's top.
+    if (Altitude(c.state) < 2.0) o.v_W.z() = std::max(o.v_W.z(), 0.5);
+    if (c.know.fit.good) {
+      o.event = "path_estimated";
+      o.done = true;
+    }
+    return o;
+  }
+
+ private:
+  TrackingLaw law_;
+  GuidanceCommand last_;
+};
+
+class GrabStandbyTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kGrabStandby; }
+  void Activate(const TaskContext&) override {}
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    const Vec3 p = c.point_W.isZero() ? c.cfg.standby_W : c.point_W;
+    o.v_W = GoTo(p, c.state, c.cfg.max_speed);
+    // Watch the ball if it can be seen, else the arena's centre.
+    const Vec3 look = c.know.ball_ekf.initialised() ? c.know.ball_ekf.position() : c.cfg.zone_center_W;
+    o.yaw_rate = YawTo(YawOf(look - c.state.p_W), c.state);
+    return o;
+  }
+};
+
+// Grabbing: Algorithm 2 (pursuit), or head-on from stand-off points on the fitted path (ours).
+class GrabTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kGrab; }
+  void Activate(const TaskContext& c) override {
+    pursuit_.Reset();
+    phase_ = Phase::kApproach;
+    attempts_ = 0;
+    last_plan_ = -1e9;
+    (void)c;
+  }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    o.priority = 3;
+    // The switches must stay on: a ball that hits them and bounces out is no grab.
+    switch_since_ = c.state.limit_switch ? (switch_since_ < 0 ? c.t : switch_since_) : -1;
+    if (switch_since_ >= 0) {
+      o.v_W = slow_down_ * c.state.v_W;  // ease off, do not throw the ball out
+      o.yaw_rate = 0;
+      if (c.t - switch_since_ > kGrabConfirm) {
+        o.event = "grabbed";
+        o.done = true;
+      }
+      return o;
+    }
+    const bool standoff = c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value();
+    return standoff ? Standoff(c, o) : Pursuit(c, o);
+  }
+
+ private:
+  enum class Phase { kApproach, kEngage };
+
+  TaskOutput Pursuit(const TaskContext& c, TaskOutput& o) {
+    const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
+    if (ball) {
+      last_ = pursuit_.Update(ball->center_px, ball->radius_px, c.know.ball_speed_estimate, c.percepts.hand->K,
+                              c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+    }
+    if (c.t - c.know.last_ball_seen > kGrabLostAfter) {
+      o.event = "ball_lost";
+      o.failed = true;
+      return o;
+    }
+    if (last_.valid) {
+      o.v_W = last_.v_W;
+      o.yaw_rate = last_.yaw_rate;
+    }
+    if (Altitude(c.state) < 2.0) o.v_W.z() = std::max(o.v_W.z(), 0.5);
+    return o;
+  }
+
+  TaskOutput Standoff(const TaskContext& c, TaskOutput& o) {
+    const FigureEightPath& path = *c.know.path;
+    const Vec3 ball = c.know.ball_ekf.position();
+    double s_now = 0;
+    path.DistanceTo(ball, &s_now);
+    const double dir = c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0 : -1.0;
+    const double speed = std::max(0.5, c.know.ball_speed_estimate);
+    if (phase_ == Phase::kApproach) {
+      if (c.t - last_plan_ > kReplanEvery || !have_point_) {
+        StandoffParams prm;
+        prm.ball_drop = 0;  // the path is the ball's own
+        prm.interceptor_speed = 0.7 * c.cfg.max_speed;
+        const auto pts = PlanStandoffs(path, s_now, speed, c.state.p_W, prm, dir);
+        // Keep the current point while it stays feasible: switching costs the wait.
+        // (Once there, the chosen point is no longer "feasible" by the planner's margin: keep it.)
+        bool keep = false;
+        if (have_point_)
+          for (const auto& p : pts)
+            if (std::abs(p.s - point_.s) < 1e-6) keep = true, point_ = p;
+        if (!keep && !pts.empty() && pts.front().feasible) {
+          point_ = pts.front();
+          have_point_ = true;
+        }
+        last_plan_ = c.t;
+      }
+      if (!have_point_) return Pursuit(c, o);
+      double ahead = std::fmod(dir * (point_.s - s_now), path.length());
+      if (ahead < 0) ahead += path.length();
+      const double ttg = ahead / speed;
+      const Vec3 goal = point_.p_W - c.cfg.arm_reach * point_.facing_W + Vec3(0, 0, c.cfg.arm_drop);
+      o.v_W = GoTo(goal, c.state, c.cfg.max_speed);
+      o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
+      if (ttg < kEngageLead) {
+        if ((goal - c.state.p_W).norm() < 1.0) {
+          phase_ = Phase::kEngage;
+          engage_start_ = c.t;
+          pursuit_.Reset();
+        } else {
+          have_point_ = false;  // not there in time: the next one
+        }
+      }
+      return o;
+    }
+    // Engage: head-on. Forward at a modest speed (the target brings the closing speed) while the
+    // ball's offset from the basket, across the line of approach, is servoed away. The offset is
+    // taken in W from the basket's actual pose, so that the vehicle's pitch does not bias it.
+    const Detection* b = Find(c.percepts.hand, DetectionClass::kBall);
+    if (b && b->range > 0) {
+      const Vec3 ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
+      const Vec3 basket_W = c.state.p_W + c.state.R_WB * Vec3(c.cfg.arm_reach, 0, -c.cfg.arm_drop);
+      const Vec3 d = ball_W - basket_W;
+      const Vec3& f = point_.facing_W;
+      last_offset_W_ = d - d.dot(f) * f;
+      last_offset_t_ = c.t;
+    }
+    o.v_W = kEngageSpeed * point_.facing_W;
+    if (c.t - last_offset_t_ < 0.3) o.v_W += kAlignGain * last_offset_W_;
+    o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
+    if (c.t - engage_start_ > kEngageWindow) {
+      phase_ = Phase::kApproach;
+      have_point_ = false;
+      if (++attempts_ >= kMaxGrabAttempts) {
+        o.event = "grab_missed";
+        o.failed = true;
+      } else {
+        o.event = "pass_missed";
+      }
+    }
+    return o;
+  }
+
+  PursuitLaw pursuit_;
+  GuidanceCommand last_;
+  Phase phase_ = Phase::kApproach;
+  StandoffPoint point_;
+  bool have_point_ = false;
+  double last_plan_ = -1e9, engage_start_ = 0;
+  double switch_since_ = -1;
+  double slow_down_ = 0.9;
+  Vec3 last_offset_W_ = Vec3::Zero();
+  double last_offset_t_ = -1e9;
+  int attempts_ = 0;
+};
+
+// Popper: a lawn-mower grid, heading along the path.
+class ExplorePopTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kExplorePop; }
+  void Activate(const TaskContext& c) override {
+    // Resume from the nearest waypoint.
+    double best = 1e18;
+    for (size_t i = 0; i < c.cfg.lawnmower_W.size(); ++i) {
+      const double d = (c.cfg.lawnmower_W[i] - c.state.p_W).norm();
+      if (d < best) best = d, next_ = i;
+    }
+    known_at_start_ = static_cast<int>(c.know.balloons.size());
+  }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    for (const BalloonRecord& b : c.know.balloons)
+      if (!b.popped && !b.abandoned && b.sightings >= kBalloonSightings) {
+        o.event = "balloon_detected";
+        o.done = true;
+        return o;
+      }
+    if (c.know.popped >= 5) {
+      o.event = "balloons_done";
+      o.done = true;
+      return o;
+    }
+    const Vec3& goal = c.cfg.lawnmower_W[next_];
+    if ((goal - c.state.p_W).norm() < kArrived) {
+      next_ = (next_ + 1) % c.cfg.lawnmower_W.size();
+      if (next_ == 0) {
+        // A round is over: two rounds without anything new and the popping is done.
+        const int known = static_cast<int>(c.know.balloons.size());
+        empty_rounds_ = known == known_at_start_ ? empty_rounds_ + 1 : 0;
+        known_at_start_ = known;
+        if (empty_rounds_ >= 2) {
+          o.event = "balloons_done";
+          o.done = true;
+          return o;
+        }
+      }
+    }
+    o.v_W = GoTo(goal, c.state, kCruise);
+    o.yaw_rate = YawTo(YawOf(goal - c.state.p_W), c.state);
+    return o;
+  }
+
+ private:
+  size_t next_ = 0;
+  int empty_rounds_ = 0, known_at_start_ = 0;
+};
+
+// Popping, after the paper's flow chart: servo, pass test, return and confirm.
+class PopTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kPop; }
+  void Activate(const TaskContext& c) override {
+    std::vector<Vec3> ps;
+    std::vector<bool> done;
+    for (const BalloonRecord& b : c.know.balloons) {
+      ps.push_back(b.p_W);
+      done.push_back(b.popped || b.abandoned);
+    }
+    target_ = NearestFirst(c.state.p_W, ps, done);
+    phase_ = Phase::kApproach;
+    phase_start_ = c.t;
+    law_.Reset();
+  }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    o.priority = 1;
+    if (target_ < 0) {
+      o.done = true;
+      return o;
+    }
+    BalloonRecord& b = c.know.balloons[static_cast<size_t>(target_)];
+    const Vec3 goal_dir = Vec3(b.p_W.x() - c.state.p_W.x(), b.p_W.y() - c.state.p_W.y(), 0);
+    switch (phase_) {
+      case Phase::kApproach: {
+        if (approach_.isZero() || (c.state.p_W - b.p_W).norm() > 2 * kPopApproach) {
+          const Vec3 d = goal_dir.norm() > 1e-3 ? Vec3(goal_dir.normalized()) : Vec3::UnitX();
+          approach_ = b.p_W - kPopApproach * d;
+          approach_.z() = b.p_W.z() + c.cfg.arm_drop;
+        }
+        o.v_W = GoTo(approach_, c.state, c.cfg.max_speed);
+        if (c.t - phase_start_ > kPopApproachTimeout) {
+          b.abandoned = true;
+          o.event = "pop_failed";
+          o.failed = true;
+          return o;
+        }
+        const double yaw_des = YawOf(b.p_W - approach_);
+        o.yaw_rate = YawTo(yaw_des, c.state);
+        if ((approach_ - c.state.p_W).norm() < 0.6 && std::abs(WrapAngle(yaw_des - c.state.yaw)) < 0.12) {
+          phase_ = Phase::kServo;
+          pass_ = BalloonPassTest(approach_, b.p_W);
+          last_seen_ = c.t;
+          law_.Reset();
+        }
+        break;
+      }
+      case Phase::kServo: {
+        const Detection* d = Find(c.percepts.hand, DetectionClass::kBalloon, &b.p_W);
+        if (d) {
+          PursuitParams pp;
+          pp.v_excess = kPopSpeed;
+          pp.fill_fraction = 10;  // no push for balloons
+          law_ = PursuitLaw(pp);
+          last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R,
+                              c.state.yaw, 1.0 / 30);
+          last_seen_ = c.t;
+        }
+        if (last_.valid) {
+          o.v_W = last_.v_W;
+          o.yaw_rate = last_.yaw_rate;
+        } else {
+          o.v_W = kPopSpeed * (b.p_W - c.state.p_W).normalized();
+        }
+        // Hold the balloon's height: the needles are just below the CoM.
+        o.v_W.z() = 0.8 * (b.p_W.z() + c.cfg.arm_drop - c.state.p_W.z());
+        const bool passed = pass_.Update(c.state.p_W);
+        if ((passed && c.t - last_seen_ > kPopUnseenPass) || c.t - last_seen_ > 4.0) {
+          phase_ = Phase::kReturn;
+          look_start_ = -1;
+        }
+        break;
+      }
+      case Phase::kReturn: {
+        o.v_W = GoTo(approach_, c.state, 4.0);
+        o.yaw_rate = YawTo(YawOf(b.p_W - approach_), c.state);
+        if ((approach_ - c.state.p_W).norm() < 0.8) {
+          if (look_start_ < 0) look_start_ = c.t, still_there_ = false;
+          // Still there if a balloon is seen where this one should be: near its estimate, or in
+          // its direction (the estimate's error is mostly along the line of sight).
+          if (const Detections* h = c.percepts.hand)
+            for (const Detection& d : h->items) {
+              if (d.cls != DetectionClass::kBalloon) continue;
+              const Vec3 seen = h->X_WC.apply(d.range * d.los_C);
+              const Vec3 expected_C = h->X_WC.inverse().apply(b.p_W).normalized();
+              if ((seen - b.p_W).norm() < kPopConfirmRadius ||
+                  (d.los_C.dot(expected_C) > std::cos(kPopConfirmAngle) && d.range < kPopConfirmRange))
+                still_there_ = true;
+            }
+          if (c.t - look_start_ > kPopLook) {
+            if (!still_there_) {
+              b.popped = true;
+              ++c.know.popped;
+              o.event = "popped";
+              o.done = true;
+            } else if (++b.attempts >= kMaxPopAttempts) {
+              b.abandoned = true;
+              o.event = "pop_failed";
+              o.failed = true;
+            } else {
+              phase_ = Phase::kApproach;
+              phase_start_ = c.t;
+            }
+          }
+        }
+        break;
+      }
+    }
+    return o;
+  }
+
+ private:
+  enum class Phase { kApproach, kServo, kReturn };
+  int target_ = -1;
+  Phase phase_ = Phase::kApproach;
+  Vec3 approach_ = Vec3::Zero();
+  BalloonPassTest pass_{Vec3::Zero(), Vec3::Zero()};
+  PursuitLaw law_;
+  GuidanceCommand last_;
+  double last_seen_ = 0, look_start_ = -1, phase_start_ = 0;
+  bool still_there_ = false;
+};
+
+// Landing in the take-off zone, assisted by the downward camera finding the zone's marking.
+class LandTask final : public Task {
+ public:
+  TaskKind kind() const override { return TaskKind::kLand; }
+  void Activate(const TaskContext& c) override {
+    descending_ = false;
+    last_cmd_ = c.state.v_W;
+    spot_ = c.point_W.isZero() ? c.cfg.landing_spot_W : c.point_W;
+    offset_.setZero();
+  }
+  TaskOutput Update(const TaskContext& c) override {
+    TaskOutput o;
+    o.extend_arm = false;
+    if (!c.state.armed && !c.state.airborne) {
+      o.mode = FlightMode::kHold;
+      o.event = "landed";
+      o.done = true;
+      return o;
+    }
+    // The marking, seen from above, corrects the spot for any drift of the position estimate.
+    if (const Detection* pad = Find(c.percepts.down, DetectionClass::kLandingPad)) {
+      const Vec3 seen = c.percepts.down->X_WC.apply(pad->range * pad->los_C);
+      offset_ = 0.8 * offset_ + 0.2 * Vec3(seen.x() - c.cfg.zone_center_W.x(), seen.y() - c.cfg.zone_center_W.y(), 0);
+    }
+    const Vec3 spot = spot_ + offset_;
+    if (!descending_) {
+      const Vec3 above(spot.x(), spot.y(), kLandingAltitude + kSkid);
+      if (c.state.limit_switch) {
+        // Carrying the ball: gentle, so that it stays in the basket.
+        const Vec3 want = GoTo(above, c.state, kCarrySpeed);
+        const Vec3 dv = want - last_cmd_;
+        const double step = kCarryAccel * std::max(c.dt, 1e-3);
+        last_cmd_ += dv.norm() > step ? Vec3(dv * (step / dv.norm())) : dv;
+        o.v_W = last_cmd_;
+      } else {
+        o.v_W = GoTo(above, c.state, c.cfg.max_speed);
+        last_cmd_ = c.state.v_W;
+      }
+      const Vec3 e = above - c.state.p_W;
+      if (e.head<2>().norm() < kLandingAligned && std::abs(e.z()) < 1.0 && c.state.v_W.norm() < 0.5) descending_ = true;
+      return o;
+    }
+    o.mode = FlightMode::kLand;
+    return o;
+  }
+
+ private:
+  bool descending_ = false;
+  Vec3 spot_ = Vec3::Zero(), offset_ = Vec3::Zero(), last_cmd_ = Vec3::Zero();
+};
+
+}  // namespace
+
+std::unique_ptr<Task> MakeTask(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::kTakeoff: return std::make_unique<TakeoffTask>();
+    case TaskKind::kExploreGrab: return std::make_unique<ExploreGrabTask>();
+    case TaskKind::kTrack: return std::make_unique<TrackTask>();
+    case TaskKind::kGrabStandby: return std::make_unique<GrabStandbyTask>();
+    case TaskKind::kGrab: return std::make_unique<GrabTask>();
+    case TaskKind::kExplorePop: return std::make_unique<ExplorePopTask>();
+    case TaskKind::kPop: return std::make_unique<PopTask>();
+    case TaskKind::kLand: return std::make_unique<LandTask>();
+    case TaskKind::kHold: return std::make_unique<HoldTask>();
+    case TaskKind::kIdle: return std::make_unique<IdleTask>();
+  }
+  return std::make_unique<HoldTask>();
+}
+
+}  // namespace interceptor

@@ -1,0 +1,57 @@
+// Mission tasks (the paper's Section 5), each with a lifecycle as PX4's FlightTasks have:
+// Activate() when it starts (from wherever the last task left the vehicle), Update() every
+// control tick, Deactivate() when it ends. Update returns a set-point and, when it has one, an
+// event (ball_detected, path_estimated, ball_lost, grabbed, popped, balloons_done, landed, ...)
+// and whether the task is done or failed.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "comms/messages.h"
+#include "core/detections.h"
+#include "core/vehicle.h"
+#include "mission/knowledge.h"
+#include "mission/mission_config.h"
+
+namespace interceptor {
+
+struct Percepts {
+  const Detections* hand = nullptr;    // this tick's new frame, or null
+  const Detections* gimbal = nullptr;
+  const Detections* down = nullptr;
+};
+
+struct TaskContext {
+  double t = 0, dt = 0;
+  const VehicleState& state;
+  const Percepts& percepts;
+  const MissionConfig& cfg;
+  Knowledge& know;
+  Vec3 point_W = Vec3::Zero();  // the assignment's point, where it has one
+};
+
+struct TaskOutput {
+  FlightMode mode = FlightMode::kVelocity;
+  Vec3 v_W = Vec3::Zero();
+  double yaw_rate = 0;
+  double takeoff_altitude = 5;
+  bool extend_arm = true;
+  int priority = 0;           // for avoidance while this task runs
+  std::string event;          // what happened this tick, if anything
+  bool done = false;
+  bool failed = false;
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual TaskKind kind() const = 0;
+  virtual void Activate(const TaskContext& ctx) = 0;
+  virtual TaskOutput Update(const TaskContext& ctx) = 0;
+  virtual void Deactivate() {}
+};
+
+std::unique_ptr<Task> MakeTask(TaskKind kind);
+
+}  // namespace interceptor

@@ -1,0 +1,3 @@
+interceptor_library(oms
+  SOURCES master.cc
+  PUBLIC_DEPS interceptor::mission)

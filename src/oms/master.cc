@@ -1,0 +1,142 @@
+#include "oms/master.h"
+
+namespace interceptor {
+
+namespace {
+constexpr double kHeartbeatEvery = 0.5;  // [s]
+}
+
+Master::Master(const Scenario& s) : scenario_(s) {
+  for (const UavConfig& u : s.uavs) members_[u.id].role = u.role;
+}
+
+bool Master::Alive(const std::string& uav, double t) const {
+  auto it = members_.find(uav);
+  return it != members_.end() && !it->second.failed && t - it->second.heard < kHeartbeatTimeout;
+}
+
+TaskKind Master::TaskOf(const std::string& uav) const {
+  auto it = members_.find(uav);
+  return it == members_.end() ? TaskKind::kIdle : it->second.task;
+}
+
+std::string Master::OtherGrabber(const std::string& uav) const {
+  for (const auto& [id, m] : members_)
+    if (id != uav && m.role == UavRole::kGrabber && !m.failed && !m.done) return id;
+  return "";
+}
+
+void Master::Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
+                    std::vector<std::pair<std::string, Message>>& out) {
+  Member& m = members_[uav];
+  if (m.failed) return;
+  m.task = task;
+  TaskAssignmentMsg a;
+  a.uav = uav;
+  a.seq = ++m.seq;
+  a.task = task;
+  a.reason = reason;
+  a.stamp = t;
+  out.emplace_back(uav, a);
+  log_.push_back({t, uav, task, reason});
+}
+
+void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out) {
+  Member& m = members_[st.uav];
+  if (st.event == "task_started") {
+    m.task = st.task;  // the agent's own switch (it may act before the master does)
+    return;
+  }
+  const std::string other = OtherGrabber(st.uav);
+  const auto busy_with_ball = [&](const std::string& id) {
+    const TaskKind k = members_[id].task;
+    return k == TaskKind::kTrack || k == TaskKind::kGrab;
+  };
+  if (st.event == "takeoff_done") {
+    // Only if the agent has not moved on by itself already.
+    if (m.task == TaskKind::kTakeoff || m.task == TaskKind::kIdle)
+      Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop, "static allocation", t, out);
+  } else if (st.event == "ball_detected" && !ball_grabbed_) {
+    if (!other.empty() && busy_with_ball(other)) {
+      Assign(st.uav, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
+    } else {
+      Assign(st.uav, path_known_ ? TaskKind::kGrab : TaskKind::kTrack, "ball detected", t, out);
+      if (!other.empty()) Assign(other, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
+    }
+  } else if (st.event == "path_estimated") {
+    path_known_ = true;
+    Assign(st.uav, TaskKind::kGrab, "path estimated", t, out);
+  } else if ((st.event == "ball_lost" || st.event == "grab_missed") && !ball_grabbed_) {
+    // Hand over: the other grabber resumes, this one stands by.
+    if (!other.empty()) {
+      Assign(other, TaskKind::kExploreGrab, "handover: " + st.uav + " lost the ball", t, out);
+      Assign(st.uav, TaskKind::kGrabStandby, "ball lost, other grabber resumes", t, out);
+    } else {
+      Assign(st.uav, TaskKind::kExploreGrab, "ball lost", t, out);
+    }
+  } else if (st.event == "grabbed") {
+    ball_grabbed_ = true;
+    Assign(st.uav, TaskKind::kLand, "ball grabbed", t, out);
+    // Redundancy: the other grabber is free for the balloons.
+    if (!other.empty() && !balloons_done_) Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
+    else if (!other.empty()) Assign(other, TaskKind::kLand, "ball grabbed", t, out);
+  } else if (st.event == "balloons_done") {
+    balloons_done_ = true;
+    for (auto& [id, mm] : members_)
+      if (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop) Assign(id, TaskKind::kLand, "balloons done", t, out);
+  } else if (st.event == "landed") {
+    m.done = true;
+    m.task = TaskKind::kIdle;
+  }
+}
+
+std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
+  std::vector<std::pair<std::string, Message>> out;
+  // Two passes: first what every agent is doing now (its own switches may have come after the
+  // event that caused them), then the events.
+  for (const Envelope& e : inbox) {
+    if (!members_.count(e.from)) continue;
+    Member& m = members_[e.from];
+    m.heard = t;
+    if (m.failed) {
+      m.failed = false;  // it is back
+      log_.push_back({t, e.from, m.task, "rejoined"});
+    }
+    if (const auto* st = std::get_if<UavStateMsg>(&e.msg)) m.state = *st;
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && st->event == "task_started") m.task = st->task;
+  }
+  for (const Envelope& e : inbox)
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && members_.count(e.from) && st->event != "task_started")
+      OnEvent(*st, t, out);
+  // Monitoring: a silent vehicle has failed; its work goes to another.
+  for (auto& [id, m] : members_) {
+    if (m.failed || m.done || m.heard < -1e8 || t - m.heard < kHeartbeatTimeout) continue;
+    m.failed = true;
+    log_.push_back({t, id, m.task, "heartbeat lost: failed"});
+    const TaskKind lost = m.task;
+    const std::string other = OtherGrabber(id);
+    if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
+         lost == TaskKind::kGrabStandby) && !ball_grabbed_ && !other.empty())
+      Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, "reallocated from failed " + id, t, out);
+    if ((lost == TaskKind::kExplorePop || lost == TaskKind::kPop) && !balloons_done_) {
+      for (auto& [oid, om] : members_)
+        if (!om.failed && !om.done && oid != id && (ball_grabbed_ || om.task == TaskKind::kGrabStandby)) {
+          Assign(oid, TaskKind::kExplorePop, "reallocated from failed " + id, t, out);
+          break;
+        }
+    }
+  }
+  // Fail-safe: land everyone before the time runs out.
+  if (!landing_all_ && t > scenario_.duration - kLandReserve) {
+    landing_all_ = true;
+    for (auto& [id, m] : members_)
+      if (!m.done && m.task != TaskKind::kLand) Assign(id, TaskKind::kLand, "fail-safe: mission time", t, out);
+  }
+  if (t - last_heartbeat_ >= kHeartbeatEvery) {
+    last_heartbeat_ = t;
+    out.emplace_back("", HeartbeatMsg{"master", t});
+  }
+  return out;
+}
+
+}  // namespace interceptor

@@ -1,0 +1,66 @@
+// The master of the Operation Management System (the paper's Section 6).
+//
+//   inputs  (every 0.2 s) the time and the bus inbox: the agents' states, heartbeats and task
+//           status
+//   outputs assignments to the agents, its own heartbeat, and the allocation log
+//
+// It allocates the static tasks at the start (take-off, then exploration by role), creates the
+// dynamic ones on events (a detection makes one grabber track and the other stand by; a path
+// estimate starts the grab; a lost ball hands over to the other grabber; a grab frees the other
+// grabber for the balloons), monitors every UAV's heartbeat and reallocates a dead vehicle's
+// task, and applies the fail-safes (everyone lands before the time runs out).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "comms/messages.h"
+#include "core/scenario.h"
+
+namespace interceptor {
+
+struct Allocation {
+  double t = 0;
+  std::string uav;
+  TaskKind task = TaskKind::kIdle;
+  std::string reason;
+};
+
+class Master {
+ public:
+  explicit Master(const Scenario& scenario);
+  std::vector<std::pair<std::string, Message>> Step(double t, const std::vector<Envelope>& inbox);
+  const std::vector<Allocation>& log() const { return log_; }
+  bool Alive(const std::string& uav, double t) const;
+  TaskKind TaskOf(const std::string& uav) const;
+
+  static constexpr double kHeartbeatTimeout = 3.0;  // [s] a UAV unheard this long has failed
+  static constexpr double kLandReserve = 90.0;      // [s]
+
+ private:
+  struct Member {
+    UavRole role = UavRole::kGrabber;
+    double heard = -1e9;
+    TaskKind task = TaskKind::kIdle;
+    int seq = 0;
+    bool failed = false;
+    bool done = false;        // landed after its work
+    UavStateMsg state;
+  };
+  void Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
+              std::vector<std::pair<std::string, Message>>& out);
+  void OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out);
+  std::string OtherGrabber(const std::string& uav) const;
+
+  const Scenario& scenario_;
+  std::map<std::string, Member> members_;
+  std::vector<Allocation> log_;
+  bool ball_grabbed_ = false;
+  bool balloons_done_ = false;
+  bool path_known_ = false;
+  double last_heartbeat_ = -1e9;
+  bool landing_all_ = false;
+};
+
+}  // namespace interceptor
