@@ -10,5 +10,6 @@ void RegisterConfigCommands(CLI::App& app);
 void RegisterDesignCommands(CLI::App& app);
 void RegisterSimCommands(CLI::App& app);
 void RegisterRunCommands(CLI::App& app);
+void RegisterCampaignCommands(CLI::App& app);
 
 }  // namespace interceptor

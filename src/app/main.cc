@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   interceptor::RegisterDesignCommands(app);
   interceptor::RegisterSimCommands(app);
   interceptor::RegisterRunCommands(app);
+  interceptor::RegisterCampaignCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -241,6 +242,11 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
     if (o.stop_when_done && all_down && t > 10) break;
   }
   if (o.progress) std::fprintf(stderr, "\n");
+  if (std::getenv("INTERCEPTOR_DEBUG_BALLOONS"))
+    for (const UavRun& u : uavs)
+      for (const BalloonRecord& b : u.agent->knowledge().balloons)
+        std::fprintf(stderr, "%s balloon at %.2f %.2f %.2f sightings %d popped %d abandoned %d attempts %d\n", u.id.c_str(),
+                     b.p_W.x(), b.p_W.y(), b.p_W.z(), b.sightings, b.popped, b.abandoned, b.attempts);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   int landed_in_zone = 0;
   bool everyone_home = true;

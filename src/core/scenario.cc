@@ -621,6 +621,16 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& sour
   return s;
 }
 
+void ValidateScenario(Scenario& s, const std::string& source_name) {
+  Reader r(source_name);
+  CheckGeometry(r, s);
+  if (!r.errors().empty()) {
+    std::string msg;
+    for (const auto& e : r.errors()) msg += (msg.empty() ? "" : "\n") + e;
+    throw InputError(msg);
+  }
+}
+
 Scenario LoadScenarioFromFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ":1:1: (file): cannot open the file");

@@ -137,6 +137,9 @@ const char* DefaultScenarioYaml();
 // Parses and validates a scenario. `source_name` names the input in error messages.
 // Throws InputError whose message holds one line per problem: FILE:LINE:COL: key.path: what.
 Scenario LoadScenarioFromString(const std::string& yaml, const std::string& source_name);
+// Checks the consistency and geometry of a scenario built in code (and draws random balloons,
+// as loading does). Throws InputError as LoadScenarioFromString does.
+void ValidateScenario(Scenario& scenario, const std::string& source_name);
 // Reads FILE and calls LoadScenarioFromString; a missing or unreadable file is an InputError.
 Scenario LoadScenarioFromFile(const std::string& path);
 Scenario LoadDefaultScenario();

@@ -26,7 +26,8 @@ struct PlaneFit {
 PlaneFit FitPlane(const std::vector<Vec3>& points_W);
 
 struct PathFitParams {
-  double good_rms = 0.6;        // [m] residual below which the fit is usable
+  double good_rms = 1.2;        // [m] residual below which the fit is usable (it includes the
+                                //     measurement noise; the curve itself is far better)
   double good_coverage = 0.8;   // share of the curve that has data near it
   int min_points = 60;
   int max_iterations = 60;

@@ -1,5 +1,6 @@
 #include "mission/knowledge.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace interceptor {
@@ -8,12 +9,14 @@ namespace {
 constexpr double kPixelSigma = 1.0;        // [px]
 constexpr double kRangeSigma = 0.08;       // relative
 constexpr double kBalloonMerge = 2.5;      // [m] detections this close are the same balloon
+constexpr double kBalloonSame = 1.5;       // [m] records this close are merged (balloons stand farther apart)
 constexpr double kTrackSampleEvery = 0.1;  // [s]
 constexpr double kFitEvery = 4.0;          // [s]
 constexpr size_t kNewPointsToRefit = 20;
 constexpr size_t kFitWindow = 1200;        // 120 s of estimates at 10 Hz
 constexpr double kMaxBallRange = 35.0;     // [m] farther detections are too uncertain to use
 constexpr double kMaxBalloonRange = 40.0;  // [m]
+constexpr double kFitMaxRange = 20.0;      // [m]
 constexpr double kReacquireAfter = 2.0;    // [s] unseen this long: start the EKF afresh
 }  // namespace
 
@@ -27,6 +30,12 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
         ball = true;
         k.last_ball_seen = d.t_capture;
+        // The fit takes the measurements themselves (unbiased on the curves, unlike the filter's
+        // output), from near enough for the range to be good.
+        if (det.range < kFitMaxRange && d.t_capture - k.last_track_sample >= kTrackSampleEvery) {
+          k.ball_track_W.push_back(z.p_W);
+          k.last_track_sample = d.t_capture;
+        }
       }
     }
     if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange) {
@@ -51,12 +60,22 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       }
     }
   }
+  // Records that converged onto the same balloon become one (keeping what either knew).
+  for (size_t i = 0; i < k.balloons.size(); ++i)
+    for (size_t j = k.balloons.size(); j-- > i + 1;) {
+      BalloonRecord& a = k.balloons[i];
+      const BalloonRecord& b = k.balloons[j];
+      if ((a.p_W - b.p_W).norm() > kBalloonSame) continue;
+      a.p_W = (a.p_W * a.weight + b.p_W * b.weight) / (a.weight + b.weight);
+      a.weight += b.weight;
+      a.sightings += b.sightings;
+      a.attempts = std::max(a.attempts, b.attempts);
+      a.popped = a.popped || b.popped;
+      a.abandoned = a.abandoned && b.abandoned;
+      k.balloons.erase(k.balloons.begin() + static_cast<long>(j));
+    }
   if (counts_hits) k.ball_hits = ball ? k.ball_hits + 1 : 0;
-  if (ball && d.t_capture - k.last_track_sample >= kTrackSampleEvery) {
-    k.ball_track_W.push_back(k.ball_ekf.position());
-    k.last_track_sample = d.t_capture;
-    k.ball_speed_estimate = 0.9 * k.ball_speed_estimate + 0.1 * std::abs(k.ball_ekf.state()(3));
-  }
+  if (ball) k.ball_speed_estimate = 0.97 * k.ball_speed_estimate + 0.03 * std::abs(k.ball_ekf.state()(3));
 }
 
 bool MaybeFitPath(Knowledge& k, double t) {

@@ -376,7 +376,7 @@ class PopTask final : public Task {
     std::vector<bool> done;
     for (const BalloonRecord& b : c.know.balloons) {
       ps.push_back(b.p_W);
-      done.push_back(b.popped || b.abandoned);
+      done.push_back(b.popped || b.abandoned || b.sightings < kBalloonSightings);  // a lone sighting is no balloon
     }
     target_ = NearestFirst(c.state.p_W, ps, done);
     phase_ = Phase::kApproach;

@@ -1,0 +1,262 @@
+// interceptor campaign: many missions, their statistics, and shards that merge.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/runner.h"
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/scenario.h"
+#include "core/units.h"
+
+namespace interceptor {
+
+namespace {
+
+constexpr int kMaxDraws = 50;  // attempts at a valid randomized scenario
+
+struct CampaignOptions {
+  int runs = 10;
+  std::string scenario, perception = "oracle", guidance = "standoff", shard = "1/1", out = "campaign";
+  bool randomize = false, keep_runs = false;
+  long long seed = 1;
+  int jobs = 1;
+};
+
+// A scenario drawn around the base one: path centre, size and orientation, speed schedule,
+// balloon positions, wind, start positions. Drawn again until it validates.
+Scenario Randomize(const Scenario& base, std::uint64_t seed) {
+  Rng rng = Rng(seed).Fork("campaign");
+  for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
+    Scenario s = base;
+    s.seed = seed;
+    FigureEightParams& p = s.target.path;
+    p.shape = rng.Bernoulli(0.5) ? PathShape::kLemniscate : PathShape::kRacetrack;
+    p.length = rng.Uniform(44, 64);
+    p.width = rng.Uniform(14, 22);
+    if (p.shape == PathShape::kRacetrack) p.length = std::max(p.length, 2.1 * p.width);
+    p.center = Vec3(rng.Uniform(-6, 6), rng.Uniform(-4, 4), rng.Uniform(8.5, 12));
+    p.orientation = {DegToRad(rng.Uniform(-25, 25)), DegToRad(rng.Uniform(-8, 8)), DegToRad(rng.Uniform(-8, 8))};
+    const double slow = rng.Uniform(2.5, 4.0), fast = rng.Uniform(6.0, 8.0);
+    s.target.speed_schedule = {{420, std::round(slow * 10) / 10}, {s.duration, std::round(fast * 10) / 10}};
+    s.balloons.random = true;
+    s.balloons.positions.clear();
+    const double wind = rng.Uniform(0, 3), dir = rng.Uniform(0, 2 * std::numbers::pi);
+    s.wind.mean = Vec3(wind * std::cos(dir), wind * std::sin(dir), 0);
+    s.wind.gust = rng.Uniform(0, 1.5);
+    for (UavConfig& u : s.uavs) u.start += Vec2(rng.Uniform(-0.7, 0.7), rng.Uniform(-0.7, 0.7));
+    try {
+      ValidateScenario(s, "randomized");  // the geometry holds, and the balloons are drawn from the seed
+      return s;
+    } catch (const InputError&) {
+    }
+  }
+  throw InputError("campaign: could not draw a valid randomized scenario from the base scenario");
+}
+
+nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index) {
+  const std::uint64_t seed = static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(index);
+  Scenario s = o.randomize ? Randomize(base, seed) : base;
+  s.seed = seed;
+  RunOptions ro;
+  ro.perception = o.perception;
+  ParseGrabStrategy(o.guidance, ro.strategy);
+  if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);
+  nlohmann::json r = RunMission(s, ro);
+  r["index"] = index;
+  r["speed_schedule"] = nlohmann::json::array();
+  for (const SpeedSegment& seg : s.target.speed_schedule) r["speed_schedule"].push_back({seg.until, seg.speed});
+  return r;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
+  nlohmann::json c;
+  const double n = static_cast<double>(runs.size());
+  int captured = 0, all_balloons = 0, complete = 0, coll = 0, breach = 0, net = 0, crash = 0;
+  std::vector<double> times;
+  std::map<std::string, std::pair<int, int>> by_speed;  // speed -> (runs in that phase, captures)
+  double min_sep = 1e9;
+  for (const auto& r : runs) {
+    const bool cap = r["ball"]["captured"].get<bool>();
+    captured += cap;
+    all_balloons += r["balloons"]["popped"].get<int>() >= r["balloons"]["total"].get<int>();
+    const bool done = r["mission_complete"].get<bool>();
+    complete += done;
+    if (done) times.push_back(r["sim_time_s"].get<double>());
+    coll += r["safety"]["uav_collisions"].get<int>();
+    breach += r["safety"]["geofence_breaches"].get<int>();
+    net += r["safety"]["net_contacts"].get<int>();
+    crash += r["safety"]["crashes"].get<int>();
+    if (r["safety"]["min_separation_m"].get<double>() > 0) min_sep = std::min(min_sep, r["safety"]["min_separation_m"].get<double>());
+    // Capture by speed phase: a phase counts the runs whose ball was still free when it began.
+    double phase_start = 0;
+    for (const auto& seg : r["speed_schedule"]) {
+      const double until = seg[0].get<double>(), speed = seg[1].get<double>();
+      char key[16];
+      std::snprintf(key, sizeof key, "%.0f", speed);
+      const double t_cap = cap ? r["ball"]["capture_time_s"].get<double>() : 1e18;
+      if (t_cap >= phase_start && phase_start < r["sim_time_s"].get<double>()) {
+        by_speed[key].first++;
+        if (t_cap < until) by_speed[key].second++;
+      }
+      phase_start = until;
+    }
+  }
+  c["runs"] = runs.size();
+  c["ball_capture_rate"] = n > 0 ? captured / n : 0;
+  c["all_balloons_rate"] = n > 0 ? all_balloons / n : 0;
+  c["mission_success_rate"] = n > 0 ? complete / n : 0;
+  c["median_mission_time_s"] = Percentile(times, 0.5);
+  c["p90_mission_time_s"] = Percentile(times, 0.9);
+  c["uav_collisions"] = coll;
+  c["geofence_breaches"] = breach;
+  c["net_contacts"] = net;
+  c["crashes"] = crash;
+  c["min_separation_m"] = min_sep < 1e8 ? min_sep : 0;
+  nlohmann::json bs = nlohmann::json::object();
+  for (const auto& [k, v] : by_speed)
+    bs[k] = {{"runs", v.first}, {"ball_capture_rate", v.first ? static_cast<double>(v.second) / v.first : 0.0}};
+  c["by_target_speed"] = bs;
+  return c;
+}
+
+void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& runs, const nlohmann::json& meta) {
+  std::filesystem::create_directories(out);
+  nlohmann::json c = Aggregate(runs);
+  for (auto& [k, v] : meta.items()) c[k] = v;
+  std::ofstream(out + "/campaign.json") << c.dump(2) << "\n";
+  std::ofstream csv(out + "/runs.csv");
+  csv << "index,seed,guidance,captured,capture_time_s,speed_at_capture_mps,balloons_popped,balloons_total,"
+         "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m\n";
+  for (const auto& r : runs) {
+    const bool cap = r["ball"]["captured"].get<bool>();
+    csv << r["index"].get<int>() << "," << r["seed"].get<std::uint64_t>() << "," << r["guidance"].get<std::string>() << ","
+        << cap << "," << (cap ? r["ball"]["capture_time_s"].get<double>() : -1) << ","
+        << r["ball"]["target_speed_at_capture_mps"].get<double>() << "," << r["balloons"]["popped"].get<int>() << ","
+        << r["balloons"]["total"].get<int>() << "," << r["landed_in_zone"].get<int>() << ","
+        << r["mission_complete"].get<bool>() << "," << r["sim_time_s"].get<double>() << ","
+        << r["safety"]["uav_collisions"].get<int>() << "," << r["safety"]["geofence_breaches"].get<int>() << ","
+        << r["safety"]["net_contacts"].get<int>() << "," << r["safety"]["crashes"].get<int>() << ","
+        << r["safety"]["min_separation_m"].get<double>() << "\n";
+  }
+  std::ofstream lines(out + "/runs.jsonl");
+  for (const auto& r : runs) lines << r.dump() << "\n";
+  std::cout << c.dump(2) << "\n";
+}
+
+void RunCampaign(const CampaignOptions& o) {
+  int k = 1, n = 1;
+  if (std::sscanf(o.shard.c_str(), "%d/%d", &k, &n) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("campaign: --shard must be K/N with 1 <= K <= N");
+  const Scenario base = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+  GrabStrategy g;
+  if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
+  std::vector<int> mine;
+  for (int i = 0; i < o.runs; ++i)
+    if (i % n == k - 1) mine.push_back(i);
+  std::filesystem::create_directories(o.out);
+  // Parallel processes: each job runs every J-th of this shard's missions into its own file.
+  const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(mine.size())));
+  std::vector<pid_t> pids;
+  for (int j = 0; j < jobs; ++j) {
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      std::ofstream f(o.out + "/.job" + std::to_string(j) + ".jsonl");
+      for (size_t m = static_cast<size_t>(j); m < mine.size(); m += static_cast<size_t>(jobs)) {
+        try {
+          f << RunOne(base, o, mine[m]).dump() << "\n" << std::flush;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "run %d failed: %s\n", mine[m], e.what());
+          _exit(1);
+        }
+      }
+      _exit(0);
+    }
+    pids.push_back(pid);
+  }
+  bool ok = true;
+  for (pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+  std::vector<nlohmann::json> runs;
+  for (int j = 0; j < jobs; ++j) {
+    std::ifstream f(o.out + "/.job" + std::to_string(j) + ".jsonl");
+    for (std::string line; std::getline(f, line);)
+      if (!line.empty()) runs.push_back(nlohmann::json::parse(line));
+    std::filesystem::remove(o.out + "/.job" + std::to_string(j) + ".jsonl");
+  }
+  if (!ok) throw std::runtime_error("a campaign job failed");
+  std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  WriteOutputs(o.out, runs,
+               {{"guidance", o.guidance}, {"perception", o.perception}, {"randomize", o.randomize}, {"seed", o.seed},
+                {"shard", o.shard}, {"scenario", base.name}});
+}
+
+void Merge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<nlohmann::json> runs;
+  nlohmann::json meta;
+  for (const std::string& d : dirs) {
+    std::ifstream f(d + "/runs.jsonl");
+    if (!f) throw InputError(d + "/runs.jsonl: cannot open (is it a campaign folder?)");
+    for (std::string line; std::getline(f, line);)
+      if (!line.empty()) runs.push_back(nlohmann::json::parse(line));
+    std::ifstream cj(d + "/campaign.json");
+    if (cj) {
+      const nlohmann::json c = nlohmann::json::parse(cj);
+      for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario"})
+        if (c.contains(key)) meta[key] = c[key];
+    }
+  }
+  std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  meta["merged_from"] = dirs;
+  WriteOutputs(out, runs, meta);
+}
+
+}  // namespace
+
+void RegisterCampaignCommands(CLI::App& app) {
+  auto o = std::make_shared<CampaignOptions>();
+  CLI::App* c = app.add_subcommand("campaign", "Run many missions and write campaign.json and runs.csv");
+  c->add_option("--runs", o->runs, "number of missions")->capture_default_str()->check(CLI::Range(1, 100000));
+  c->add_option("--scenario", o->scenario, "base scenario (default: the embedded challenge1)");
+  c->add_flag("--randomize", o->randomize, "draw each mission's scenario around the base one from its seed");
+  c->add_option("--seed", o->seed, "seed of mission 0 (mission i uses seed + i)")->capture_default_str();
+  c->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
+  c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  c->add_option("--jobs", o->jobs, "parallel processes")->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--shard", o->shard, "run only shard K of N (K/N), for job arrays")->capture_default_str();
+  c->add_option("--out", o->out, "campaign folder")->capture_default_str();
+  c->add_flag("--keep-runs", o->keep_runs, "keep every mission's run folder under OUT/runs/");
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>("campaign-merged");
+  CLI::App* m = c->add_subcommand("merge", "Join campaign shards into one campaign");
+  m->add_option("dirs", *dirs, "shard folders")->required();
+  m->add_option("--out", *merge_out, "merged campaign folder")->capture_default_str();
+  m->callback([dirs, merge_out] { Merge(*dirs, *merge_out); });
+  c->callback([o, c] {
+    if (c->got_subcommand("merge")) return;
+    RunCampaign(*o);
+  });
+}
+
+}  // namespace interceptor
