@@ -18,3 +18,5 @@ interceptor_test(sac_test guidance/sac_test.cc interceptor::guidance)
 interceptor_test(target_ekf_test estimation/target_ekf_test.cc interceptor::estimation)
 interceptor_test(path_fit_test estimation/path_fit_test.cc interceptor::estimation)
 interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimation)
+interceptor_test(mission_test integration/mission_test.cc app_lib)
+

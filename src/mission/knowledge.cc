@@ -10,6 +10,8 @@ constexpr double kPixelSigma = 1.0;        // [px]
 constexpr double kRangeSigma = 0.08;       // relative
 constexpr double kBalloonMerge = 2.5;      // [m] detections this close are the same balloon
 constexpr double kBalloonSame = 1.5;       // [m] records this close are merged (balloons stand farther apart)
+constexpr double kBalloonSameGrowth = 0.1; // per metre of the nearest sighting's range
+constexpr double kBalloonSameMax = 3.5;    // [m] balloons are drawn at least 4 m apart
 constexpr double kTrackSampleEvery = 0.1;  // [s]
 constexpr double kFitEvery = 4.0;          // [s]
 constexpr size_t kNewPointsToRefit = 20;
@@ -49,11 +51,13 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       if (match) {
         match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
         match->weight += w;
+        match->nearest_range = std::min(match->nearest_range, det.range);
         ++match->sightings;
       } else {
         BalloonRecord b;
         b.p_W = p;
         b.weight = w;
+        b.nearest_range = det.range;
         b.registered_W = p_uav;
         b.sightings = 1;
         k.balloons.push_back(b);
@@ -65,9 +69,13 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
     for (size_t j = k.balloons.size(); j-- > i + 1;) {
       BalloonRecord& a = k.balloons[i];
       const BalloonRecord& b = k.balloons[j];
-      if ((a.p_W - b.p_W).norm() > kBalloonSame) continue;
+      // Far sightings are uncertain along their line of sight: the merge radius grows with them.
+      const double radius = kBalloonSame + kBalloonSameGrowth * std::max(a.nearest_range, b.nearest_range) *
+                                               (std::min(a.nearest_range, b.nearest_range) < 1e8 ? 1.0 : 0.0);
+      if ((a.p_W - b.p_W).norm() > std::min(radius, kBalloonSameMax)) continue;
       a.p_W = (a.p_W * a.weight + b.p_W * b.weight) / (a.weight + b.weight);
       a.weight += b.weight;
+      a.nearest_range = std::min(a.nearest_range, b.nearest_range);
       a.sightings += b.sightings;
       a.attempts = std::max(a.attempts, b.attempts);
       a.popped = a.popped || b.popped;

@@ -17,6 +17,7 @@ struct BalloonRecord {
   Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
   int sightings = 0;
   double weight = 0;             // sum of the sightings' inverse variances (1 / range^2)
+  double nearest_range = 1e9;    // [m] the closest it was seen from
   int attempts = 0;
   bool popped = false;
   bool abandoned = false;

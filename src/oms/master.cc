@@ -112,7 +112,8 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
   for (auto& [id, m] : members_) {
     if (m.failed || m.done || m.heard < -1e8 || t - m.heard < kHeartbeatTimeout) continue;
     m.failed = true;
-    log_.push_back({t, id, m.task, "heartbeat lost: failed"});
+    Allocation failure{t, id, TaskKind::kIdle, "heartbeat lost: failed while on " + std::string(ToString(m.task))};
+    log_.push_back(failure);
     const TaskKind lost = m.task;
     const std::string other = OtherGrabber(id);
     if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
