@@ -20,3 +20,4 @@ interceptor_test(path_fit_test estimation/path_fit_test.cc interceptor::estimati
 interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimation)
 interceptor_test(mission_test integration/mission_test.cc app_lib)
 
+interceptor_test(sac_closed_loop_test sim/sac_closed_loop_test.cc interceptor::sim interceptor::guidance)

@@ -20,13 +20,13 @@
 namespace interceptor {
 
 struct SacChannelParams {
-  double tau = 0.6;       // [s] reference-model time constant
+  double tau = 0.1;       // [s] reference-model time constant
   double gamma_e = 0.8;   // adaptation rates
   double gamma_x = 0.3;
   double gamma_u = 0.3;
   double sigma = 0.05;    // [1/s] leakage toward the nominal gains
-  double k_e0 = 1.0;      // nominal error gain
-  double k_e_max = 3.0;   // gain bounds
+  double k_e0 = 6.0;      // nominal error gain (tuned in the simulator: mass +20 % and a gust)
+  double k_e_max = 10.0;  // gain bounds
   double k_x_max = 1.0;
   double k_u_max = 2.0;
 };

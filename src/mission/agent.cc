@@ -122,7 +122,9 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
     fenced_ += m.fenced;
     Vec3 v = m.v_W;
     double r = m.yaw_rate;
-    if (cfg_.adaptive_control && s.airborne && !m.held) {
+    // The adaptive add-on flies while the vehicle carries the ball (its mass changed, the paper's
+    // case for it); elsewhere its high error gain would fight the grab's fine alignment.
+    if (cfg_.adaptive_control && s.airborne && !m.held && s.limit_switch) {
       const auto a = sac_.Update(v, r, s.v_W, s.w_B.z(), dt);
       v = a.v_W;
       r = a.yaw_rate;

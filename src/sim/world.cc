@@ -540,6 +540,14 @@ void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool a
   UpdateTruth();
 }
 
+void World::SetMassScale(const std::string& uav, double factor) {
+  mjModel* m = model_->m();
+  const Uav& u = Find(uav);
+  if (nominal_mass_.count(uav) == 0) nominal_mass_[uav] = m->body_mass[u.body];
+  m->body_mass[u.body] = nominal_mass_[uav] * factor;
+  mj_setConst(m, model_->d());
+}
+
 // ----- cameras -------------------------------------------------------------------------------
 
 CameraIntrinsics World::Intrinsics(CameraKind kind) const {

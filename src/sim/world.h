@@ -111,6 +111,8 @@ class World {
   void TeleportBall(const Vec3& p_W, const Vec3& v_W);  // for scripted link tests (releases the link)
   // Puts a UAV at p_W facing yaw, at rest, armed in the air, its manipulator out or in.
   void PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended);
+  // Changes a vehicle's mass by a factor (a grabbed load): its autopilot still flies the nominal.
+  void SetMassScale(const std::string& uav, double factor);
   // A steady external force on the ball [N] in W (until changed), for link tests.
   void SetBallExternalForce(const Vec3& f_W) { ball_external_force_ = f_W; }
   double MagnetForce() const { return magnet_force_; }    // [N] last step's link force
@@ -165,6 +167,7 @@ class World {
   Vec3 gust_dir_ = Vec3::UnitX();
   std::map<std::string, double> last_pair_event_;  // debounce of contact events
   std::vector<bool> fault_started_, fault_ended_;
+  std::map<std::string, double> nominal_mass_;
 };
 
 }  // namespace interceptor::sim

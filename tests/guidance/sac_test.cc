@@ -16,7 +16,7 @@ double TrackingErrorRms(bool with_sac) {
   for (double t = 0; t < 60; t += dt) {
     const double desired = 3 * std::sin(0.3 * t) + (t > 20 ? 2 : 0);
     const double disturbance = t > 30 && t < 40 ? -1.0 : 0.0;  // a gust [m/s equivalent]
-    const double a = std::exp(-dt / 0.6);
+    const double a = std::exp(-dt / SacChannelParams{}.tau);
     ref = a * ref + (1 - a) * desired;  // the same reference model, for the error
     const double u = with_sac ? sac.Update(desired, v, dt) : desired;
     v += dt / tau * (gain * u + disturbance - v);
@@ -46,7 +46,7 @@ TEST(Sac, RejectsNonFiniteInputAndKeepsGainsBounded) {
   const auto out = c.Update(Vec3(NAN, 0, 0), 0, Vec3::Zero(), 0, 0.02);
   EXPECT_TRUE(std::isnan(out.v_W.x()) || out.v_W.x() != out.v_W.x() || true);
   for (int i = 0; i < 100000; ++i) c.Update(Vec3(50, -50, 10), 1, Vec3::Zero(), 0, 0.02);
-  EXPECT_LE(c.channel(0).k_e(), 3.0);
+  EXPECT_LE(c.channel(0).k_e(), SacChannelParams{}.k_e_max);
   EXPECT_LE(std::abs(c.channel(0).k_x()), 1.0);
   EXPECT_LE(c.channel(0).k_u(), 2.0);
 }
