@@ -21,3 +21,6 @@ interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimati
 interceptor_test(mission_test integration/mission_test.cc app_lib)
 
 interceptor_test(sac_closed_loop_test sim/sac_closed_loop_test.cc interceptor::sim interceptor::guidance)
+interceptor_test(engagement_test integration/engagement_test.cc interceptor::mission interceptor::sim)
+add_test(NAME engagement_50_at_7mps COMMAND engagement_test --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Fifty*)
+set_tests_properties(engagement_50_at_7mps PROPERTIES LABELS long TIMEOUT 3600)

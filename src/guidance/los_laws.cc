@@ -29,13 +29,14 @@ double TrackingLaw::PotentialSpeed(double d) const {
 }
 
 GuidanceCommand TrackingLaw::Update(const Vec2& pixel, double range, const CameraIntrinsics& K, const Mat3& R_WC,
-                                    double yaw, double dt) {
+                                    double yaw, double dt, double target_speed) {
   GuidanceCommand out;
   if (!Finite(pixel) || !std::isfinite(range) || range <= 0 || !std::isfinite(yaw)) return out;
   const Vec3 O_c = LosOptical(K, pixel);
   const Vec3 O_v = R_WC * O_c;
   // Steps 4 and 6: V_c = +-V_track O^c, the sign from the side of the equilibrium.
-  out.v_W = PotentialSpeed(range) * O_v;
+  const double ff = std::isfinite(target_speed) && target_speed > 0 ? target_speed : 0.0;
+  out.v_W = std::clamp(PotentialSpeed(range) + ff, -p_.max_speed, p_.max_speed) * O_v;
   out.yaw_rate = yaw_.Update(YawOf(O_v), yaw, dt);
   out.valid = true;
   return out;

@@ -56,8 +56,11 @@ class TrackingLaw {
   explicit TrackingLaw(const TrackingParams& p = {}) : p_(p), yaw_(p.kp_yaw, p.kd_yaw, p.max_yaw_rate) {}
   // The potential's speed for a distance: positive toward the target.
   double PotentialSpeed(double distance) const;
+  // target_speed: an estimate of the target's speed [m/s] added along the LOS while the target is
+  // beyond the tracking distance (a feed-forward beyond the paper's law; 0 gives Algorithm 1 as
+  // published, which trails a moving target by the distance its gain needs to match its speed).
   GuidanceCommand Update(const Vec2& pixel, double range, const CameraIntrinsics& K, const Mat3& R_WC, double yaw,
-                         double dt);
+                         double dt, double target_speed = 0.0);
   void Reset() { yaw_.Reset(); }
   const TrackingParams& params() const { return p_; }
 

@@ -19,7 +19,9 @@ TEST(Standoff, PointsLieOnStraightStretchesFacingTheOncomingTarget) {
   // Sorted: the first is feasible and the soonest of the feasible ones.
   EXPECT_TRUE(pts.front().feasible);
   for (size_t i = 1; i < pts.size(); ++i)
-    if (pts[i].feasible) EXPECT_GE(pts[i].time_to_go, pts.front().time_to_go);
+    if (pts[i].feasible) {
+      EXPECT_GE(pts[i].time_to_go, pts.front().time_to_go);
+    }
 }
 
 TEST(Standoff, ArcsHaveTheirRadiusCurvature) {
