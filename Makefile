@@ -18,16 +18,15 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The default scenario (the embedded challenge1) in the simulator. Until the mission agent and the
-# OMS land, the vehicles fly the simulator's scripted `watch` flight around the ball, and every
-# camera is snapshotted every 10 s into runs/latest.
+# The default mission (the embedded challenge1 scenario): three interceptors, the ball and five
+# balloons, run folder in runs/latest. Perception is the simulator's oracle until the camera
+# pipeline lands (`interceptor run --perception camera` says so).
 run: build
-	./$(BUILD)/bin/interceptor sim $(if $(SCENARIO),--scenario $(SCENARIO)) --duration 60 --snapshot-every 10 \
-	  --out runs/latest $(RUN_ARGS)
+	./$(BUILD)/bin/interceptor run $(if $(SCENARIO),--scenario $(SCENARIO)) --perception oracle --out runs/latest $(RUN_ARGS)
 
 # The whole suite, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900 -LE long
 	$(MAKE) test-asan
 
 test-fast: build
@@ -40,7 +39,7 @@ $(ASAN_BUILD)/CMakeCache.txt:
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long' --timeout 900
+	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop' --timeout 900
 
 # Google Benchmark programs, then the long closed-loop campaigns (ctest label `long`).
 bench: build

@@ -7,5 +7,5 @@ function(interceptor_bench name source)
 endfunction()
 
 interceptor_bench(core_bench core_bench.cc interceptor::core)
-interceptor_bench(guidance_bench guidance_bench.cc interceptor::guidance)
+interceptor_bench(guidance_bench guidance_bench.cc interceptor::guidance interceptor::estimation)
 interceptor_bench(sim_bench sim_bench.cc interceptor::sim)

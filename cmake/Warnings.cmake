@@ -21,11 +21,16 @@ function(interceptor_library name)
 endfunction()
 
 # interceptor_test(NAME SOURCE DEPS...) : one gtest program per unit, discovered by ctest.
+# Set INTERCEPTOR_TEST_LABEL before the call to label its tests (e.g. closed_loop).
 function(interceptor_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   interceptor_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  set(labels unit)
+  if(INTERCEPTOR_TEST_LABEL)
+    set(labels ${INTERCEPTOR_TEST_LABEL})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${labels})
 endfunction()

@@ -18,9 +18,14 @@ interceptor_test(sac_test guidance/sac_test.cc interceptor::guidance)
 interceptor_test(target_ekf_test estimation/target_ekf_test.cc interceptor::estimation)
 interceptor_test(path_fit_test estimation/path_fit_test.cc interceptor::estimation)
 interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimation)
+# Whole missions and engagements: run in the plain build; the sanitizer pass skips them (label
+# closed_loop) to keep make test inside its time on two cores. Everything they call is covered
+# under the sanitizers by the unit tests of each library.
+set(INTERCEPTOR_TEST_LABEL closed_loop)
 interceptor_test(mission_test integration/mission_test.cc app_lib)
 
 interceptor_test(sac_closed_loop_test sim/sac_closed_loop_test.cc interceptor::sim interceptor::guidance)
 interceptor_test(engagement_test integration/engagement_test.cc interceptor::mission interceptor::sim)
+unset(INTERCEPTOR_TEST_LABEL)
 add_test(NAME engagement_50_at_7mps COMMAND engagement_test --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Fifty*)
 set_tests_properties(engagement_50_at_7mps PROPERTIES LABELS long TIMEOUT 3600)
