@@ -8,9 +8,16 @@ interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor
 # The command line as a user meets it: exit codes, messages, --help, --json.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor> -DSRC=${PROJECT_SOURCE_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
+add_test(NAME cli_render_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor> -DSRC=${PROJECT_SOURCE_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_render -DPART=render -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
+set_tests_properties(cli_render_test PROPERTIES LABELS gl)
 interceptor_test(world_test sim/world_test.cc interceptor::sim)
 interceptor_test(autopilot_test sim/autopilot_test.cc interceptor::sim)
+# Rendering through Mesa (dlopen'ed, so its allocations show up unsymbolized to LeakSanitizer and
+# cannot be suppressed by module): label gl, run in the plain build, skipped by the sanitizer pass.
+set(INTERCEPTOR_TEST_LABEL gl)
 interceptor_test(render_test sim/render_test.cc interceptor::sim)
+unset(INTERCEPTOR_TEST_LABEL)
 interceptor_test(geofence_test guidance/geofence_test.cc interceptor::guidance)
 interceptor_test(avoidance_test guidance/avoidance_test.cc interceptor::guidance)
 interceptor_test(los_laws_test guidance/los_laws_test.cc interceptor::guidance)
