@@ -31,6 +31,17 @@ Scenario Target(double speed, PathShape shape = PathShape::kLemniscate) {
   return s;
 }
 
+// The law's last command as the autopilot takes it (zero until the law has one).
+VehicleCommand FromGuidance(const GuidanceCommand& g, double t) {
+  VehicleCommand c;
+  c.mode = FlightMode::kVelocity;
+  c.stamp = t;
+  c.extend_arm = true;
+  c.v_W = g.valid ? g.v_W : Vec3::Zero();
+  c.yaw_rate = g.valid ? g.yaw_rate : 0;
+  return c;
+}
+
 // Places uav1 `distance` behind the ball along the target's direction of travel, facing it.
 void PlaceBehind(sim::World& w, double distance) {
   const sim::GroundTruth& gt = w.Truth();
@@ -63,13 +74,7 @@ TEST(Engagement, TrackingAFigureEightAtFourMetresPerSecondFromEight) {
       for (const Detection& b : d.items)
         if (b.cls == DetectionClass::kBall) last = law.Update(b.center_px, b.range, d.K, d.X_WC.R, st.yaw, kDt * kHandEvery, 4.0);
     }
-    VehicleCommand c;
-    c.mode = FlightMode::kVelocity;
-    c.stamp = w.time();
-    c.extend_arm = true;
-    c.v_W = last.valid ? last.v_W : Vec3::Zero();
-    c.yaw_rate = last.valid ? last.yaw_rate : 0;
-    w.SetCommand("uav1", c);
+    w.SetCommand("uav1", FromGuidance(last, w.time()));
     w.Advance(kDt);
   }
   std::sort(errors.begin(), errors.end());
@@ -102,13 +107,7 @@ TEST(Engagement, PaperGrabbingEngagementTwoAgainstTwoAndAHalf) {
           min_range = std::min(min_range, b.range);
         }
     }
-    VehicleCommand c;
-    c.mode = FlightMode::kVelocity;
-    c.stamp = w.time();
-    c.extend_arm = true;
-    c.v_W = last.valid ? last.v_W : Vec3::Zero();
-    c.yaw_rate = last.valid ? last.yaw_rate : 0;
-    w.SetCommand("uav1", c);
+    w.SetCommand("uav1", FromGuidance(last, w.time()));
     w.Advance(kDt);
     for (const auto& e : w.TakeEvents()) grabbed |= e.kind == "grab";
   }
