@@ -40,11 +40,15 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
   const TaskContext ctx{t, 0.0, s, none, cfg_, know_, task_point_W_};
   task_->Activate(ctx);
   out.switches.push_back({t, cfg_.uav, from, to, reason});
+  Report("task_started", t, out);
+}
+
+void Agent::Report(const std::string& event, double t, Outputs& out) const {
   TaskStatusMsg st;
   st.uav = cfg_.uav;
-  st.task = to;
+  st.task = task();
   st.assignment_seq = assignment_seq_;
-  st.event = "task_started";
+  st.event = event;
   st.count = know_.popped;
   st.stamp = t;
   out.outbox.emplace_back(kMaster, st);
@@ -93,14 +97,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   if (!o.event.empty()) {
     out.events.push_back(o.event);
     if (o.event == "grabbed") grabbed_ = true;
-    TaskStatusMsg st;
-    st.uav = cfg_.uav;
-    st.task = task();
-    st.assignment_seq = assignment_seq_;
-    st.event = o.event;
-    st.count = know_.popped;
-    st.stamp = t;
-    out.outbox.emplace_back(kMaster, st);
+    Report(o.event, t, out);
     if (o.done || o.failed) {
       const TaskKind next = NextOnEvent(task(), o.event);
       Switch(next, o.event, t, s, out);

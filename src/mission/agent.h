@@ -71,6 +71,8 @@ class Agent {
  private:
   void Switch(TaskKind to, const std::string& reason, double t, const VehicleState& s, Outputs& out);
   TaskKind NextOnEvent(TaskKind current, const std::string& event) const;
+  // A task status to the master: what runs now and what happened.
+  void Report(const std::string& event, double t, Outputs& out) const;
 
   MissionConfig cfg_;
   CommandMixer mixer_;

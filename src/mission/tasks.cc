@@ -85,27 +85,22 @@ class TakeoffTask final : public Task {
   }
 };
 
+// Hold in the air (kHold), or rest on the ground with the arm in after landing (kIdle): both
+// only ask the autopilot to hold; a disarmed vehicle stays down.
 class HoldTask final : public Task {
  public:
-  TaskKind kind() const override { return TaskKind::kHold; }
+  explicit HoldTask(TaskKind kind) : kind_(kind) {}
+  TaskKind kind() const override { return kind_; }
   void Activate(const TaskContext&) override {}
   TaskOutput Update(const TaskContext&) override {
     TaskOutput o;
     o.mode = FlightMode::kHold;
+    o.extend_arm = kind_ != TaskKind::kIdle;
     return o;
   }
-};
 
-class IdleTask final : public Task {
- public:
-  TaskKind kind() const override { return TaskKind::kIdle; }
-  void Activate(const TaskContext&) override {}
-  TaskOutput Update(const TaskContext&) override {
-    TaskOutput o;
-    o.mode = FlightMode::kHold;
-    o.extend_arm = false;
-    return o;
-  }
+ private:
+  TaskKind kind_;
 };
 
 // Grabbers: a horizontal scan between two points, camera facing into the arena.
@@ -555,10 +550,10 @@ std::unique_ptr<Task> MakeTask(TaskKind kind) {
     case TaskKind::kExplorePop: return std::make_unique<ExplorePopTask>();
     case TaskKind::kPop: return std::make_unique<PopTask>();
     case TaskKind::kLand: return std::make_unique<LandTask>();
-    case TaskKind::kHold: return std::make_unique<HoldTask>();
-    case TaskKind::kIdle: return std::make_unique<IdleTask>();
+    case TaskKind::kHold:
+    case TaskKind::kIdle: return std::make_unique<HoldTask>(kind);
   }
-  return std::make_unique<HoldTask>();
+  return std::make_unique<HoldTask>(TaskKind::kHold);
 }
 
 }  // namespace interceptor
