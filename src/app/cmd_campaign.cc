@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/randomize.h"
 #include "app/runner.h"
 #include "core/error.h"
 #include "core/rng.h"
@@ -21,7 +22,6 @@ namespace interceptor {
 
 namespace {
 
-constexpr int kMaxDraws = 50;  // attempts at a valid randomized scenario
 
 struct CampaignOptions {
   int runs = 10;
@@ -31,40 +31,9 @@ struct CampaignOptions {
   int jobs = 1;
 };
 
-// A scenario drawn around the base one: path centre, size and orientation, speed schedule,
-// balloon positions, wind, start positions. Drawn again until it validates.
-Scenario Randomize(const Scenario& base, std::uint64_t seed) {
-  Rng rng = Rng(seed).Fork("campaign");
-  for (int attempt = 0; attempt < kMaxDraws; ++attempt) {
-    Scenario s = base;
-    s.seed = seed;
-    FigureEightParams& p = s.target.path;
-    p.shape = rng.Bernoulli(0.5) ? PathShape::kLemniscate : PathShape::kRacetrack;
-    p.length = rng.Uniform(44, 64);
-    p.width = rng.Uniform(14, 22);
-    if (p.shape == PathShape::kRacetrack) p.length = std::max(p.length, 2.1 * p.width);
-    p.center = Vec3(rng.Uniform(-6, 6), rng.Uniform(-4, 4), rng.Uniform(8.5, 12));
-    p.orientation = {DegToRad(rng.Uniform(-25, 25)), DegToRad(rng.Uniform(-8, 8)), DegToRad(rng.Uniform(-8, 8))};
-    const double slow = rng.Uniform(2.5, 4.0), fast = rng.Uniform(6.0, 8.0);
-    s.target.speed_schedule = {{420, std::round(slow * 10) / 10}, {s.duration, std::round(fast * 10) / 10}};
-    s.balloons.random = true;
-    s.balloons.positions.clear();
-    const double wind = rng.Uniform(0, 3), dir = rng.Uniform(0, 2 * std::numbers::pi);
-    s.wind.mean = Vec3(wind * std::cos(dir), wind * std::sin(dir), 0);
-    s.wind.gust = rng.Uniform(0, 1.5);
-    for (UavConfig& u : s.uavs) u.start += Vec2(rng.Uniform(-0.7, 0.7), rng.Uniform(-0.7, 0.7));
-    try {
-      ValidateScenario(s, "randomized");  // the geometry holds, and the balloons are drawn from the seed
-      return s;
-    } catch (const InputError&) {
-    }
-  }
-  throw InputError("campaign: could not draw a valid randomized scenario from the base scenario");
-}
-
 nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index) {
   const std::uint64_t seed = static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(index);
-  Scenario s = o.randomize ? Randomize(base, seed) : base;
+  Scenario s = o.randomize ? RandomizeScenario(base, seed) : base;
   s.seed = seed;
   RunOptions ro;
   ro.perception = o.perception;

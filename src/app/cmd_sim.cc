@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
+#include "app/randomize.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "core/scenario.h"
@@ -30,7 +31,8 @@ constexpr double kRangeSweepPeriod = 60;  // [s] the watch script sweeps its ran
 struct SimCliOptions {
   std::string scenario, out, dataset, export_mjcf, gl = "auto", script = "watch";
   double duration = 60, snapshot_every = 0, dataset_every = 0.5;
-  bool json = false;
+  bool json = false, randomize = false;
+  long long seed = -1;
 };
 
 // A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
@@ -72,6 +74,7 @@ nlohmann::json LabelJson(const Detections& truth, const sim::World& w) {
   nlohmann::json j;
   j["t"] = truth.t_capture;
   j["uav"] = truth.uav;
+  if (const UavConfig* u = w.scenario().FindUav(truth.uav)) j["role"] = ToString(u->role);
   j["camera"] = truth.camera;
   j["intrinsics"] = {{"width", truth.K.width}, {"height", truth.K.height}, {"fx", truth.K.fx},
                      {"fy", truth.K.fy},       {"cx", truth.K.cx},         {"cy", truth.K.cy}};
@@ -100,7 +103,9 @@ nlohmann::json LabelJson(const Detections& truth, const sim::World& w) {
 }
 
 void RunSim(const SimCliOptions& o) {
-  const Scenario scenario = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+  Scenario scenario = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.randomize) scenario = RandomizeScenario(scenario, scenario.seed);
   if (o.script != "watch" && o.script != "hover") throw InputError("sim: --script must be watch or hover");
   sim::World world(scenario);
   if (!o.export_mjcf.empty()) {
@@ -193,6 +198,8 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--export-mjcf", o->export_mjcf, "write the world as MJCF (with --duration 0: and stop)");
   s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")->capture_default_str();
   s->add_flag("--json", o->json, "print a JSON summary on stdout");
+  s->add_option("--seed", o->seed, "override the scenario's seed");
+  s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
   s->callback([o] { RunSim(*o); });
 }
 

@@ -11,5 +11,6 @@ void RegisterDesignCommands(CLI::App& app);
 void RegisterSimCommands(CLI::App& app);
 void RegisterRunCommands(CLI::App& app);
 void RegisterCampaignCommands(CLI::App& app);
+void RegisterPerceptionCommands(CLI::App& app);
 
 }  // namespace interceptor

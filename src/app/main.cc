@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   interceptor::RegisterSimCommands(app);
   interceptor::RegisterRunCommands(app);
   interceptor::RegisterCampaignCommands(app);
+  interceptor::RegisterPerceptionCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -437,10 +437,22 @@ void ReadCamera(MapReader m, CameraConfig& c) {
   m.Finish();
 }
 
+void ReadStress(MapReader m, StressConfig& c) {
+  m.Number("noise_sigma", c.noise_sigma, 0, 64);
+  m.Bool("motion_blur", c.motion_blur);
+  double exposure_ms = c.exposure * 1000;
+  if (m.Number("exposure_ms", exposure_ms, 0.1, 100)) c.exposure = exposure_ms / 1000;
+  m.Bool("glare", c.glare);
+  long long n = c.distractors;
+  if (m.Integer("distractors", n, 0, 200)) c.distractors = static_cast<int>(n);
+  m.Finish();
+}
+
 void ReadCameras(MapReader m, CamerasConfig& c) {
   ReadCamera(m.Sub("hand"), c.hand);
   ReadCamera(m.Sub("gimbal"), c.gimbal);
   ReadCamera(m.Sub("down"), c.down);
+  ReadStress(m.Sub("stress"), c.stress);
   m.Finish();
 }
 
@@ -735,6 +747,16 @@ std::string ScenarioToYaml(const Scenario& s) {
   root["cameras"]["hand"] = camera(s.cameras.hand);
   root["cameras"]["gimbal"] = camera(s.cameras.gimbal);
   root["cameras"]["down"] = camera(s.cameras.down);
+  {
+    YAML::Node n;
+    const StressConfig& st = s.cameras.stress;
+    n["noise_sigma"] = Num(st.noise_sigma);
+    n["motion_blur"] = st.motion_blur;
+    n["exposure_ms"] = Num(st.exposure * 1000);
+    n["glare"] = st.glare;
+    n["distractors"] = st.distractors;
+    root["cameras"]["stress"] = Flow(n);
+  }
   YAML::Node v;
   v["mass_kg"] = Num(s.vehicle.mass);
   v["max_speed_mps"] = Num(s.vehicle.max_speed);

@@ -93,6 +93,15 @@ struct CameraConfig {
   double tilt_down = 0;   // [rad] below the horizon (gimbal) or below body x (fixed mounts)
 };
 
+// What the simulator does to the pictures on request, so that perception is tested under it.
+struct StressConfig {
+  double noise_sigma = 0;     // [8-bit levels] Gaussian sensor noise per pixel and channel
+  bool motion_blur = false;   // blur along the image motion of the camera's rotation ...
+  double exposure = 0.01;     // [s] ... during this exposure
+  bool glare = false;         // a low sun in the scene: glare and lens-flare ghosts when in view
+  int distractors = 0;        // yellow and green objects on the ground (half each)
+};
+
 struct CamerasConfig {
   // The eye-in-hand camera at the end effector, looking along the manipulator.
   CameraConfig hand{1280, 720, 1.2217304763960306, 30, 0};
@@ -100,6 +109,7 @@ struct CamerasConfig {
   CameraConfig gimbal{640, 480, 1.7453292519943295, 10, 0.17453292519943295};
   // The downward landing camera.
   CameraConfig down{320, 240, 1.5707963267948966, 5, 1.5707963267948966};
+  StressConfig stress;
 };
 
 // The interceptor airframe and its autopilot's limits (M600-class by default).

@@ -1,4 +1,4 @@
 interceptor_library(sim
-  SOURCES autopilot.cc gl_context.cc mjcf.cc oracle.cc renderer.cc world.cc
+  SOURCES autopilot.cc camera_effects.cc gl_context.cc mjcf.cc oracle.cc renderer.cc world.cc
   PUBLIC_DEPS interceptor::core
-  PRIVATE_DEPS mujoco::mujoco ${CMAKE_DL_LIBS})
+  PRIVATE_DEPS mujoco::mujoco OpenCV::core OpenCV::imgproc ${CMAKE_DL_LIBS})

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/camera_model.h"
+#include "core/rng.h"
 #include "core/units.h"
 
 namespace interceptor::sim {
@@ -94,7 +95,7 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
   } else {
     const double c = ee_retracted;
     x << "        <geom name=\"" << names::Needles(id) << "\" type=\"sphere\" size=\"" << G::kNeedleRadius << "\" pos=\""
-      << F(c) << " 0 0\" rgba=\"0.8 0.8 0.8 0.35\" group=\"2\"" << Contact(kNeedleBit, kBalloonBit) << "/>\n";
+      << F(c) << " 0 0\" rgba=\"0.8 0.8 0.8 0.08\" group=\"2\"" << Contact(kNeedleBit, kBalloonBit) << "/>\n";
     for (int i = 0; i < 6; ++i) {
       const double a = i * std::numbers::pi / 3;
       x << "        <geom type=\"capsule\" fromto=\"" << F(c - 0.08) << " 0 0 " << F(c + 0.1) << " "
@@ -179,6 +180,22 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
       << "      </body>\n    </body>\n";
   }
 
+  // Distractors on request: yellow (ball-coloured) and green (balloon-coloured) objects lying on
+  // the ground, outside the take-off zone, drawn from the seed. They do not collide.
+  if (s.cameras.stress.distractors > 0) {
+    Rng rng = Rng(s.seed).Fork("distractors");
+    for (int i = 0; i < s.cameras.stress.distractors; ++i) {
+      const bool yellow = i % 2 == 0;
+      const double r = yellow ? rng.Uniform(0.04, 0.12) : rng.Uniform(0.15, 0.35);
+      Vec2 q;
+      do q = Vec2(rng.Uniform(-hx + 2, hx - 2), rng.Uniform(-hy + 2, hy - 2));
+      while (std::abs(q.x() - zc.x()) < zh.x() + 1 && std::abs(q.y() - zc.y()) < zh.y() + 1);
+      x << "    <geom name=\"distractor/" << i << "\" type=\"sphere\" size=\"" << F(r) << "\" pos=\""
+        << V(X_WA.apply(Vec3(q.x(), q.y(), r))) << "\" rgba=\"" << (yellow ? "1 0.85 0 1" : "0.1 0.75 0.15 1") << "\""
+        << kNoContact << "/>\n";
+    }
+  }
+
   // The target drone (kinematic: driven along its path), its tether and the ball.
   const FigureEightPath path(s.target.path);
   const Vec3 p0 = X_WA.apply(path.Position(0));
@@ -198,7 +215,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
   x << "    <body name=\"" << names::kTether << "\" pos=\"" << V(p0) << "\">\n"
     << "      <freejoint/>\n"
     << "      <geom type=\"capsule\" fromto=\"0 0 0 0 0 " << F(-L) << "\" size=\"" << kTetherRadius << "\" mass=\""
-    << kTetherMass << "\" rgba=\"0.55 0.55 0.6 1\"" << kNoContact << "/>\n"
+    << kTetherMass << "\" rgba=\"0.55 0.55 0.6 1\" group=\"3\"" << kNoContact << "/>\n"
     << "    </body>\n";
   x << "    <body name=\"" << names::kBall << "\" pos=\"" << V(p0 - Vec3(0, 0, L + rb)) << "\">\n"
     << "      <freejoint/>\n"

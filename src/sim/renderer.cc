@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 
 #include "core/error.h"
 #include "core/units.h"
+#include "sim/camera_effects.h"
 #include "sim/mjcf.h"
 
 namespace interceptor::sim {
@@ -22,6 +24,8 @@ struct Renderer::Impl {
   mjvOption option;
   mjrContext context;
   std::vector<std::uint8_t> flipped;
+  std::unique_ptr<CameraEffects> effects;
+  std::map<std::string, std::pair<double, Mat3>> last_pose;  // per camera: when, and R_WC
 };
 
 Renderer::Renderer(World& world) : world_(world) {}
@@ -61,6 +65,7 @@ std::unique_ptr<Renderer> Renderer::Create(World& world, GlBackend backend, std:
   I.scene.flags[mjRND_REFLECTION] = 0;
   I.scene.flags[mjRND_SKYBOX] = 1;
   for (int g = 0; g < mjNGROUP; ++g) I.option.geomgroup[g] = 1;
+  I.effects = std::make_unique<CameraEffects>(world.scenario().cameras.stress, world.scenario().seed);
   return r;
 }
 
@@ -112,6 +117,18 @@ void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& ou
   for (int y = 0; y < out.K.height; ++y)
     std::memcpy(out.image.rgb.data() + static_cast<size_t>(y) * row,
                 I.flipped.data() + static_cast<size_t>(out.K.height - 1 - y) * row, row);
+  if (I.effects->active()) {
+    // The camera's angular velocity from its pose at its previous frame.
+    auto& [t_prev, R_prev] = I.last_pose.try_emplace(uav + "/" + ToString(kind), -1.0, out.X_WC.R).first->second;
+    Vec3 w_C = Vec3::Zero();
+    if (t_prev >= 0 && out.t_capture > t_prev) {
+      const Eigen::AngleAxisd aa(R_prev.transpose() * out.X_WC.R);
+      w_C = aa.axis() * aa.angle() / (out.t_capture - t_prev);
+    }
+    t_prev = out.t_capture;
+    R_prev = out.X_WC.R;
+    I.effects->Apply(out.image, out.K, out.X_WC, w_C);
+  }
 }
 
 }  // namespace interceptor::sim

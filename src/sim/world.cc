@@ -585,7 +585,7 @@ bool World::LineOfSightClear(const Vec3& from_W, const Vec3& to_W, const std::st
   const mjModel* m = model_->m();
   const mjData* d = model_->d();
   const Vec3 dir = to_W - from_W;
-  const mjtByte groups[mjNGROUP] = {1, 1, 0, 0, 1, 1};  // not the baskets/needles (2) nor the net (3)
+  const mjtByte groups[mjNGROUP] = {1, 1, 0, 0, 1, 1};  // not the baskets/needles (2) nor the net and the thin tether (3)
   const int exclude = exclude_uav.empty() ? -1 : Find(exclude_uav).body;
   int geom = -1;
   const mjtNum x = mj_ray(m, d, from_W.data(), dir.data(), groups, 1, exclude, &geom);

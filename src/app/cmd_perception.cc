@@ -1,0 +1,466 @@
+// interceptor perception: train the colour models from a labelled dataset, and evaluate the
+// camera pipeline on one (ball recall/precision by range, centre and range errors, balloon
+// position error by range, UAV MOTA/IDF1/id switches, time per stage).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "perception/color_model.h"
+#include "perception/mot_metrics.h"
+#include "perception/pipeline.h"
+
+namespace interceptor {
+
+namespace {
+
+using nlohmann::json;
+using perception::ColorModel;
+
+constexpr size_t kMaxTargetSamples = 30000;
+constexpr size_t kMaxBackgroundSamples = 150000;
+constexpr int kRandomBackgroundPerFrame = 1500;
+constexpr int kVehicleStride = 2;         // every other pixel of a vehicle's box, both ways
+constexpr double kInnerFraction = 0.8;    // target pixels: inside this fraction of the radius
+constexpr double kMinTrainRadius = 2.5;   // [px]
+constexpr double kUavDontCarePx = 6;      // truth UAV boxes narrower than this are don't-care
+constexpr int kMaxOverlays = 300;
+
+struct Frame {
+  json label;
+  std::string image;
+};
+
+// The dataset's frames, per camera (uav), in time order.
+std::map<std::string, std::vector<Frame>> ReadDataset(const std::string& dir) {
+  std::ifstream in(dir + "/index.jsonl");
+  if (!in) throw InputError(dir + "/index.jsonl: no dataset index there");
+  std::map<std::string, std::vector<Frame>> seqs;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception& e) {
+      throw InputError(dir + "/index.jsonl:" + std::to_string(n) + ": " + e.what());
+    }
+    if (!j.contains("image") || !j.contains("uav")) throw InputError(dir + "/index.jsonl:" + std::to_string(n) + ": no image or uav");
+    seqs[j["uav"].get<std::string>() + "/" + j.value("camera", "hand")].push_back({j, dir + "/" + j["image"].get<std::string>()});
+  }
+  for (auto& [k, v] : seqs)
+    std::stable_sort(v.begin(), v.end(), [](const Frame& a, const Frame& b) { return a.label["t"].get<double>() < b.label["t"].get<double>(); });
+  if (seqs.empty()) throw InputError(dir + "/index.jsonl: empty dataset");
+  return seqs;
+}
+
+cv::Mat ReadImage(const Frame& f) {
+  cv::Mat img = cv::imread(f.image, cv::IMREAD_COLOR);
+  if (img.empty()) throw InputError(f.image + ": cannot read the image");
+  return img;
+}
+
+struct Circle {
+  Vec2 c;
+  double r;
+};
+
+std::vector<Circle> Circles(const json& label, const std::string& what) {
+  std::vector<Circle> out;
+  const auto add = [&](const json& j) {
+    out.push_back({Vec2(j["center_px"][0].get<double>(), j["center_px"][1].get<double>()), j["radius_px"].get<double>()});
+  };
+  if (what == "ball" && label.contains("ball") && !label["ball"].is_null()) add(label["ball"]);
+  if (what == "balloon" && label.contains("balloons"))
+    for (const json& b : label["balloons"]) add(b);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// train-color
+
+struct TrainOptions {
+  std::string dataset, target = "ball", out;
+  int target_components = 3, background_components = 10;
+  double log_prior = 0;
+  long long seed = 1;
+};
+
+void TrainColor(const TrainOptions& o) {
+  if (o.target != "ball" && o.target != "balloon") throw InputError("perception train-color: --target must be ball or balloon");
+  const auto seqs = ReadDataset(o.dataset);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed));
+  std::vector<cv::Vec3f> target, background;
+  size_t frames_used = 0;
+  for (const auto& [name, frames] : seqs)
+    for (const Frame& f : frames) {
+      const std::vector<Circle> mine = Circles(f.label, o.target);
+      const std::vector<Circle>& all = mine;
+      // The other class is the hardest background of all: its pixels are negatives.
+      const std::vector<Circle> other = Circles(f.label, o.target == "ball" ? "balloon" : "ball");
+      bool any = false;
+      for (const Circle& c : mine) any |= c.r >= kMinTrainRadius;
+      if (!any && !(rng() % 8 == 0)) continue;  // frames without the target add background only now and then
+      cv::Mat bgr = ReadImage(f), hsv;
+      cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+      ++frames_used;
+      const auto near_any = [&](double x, double y, double grow) {
+        for (const Circle& c : all)
+          if (std::hypot(x - c.c.x(), y - c.c.y()) < c.r * grow + 2) return true;
+        return false;
+      };
+      for (const Circle& c : mine) {
+        if (c.r < kMinTrainRadius) continue;
+        const int r = static_cast<int>(std::ceil(c.r * 4 + 6));
+        for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
+          for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x) {
+            if (x < 0 || y < 0 || x >= hsv.cols || y >= hsv.rows) continue;
+            const double d = std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y());
+            const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+            if (d < kInnerFraction * c.r)
+              target.emplace_back(p[0], p[1], p[2]);
+            else if (d > 1.6 * c.r + 2 && !near_any(x + 0.5, y + 0.5, 1.6))
+              background.emplace_back(p[0], p[1], p[2]);  // the hard negatives around it
+          }
+      }
+      for (const Circle& c : other) {
+        const int r = static_cast<int>(std::ceil(c.r));
+        for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
+          for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x)
+            if (x >= 0 && y >= 0 && x < hsv.cols && y < hsv.rows && std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y()) < kInnerFraction * c.r &&
+                !near_any(x + 0.5, y + 0.5, 1.6)) {
+              const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+              background.emplace_back(p[0], p[1], p[2]);
+            }
+      }
+      // The vehicles' paint and shade are the next hardest: every pixel of their boxes.
+      for (const json& u : f.label["uavs"]) {
+        const json& b = u["box_xywh_px"];
+        const cv::Rect box = cv::Rect(static_cast<int>(b[0].get<double>()), static_cast<int>(b[1].get<double>()),
+                                      static_cast<int>(b[2].get<double>()) + 1, static_cast<int>(b[3].get<double>()) + 1) &
+                             cv::Rect(0, 0, hsv.cols, hsv.rows);
+        for (int y = box.y; y < box.y + box.height; y += kVehicleStride)
+          for (int x = box.x; x < box.x + box.width; x += kVehicleStride) {
+            if (near_any(x + 0.5, y + 0.5, 1.6)) continue;
+            const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+            background.emplace_back(p[0], p[1], p[2]);
+          }
+      }
+      for (int i = 0; i < kRandomBackgroundPerFrame; ++i) {
+        const int x = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.cols)), y = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.rows));
+        if (near_any(x + 0.5, y + 0.5, 1.6)) continue;
+        const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+        background.emplace_back(p[0], p[1], p[2]);
+      }
+    }
+  std::shuffle(target.begin(), target.end(), rng);
+  std::shuffle(background.begin(), background.end(), rng);
+  if (target.size() > kMaxTargetSamples) target.resize(kMaxTargetSamples);
+  if (background.size() > kMaxBackgroundSamples) background.resize(kMaxBackgroundSamples);
+  if (target.size() < 50) throw InputError(o.dataset + ": only " + std::to_string(target.size()) + " " + o.target + " pixels; a dataset with the " + o.target + " in view is needed");
+  const cv::Mat T = cv::Mat(target).reshape(1), B = cv::Mat(background).reshape(1);
+  perception::ColorModelOptions co;
+  co.target_components = o.target_components;
+  co.background_components = o.background_components;
+  co.log_prior = o.log_prior;
+  const ColorModel m = ColorModel::Train(T, B, co, o.target);
+  m.Save(o.out);
+  // The table's decisions on the training pixels.
+  long tp = 0, fp = 0;
+  for (const cv::Vec3f& p : target) tp += m.LogRatio(cv::Vec3d(p[0], p[1], p[2])) > 0;
+  for (const cv::Vec3f& p : background) fp += m.LogRatio(cv::Vec3d(p[0], p[1], p[2])) > 0;
+  std::cout << "trained the " << o.target << " colour model on " << frames_used << " frames: " << target.size()
+            << " target and " << background.size() << " background pixels; on them, target recall "
+            << 100.0 * static_cast<double>(tp) / static_cast<double>(target.size()) << " %, background accepted "
+            << 100.0 * static_cast<double>(fp) / static_cast<double>(background.size()) << " %\nwrote " << o.out << "\n";
+}
+
+// ---------------------------------------------------------------------------------------------
+// eval
+
+struct EvalOptions {
+  std::string dataset, ball_model, balloon_model, uav_detector = "classical", uav_model, overlay;
+  bool json_out = false;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+CameraIntrinsics IntrinsicsOf(const json& l) {
+  const json& k = l["intrinsics"];
+  CameraIntrinsics K;
+  K.width = k["width"], K.height = k["height"], K.fx = k["fx"], K.fy = k["fy"], K.cx = k["cx"], K.cy = k["cy"];
+  return K;
+}
+
+Pose PoseOf(const json& l) {
+  Pose X;
+  const json& p = l["X_WC"];
+  X.p = Vec3(p["p"][0], p["p"][1], p["p"][2]);
+  X.R = Quat(p["q_wxyz"][0].get<double>(), p["q_wxyz"][1].get<double>(), p["q_wxyz"][2].get<double>(), p["q_wxyz"][3].get<double>())
+            .toRotationMatrix();
+  return X;
+}
+
+void Eval(const EvalOptions& o) {
+  const auto seqs = ReadDataset(o.dataset);
+  const ColorModel ball_model = o.ball_model.empty() ? perception::DefaultBallColorModel() : ColorModel::Load(o.ball_model);
+  const ColorModel balloon_model =
+      o.balloon_model.empty() ? perception::DefaultBalloonColorModel() : ColorModel::Load(o.balloon_model);
+  if (o.uav_detector != "classical" && o.uav_detector != "dnn") throw InputError("perception eval: --uav-detector must be classical or dnn");
+  if (o.uav_detector == "dnn" && o.uav_model.empty()) throw InputError("perception eval: --uav-detector dnn needs --uav-model");
+
+  const std::vector<double> ball_bins = {0, 5, 10, 15, 20, 30, 1e9};
+  std::vector<long> ball_truth(ball_bins.size() - 1), ball_found(ball_bins.size() - 1);
+  long ball_dets = 0, ball_true_dets = 0;
+  std::vector<double> centre_err, range_err_10, range_err_15;
+  const std::vector<double> balloon_bins = {0, 10, 20, 30, 45, 1e9};
+  std::vector<std::vector<double>> balloon_err(balloon_bins.size() - 1);
+  std::vector<double> balloon_err_30;
+  long balloon_truth = 0, balloon_matched = 0;
+  perception::MotAccumulator mot;
+  std::vector<double> t_search, t_track, t_uav, t_balloon;
+  long frames = 0, ms_errors = 0;
+  int overlays = 0;
+  const auto bin_of = [](const std::vector<double>& bins, double r) {
+    for (size_t i = 0; i + 1 < bins.size(); ++i)
+      if (r < bins[i + 1]) return i;
+    return bins.size() - 2;
+  };
+
+  for (const auto& [name, fs] : seqs) {
+    mot.NewSequence();
+    perception::PipelineOptions po;
+    std::unique_ptr<perception::UavDetector> detector;
+    if (o.uav_detector == "dnn") {
+      perception::DnnUavOptions d;
+      d.model = o.uav_model;
+      detector = std::make_unique<perception::DnnUavDetector>(d);
+    } else {
+      detector = std::make_unique<perception::ClassicalUavDetector>();
+    }
+    perception::CameraPipeline pipe(po, ball_model, balloon_model, std::move(detector));
+    for (const Frame& f : fs) {
+      const cv::Mat bgr = ReadImage(f);
+      perception::FrameInfo info;
+      info.uav = f.label["uav"];
+      info.camera = f.label.value("camera", "hand");
+      info.t_capture = f.label["t"];
+      info.K = IntrinsicsOf(f.label);
+      info.X_WC = PoseOf(f.label);
+      const Detections d = pipe.Process(bgr, info);
+      ++frames;
+      const perception::StageTimes& st = pipe.times();
+      (st.ball_phase == BallPhase::kSearch ? t_search : t_track).push_back(st.ball);
+      t_uav.push_back(st.uav);
+      t_balloon.push_back(st.balloon);
+
+      // Ball.
+      // The ball pipeline runs on the grabbers' cameras only (the popper's looks through its needles).
+      const bool grabber = f.label.value("role", "grabber") == "grabber";
+      const std::vector<Circle> truth_ball = grabber ? Circles(f.label, "ball") : std::vector<Circle>{};
+      const Detection* ball = nullptr;
+      for (const Detection& x : d.items)
+        if (x.cls == DetectionClass::kBall) ball = &x;
+      bool matched = false;
+      if (!truth_ball.empty()) {
+        const Circle& tb = truth_ball.front();
+        const double range = f.label["ball"]["range_m"];
+        const size_t b = bin_of(ball_bins, range);
+        ++ball_truth[b];
+        if (ball && (ball->center_px - tb.c).norm() <= std::max(2 * tb.r, 4.0)) {
+          matched = true;
+          ++ball_found[b];
+          centre_err.push_back((ball->center_px - tb.c).norm());
+          const double rel = 100 * std::abs(ball->range - range) / range;
+          if (range <= 10) range_err_10.push_back(rel);
+          if (range <= 15) range_err_15.push_back(rel);
+        }
+      }
+      if (ball && grabber) ++ball_dets, ball_true_dets += matched;
+
+      // Balloons: each truth balloon to the nearest detection inside its radius.
+      for (const json& tb : f.label["balloons"]) {
+        const Vec2 c(tb["center_px"][0].get<double>(), tb["center_px"][1].get<double>());
+        const double r = tb["radius_px"], range = tb["range_m"];
+        const Vec3 p_true(tb["p_C_m"][0].get<double>(), tb["p_C_m"][1].get<double>(), tb["p_C_m"][2].get<double>());
+        // Only whole balloons inside the frame are scored (a cut one has no diameter to see).
+        if (c.x() - r < 1 || c.y() - r < 1 || c.x() + r > info.K.width - 1 || c.y() + r > info.K.height - 1) continue;
+        ++balloon_truth;
+        const Detection* best = nullptr;
+        for (const Detection& x : d.items)
+          if (x.cls == DetectionClass::kBalloon && (x.center_px - c).norm() <= std::max(r, 4.0) &&
+              (!best || (x.center_px - c).norm() < (best->center_px - c).norm()))
+            best = &x;
+        if (!best) continue;
+        ++balloon_matched;
+        const double err = 100 * (best->p_C() - p_true).norm() / range;
+        balloon_err[bin_of(balloon_bins, range)].push_back(err);
+        if (range <= 30) balloon_err_30.push_back(err);
+      }
+
+      // UAVs.
+      std::vector<perception::MotObject> truth, hyps;
+      for (const json& u : f.label["uavs"]) {
+        const json& b = u["box_xywh_px"];
+        const double w = b[2], h = b[3];
+        perception::MotObject t;
+        t.id = u["id"];
+        t.center_px = Vec2(b[0].get<double>() + w / 2, b[1].get<double>() + h / 2);
+        t.gate_px = std::max(0.5 * std::hypot(w, h), 4.0);
+        t.dont_care = std::max(w, h) < kUavDontCarePx;
+        truth.push_back(t);
+      }
+      for (const Detection& x : d.items)
+        if (x.cls == DetectionClass::kUav) hyps.push_back({x.track_id, x.center_px, 0, false});
+      mot.Frame(truth, hyps);
+
+      // Frames with a mistake, drawn: truth green, detections red, the ball's regions blue.
+      const long before = ms_errors;
+      ms_errors = mot.Summary().misses + mot.Summary().false_positives;
+      const bool ball_wrong = (!truth_ball.empty() && !matched && f.label["ball"]["range_m"].get<double>() <= 15) || (ball && !matched);
+      if (!o.overlay.empty() && (ball_wrong || ms_errors != before) && overlays < kMaxOverlays) {
+        ++overlays;
+        cv::Mat img = bgr.clone();
+        const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
+        for (const auto& t : truth) cv::circle(img, pt(t.center_px), static_cast<int>(t.gate_px), {0, 255, 0}, 1);
+        for (const Circle& c : truth_ball) cv::circle(img, pt(c.c), static_cast<int>(c.r + 3), {0, 255, 0}, 1);
+        for (const Detection& x : d.items) {
+          cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
+          cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id), pt(x.center_px - x.box_px / 2) - cv::Point(0, 3),
+                      cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
+        }
+        const perception::BallRegions& rg = pipe.ball().regions();
+        for (const cv::Rect& r : rg.search) cv::rectangle(img, r, {255, 0, 0}, 1);
+        if (!rg.wedge.empty()) cv::polylines(img, rg.wedge, true, {255, 0, 0}, 1);
+        if (rg.grab.area() > 0) cv::rectangle(img, rg.grab, {255, 128, 0}, 1);
+        std::filesystem::create_directories(o.overlay);
+        cv::imwrite(o.overlay + "/" + std::filesystem::path(f.image).stem().string() + (ball_wrong ? "_ball" : "_uav") + ".png", img);
+      }
+    }
+  }
+
+  const perception::MotSummary ms = mot.Summary();
+  long truth15 = 0, found15 = 0;
+  json by_range = json::array();
+  for (size_t i = 0; i + 1 < ball_bins.size(); ++i) {
+    if (ball_bins[i + 1] <= 15) truth15 += ball_truth[i], found15 += ball_found[i];
+    by_range.push_back({{"from_m", ball_bins[i]}, {"to_m", Num(ball_bins[i + 1] < 1e8 ? ball_bins[i + 1] : std::nan(""))},
+                        {"frames", ball_truth[i]},
+                        {"recall", Num(ball_truth[i] ? static_cast<double>(ball_found[i]) / static_cast<double>(ball_truth[i]) : std::nan(""))}});
+  }
+  json balloon_by_range = json::array();
+  for (size_t i = 0; i + 1 < balloon_bins.size(); ++i)
+    balloon_by_range.push_back({{"from_m", balloon_bins[i]},
+                                {"to_m", Num(balloon_bins[i + 1] < 1e8 ? balloon_bins[i + 1] : std::nan(""))},
+                                {"detections", balloon_err[i].size()},
+                                {"position_error_median_pct", Num(Percentile(balloon_err[i], 0.5))},
+                                {"position_error_p95_pct", Num(Percentile(balloon_err[i], 0.95))}});
+  const auto ratio = [](long a, long b) { return b ? json(static_cast<double>(a) / static_cast<double>(b)) : json(nullptr); };
+  json j = {
+      {"dataset", o.dataset},
+      {"frames", frames},
+      {"uav_detector", o.uav_detector},
+      {"ball",
+       {{"recall_15m", ratio(found15, truth15)},
+        {"precision", ratio(ball_true_dets, ball_dets)},
+        {"center_error_median_px", Num(Percentile(centre_err, 0.5))},
+        {"center_error_p95_px", Num(Percentile(centre_err, 0.95))},
+        {"range_error_10m_pct", Num(Percentile(range_err_10, 0.5))},
+        {"range_error_10m_p90_pct", Num(Percentile(range_err_10, 0.9))},
+        {"range_error_15m_pct", Num(Percentile(range_err_15, 0.5))},
+        {"truth_frames_15m", truth15},
+        {"detections", ball_dets},
+        {"false_detections", ball_dets - ball_true_dets},
+        {"by_range", by_range}}},
+      {"balloon",
+       {{"position_error_30m_pct", Num(Percentile(balloon_err_30, 0.5))},
+        {"position_error_30m_p90_pct", Num(Percentile(balloon_err_30, 0.9))},
+        {"recall", ratio(balloon_matched, balloon_truth)},
+        {"by_range", balloon_by_range}}},
+      {"uav",
+       {{"mota", ms.mota},
+        {"idf1", ms.idf1},
+        {"id_switches", ms.switches},
+        {"id_switches_per_1000_frames", ms.switches_per_1000_frames},
+        {"objects", ms.objects},
+        {"misses", ms.misses},
+        {"false_positives", ms.false_positives}}},
+      {"timing_ms",
+       {{"ball_search", Num(Percentile(t_search, 0.5))},
+        {"ball_track", Num(Percentile(t_track, 0.5))},
+        {"uav", Num(Percentile(t_uav, 0.5))},
+        {"balloon", Num(Percentile(t_balloon, 0.5))},
+        {"ball_search_p95", Num(Percentile(t_search, 0.95))},
+        {"ball_track_p95", Num(Percentile(t_track, 0.95))}}},
+  };
+  if (o.json_out) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%ld frames from %s\n", frames, o.dataset.c_str());
+  std::printf("ball: recall to 15 m %s, precision %s, centre error median %.2f px (p95 %.2f), range error to 10 m median %.1f %% (p90 %.1f %%)\n",
+              j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err, 0.5),
+              Percentile(centre_err, 0.95), Percentile(range_err_10, 0.5), Percentile(range_err_10, 0.9));
+  for (const json& b : by_range)
+    std::printf("  %5.0f-%-5s m: %5ld frames, recall %s\n", b["from_m"].get<double>(), b["to_m"].is_null() ? "" : b["to_m"].dump().c_str(),
+                b["frames"].get<long>(), b["recall"].dump().c_str());
+  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n", Percentile(balloon_err_30, 0.5),
+              Percentile(balloon_err_30, 0.9), j["balloon"]["recall"].dump().c_str());
+  std::printf("uav: MOTA %.3f, IDF1 %.3f, %ld id switches (%.2f per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
+              ms.mota, ms.idf1, ms.switches, ms.switches_per_1000_frames, ms.misses, ms.false_positives, ms.objects);
+  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n", Percentile(t_search, 0.5),
+              Percentile(t_track, 0.5), Percentile(t_uav, 0.5), Percentile(t_balloon, 0.5));
+}
+
+}  // namespace
+
+void RegisterPerceptionCommands(CLI::App& app) {
+  CLI::App* p = app.add_subcommand("perception", "Train the colour models and evaluate the camera pipeline on labelled datasets");
+  p->require_subcommand(1);
+  auto t = std::make_shared<TrainOptions>();
+  CLI::App* tc = p->add_subcommand("train-color", "Fit the HSV Gaussian mixtures (EM) of a target and its background");
+  tc->add_option("--dataset", t->dataset, "a dataset folder written by `interceptor sim --dataset`")->required();
+  tc->add_option("--target", t->target, "ball or balloon")->capture_default_str();
+  tc->add_option("--out", t->out, "the model file to write (YAML)")->required();
+  tc->add_option("--components", t->target_components, "Gaussians for the target")->capture_default_str()->check(CLI::Range(1, 12));
+  tc->add_option("--background-components", t->background_components, "Gaussians for the background")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 24));
+  tc->add_option("--log-prior", t->log_prior, "added to the target's log likelihood (> 0 favours recall)")->capture_default_str();
+  tc->add_option("--seed", t->seed, "pixel sampling seed")->capture_default_str();
+  tc->callback([t] { TrainColor(*t); });
+
+  auto e = std::make_shared<EvalOptions>();
+  CLI::App* ev = p->add_subcommand("eval", "Detector and tracker metrics on a labelled dataset");
+  ev->add_option("--dataset", e->dataset, "a dataset folder written by `interceptor sim --dataset`")->required();
+  ev->add_option("--ball-model", e->ball_model, "ball colour model (default: the built-in one)");
+  ev->add_option("--balloon-model", e->balloon_model, "balloon colour model (default: the built-in one)");
+  ev->add_option("--uav-detector", e->uav_detector, "classical or dnn")->capture_default_str();
+  ev->add_option("--uav-model", e->uav_model, "for dnn: a darknet .cfg (weights beside it) or an .onnx");
+  ev->add_flag("--json", e->json_out, "print the metrics as JSON");
+  ev->add_option("--overlay", e->overlay, "write the frames with a mistake, truth and detections drawn, to this folder");
+  ev->callback([e] { Eval(*e); });
+}
+
+}  // namespace interceptor
