@@ -30,6 +30,7 @@ interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimati
 # under the sanitizers by the unit tests of each library.
 set(INTERCEPTOR_TEST_LABEL closed_loop)
 interceptor_test(mission_test integration/mission_test.cc app_lib)
+target_compile_definitions(mission_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 interceptor_test(sac_closed_loop_test sim/sac_closed_loop_test.cc interceptor::sim interceptor::guidance)
 interceptor_test(engagement_test integration/engagement_test.cc interceptor::mission interceptor::sim)

@@ -1,5 +1,6 @@
 // interceptor run: one whole mission.
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "app/commands.h"
@@ -11,7 +12,8 @@ namespace interceptor {
 
 namespace {
 struct RunCliOptions {
-  std::string scenario, out = "runs/latest", perception = "oracle", guidance = "standoff";
+  std::string scenario, out = "runs/latest", perception = "oracle", guidance = "standoff", uav_model, resume;
+  double abort_at = -1;
   long long seed = -1;
   double duration = -1;
   bool json = false, no_sac = false;
@@ -27,19 +29,50 @@ void RegisterRunCommands(CLI::App& app) {
   r->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
   r->add_option("--seed", o->seed, "override the scenario's seed");
   r->add_option("--duration", o->duration, "override the scenario's duration [s]");
+  r->add_option("--uav-model", o->uav_model,
+                "camera mode: detect UAVs with this YOLO model through OpenCV DNN (darknet .cfg with its .weights beside it, or .onnx)");
   r->add_flag("--no-sac", o->no_sac, "fly without the adaptive add-on (Algorithm 4)");
   r->add_flag("--json", o->json, "print summary.json on stdout");
+  r->add_option("--resume", o->resume, "continue the killed run in this folder from its checkpoint.json");
+  r->add_option("--abort-at", o->abort_at, "stop dead at this simulated time, as a kill would (for restart tests) [s]");
   r->callback([o] {
-    Scenario s = o->scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o->scenario);
-    if (o->seed >= 0) s.seed = static_cast<std::uint64_t>(o->seed);
-    if (o->duration > 0) s.duration = o->duration;
+    Scenario s;
     RunOptions ro;
+    if (!o->resume.empty()) {
+      // Everything comes from the checkpoint: the scenario as it was resolved, and the options.
+      const std::string file = o->resume + "/checkpoint.json";
+      std::ifstream in(file);
+      if (!in) throw InputError(file + ": no checkpoint to resume from");
+      nlohmann::json c;
+      try {
+        c = nlohmann::json::parse(in);
+        s = LoadScenarioFromString(c.at("scenario_yaml").get<std::string>(), file);
+        o->perception = c.at("options").at("perception");
+        o->guidance = c.at("options").at("guidance");
+        o->no_sac = !c.at("options").at("adaptive_control").get<bool>();
+        o->uav_model = c.at("options").at("uav_model");
+        o->out = o->resume;
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(file + ": not a checkpoint: " + e.what());
+      }
+      ro.resume = c;
+    } else {
+      s = o->scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o->scenario);
+      if (o->seed >= 0) s.seed = static_cast<std::uint64_t>(o->seed);
+      if (o->duration > 0) s.duration = o->duration;
+    }
     ro.out_dir = o->out;
     ro.perception = o->perception;
+    ro.uav_model = o->uav_model;
     ro.adaptive_control = !o->no_sac;
+    ro.abort_at = o->abort_at;
     if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
     ro.progress = !o->json;
     const nlohmann::json summary = RunMission(s, ro);
+    if (summary.is_null()) {
+      std::printf("stopped at %.1f s as asked (--abort-at); continue with: interceptor run --resume %s\n", o->abort_at, o->out.c_str());
+      return;
+    }
     if (o->json) {
       std::cout << summary.dump(2) << "\n";
       return;

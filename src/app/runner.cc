@@ -15,7 +15,11 @@
 #include "core/error.h"
 #include "mission/agent.h"
 #include "oms/master.h"
+#include <opencv2/imgproc.hpp>
+
+#include "perception/pipeline.h"
 #include "sim/oracle.h"
+#include "sim/renderer.h"
 #include "sim/world.h"
 
 namespace interceptor {
@@ -27,10 +31,61 @@ constexpr double kMasterDt = 0.2;     // [s]
 constexpr double kTelemetryDt = 0.1;  // [s] 10 Hz
 constexpr double kVehicleHalf = 0.6;  // [m] breach: the vehicle's footprint leaves the arena
 constexpr double kProgressEvery = 0.25;  // [s] wall time between progress-bar redraws
+constexpr double kSurveyRate = 10;    // [Hz] the hand camera's rate outside an engagement (camera mode)
+
+// The cameras a task looks through, and how often (camera mode renders nothing else): the hand
+// camera at its full rate while tracking or grabbing, at the survey rate while exploring, in
+// standby and popping; the downward camera to land. The oracle reports every camera.
+double CameraRate(TaskKind task, sim::CameraKind k, const Scenario& s) {
+  switch (k) {
+    case sim::CameraKind::kHand:
+      if (task == TaskKind::kTrack || task == TaskKind::kGrab) return s.cameras.hand.rate;
+      if (task == TaskKind::kExploreGrab || task == TaskKind::kExplorePop || task == TaskKind::kPop ||
+          task == TaskKind::kGrabStandby)
+        return std::min(kSurveyRate, s.cameras.hand.rate);
+      return 0;
+    case sim::CameraKind::kDown:
+      return task == TaskKind::kLand ? s.cameras.down.rate : 0;
+    case sim::CameraKind::kGimbal:
+      return 0;
+  }
+  return 0;
+}
+
+// One UAV's camera pipelines (camera mode).
+struct CameraRig {
+  std::map<sim::CameraKind, std::unique_ptr<perception::CameraPipeline>> pipelines;
+};
+
+std::unique_ptr<perception::UavDetector> MakeUavDetector(const RunOptions& o) {
+  if (o.uav_model.empty()) return std::make_unique<perception::ClassicalUavDetector>();
+  perception::DnnUavOptions d;
+  d.model = o.uav_model;
+  return std::make_unique<perception::DnnUavDetector>(d);
+}
+
+CameraRig MakeRig(const UavConfig& u, const Scenario& s, const RunOptions& o) {
+  CameraRig rig;
+  const perception::ColorModel& ball = perception::DefaultBallColorModel();
+  const perception::ColorModel& balloon = perception::DefaultBalloonColorModel();
+  perception::PipelineOptions hand;
+  hand.ball = u.role == UavRole::kGrabber;  // the popper never needs the ball
+  hand.ball_options.ball_diameter = s.target.ball.diameter;
+  hand.ball_options.tether = s.target.ball.tether;
+  hand.balloon_options.diameter = s.balloons.diameter;
+  rig.pipelines[sim::CameraKind::kHand] =
+      std::make_unique<perception::CameraPipeline>(hand, ball, balloon, MakeUavDetector(o));
+  perception::PipelineOptions down;
+  down.uavs = down.ball = down.balloons = false;
+  down.landing_pad = true;
+  rig.pipelines[sim::CameraKind::kDown] = std::make_unique<perception::CameraPipeline>(down, ball, balloon, nullptr);
+  return rig;
+}
 
 struct UavRun {
   std::string id;
   std::unique_ptr<Agent> agent;
+  CameraRig rig;
   std::map<sim::CameraKind, std::int64_t> last_frame;
   bool took_off = false, landed = false, landed_in_zone = false;
   bool breaching = false;
@@ -38,37 +93,82 @@ struct UavRun {
 };
 
 
-class EventLog {
+// A line-per-record file of the run folder. On a resume it keeps the lines the checkpoint
+// counted (a killed process may have written more, or half a line) and appends after them;
+// while the runner replays up to the checkpoint, lines are counted, not written.
+class LineLog {
  public:
-  explicit EventLog(const std::string& path) {
-    if (!path.empty()) file_.open(path);
+  void Open(const std::string& path, long keep_lines) {
+    if (path.empty()) return;
+    if (keep_lines >= 0) {
+      std::ifstream in(path);
+      std::string kept, line;
+      for (long n = 0; n < keep_lines && std::getline(in, line); ++n) kept += line + "\n";
+      in.close();
+      std::ofstream(path, std::ios::trunc) << kept;
+      file_.open(path, std::ios::app);
+      suppress_ = keep_lines;
+    } else {
+      file_.open(path, std::ios::trunc);
+    }
   }
-  void Write(const nlohmann::json& j) {
-    if (file_) file_ << j.dump() << "\n";
+  void Write(const std::string& line) {
+    ++lines_;
+    if (!file_) return;
+    if (lines_ <= suppress_) return;  // already on disk from before the restart
+    file_ << line;
   }
+  void Write(const nlohmann::json& j) { Write(j.dump() + "\n"); }
+  void Flush() {
+    if (file_) file_.flush();
+  }
+  long lines() const { return lines_; }
+  bool open() const { return static_cast<bool>(file_); }
 
  private:
   std::ofstream file_;
+  long lines_ = 0;
+  long suppress_ = 0;
 };
+
+nlohmann::json SnapshotJson(const AgentSnapshot& a) {
+  nlohmann::json balloons = nlohmann::json::array();
+  for (const BalloonRecord& b : a.balloons)
+    balloons.push_back({{"p_W", {b.p_W.x(), b.p_W.y(), b.p_W.z()}}, {"popped", b.popped}, {"attempts", b.attempts}});
+  return {{"task", ToString(a.task)}, {"popped", a.popped}, {"grabbed", a.grabbed}, {"assignment_seq", a.assignment_seq},
+          {"balloons", balloons}, {"ball_track_points", a.ball_track_W.size()}};
+}
 
 }  // namespace
 
 nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   if (o.perception != "oracle" && o.perception != "camera")
     throw InputError("run: --perception must be camera or oracle");
-  if (o.perception == "camera")
-    throw InputError("run: the camera perception pipeline is not built yet; use --perception oracle");
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
   const auto path = [&](const char* name) { return o.out_dir.empty() ? std::string() : o.out_dir + "/" + name; };
-  EventLog events(path("events.jsonl"));
-  std::ofstream telemetry;
-  if (!o.out_dir.empty()) {
-    telemetry.open(path("telemetry.csv"));
-    telemetry << "t,id,x,y,z,vx,vy,vz,yaw,task\n";
-  }
+  // A resume replays the deterministic run up to the checkpoint without writing, checks that
+  // the replayed mission state is the one saved, and carries on appending.
+  const bool resuming = o.resume.has_value();
+  const double resume_t = resuming ? (*o.resume)["t"].get<double>() : -1;
+  LineLog events, telemetry;
+  events.Open(path("events.jsonl"), resuming ? (*o.resume)["events_lines"].get<long>() : -1);
+  telemetry.Open(path("telemetry.csv"), resuming ? (*o.resume)["telemetry_lines"].get<long>() : -1);
+  telemetry.Write(std::string("t,id,x,y,z,vx,vy,vz,yaw,task\n"));
+  double last_checkpoint = 0;
 
   sim::World world(s);
   sim::OraclePerception oracle({}, s.seed);
+  const bool camera = o.perception == "camera";
+  std::unique_ptr<sim::Renderer> renderer;
+  if (camera) {
+    std::string error;
+    renderer = sim::Renderer::Create(world, sim::GlBackend::kAuto, &error);
+    if (!renderer) throw std::runtime_error("run --perception camera: no headless OpenGL: " + error);
+  }
+  sim::RenderedFrame frame;
+  cv::Mat bgr;
+  double render_ms = 0, perceive_ms = 0;
+  long frames_rendered = 0;
   InProcessBusOptions bus_opts;
   bus_opts.latency = o.bus_latency;
   bus_opts.loss = o.bus_loss;
@@ -89,6 +189,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
     UavRun r;
     r.id = u.id;
     r.agent = std::make_unique<Agent>(cfg, fence);
+    if (camera) r.rig = MakeRig(u, s, o);
     bus.Register(u.id);
     uavs.push_back(std::move(r));
   }
@@ -98,6 +199,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   summary["seed"] = s.seed;
   summary["perception"] = o.perception;
   summary["guidance"] = ToString(o.strategy);
+  if (resuming) summary["resumed_from_s"] = resume_t;
   int collisions = 0, net_contacts = 0, crashes = 0, breaches = 0, switches = 0, popped = 0;
   bool captured = false;
   double capture_t = -1;
@@ -152,8 +254,23 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
       Percepts p;
       for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
         auto& last = u.last_frame.try_emplace(k, -1).first->second;
-        if (!clock.Due(1.0 / sim::CameraConfigOf(s, k).rate, last)) continue;
-        Detections d = oracle.Observe(world, u.id, k);
+        const double rate = camera ? CameraRate(u.agent->task(), k, s) : sim::CameraConfigOf(s, k).rate;
+        if (rate <= 0 || !clock.Due(1.0 / rate, last)) continue;
+        Detections d;
+        if (camera) {
+          const auto t0 = std::chrono::steady_clock::now();
+          renderer->Render(u.id, k, frame);
+          const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3, frame.image.rgb.data());
+          cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+          const auto t1 = std::chrono::steady_clock::now();
+          perception::FrameInfo info{u.id, sim::ToString(k), frame.t_capture, frame.K, frame.X_WC};
+          d = u.rig.pipelines.at(k)->Process(bgr, info);
+          render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+          perceive_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+          ++frames_rendered;
+        } else {
+          d = oracle.Observe(world, u.id, k);
+        }
         if (k == sim::CameraKind::kHand) hand = std::move(d), p.hand = &hand;
         if (k == sim::CameraKind::kGimbal) gimbal = std::move(d), p.gimbal = &gimbal;
         if (k == sim::CameraKind::kDown) down = std::move(d), p.down = &down;
@@ -201,7 +318,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
         events.Write({{"t", a.t}, {"uav", a.uav}, {"kind", "allocation"}, {"task", ToString(a.task)}, {"reason", a.reason}});
       }
     }
-    if (telemetry && t - last_tel >= kTelemetryDt - 1e-9) {
+    if (telemetry.open() && t - last_tel >= kTelemetryDt - 1e-9) {
       last_tel = t;
       char line[256];
       const sim::GroundTruth& gt = world.Truth();
@@ -209,14 +326,14 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
         const VehicleState st = world.State(u.id);
         std::snprintf(line, sizeof line, "%.2f,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%s\n", t, u.id.c_str(), st.p_W.x(),
                       st.p_W.y(), st.p_W.z(), st.v_W.x(), st.v_W.y(), st.v_W.z(), st.yaw, u.last_task.c_str());
-        telemetry << line;
+        telemetry.Write(std::string(line));
       }
       std::snprintf(line, sizeof line, "%.2f,target,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.target.p_W.x(),
                     gt.target.p_W.y(), gt.target.p_W.z(), gt.target.v_W.x(), gt.target.v_W.y(), gt.target.v_W.z());
-      telemetry << line;
+      telemetry.Write(std::string(line));
       std::snprintf(line, sizeof line, "%.2f,ball,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.ball.p_W.x(),
                     gt.ball.p_W.y(), gt.ball.p_W.z(), gt.ball.v_W.x(), gt.ball.v_W.y(), gt.ball.v_W.z());
-      telemetry << line;
+      telemetry.Write(std::string(line));
     }
     if (o.progress) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -228,11 +345,38 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
         bar.resize(width, '-');
         std::string tasks;
         for (const UavRun& u : uavs) tasks += " " + u.id + ":" + u.last_task;
-        std::fprintf(stderr, tty ? "\r[%s]" : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   ", bar.c_str(), t, s.duration,
+        std::fprintf(stderr, tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s", bar.c_str(), t, s.duration,
                      t / std::max(wall, 1e-6), captured ? "yes" : "no", popped, tasks.c_str());
         if (!tty) std::fprintf(stderr, "\n");
       }
     }
+    // The checkpoint: enough to restart after the process is killed (see RunOptions::resume).
+    if (resuming && t > resume_t - 1e-9 && t < resume_t + kControlDt / 2) {
+      for (const auto& saved : (*o.resume)["agents"])
+        for (const UavRun& u : uavs)
+          if (saved["uav"] == u.id && SnapshotJson(u.agent->Snapshot()) != saved["state"])
+            throw std::runtime_error("resume: the replayed state of " + u.id + " differs from the checkpoint's (" +
+                                     SnapshotJson(u.agent->Snapshot()).dump() + " vs " + saved["state"].dump() + ")");
+    }
+    if (!o.out_dir.empty() && t - last_checkpoint >= o.checkpoint_every - 1e-9 && t > resume_t + 1e-9) {
+      last_checkpoint = t;
+      events.Flush();
+      telemetry.Flush();
+      nlohmann::json c = {{"t", t},
+                          {"events_lines", events.lines()},
+                          {"telemetry_lines", telemetry.lines()},
+                          {"scenario_yaml", ScenarioToYaml(s)},
+                          {"options", {{"perception", o.perception}, {"guidance", ToString(o.strategy)},
+                                       {"adaptive_control", o.adaptive_control}, {"uav_model", o.uav_model}}},
+                          {"counts", {{"popped", popped}, {"captured", captured}, {"task_switches", switches}}}};
+      c["agents"] = nlohmann::json::array();
+      for (const UavRun& u : uavs) c["agents"].push_back({{"uav", u.id}, {"state", SnapshotJson(u.agent->Snapshot())}});
+      const std::string tmp = path("checkpoint.json.tmp");
+      std::ofstream(tmp) << c.dump(1) << "\n";
+      std::filesystem::rename(tmp, path("checkpoint.json"));
+    }
+    if (o.abort_at > 0 && t >= o.abort_at - 1e-9) return nlohmann::json();  // a simulated crash: nothing more is written
+
     // Done: every vehicle that flew is down again after its work.
     bool all_down = true;
     for (const UavRun& u : uavs) {
@@ -258,6 +402,12 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   summary["sim_time_s"] = world.time();
   summary["wall_time_s"] = wall;
   summary["real_time_factor"] = world.time() / std::max(wall, 1e-9);
+  if (camera)
+    summary["camera"] = {{"frames", frames_rendered},
+                         {"render_ms_per_frame", frames_rendered ? render_ms / static_cast<double>(frames_rendered) : 0.0},
+                         {"perception_ms_per_frame", frames_rendered ? perceive_ms / static_cast<double>(frames_rendered) : 0.0},
+                         {"render_s", render_ms / 1000},
+                         {"perception_s", perceive_ms / 1000}};
   summary["ball"] = {{"captured", captured},
                      {"capture_time_s", captured ? nlohmann::json(capture_t) : nlohmann::json(nullptr)},
                      {"captured_by", captured ? nlohmann::json(captured_by) : nlohmann::json(nullptr)},

@@ -24,6 +24,7 @@ TaskKind Agent::NextOnEvent(TaskKind k, const std::string& e) const {
   if (e == "path_estimated") return TaskKind::kGrab;
   if (e == "ball_lost" || e == "grab_missed") return TaskKind::kExploreGrab;
   if (e == "grabbed") return TaskKind::kLand;
+  if (e == "ball_on_ground") return TaskKind::kLand;
   if (e == "balloon_detected") return TaskKind::kPop;
   if (e == "popped" || e == "pop_failed") return TaskKind::kExplorePop;
   if (e == "balloons_done") return TaskKind::kLand;

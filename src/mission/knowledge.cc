@@ -20,6 +20,7 @@ constexpr double kMaxBallRange = 35.0;     // [m] farther detections are too unc
 constexpr double kMaxBalloonRange = 40.0;  // [m]
 constexpr double kFitMaxRange = 20.0;      // [m]
 constexpr double kReacquireAfter = 2.0;    // [s] unseen this long: start the EKF afresh
+constexpr double kBallLow = 0.4;           // [m] a ball this low is off its tether
 }  // namespace
 
 void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
@@ -32,6 +33,10 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
         ball = true;
         k.last_ball_seen = d.t_capture;
+        if (z.p_W.z() >= kBallLow)
+          k.ball_low_since = -1;
+        else if (k.ball_low_since < 0)
+          k.ball_low_since = d.t_capture;
         // The fit takes the measurements themselves (unbiased on the curves, unlike the filter's
         // output), from near enough for the range to be good.
         if (det.range < kFitMaxRange && d.t_capture - k.last_track_sample >= kTrackSampleEvery) {

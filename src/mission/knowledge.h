@@ -26,6 +26,7 @@ struct BalloonRecord {
 struct Knowledge {
   TargetEkf ball_ekf;
   double last_ball_seen = -1e9;     // [s]
+  double ball_low_since = -1;       // [s] since when every ball measurement lies near the ground (-1: not)
   int ball_hits = 0;                // consecutive frames with the ball
   std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
   double last_track_sample = -1e9;

@@ -18,6 +18,7 @@ constexpr double kArrived = 0.8;             // [m]
 constexpr double kDetectHits = 3;            // consecutive frames to call a detection
 constexpr double kTrackLostAfter = 3.0;      // [s]
 constexpr double kGrabLostAfter = 1.5;       // [s]
+constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
 constexpr double kEngageLead = 1.4;          // [s] start the head-on push this long before the ball arrives
 constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
 constexpr double kEngageWindow = 3.5;        // [s] after which a missed pass is given up
@@ -129,6 +130,12 @@ class ExploreGrabTask final : public Task {
 };
 
 // Algorithm 1 on the ball in the hand camera, until the path is estimated.
+// The ball, seen just now, lies on the ground: the link broke or it fell out of a basket. There
+// is nothing left to catch.
+bool BallOnGround(const TaskContext& c) {
+  return c.know.ball_low_since >= 0 && c.t - c.know.last_ball_seen < 0.5 && c.t - c.know.ball_low_since > kBallOnGroundFor;
+}
+
 class TrackTask final : public Task {
  public:
   TaskKind kind() const override { return TaskKind::kTrack; }
@@ -138,6 +145,11 @@ class TrackTask final : public Task {
     o.priority = 2;
     const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
     if (ball) last_ = law_.Update(ball->center_px, ball->range, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+    if (BallOnGround(c)) {
+      o.event = "ball_on_ground";
+      o.failed = true;
+      return o;
+    }
     if (c.t - c.know.last_ball_seen > kTrackLostAfter) {
       o.event = "ball_lost";
       o.failed = true;
@@ -202,6 +214,11 @@ class GrabTask final : public Task {
       return o;
     }
     const bool standoff = c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value();
+    if (BallOnGround(c)) {
+      o.event = "ball_on_ground";
+      o.failed = true;
+      return o;
+    }
     return standoff ? Standoff(c, o) : Pursuit(c, o);
   }
 

@@ -56,7 +56,7 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     // Only if the agent has not moved on by itself already.
     if (m.task == TaskKind::kTakeoff || m.task == TaskKind::kIdle)
       Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop, "static allocation", t, out);
-  } else if (st.event == "ball_detected" && !ball_grabbed_) {
+  } else if (st.event == "ball_detected" && !ball_grabbed_ && !ball_gone_) {
     if (!other.empty() && busy_with_ball(other)) {
       Assign(st.uav, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
     } else {
@@ -74,6 +74,12 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     } else {
       Assign(st.uav, TaskKind::kExploreGrab, "ball lost", t, out);
     }
+  } else if (st.event == "ball_on_ground" && !ball_grabbed_) {
+    // Nothing left to catch: both grabbers are free for the balloons, or go home.
+    ball_gone_ = true;
+    for (auto& [id, mm] : members_)
+      if (mm.role == UavRole::kGrabber && !mm.failed)
+        Assign(id, balloons_done_ ? TaskKind::kLand : TaskKind::kExplorePop, "the ball is on the ground", t, out);
   } else if (st.event == "grabbed") {
     ball_grabbed_ = true;
     Assign(st.uav, TaskKind::kLand, "ball grabbed", t, out);

@@ -57,6 +57,7 @@ class Master {
   std::map<std::string, Member> members_;
   std::vector<Allocation> log_;
   bool ball_grabbed_ = false;
+  bool ball_gone_ = false;  // it fell to the ground
   bool balloons_done_ = false;
   bool path_known_ = false;
   double last_heartbeat_ = -1e9;

@@ -18,6 +18,7 @@ constexpr double kMinFill = 0.35;
 constexpr int kWhiteMaxSaturation = 40;
 constexpr int kWhiteMinValue = 215;
 constexpr int kPadMinPixels = 30;
+constexpr int kPadBorder = 2;         // [px]
 }  // namespace
 
 BalloonDetector::BalloonDetector(const BalloonDetectorOptions& options, const ColorModel& model)
@@ -122,8 +123,11 @@ bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, c
   std::vector<cv::Point> pts;
   cv::findNonZero(mask_, pts);
   if (static_cast<int>(pts.size()) < kPadMinPixels) return false;
-  // The marking is a square outline: its box's centre is the zone's centre.
+  // The marking is a square outline: its box's centre is the zone's centre, when all of it is
+  // in view (a cut outline's box is pulled toward the image's centre).
   const cv::Rect r = cv::boundingRect(pts);
+  if (r.x <= kPadBorder || r.y <= kPadBorder || r.x + r.width >= bgr.cols - kPadBorder || r.y + r.height >= bgr.rows - kPadBorder)
+    return false;
   const Vec2 c(r.x + r.width / 2.0, r.y + r.height / 2.0);
   const Vec3 ray_C = PixelRay(K, c);
   const Vec3 ray_W = X_WC.R * ray_C;
