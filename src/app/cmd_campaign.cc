@@ -38,6 +38,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   RunOptions ro;
   ro.perception = o.perception;
   ParseGrabStrategy(o.guidance, ro.strategy);
+  ro.report = false;  // a campaign's runs keep their data files; plots would cost more than the missions
   if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);
   nlohmann::json r = RunMission(s, ro);
   r["index"] = index;

@@ -42,7 +42,29 @@ bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string
   plscol0(kForeground, 0, 0, 0);  // cmap0 15 is white by default: make the axes and text black
   plinit();
   plcol0(kForeground);
-  plenv(x0 - px, x1 + px, y0 - py, y1 + py, plot.equal_axes ? 1 : 0, 0);
+  if (plot.legend_outside) {
+    // Axes on the left three quarters, the legend in the quarter beside them.
+    constexpr double kVx0 = 0.08, kVx1 = 0.74, kVy0 = 0.12, kVy1 = 0.9;
+    double wx0 = x0 - px, wx1 = x1 + px, wy0 = y0 - py, wy1 = y1 + py;
+    if (plot.equal_axes) {
+      // Grow the shorter range so that a metre is as long on both axes.
+      const double phys = ((kVy1 - kVy0) * plot.height_px) / ((kVx1 - kVx0) * plot.width_px);
+      const double data = (wy1 - wy0) / (wx1 - wx0);
+      if (data < phys) {
+        const double grow = ((wx1 - wx0) * phys - (wy1 - wy0)) / 2;
+        wy0 -= grow, wy1 += grow;
+      } else {
+        const double grow = ((wy1 - wy0) / phys - (wx1 - wx0)) / 2;
+        wx0 -= grow, wx1 += grow;
+      }
+    }
+    pladv(0);
+    plvpor(kVx0, kVx1, kVy0, kVy1);
+    plwind(wx0, wx1, wy0, wy1);
+    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+  } else {
+    plenv(x0 - px, x1 + px, y0 - py, y1 + py, plot.equal_axes ? 1 : 0, 0);
+  }
   pllab(plot.x_label.c_str(), plot.y_label.c_str(), plot.title.c_str());
 
   std::vector<PLINT> opt, colors, lstyles, mcolors;
@@ -73,8 +95,10 @@ bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string
     const PLINT n = static_cast<PLINT>(texts.size());
     std::vector<PLINT> text_colors(texts.size(), kForeground), box_colors(texts.size(), 0), box_patterns(texts.size(), 0);
     std::vector<PLFLT> box_scales(texts.size(), 1.0), box_widths(texts.size(), 1.0);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.1, kBackgroundWhite, kForeground, 1, 0, 0, n, opt.data(), 1.0, 1.0, 2.0, 1.0, text_colors.data(),
+    const PLINT where = plot.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+                                            : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE;
+    if (plot.legend_outside) plschr(0, 0.8);
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where, 0.02, 0.02, 0.1, kBackgroundWhite, kForeground, 1, 0, 0, n, opt.data(), 1.0, 1.0, 2.0, plot.legend_outside ? 0.0 : 1.0, text_colors.data(),
              texts.data(), box_colors.data(), box_patterns.data(), box_scales.data(), box_widths.data(), colors.data(),
              lstyles.data(), lwidths.data(), mcolors.data(), mscales.data(), msyms.data(), symbols.data());
   }

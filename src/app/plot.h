@@ -19,6 +19,7 @@ struct LinePlot {
   std::vector<PlotSeries> series;
   int width_px = 900, height_px = 600;
   bool equal_axes = false;  // same scale on x and y (maps)
+  bool legend_outside = false;  // the legend to the right of the axes (maps, with room beside them)
 };
 
 // Writes `plot` as a PNG to `path`. Returns false (and says why in *error) if PLplot fails.

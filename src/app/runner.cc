@@ -10,6 +10,7 @@
 #include <memory>
 #include <unistd.h>
 
+#include "app/report.h"
 #include "comms/bus.h"
 #include "core/clock.h"
 #include "core/error.h"
@@ -31,6 +32,7 @@ constexpr double kMasterDt = 0.2;     // [s]
 constexpr double kTelemetryDt = 0.1;  // [s] 10 Hz
 constexpr double kVehicleHalf = 0.6;  // [m] breach: the vehicle's footprint leaves the arena
 constexpr double kProgressEvery = 0.25;  // [s] wall time between progress-bar redraws
+constexpr int kPathSamples = 400;     // points drawn of a fitted path
 constexpr double kSurveyRate = 10;    // [Hz] the hand camera's rate outside an engagement (camera mode)
 
 // The cameras a task looks through, and how often (camera mode renders nothing else): the hand
@@ -424,6 +426,22 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
     allocations.push_back({{"t", a.t}, {"uav", a.uav}, {"task", ToString(a.task)}, {"reason", a.reason}});
   summary["bus"] = {{"dropped", bus.dropped()}, {"sent", bus.messages_sent()}};
   if (!o.out_dir.empty()) std::ofstream(path("summary.json")) << summary.dump(2) << "\n";
+  if (!o.out_dir.empty() && o.report) {
+    events.Flush();
+    telemetry.Flush();
+    std::vector<FittedPath> fits;
+    for (const UavRun& u : uavs) {
+      const Knowledge& k = u.agent->knowledge();
+      if (!k.path) continue;
+      FittedPath f;
+      f.uav = u.id;
+      f.rms = k.fit.rms;
+      f.measured_W = k.ball_track_W;
+      for (int i = 0; i <= kPathSamples; ++i) f.points_W.push_back(k.path->Position(k.path->length() * i / kPathSamples));
+      fits.push_back(std::move(f));
+    }
+    WriteRunReport(o.out_dir, s, fits);
+  }
   return summary;
 }
 

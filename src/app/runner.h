@@ -29,6 +29,7 @@ struct RunOptions {
   double bus_latency = 0.02;            // [s]
   double bus_loss = 0.0;
   bool stop_when_done = true;           // end once everyone is down after the work
+  bool report = true;                   // plots/*.png and report.html (campaigns turn it off)
   // Restart after a kill: the run folder's checkpoint.json (written every checkpoint_every
   // simulated seconds). The run is deterministic, so the runner replays it to the checkpoint
   // without writing, checks each agent's mission state against the saved one, and appends to
