@@ -19,10 +19,9 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The default mission (the embedded challenge1 scenario): three interceptors, the ball and five
-# balloons, run folder in runs/latest. Perception is the simulator's oracle until the camera
-# pipeline lands (`interceptor run --perception camera` says so).
+# balloons, with the camera pipeline in the loop; run folder (report.html included) in runs/latest.
 run: build
-	./$(BUILD)/bin/interceptor run $(if $(SCENARIO),--scenario $(SCENARIO)) --perception oracle --out runs/latest $(RUN_ARGS)
+	./$(BUILD)/bin/interceptor run $(if $(SCENARIO),--scenario $(SCENARIO)) --perception camera --out runs/latest $(RUN_ARGS)
 
 # The whole suite, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
 test: build

@@ -23,17 +23,24 @@ list(LENGTH labels n_labels)
 if(n_labels LESS 3)
   message(FATAL_ERROR "the dataset has ${n_labels} labelled frames")
 endif()
+# The perception tools on it: the colour model trains, the evaluation reports its figures.
+expect_run(0 ARGS perception train-color --dataset ${OUT}/dataset --target balloon --out ${OUT}/balloon.yml
+           STDOUT_MATCH "trained the balloon colour model")
+expect_run(0 ARGS perception eval --dataset ${OUT}/dataset --balloon-model ${OUT}/balloon.yml --json
+           STDOUT_MATCH "\"idf1\"")
+expect_run(2 ARGS perception eval --dataset ${OUT}/nowhere STDERR_MATCH "no dataset index")
   return()
 endif()
 
 # Every command has --help.
-foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim")
+foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim" "perception" "perception eval"
+        "perception train-color" "run" "campaign")
   separate_arguments(words UNIX_COMMAND "${cmd}")
   expect_run(0 ARGS ${words} --help STDOUT_MATCH "Usage")
 endforeach()
 
 # config check: the shipped scenarios pass; a bad one exits 2 naming FILE:LINE:COL: key.
-file(GLOB scenarios ${SRC}/config/*.yaml)
+file(GLOB scenarios ${SRC}/config/*.yaml ${SRC}/config/scenarios/*.yaml)
 foreach(s ${scenarios})
   expect_run(0 ARGS config check ${s} STDOUT_MATCH ": ok")
 endforeach()
