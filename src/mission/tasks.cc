@@ -18,6 +18,8 @@ constexpr double kArrived = 0.8;             // [m]
 constexpr double kDetectHits = 3;            // consecutive frames to call a detection
 constexpr double kTrackLostAfter = 3.0;      // [s]
 constexpr double kGrabLostAfter = 1.5;       // [s]
+constexpr double kStandoffLostMin = 20.0;    // [s] a stand-off waits at least this long unseen ...
+constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fitted path
 constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
 constexpr double kEngageLead = 1.4;          // [s] start the head-on push this long before the ball arrives
 constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
@@ -246,6 +248,14 @@ class GrabTask final : public Task {
 
   TaskOutput Standoff(const TaskContext& c, TaskOutput& o) {
     const FigureEightPath& path = *c.know.path;
+    // Waiting on the path is waiting for the ball to come by: unseen for more than a lap and a
+    // half, it is not coming (it fell, or the estimate is wrong).
+    const double lap = path.length() / std::max(0.5, c.know.ball_speed_estimate);
+    if (c.t - c.know.last_ball_seen > std::max(kStandoffLostMin, kStandoffLostLaps * lap)) {
+      o.event = "ball_lost";
+      o.failed = true;
+      return o;
+    }
     const Vec3 ball = c.know.ball_ekf.position();
     double s_now = 0;
     path.DistanceTo(ball, &s_now);

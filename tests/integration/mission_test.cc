@@ -134,5 +134,23 @@ TEST(Mission, RestartAfterAKillLosesAndRepeatsNothing) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "event " << i;
 }
 
+TEST(Mission, WithCamerasInTheLoopTheBallIsFoundTrackedAndGrabbed) {
+  // The default scenario with the camera pipeline instead of the oracle, the first 70 s: the
+  // grabbers find the ball in their hand cameras, one tracks it, fits its path and grabs it.
+  RunOptions o;
+  o.perception = "camera";
+  o.abort_at = 70;
+  EXPECT_TRUE(Fly(LoadDefaultScenario(), "camera", o).is_null());
+  bool detected = false, fitted = false, grabbed = false;
+  for (const auto& e : Events("camera")) {
+    detected |= e["kind"] == "task_switch" && e["reason"] == "ball_detected";
+    fitted |= e["kind"] == "task_switch" && e["reason"] == "path_estimated";
+    grabbed |= e["kind"] == "grab";
+  }
+  EXPECT_TRUE(detected);
+  EXPECT_TRUE(fitted);
+  EXPECT_TRUE(grabbed);
+}
+
 }  // namespace
 }  // namespace interceptor
