@@ -203,7 +203,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   summary["guidance"] = ToString(o.strategy);
   if (resuming) summary["resumed_from_s"] = resume_t;
   int collisions = 0, net_contacts = 0, crashes = 0, breaches = 0, switches = 0, popped = 0;
-  bool captured = false;
+  bool captured = false, dropped_after_grab = false;
   double capture_t = -1;
   std::string captured_by;
   std::vector<double> pop_times;
@@ -236,6 +236,8 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
         for (auto& u : uavs)
           if (u.id == e.uav) u.took_off = true, u.landed = false;
       if (e.kind == "grab" && !captured) captured = true, capture_t = e.t, captured_by = e.uav;
+      // A ball that bounces out of the basket onto the ground was not caught after all.
+      if (e.kind == "ball_dropped" && captured) captured = false, dropped_after_grab = true;
       if (e.kind == "uav_collision") ++collisions;
       if (e.kind == "net_contact") ++net_contacts;
       if (e.kind == "crash") ++crashes;
@@ -413,7 +415,8 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   summary["ball"] = {{"captured", captured},
                      {"capture_time_s", captured ? nlohmann::json(capture_t) : nlohmann::json(nullptr)},
                      {"captured_by", captured ? nlohmann::json(captured_by) : nlohmann::json(nullptr)},
-                     {"target_speed_at_capture_mps", captured ? s.target.SpeedAt(capture_t) : 0.0}};
+                     {"target_speed_at_capture_mps", captured ? s.target.SpeedAt(capture_t) : 0.0},
+                     {"dropped_after_grab", dropped_after_grab}};
   summary["balloons"] = {{"total", total_balloons}, {"popped", popped}, {"pop_times_s", pop_times}};
   summary["landed_in_zone"] = landed_in_zone;
   summary["safety"] = {{"uav_collisions", collisions}, {"geofence_breaches", breaches}, {"net_contacts", net_contacts},
