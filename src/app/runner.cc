@@ -237,7 +237,8 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
           if (u.id == e.uav) u.took_off = true, u.landed = false;
       if (e.kind == "grab" && !captured) captured = true, capture_t = e.t, captured_by = e.uav;
       // A ball that bounces out of the basket onto the ground was not caught after all.
-      if (e.kind == "ball_dropped" && captured) captured = false, dropped_after_grab = true;
+      // (The ground under a landed basket touches the ball through it: that is no drop.)
+      if (e.kind == "ball_dropped" && captured && !world.Truth().ball_in_basket) captured = false, dropped_after_grab = true;
       if (e.kind == "uav_collision") ++collisions;
       if (e.kind == "net_contact") ++net_contacts;
       if (e.kind == "crash") ++crashes;
