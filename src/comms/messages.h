@@ -50,6 +50,13 @@ struct TaskStatusMsg {
   std::string event;
   int count = 0;               // popped balloons so far
   double stamp = 0;
+  std::string detail;          // task_started: why the task changed
+  // What this agent knows of the mission, so that a restarted master rebuilds its view from the
+  // agents' last reports.
+  bool grabbed = false;        // this agent holds the ball
+  bool path_known = false;     // it has a good fit of the ball's path
+  bool balloons_done = false;  // it has popped or given up every balloon it knows
+  bool ball_gone = false;      // it saw the ball on the ground
 };
 
 // A shared estimate of the ball's path, so that the other grabber can resume without refitting.

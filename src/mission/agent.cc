@@ -41,10 +41,12 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
   const TaskContext ctx{t, 0.0, s, none, cfg_, know_, task_point_W_};
   task_->Activate(ctx);
   out.switches.push_back({t, cfg_.uav, from, to, reason});
-  Report("task_started", t, out);
+  Report("task_started", t, out, reason);
 }
 
-void Agent::Report(const std::string& event, double t, Outputs& out) const {
+void Agent::Report(const std::string& event, double t, Outputs& out, const std::string& detail) {
+  if (event == "balloons_done") balloons_done_ = true;
+  if (event == "ball_on_ground") ball_gone_ = true;
   TaskStatusMsg st;
   st.uav = cfg_.uav;
   st.task = task();
@@ -52,6 +54,11 @@ void Agent::Report(const std::string& event, double t, Outputs& out) const {
   st.event = event;
   st.count = know_.popped;
   st.stamp = t;
+  st.detail = detail;
+  st.grabbed = grabbed_;
+  st.path_known = know_.fit.good;
+  st.balloons_done = balloons_done_;
+  st.ball_gone = ball_gone_;
   out.outbox.emplace_back(kMaster, st);
 }
 

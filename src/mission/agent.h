@@ -72,7 +72,7 @@ class Agent {
   void Switch(TaskKind to, const std::string& reason, double t, const VehicleState& s, Outputs& out);
   TaskKind NextOnEvent(TaskKind current, const std::string& event) const;
   // A task status to the master: what runs now and what happened.
-  void Report(const std::string& event, double t, Outputs& out) const;
+  void Report(const std::string& event, double t, Outputs& out, const std::string& detail = "");
 
   MissionConfig cfg_;
   CommandMixer mixer_;
@@ -85,6 +85,7 @@ class Agent {
   double last_state_sent_ = -1e9, last_heartbeat_ = -1e9;
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
+  bool balloons_done_ = false, ball_gone_ = false;  // reported to the master with every status
   bool started_ = false;
   int fenced_ = 0;
   int priority_ = 0;

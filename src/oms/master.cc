@@ -1,5 +1,7 @@
 #include "oms/master.h"
 
+#include <algorithm>
+
 namespace interceptor {
 
 namespace {
@@ -98,6 +100,11 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
 
 std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
   std::vector<std::pair<std::string, Message>> out;
+  if (started_at_ < -1e8) started_at_ = t;
+  // A status sent before this master started is history (a restarted master hears each agent's
+  // last one again): it rebuilds the view, what runs where and what is done, but is no event to
+  // react to.
+  const auto history = [&](const TaskStatusMsg& st) { return st.stamp < started_at_ - kHistorySlack; };
   // Two passes: first what every agent is doing now (its own switches may have come after the
   // event that caused them), then the events.
   for (const Envelope& e : inbox) {
@@ -109,10 +116,23 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
       log_.push_back({t, e.from, m.task, "rejoined"});
     }
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg)) m.state = *st;
-    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && st->event == "task_started") m.task = st->task;
+    const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
+    if (!st) continue;
+    if (st->event == "task_started" || history(*st)) m.task = st->task;
+    // Assignments continue the agent's numbering: it takes only a higher one.
+    m.seq = std::max(m.seq, st->assignment_seq);
+    ball_grabbed_ |= st->grabbed;
+    path_known_ |= st->path_known;
+    balloons_done_ |= st->balloons_done;
+    ball_gone_ |= st->ball_gone;
+    if (history(*st)) {
+      if (st->event == "landed") m.done = true, m.task = TaskKind::kIdle;
+      log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + st->event + ")"});
+    }
   }
   for (const Envelope& e : inbox)
-    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && members_.count(e.from) && st->event != "task_started")
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
+        st && members_.count(e.from) && st->event != "task_started" && !history(*st))
       OnEvent(*st, t, out);
   // Monitoring: a silent vehicle has failed; its work goes to another.
   for (auto& [id, m] : members_) {

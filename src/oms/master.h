@@ -8,7 +8,9 @@
 // dynamic ones on events (a detection makes one grabber track and the other stand by; a path
 // estimate starts the grab; a lost ball hands over to the other grabber; a grab frees the other
 // grabber for the balloons), monitors every UAV's heartbeat and reallocates a dead vehicle's
-// task, and applies the fail-safes (everyone lands before the time runs out).
+// task, and applies the fail-safes (everyone lands before the time runs out). A master started
+// in mid-mission (a restart after a crash) rebuilds its view from each agent's last task status
+// (the DDS bus keeps it, transient local): tasks, assignment numbers, grab and balloon progress.
 #pragma once
 
 #include <map>
@@ -37,6 +39,7 @@ class Master {
 
   static constexpr double kHeartbeatTimeout = 3.0;  // [s] a UAV unheard this long has failed
   static constexpr double kLandReserve = 90.0;      // [s]
+  static constexpr double kHistorySlack = 0.5;      // [s] a status older than the master's start by this is history
 
  private:
   struct Member {
@@ -62,6 +65,7 @@ class Master {
   bool path_known_ = false;
   double last_heartbeat_ = -1e9;
   bool landing_all_ = false;
+  double started_at_ = -1e9;  // the time of the first step
 };
 
 }  // namespace interceptor

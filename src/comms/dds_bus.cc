@@ -1,0 +1,203 @@
+#include "comms/dds_bus.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "comms/dds_convert.h"
+#include "comms/dds_util.h"
+
+namespace interceptor {
+
+namespace {
+
+constexpr double kLivelinessLease = 0.5;  // [s]
+constexpr int kStatusDepth = 8;           // a writer's statuses kept for a late joiner (a restarted master)
+constexpr int kAssignmentDepth = 16;
+constexpr int kReaderDepth = 64;          // keyless topics: every writer's samples share the reader's history
+
+const char* kUavStateTopic = "rt/interceptor/uav_state";
+const char* kHeartbeatTopic = "rt/interceptor/heartbeat";
+const char* kAssignmentTopic = "rt/interceptor/task_assignment";
+const char* kStatusTopic = "rt/interceptor/task_status";
+const char* kEstimateTopic = "rt/interceptor/target_estimate";
+
+// Who a message is for, as the in-process bus addresses it.
+std::string AddresseeOf(const Message& m) {
+  if (const auto* a = std::get_if<TaskAssignmentMsg>(&m)) return a->uav;
+  if (std::holds_alternative<TaskStatusMsg>(m)) return "master";
+  if (const auto* h = std::get_if<HeartbeatMsg>(&m); h && h->sender != "master") return "master";
+  return "";
+}
+
+}  // namespace
+
+const char* TopicOf(const Message& msg) {
+  return std::visit(
+      [](const auto& m) -> const char* {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, UavStateMsg>) return kUavStateTopic;
+        if constexpr (std::is_same_v<T, HeartbeatMsg>) return kHeartbeatTopic;
+        if constexpr (std::is_same_v<T, TaskAssignmentMsg>) return kAssignmentTopic;
+        if constexpr (std::is_same_v<T, TaskStatusMsg>) return kStatusTopic;
+        if constexpr (std::is_same_v<T, TargetEstimateMsg>) return kEstimateTopic;
+      },
+      msg);
+}
+
+long CdrSize(const Message& msg) {
+  dds::CdrCounter c;
+  std::visit(
+      [&](const auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, UavStateMsg>) c.String(m.uav).Doubles(1 + 3 + 3 + 1).Int32(1).Bytes(1);
+        if constexpr (std::is_same_v<T, HeartbeatMsg>) c.String(m.sender).Doubles(1);
+        if constexpr (std::is_same_v<T, TaskAssignmentMsg>)
+          c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(1);
+        if constexpr (std::is_same_v<T, TaskStatusMsg>)
+          c.String(m.uav).Bytes(1).Int32(1).String(m.event).Int32(1).Doubles(1).String(m.detail).Bytes(4);
+        if constexpr (std::is_same_v<T, TargetEstimateMsg>)
+          c.String(m.sender).Doubles(7).Bytes(1).Int32(1).Doubles(3 + 6);
+      },
+      msg);
+  return c.size();
+}
+
+struct DdsBus::Impl {
+  DdsBusOptions o;
+  std::shared_ptr<DdsDomain> domain;
+  dds_entity_t participant = 0;
+  std::string node;
+  struct Channel {
+    dds::Entity topic, writer, reader;
+  };
+  Channel state, heartbeat, assignment, status, estimate;
+  dds::PeerLiveliness liveliness;
+  std::map<std::string, TrafficCount> sent;
+  std::map<std::string, std::map<std::string, TrafficCount>> received;
+
+  Channel Make(const dds_topic_descriptor_t* desc, const char* name, dds::QosSpec writer_q, dds::QosSpec reader_q,
+               dds_listener_t* reader_listener = nullptr) {
+    Channel c;
+    c.topic = dds::Entity(dds::Check(dds_create_topic(participant, desc, name, nullptr, nullptr), name));
+    writer_q.node = node;
+    c.writer = dds::Entity(dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
+    c.reader = dds::Entity(
+        dds::Check(dds_create_reader(participant, c.topic.get(), dds::MakeQos(reader_q).get(), reader_listener), name));
+    return c;
+  }
+
+  void Count(const std::string& from, const Message& m) {
+    TrafficCount& t = received[from][TopicOf(m)];
+    ++t.messages;
+    t.bytes += CdrSize(m);
+  }
+};
+
+DdsBus::DdsBus(const DdsBusOptions& options) : impl_(std::make_unique<Impl>()) {
+  Impl& i = *impl_;
+  i.o = options;
+  if (!options.domain) throw std::invalid_argument("DdsBus: no domain");
+  i.domain = options.domain;
+  i.participant = options.domain->participant();
+  i.node = options.domain->node();
+  const dds::QosSpec best_effort{false, false, 1, 0, ""};
+  const dds::QosSpec best_effort_reader{false, false, kReaderDepth, 0, ""};
+  const dds::QosSpec alive{false, false, 1, kLivelinessLease, ""};
+  const dds::QosSpec reliable{true, false, 1, 0, ""};
+  const dds::QosSpec reliable_reader{true, false, kReaderDepth, 0, ""};
+  const dds::QosSpec latched_status{true, true, kStatusDepth, 0, ""};
+  const dds::QosSpec latched_assignment{true, true, kAssignmentDepth, 0, ""};
+  const dds::QosSpec latched_reader{true, true, 0, 0, ""};
+  dds_listener_t* listener = dds_create_listener(nullptr);
+  i.liveliness.Attach(listener);
+  i.state = i.Make(&interceptor_msgs_msg_dds__UavState__desc, kUavStateTopic, best_effort, best_effort_reader);
+  i.heartbeat = i.Make(&interceptor_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, alive, best_effort_reader, listener);
+  i.assignment = i.Make(&interceptor_msgs_msg_dds__TaskAssignment__desc, kAssignmentTopic, latched_assignment, latched_reader);
+  i.status = i.Make(&interceptor_msgs_msg_dds__TaskStatus__desc, kStatusTopic, latched_status, latched_reader);
+  i.estimate = i.Make(&interceptor_msgs_msg_dds__TargetEstimate__desc, kEstimateTopic, reliable, reliable_reader);
+  dds_delete_listener(listener);
+}
+
+DdsBus::~DdsBus() = default;
+
+void DdsBus::Register(const std::string& node) {
+  if (node != impl_->node && !impl_->o.monitor)
+    throw std::invalid_argument("DdsBus: this process is node " + impl_->node + ", not " + node);
+}
+
+void DdsBus::Publish(const std::string& from, const std::string& /*to*/, const Message& msg, double /*now*/) {
+  Impl& i = *impl_;
+  (void)from;
+  TrafficCount& t = i.sent[TopicOf(msg)];
+  ++t.messages;
+  t.bytes += CdrSize(msg);
+  std::visit(
+      [&](const auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        dds::Holder h;
+        if constexpr (std::is_same_v<T, UavStateMsg>) {
+          const auto s = dds::ToDds(m, h);
+          dds::Check(dds_write(i.state.writer.get(), &s), "write uav_state");
+        } else if constexpr (std::is_same_v<T, HeartbeatMsg>) {
+          const auto s = dds::ToDds(m, h);
+          dds::Check(dds_write(i.heartbeat.writer.get(), &s), "write heartbeat");
+        } else if constexpr (std::is_same_v<T, TaskAssignmentMsg>) {
+          const auto s = dds::ToDds(m, h);
+          dds::Check(dds_write(i.assignment.writer.get(), &s), "write task_assignment");
+        } else if constexpr (std::is_same_v<T, TaskStatusMsg>) {
+          const auto s = dds::ToDds(m, h);
+          dds::Check(dds_write(i.status.writer.get(), &s), "write task_status");
+        } else if constexpr (std::is_same_v<T, TargetEstimateMsg>) {
+          const auto s = dds::ToDds(m, h);
+          dds::Check(dds_write(i.estimate.writer.get(), &s), "write target_estimate");
+        }
+      },
+      msg);
+}
+
+std::vector<Envelope> DdsBus::Receive(const std::string& node, double /*now*/) {
+  Impl& i = *impl_;
+  std::vector<Envelope> out;
+  const auto add = [&](std::string from, Message m, double stamp) {
+    if (from == node) return;  // DDS hands a participant its own samples too
+    std::string to = AddresseeOf(m);
+    if (!i.o.monitor && !to.empty() && to != node) return;
+    if (i.o.monitor) i.Count(from, m);
+    out.push_back(Envelope{std::move(from), std::move(to), stamp, std::move(m)});
+  };
+  dds::TakeEach<interceptor_msgs_msg_dds__UavState_>(i.state.reader.get(), [&](const auto& s, const auto&) {
+    UavStateMsg m = dds::FromDds(s);
+    add(m.uav, m, m.stamp);
+  });
+  dds::TakeEach<interceptor_msgs_msg_dds__Heartbeat_>(i.heartbeat.reader.get(), [&](const auto& s, const auto&) {
+    HeartbeatMsg m = dds::FromDds(s);
+    add(m.sender, m, m.stamp);
+  });
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(i.assignment.reader.get(), [&](const auto& s, const auto&) {
+    TaskAssignmentMsg m = dds::FromDds(s);
+    add("master", m, m.stamp);
+  });
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto&) {
+    TaskStatusMsg m = dds::FromDds(s);
+    add(m.uav, m, m.stamp);
+  });
+  dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(), [&](const auto& s, const auto&) {
+    TargetEstimateMsg m = dds::FromDds(s);
+    add(m.sender, m, m.stamp);
+  });
+  std::stable_sort(out.begin(), out.end(), [](const Envelope& a, const Envelope& b) { return a.sent < b.sent; });
+  return out;
+}
+
+std::set<std::string> DdsBus::AlivePeers() const { return impl_->liveliness.Alive(); }
+
+std::vector<std::string> DdsBus::TakeLostPeers() {
+  std::vector<std::string> out;
+  for (const auto& l : impl_->liveliness.TakeLosses()) out.push_back(l.node);
+  return out;
+}
+
+const std::map<std::string, TrafficCount>& DdsBus::sent() const { return impl_->sent; }
+const std::map<std::string, std::map<std::string, TrafficCount>>& DdsBus::received() const { return impl_->received; }
+
+}  // namespace interceptor

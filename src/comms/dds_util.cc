@@ -1,0 +1,103 @@
+#include "comms/dds_util.h"
+
+#include "comms/dds_domain.h"
+
+#include <stdexcept>
+
+namespace interceptor::dds {
+
+dds_return_t Check(dds_return_t rc, const char* what) {
+  if (rc < 0) throw std::runtime_error(std::string("dds: ") + what + ": " + dds_strretcode(rc));
+  return rc;
+}
+
+QosPtr MakeQos(const QosSpec& q) {
+  QosPtr qos(dds_create_qos(), &dds_delete_qos);
+  dds_qset_reliability(qos.get(), q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_MSECS(200));
+  dds_qset_durability(qos.get(), q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  // Cyclone keeps a transient-local writer's history for late joiners by the durability
+  // service's depth, not the history's.
+  if (q.transient_local && q.depth > 0)
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, q.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED);
+  if (q.depth > 0)
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, q.depth);
+  else
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+  if (q.lease_s > 0)
+    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(q.lease_s * 1e9));
+  if (!q.node.empty()) dds_qset_userdata(qos.get(), q.node.data(), q.node.size());
+  return qos;
+}
+
+std::string UserDataName(const dds_qos_t* qos) {
+  void* value = nullptr;
+  size_t sz = 0;
+  if (!qos || !dds_qget_userdata(qos, &value, &sz) || !value) return "";
+  std::string name(static_cast<const char*>(value), sz);
+  dds_free(value);
+  return name;
+}
+
+}  // namespace interceptor::dds
+
+namespace interceptor {
+
+DdsDomain::DdsDomain(int domain, const std::string& node) : node_(node) {
+  dds::QosPtr qos(dds_create_qos(), &dds_delete_qos);
+  dds_qset_userdata(qos.get(), node.data(), node.size());
+  dds_qset_entity_name(qos.get(), node.c_str());
+  participant_ = dds::Check(dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain),
+                                                   qos.get(), nullptr),
+                            "create participant (check CYCLONEDDS_URI)");
+}
+
+DdsDomain::~DdsDomain() {
+  if (participant_ > 0) dds_delete(participant_);
+}
+
+}  // namespace interceptor
+
+namespace interceptor::dds {
+
+void PeerLiveliness::Attach(dds_listener_t* listener) { dds_lset_liveliness_changed_arg(listener, &OnChanged, this, true); }
+
+void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg) {
+  auto* self = static_cast<PeerLiveliness*>(arg);
+  const dds_instance_handle_t h = status.last_publication_handle;
+  std::string name;
+  if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, h)) {
+    name = UserDataName(ep->qos);
+    dds_builtintopic_free_endpoint(ep);
+  }
+  std::lock_guard<std::mutex> lock(self->mu_);
+  if (!name.empty()) self->names_[h] = name;
+  if (status.alive_count_change > 0) {
+    self->alive_[h] = true;
+  } else if (status.alive_count_change < 0) {
+    const bool was = self->alive_[h];
+    self->alive_[h] = false;
+    auto it = self->names_.find(h);
+    if (was && it != self->names_.end()) self->losses_.push_back({it->second, std::chrono::steady_clock::now()});
+  }
+}
+
+std::set<std::string> PeerLiveliness::Alive() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::set<std::string> out;
+  for (const auto& [h, alive] : alive_)
+    if (alive)
+      if (auto it = names_.find(h); it != names_.end()) out.insert(it->second);
+  return out;
+}
+
+bool PeerLiveliness::IsAlive(const std::string& node) const { return Alive().count(node) > 0; }
+
+std::vector<PeerLiveliness::Loss> PeerLiveliness::TakeLosses() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<Loss> out;
+  out.swap(losses_);
+  return out;
+}
+
+}  // namespace interceptor::dds

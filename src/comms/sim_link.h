@@ -1,0 +1,107 @@
+// The simulator's link to the other processes in distributed mode (over Cyclone DDS). The
+// simulator owns the clock and keeps everyone in lockstep: each control step it publishes the
+// time, each UAV's state with that step's oracle percepts (or the step's rendered frames, camera
+// mode), and waits until every live agent has answered with its setpoint for the step. An agent
+// whose setpoint writer loses its liveliness (lease 0.5 s: the process died) is no longer waited for.
+//
+//   rt/interceptor/sim/clock     SimClock_     reliable, keep last   the simulator -> master, agents
+//   rt/<uav>/sim/feed            VehicleFeed_  reliable, keep last   the simulator -> that agent
+//   rt/<uav>/sim/image           Image_        reliable, keep last   the simulator -> that agent
+//   rt/interceptor/sim/setpoint  Setpoint_     reliable, keep all, liveliness 0.5 s   agents -> the simulator
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "comms/dds_domain.h"
+#include "comms/messages.h"
+#include "core/detections.h"
+#include "core/vehicle.h"
+
+namespace interceptor {
+
+struct SimClockMsg {
+  std::uint64_t step = 0;
+  double t = 0;          // [s] simulated
+  bool done = false;     // the mission is over: everyone stops
+};
+
+struct VehicleFeedMsg {
+  std::string uav;
+  std::uint64_t step = 0;
+  double t = 0;
+  VehicleState state;
+  std::vector<Detections> percepts;  // oracle: this step's new detections, per camera
+  int images = 0;                    // camera mode: frames for this step published on the image topic
+};
+
+struct ImageMsg {
+  std::string uav, camera;
+  std::uint64_t step = 0;
+  double t_capture = 0;
+  CameraIntrinsics K;
+  Pose X_WC;
+  std::vector<std::uint8_t> bgr;     // K.height rows of K.width BGR pixels, top row first
+};
+
+struct SetpointMsg {
+  std::string uav;
+  std::uint64_t step = 0;            // 0: hello, before the first step
+  VehicleCommand cmd;
+  TaskKind task = TaskKind::kIdle;   // what the agent runs (which cameras the simulator renders)
+};
+
+// The simulator's end.
+class SimServerLink {
+ public:
+  SimServerLink(std::shared_ptr<DdsDomain> domain, const std::vector<std::string>& uavs);
+  ~SimServerLink();
+  void PublishClock(const SimClockMsg& c);
+  void PublishFeed(const VehicleFeedMsg& f);
+  void PublishImage(const ImageMsg& im);
+  // Waits up to timeout_s for setpoints (returns as soon as some are there).
+  std::vector<SetpointMsg> TakeSetpoints(double timeout_s);
+  // Agents whose setpoint writers are alive, and those lost since the last call.
+  std::set<std::string> AliveAgents() const;
+  std::vector<std::string> TakeLostAgents();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// An agent's end.
+class AgentLink {
+ public:
+  AgentLink(std::shared_ptr<DdsDomain> domain, const std::string& uav);
+  ~AgentLink();
+  // The next feed for this UAV, waiting up to timeout_s.
+  std::optional<VehicleFeedMsg> WaitFeed(double timeout_s);
+  // Frames received for a step (camera mode), waiting up to timeout_s for `count` of them.
+  std::vector<ImageMsg> TakeImages(std::uint64_t step, int count, double timeout_s);
+  void PublishSetpoint(const SetpointMsg& s);
+  std::optional<SimClockMsg> LatestClock();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The clock alone (the master).
+class ClockLink {
+ public:
+  explicit ClockLink(std::shared_ptr<DdsDomain> domain);
+  ~ClockLink();
+  // The newest clock, waiting up to timeout_s for one newer than the last returned.
+  std::optional<SimClockMsg> WaitClock(double timeout_s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace interceptor

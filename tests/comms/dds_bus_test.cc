@@ -1,0 +1,204 @@
+// The DDS bus and the simulator link between participants of one process, on loopback (the
+// loopback configuration of config/dds/), each test on a domain of its own.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "comms/dds_bus.h"
+#include "comms/sim_link.h"
+
+namespace interceptor {
+namespace {
+
+class DdsBusTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const char* src = std::getenv("INTERCEPTOR_SOURCE_DIR");
+    const std::string dir = src ? src : INTERCEPTOR_SOURCE_DIR;
+    setenv("CYCLONEDDS_URI", ("file://" + dir + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
+  }
+  // A domain per test, away from the default one (and from the other tests run in parallel).
+  int Domain() const {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return 100 + static_cast<int>(std::hash<std::string>()(info->name()) % 100);
+  }
+  template <typename Pred>
+  static bool Eventually(Pred p, double seconds = 5) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (p()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return p();
+  }
+};
+
+TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
+  auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  auto uav2_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
+  DdsBus master({master_dom, false}), uav1({uav1_dom, false}), uav2({uav2_dom, false});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery
+
+  TaskAssignmentMsg a;
+  a.uav = "uav2";
+  a.seq = 3;
+  a.task = TaskKind::kGrab;
+  a.point_W = Vec3(1, 2, 3);
+  a.reason = "path estimated";
+  a.stamp = 12.5;
+  master.Publish("master", "uav2", a, 12.5);
+  TaskStatusMsg st;
+  st.uav = "uav1";
+  st.task = TaskKind::kTrack;
+  st.assignment_seq = 2;
+  st.event = "ball_detected";
+  st.grabbed = true;
+  st.stamp = 12.6;
+  uav1.Publish("uav1", "master", st, 12.6);
+
+  std::vector<Envelope> at_uav2, at_master, at_uav1;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& e : uav2.Receive("uav2", 0)) at_uav2.push_back(e);
+    for (auto& e : master.Receive("master", 0)) at_master.push_back(e);
+    return !at_uav2.empty() && !at_master.empty();
+  }));
+  for (auto& e : uav1.Receive("uav1", 0)) at_uav1.push_back(e);
+  ASSERT_EQ(at_uav2.size(), 1u);
+  const auto& got = std::get<TaskAssignmentMsg>(at_uav2[0].msg);
+  EXPECT_EQ(got.seq, 3);
+  EXPECT_EQ(got.task, TaskKind::kGrab);
+  EXPECT_EQ(got.reason, "path estimated");
+  EXPECT_DOUBLE_EQ(got.point_W.y(), 2);
+  EXPECT_EQ(at_uav2[0].from, "master");
+  ASSERT_EQ(at_master.size(), 1u);
+  const auto& s = std::get<TaskStatusMsg>(at_master[0].msg);
+  EXPECT_EQ(s.event, "ball_detected");
+  EXPECT_TRUE(s.grabbed);
+  EXPECT_FALSE(s.path_known);
+  // uav1 hears neither the assignment for uav2 nor its own status.
+  EXPECT_TRUE(at_uav1.empty());
+  EXPECT_EQ(master.sent().at("rt/interceptor/task_assignment").messages, 1);
+  EXPECT_GT(master.sent().at("rt/interceptor/task_assignment").bytes, 40);
+}
+
+TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
+  auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  DdsBus uav1({uav1_dom, false});
+  for (int i = 0; i < 3; ++i) {
+    TaskStatusMsg st;
+    st.uav = "uav1";
+    st.event = i == 2 ? "popped" : "task_started";
+    st.count = i;
+    st.stamp = i;
+    uav1.Publish("uav1", "master", st, i);
+  }
+  // The master starts afterwards: the statuses are kept for it (transient local).
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
+  DdsBus master({master_dom, false});
+  std::vector<Envelope> got;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& e : master.Receive("master", 0)) got.push_back(e);
+    return got.size() >= 3;
+  })) << got.size();
+  EXPECT_EQ(std::get<TaskStatusMsg>(got.back().msg).event, "popped");
+  EXPECT_EQ(std::get<TaskStatusMsg>(got.back().msg).count, 2);
+}
+
+TEST_F(DdsBusTest, ALostPeerIsNoticedThroughItsHeartbeatLiveliness) {
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
+  DdsBus master({master_dom, false});
+  {
+    auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+    DdsBus uav1({uav1_dom, false});
+    uav1.Publish("uav1", "master", HeartbeatMsg{"uav1", 0}, 0);
+    ASSERT_TRUE(Eventually([&] { return master.AlivePeers().count("uav1") > 0; }));
+  }  // uav1 leaves
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(Eventually([&] { return master.AlivePeers().count("uav1") == 0; }));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  const auto lost = master.TakeLostPeers();
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0], "uav1");
+}
+
+TEST_F(DdsBusTest, TheSimulatorLinkCarriesStatePerceptsAndSetpoints) {
+  auto sim_dom = std::make_shared<DdsDomain>(Domain(), "sim");
+  auto uav_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  SimServerLink sim(sim_dom, {"uav1"});
+  AgentLink agent(uav_dom, "uav1");
+  // Hello until the simulator hears it.
+  SetpointMsg hello;
+  hello.uav = "uav1";
+  std::vector<SetpointMsg> sps;
+  ASSERT_TRUE(Eventually([&] {
+    agent.PublishSetpoint(hello);
+    for (auto& s : sim.TakeSetpoints(0.05)) sps.push_back(s);
+    return !sps.empty();
+  }));
+  EXPECT_TRUE(sim.AliveAgents().count("uav1"));
+
+  VehicleFeedMsg f;
+  f.uav = "uav1";
+  f.step = 7;
+  f.t = 0.14;
+  f.state.p_W = Vec3(1, 2, 3);
+  f.state.airborne = true;
+  Detections d;
+  d.camera = "hand";
+  d.t_capture = 0.12;
+  d.K.fx = 640;
+  d.X_WC.p = Vec3(0, 0, 5);
+  Detection ball;
+  ball.cls = DetectionClass::kBall;
+  ball.center_px = Vec2(100.5, 200.25);
+  ball.range = 7.5;
+  ball.phase = BallPhase::kTrack;
+  d.items.push_back(ball);
+  f.percepts.push_back(d);
+  sim.PublishFeed(f);
+  const auto got = agent.WaitFeed(5);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->step, 7u);
+  EXPECT_DOUBLE_EQ(got->state.p_W.z(), 3);
+  EXPECT_TRUE(got->state.airborne);
+  ASSERT_EQ(got->percepts.size(), 1u);
+  EXPECT_EQ(got->percepts[0].uav, "uav1");
+  EXPECT_DOUBLE_EQ(got->percepts[0].K.fx, 640);
+  ASSERT_EQ(got->percepts[0].items.size(), 1u);
+  EXPECT_DOUBLE_EQ(got->percepts[0].items[0].center_px.y(), 200.25);
+  EXPECT_EQ(got->percepts[0].items[0].phase, BallPhase::kTrack);
+
+  ImageMsg im;
+  im.uav = "uav1";
+  im.camera = "hand";
+  im.step = 7;
+  im.K.width = 4;
+  im.K.height = 2;
+  im.bgr.assign(24, 9);
+  sim.PublishImage(im);
+  const auto ims = agent.TakeImages(7, 1, 5);
+  ASSERT_EQ(ims.size(), 1u);
+  EXPECT_EQ(ims[0].bgr.size(), 24u);
+
+  SetpointMsg sp;
+  sp.uav = "uav1";
+  sp.step = 7;
+  sp.cmd.mode = FlightMode::kVelocity;
+  sp.cmd.v_W = Vec3(0.5, 0, 0);
+  sp.task = TaskKind::kTrack;
+  agent.PublishSetpoint(sp);
+  std::vector<SetpointMsg> back;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& s : sim.TakeSetpoints(0.05))
+      if (s.step == 7) back.push_back(s);
+    return !back.empty();
+  }));
+  EXPECT_EQ(back[0].task, TaskKind::kTrack);
+  EXPECT_DOUBLE_EQ(back[0].cmd.v_W.x(), 0.5);
+}
+
+}  // namespace
+}  // namespace interceptor
