@@ -38,7 +38,7 @@ $(ASAN_BUILD)/CMakeCache.txt:
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl' --timeout 900
+	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed' --timeout 900
 
 # Google Benchmark programs, then the long closed-loop campaigns (ctest label `long`).
 bench: build

@@ -46,3 +46,11 @@ interceptor_test(balloon_detector_test perception/balloon_detector_test.cc inter
 interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::perception)
 interceptor_test(dds_bus_test comms/dds_bus_test.cc interceptor::comms_dds)
 target_compile_definitions(dds_bus_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Distributed mode: five processes of the real binary over DDS on loopback (label distributed;
+# the sanitizer pass skips it with the other closed-loop missions).
+set(INTERCEPTOR_TEST_LABEL distributed)
+interceptor_test(distributed_test integration/distributed_test.cc nlohmann_json::nlohmann_json)
+unset(INTERCEPTOR_TEST_LABEL)
+target_compile_definitions(distributed_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>" TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/distributed")
+add_dependencies(distributed_test interceptor)

@@ -20,6 +20,23 @@ struct RunCliOptions {
 };
 }  // namespace
 
+void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std::string& out) {
+  std::printf("%s seed %llu: %s in %.0f s simulated (%.1fx real time)\n", s.name.c_str(),
+              static_cast<unsigned long long>(s.seed), summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
+              summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
+  std::printf("  ball: %s", summary["ball"]["captured"].get<bool>() ? "captured" : "not captured");
+  if (summary["ball"]["captured"].get<bool>())
+    std::printf(" at %.1f s by %s", summary["ball"]["capture_time_s"].get<double>(),
+                summary["ball"]["captured_by"].get<std::string>().c_str());
+  std::printf("\n  balloons: %d of %d popped\n  landed in zone: %d of %zu\n", summary["balloons"]["popped"].get<int>(),
+              summary["balloons"]["total"].get<int>(), summary["landed_in_zone"].get<int>(), s.uavs.size());
+  const auto& sf = summary["safety"];
+  std::printf("  safety: %d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m\n",
+              sf["uav_collisions"].get<int>(), sf["geofence_breaches"].get<int>(), sf["net_contacts"].get<int>(),
+              sf["crashes"].get<int>(), sf["min_separation_m"].get<double>());
+  std::printf("  run folder: %s\n", out.c_str());
+}
+
 void RegisterRunCommands(CLI::App& app) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* r = app.add_subcommand("run", "Fly one whole mission and write the run folder");
@@ -77,20 +94,7 @@ void RegisterRunCommands(CLI::App& app) {
       std::cout << summary.dump(2) << "\n";
       return;
     }
-    std::printf("%s seed %llu: %s in %.0f s simulated (%.1fx real time)\n", s.name.c_str(),
-                static_cast<unsigned long long>(s.seed), summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
-                summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
-    std::printf("  ball: %s", summary["ball"]["captured"].get<bool>() ? "captured" : "not captured");
-    if (summary["ball"]["captured"].get<bool>())
-      std::printf(" at %.1f s by %s", summary["ball"]["capture_time_s"].get<double>(),
-                  summary["ball"]["captured_by"].get<std::string>().c_str());
-    std::printf("\n  balloons: %d of %d popped\n  landed in zone: %d of %zu\n", summary["balloons"]["popped"].get<int>(),
-                summary["balloons"]["total"].get<int>(), summary["landed_in_zone"].get<int>(), s.uavs.size());
-    const auto& sf = summary["safety"];
-    std::printf("  safety: %d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m\n",
-                sf["uav_collisions"].get<int>(), sf["geofence_breaches"].get<int>(), sf["net_contacts"].get<int>(),
-                sf["crashes"].get<int>(), sf["min_separation_m"].get<double>());
-    std::printf("  run folder: %s\n", o->out.c_str());
+    PrintRunSummary(s, summary, o->out);
   });
 }
 

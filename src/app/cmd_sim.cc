@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
+#include "app/distributed.h"
+#include "app/runner.h"
 #include "app/randomize.h"
 #include "core/clock.h"
 #include "core/error.h"
@@ -33,6 +35,11 @@ struct SimCliOptions {
   double duration = 60, snapshot_every = 0, dataset_every = 0.5;
   bool json = false, randomize = false;
   long long seed = -1;
+  // --serve: the distributed simulator
+  bool serve = false, realtime = false, duration_set = false;
+  std::string perception = "oracle";
+  DdsOptions dds;
+  double wait_s = 60;
 };
 
 // A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
@@ -106,6 +113,22 @@ void RunSim(const SimCliOptions& o) {
   Scenario scenario = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
   if (o.randomize) scenario = RandomizeScenario(scenario, scenario.seed);
+  if (o.serve) {
+    if (o.duration_set) scenario.duration = o.duration;
+    ServeOptions so;
+    so.dds = o.dds;
+    so.out_dir = o.out.empty() ? "runs/distributed" : o.out;
+    so.perception = o.perception;
+    so.realtime = o.realtime;
+    so.wait_s = o.wait_s;
+    so.progress = !o.json;
+    const nlohmann::json summary = ServeSim(scenario, so);
+    if (o.json)
+      std::cout << summary.dump(2) << "\n";
+    else
+      PrintRunSummary(scenario, summary, so.out_dir);
+    return;
+  }
   if (o.script != "watch" && o.script != "hover") throw InputError("sim: --script must be watch or hover");
   sim::World world(scenario);
   if (!o.export_mjcf.empty()) {
@@ -200,7 +223,17 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_flag("--json", o->json, "print a JSON summary on stdout");
   s->add_option("--seed", o->seed, "override the scenario's seed");
   s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
-  s->callback([o] { RunSim(*o); });
+  s->add_flag("--serve", o->serve,
+              "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");
+  s->add_option("--perception", o->perception, "--serve: oracle (send detections) or camera (send frames)")->capture_default_str();
+  s->add_flag("--realtime", o->realtime, "--serve: pace simulated time to the wall clock");
+  s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
+  s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
+  s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")->capture_default_str();
+  s->callback([o, s] {
+    o->duration_set = s->count("--duration") > 0;
+    RunSim(*o);
+  });
 }
 
 }  // namespace interceptor

@@ -12,5 +12,6 @@ void RegisterSimCommands(CLI::App& app);
 void RegisterRunCommands(CLI::App& app);
 void RegisterCampaignCommands(CLI::App& app);
 void RegisterPerceptionCommands(CLI::App& app);
+void RegisterDistributedCommands(CLI::App& app);
 
 }  // namespace interceptor

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   interceptor::RegisterRunCommands(app);
   interceptor::RegisterCampaignCommands(app);
   interceptor::RegisterPerceptionCommands(app);
+  interceptor::RegisterDistributedCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -42,4 +42,7 @@ struct RunOptions {
 // Runs the scenario; throws InputError for options it cannot honour.
 nlohmann::json RunMission(const Scenario& scenario, const RunOptions& options);
 
+// The summary a person reads at the end of a run (stdout).
+void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std::string& out_dir);
+
 }  // namespace interceptor

@@ -21,10 +21,10 @@ const char* kAssignmentTopic = "rt/interceptor/task_assignment";
 const char* kStatusTopic = "rt/interceptor/task_status";
 const char* kEstimateTopic = "rt/interceptor/target_estimate";
 
-// Who a message is for, as the in-process bus addresses it.
+// Who a message is for, as the in-process bus addresses it (a task status goes to everyone: the
+// other agents act on it when the master is lost).
 std::string AddresseeOf(const Message& m) {
   if (const auto* a = std::get_if<TaskAssignmentMsg>(&m)) return a->uav;
-  if (std::holds_alternative<TaskStatusMsg>(m)) return "master";
   if (const auto* h = std::get_if<HeartbeatMsg>(&m); h && h->sender != "master") return "master";
   return "";
 }

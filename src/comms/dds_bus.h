@@ -9,8 +9,8 @@
 //   rt/interceptor/task_status     interceptor_msgs::msg::dds_::TaskStatus_    reliable, transient local
 //   rt/interceptor/target_estimate interceptor_msgs::msg::dds_::TargetEstimate_ reliable, keep last
 //
-// Addressing follows the in-process bus: an assignment is for its UAV, a status and an agent's
-// heartbeat for the master, the rest for everyone; a node never receives its own messages. A
+// Addressing follows the in-process bus: an assignment is for its UAV, an agent's heartbeat for
+// the master, the rest for everyone; a node never receives its own messages. A
 // monitor node (the simulator's recorder) receives everything. Delivery is DDS's: `now` only
 // stamps what is sent.
 #pragma once

@@ -44,6 +44,30 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
   Report("task_started", t, out, reason);
 }
 
+void Agent::HearPeer(const TaskStatusMsg& st) {
+  if (st.grabbed) team_.grabbed_by = st.uav;
+  team_.ball_gone |= st.ball_gone;
+  team_.balloons_done |= st.balloons_done;
+  if (st.event == "ball_lost" || st.event == "grab_missed") team_.lost_ball_by = st.uav;
+  if (st.event == "ball_detected" || st.task == TaskKind::kTrack || st.task == TaskKind::kGrab) team_.lost_ball_by.clear();
+}
+
+void Agent::ActWithoutMaster(double t, const VehicleState& s, Outputs& out) {
+  // What the master would have said, from what the other agents report (the paper's lesson 3:
+  // a vehicle cut off from the master finishes the team's work, not only its own task).
+  const TaskKind k = task();
+  if (cfg_.role == UavRole::kGrabber && !grabbed_ && (!team_.grabbed_by.empty() || team_.ball_gone) &&
+      (k == TaskKind::kGrabStandby || k == TaskKind::kExploreGrab || k == TaskKind::kTrack || k == TaskKind::kGrab)) {
+    const std::string why = team_.ball_gone ? "the ball is on the ground" : team_.grabbed_by + " grabbed the ball";
+    Switch(team_.balloons_done ? TaskKind::kLand : TaskKind::kExplorePop, "no master: " + why, t, s, out);
+  } else if (team_.balloons_done && k == TaskKind::kExplorePop) {
+    Switch(TaskKind::kLand, "no master: balloons done", t, s, out);
+  } else if (k == TaskKind::kGrabStandby && !team_.lost_ball_by.empty()) {
+    Switch(TaskKind::kExploreGrab, "no master: handover, " + team_.lost_ball_by + " lost the ball", t, s, out);
+    team_.lost_ball_by.clear();
+  }
+}
+
 void Agent::Report(const std::string& event, double t, Outputs& out, const std::string& detail) {
   if (event == "balloons_done") balloons_done_ = true;
   if (event == "ball_on_ground") ball_gone_ = true;
@@ -59,7 +83,7 @@ void Agent::Report(const std::string& event, double t, Outputs& out, const std::
   st.path_known = know_.fit.good;
   st.balloons_done = balloons_done_;
   st.ball_gone = ball_gone_;
-  out.outbox.emplace_back(kMaster, st);
+  out.outbox.emplace_back("", st);  // the master's, and the others' (they act on it without one)
 }
 
 Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Percepts& p,
@@ -73,6 +97,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   for (const Envelope& e : inbox) {
     if (const auto* hb = std::get_if<HeartbeatMsg>(&e.msg); hb && hb->sender == kMaster) master_heard_ = t;
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg); st && st->uav != cfg_.uav) neighbours_[st->uav] = *st;
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && st->uav != cfg_.uav) HearPeer(*st);
     if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg); a && a->uav == cfg_.uav && a->seq > assignment_seq_) {
       master_heard_ = t;
       assignment_seq_ = a->seq;
@@ -83,6 +108,16 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
       }
     }
   }
+  // The master's loss and return, told to the master (and whoever records the mission).
+  if (const bool alive = MasterAlive(t); alive != master_alive_) {
+    master_alive_ = alive;
+    if (alive ? master_lost_ : master_heard_ > -1e8) {  // not the first hearing at the start
+      master_lost_ |= !alive;
+      out.events.push_back(alive ? "master_back" : "master_lost");
+      Report(out.events.back(), t, out);
+    }
+  }
+  if (!MasterAlive(t) && started_) ActWithoutMaster(t, s, out);
   // Perception into knowledge.
   const BalloonPrior prior{cfg_.pole_height - 0.5, cfg_.pole_height + 2 * cfg_.balloon_radius + 1.5};
   if (p.hand) AbsorbDetections(know_, *p.hand, s.p_W, true, prior);
@@ -184,7 +219,7 @@ void Agent::Restore(const AgentSnapshot& snap, double t) {
   started_ = true;
   task_ = MakeTask(snap.task);
   master_heard_ = t;
-  (void)t;
+  master_alive_ = true;
 }
 
 }  // namespace interceptor

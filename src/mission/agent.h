@@ -4,12 +4,15 @@
 //           (Detections of the hand, gimbal and landing cameras when they have a new frame),
 //           the bus inbox
 //   outputs the VehicleCommand for the autopilot, the outbox (state to everyone at 10 Hz,
-//           heartbeat and task status to the master), task switches with their reasons
+//           heartbeat to the master, task status to the master and the others), task switches
+//           with their reasons
 //
 // It runs the safety layers (collision avoidance on the shared states, the geo-fence) always,
 // and one mission task at a time. It follows the master's assignments; when it loses the master
 // (no heartbeat for master_timeout) it carries on with its task and then with the rest of its
-// role on its own, and rejoins when the master is heard again (the paper's lesson 3).
+// role on its own, doing what the master would from the others' statuses (the other grabber has
+// the ball: to the balloons; it lost it: take over; the balloons are done: land), and rejoins
+// when the master is heard again (the paper's lesson 3).
 #pragma once
 
 #include <map>
@@ -73,6 +76,9 @@ class Agent {
   TaskKind NextOnEvent(TaskKind current, const std::string& event) const;
   // A task status to the master: what runs now and what happened.
   void Report(const std::string& event, double t, Outputs& out, const std::string& detail = "");
+  // The others' statuses, and what this agent does with them while the master is lost.
+  void HearPeer(const TaskStatusMsg& st);
+  void ActWithoutMaster(double t, const VehicleState& s, Outputs& out);
 
   MissionConfig cfg_;
   CommandMixer mixer_;
@@ -85,6 +91,12 @@ class Agent {
   double last_state_sent_ = -1e9, last_heartbeat_ = -1e9;
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
+  bool master_alive_ = false, master_lost_ = false;
+  struct Team {
+    std::string grabbed_by;      // a peer holds the ball
+    std::string lost_ball_by;    // a peer lost the ball (and nobody has it since)
+    bool ball_gone = false, balloons_done = false;
+  } team_;
   bool balloons_done_ = false, ball_gone_ = false;  // reported to the master with every status
   bool started_ = false;
   int fenced_ = 0;

@@ -121,11 +121,12 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (st->event == "task_started" || history(*st)) m.task = st->task;
     // Assignments continue the agent's numbering: it takes only a higher one.
     m.seq = std::max(m.seq, st->assignment_seq);
-    ball_grabbed_ |= st->grabbed;
-    path_known_ |= st->path_known;
-    balloons_done_ |= st->balloons_done;
-    ball_gone_ |= st->ball_gone;
     if (history(*st)) {
+      // What the events would have told a master that was there.
+      ball_grabbed_ |= st->grabbed;
+      path_known_ |= st->path_known;
+      balloons_done_ |= st->balloons_done;
+      ball_gone_ |= st->ball_gone;
       if (st->event == "landed") m.done = true, m.task = TaskKind::kIdle;
       log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + st->event + ")"});
     }

@@ -66,7 +66,14 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
     return !at_uav2.empty() && !at_master.empty();
   }));
   for (auto& e : uav1.Receive("uav1", 0)) at_uav1.push_back(e);
-  ASSERT_EQ(at_uav2.size(), 1u);
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& e : uav2.Receive("uav2", 0)) at_uav2.push_back(e);
+    return at_uav2.size() >= 2;
+  }));
+  // uav2 hears its assignment and uav1's status (the others act on it when the master is lost).
+  ASSERT_EQ(at_uav2.size(), 2u);
+  if (!std::holds_alternative<TaskAssignmentMsg>(at_uav2[0].msg)) std::swap(at_uav2[0], at_uav2[1]);
+  EXPECT_EQ(std::get<TaskStatusMsg>(at_uav2[1].msg).uav, "uav1");
   const auto& got = std::get<TaskAssignmentMsg>(at_uav2[0].msg);
   EXPECT_EQ(got.seq, 3);
   EXPECT_EQ(got.task, TaskKind::kGrab);
@@ -79,6 +86,8 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
   EXPECT_TRUE(s.grabbed);
   EXPECT_FALSE(s.path_known);
   // uav1 hears neither the assignment for uav2 nor its own status.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (auto& e : uav1.Receive("uav1", 0)) at_uav1.push_back(e);
   EXPECT_TRUE(at_uav1.empty());
   EXPECT_EQ(master.sent().at("rt/interceptor/task_assignment").messages, 1);
   EXPECT_GT(master.sent().at("rt/interceptor/task_assignment").bytes, 40);

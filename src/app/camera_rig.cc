@@ -1,0 +1,55 @@
+#include "app/camera_rig.h"
+
+namespace interceptor {
+
+namespace {
+constexpr double kSurveyRate = 10;  // [Hz] the hand camera's rate outside an engagement
+}  // namespace
+
+// The cameras a task looks through, and how often (camera mode renders nothing else): the hand
+// camera at its full rate while tracking or grabbing, at the survey rate while exploring, in
+// standby and popping; the downward camera to land. The oracle reports every camera.
+double CameraRate(TaskKind task, sim::CameraKind k, const Scenario& s) {
+  switch (k) {
+    case sim::CameraKind::kHand:
+      if (task == TaskKind::kTrack || task == TaskKind::kGrab) return s.cameras.hand.rate;
+      if (task == TaskKind::kExploreGrab || task == TaskKind::kExplorePop || task == TaskKind::kPop ||
+          task == TaskKind::kGrabStandby)
+        return std::min(kSurveyRate, s.cameras.hand.rate);
+      return 0;
+    case sim::CameraKind::kDown:
+      return task == TaskKind::kLand ? s.cameras.down.rate : 0;
+    case sim::CameraKind::kGimbal:
+      return 0;
+  }
+  return 0;
+}
+
+namespace {
+std::unique_ptr<perception::UavDetector> MakeUavDetector(const std::string& uav_model) {
+  if (uav_model.empty()) return std::make_unique<perception::ClassicalUavDetector>();
+  perception::DnnUavOptions d;
+  d.model = uav_model;
+  return std::make_unique<perception::DnnUavDetector>(d);
+}
+}  // namespace
+
+CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_model) {
+  CameraRig rig;
+  const perception::ColorModel& ball = perception::DefaultBallColorModel();
+  const perception::ColorModel& balloon = perception::DefaultBalloonColorModel();
+  perception::PipelineOptions hand;
+  hand.ball = u.role == UavRole::kGrabber;  // the popper never needs the ball
+  hand.ball_options.ball_diameter = s.target.ball.diameter;
+  hand.ball_options.tether = s.target.ball.tether;
+  hand.balloon_options.diameter = s.balloons.diameter;
+  rig.pipelines[sim::CameraKind::kHand] =
+      std::make_unique<perception::CameraPipeline>(hand, ball, balloon, MakeUavDetector(uav_model));
+  perception::PipelineOptions down;
+  down.uavs = down.ball = down.balloons = false;
+  down.landing_pad = true;
+  rig.pipelines[sim::CameraKind::kDown] = std::make_unique<perception::CameraPipeline>(down, ball, balloon, nullptr);
+  return rig;
+}
+
+}  // namespace interceptor

@@ -1,0 +1,27 @@
+// The cameras in the loop (camera mode), shared by the lockstep runner, the distributed
+// simulator (which renders) and the agent process (which perceives): which cameras a task
+// looks through and how often, and one UAV's perception pipelines.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "comms/messages.h"
+#include "core/scenario.h"
+#include "perception/pipeline.h"
+#include "sim/oracle.h"
+
+namespace interceptor {
+
+// The rate [Hz] at which a task renders camera k (0: not at all).
+double CameraRate(TaskKind task, sim::CameraKind k, const Scenario& s);
+
+// One UAV's camera pipelines.
+struct CameraRig {
+  std::map<sim::CameraKind, std::unique_ptr<perception::CameraPipeline>> pipelines;
+};
+// uav_model: a YOLO model for the UAV detector (empty: the classical detector).
+CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_model);
+
+}  // namespace interceptor

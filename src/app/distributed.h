@@ -1,0 +1,52 @@
+// Distributed mode: the simulator, the master and each agent as separate processes over
+// Cyclone DDS (ARCHITECTURE.md's `interceptor sim --serve`, `interceptor master`,
+// `interceptor agent --uav ID`). The simulator owns the clock and steps everyone in lockstep
+// (or paces itself to the wall clock with --realtime); the master steps on the simulator's clock
+// every 0.2 s; an agent steps on each feed of its UAV and answers with its setpoint.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario.h"
+#include "mission/mission_config.h"
+
+namespace interceptor {
+
+struct DdsOptions {
+  int domain = -1;           // -1: the configuration's (0 without one)
+  std::string config;        // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
+};
+
+struct ServeOptions {
+  DdsOptions dds;
+  std::string out_dir;
+  std::string perception = "oracle";  // oracle: the simulator sends detections; camera: it sends frames
+  bool realtime = false;              // pace simulated time to the wall clock
+  bool progress = false;
+  double wait_s = 60;                 // [s] wall: how long to wait for the agents to appear
+  double step_timeout_s = 10;         // [s] wall: a live agent that has not answered by then is lost
+};
+
+struct AgentProcessOptions {
+  DdsOptions dds;
+  std::string uav;
+  std::string perception = "oracle";
+  std::string uav_model;
+  GrabStrategy strategy = GrabStrategy::kStandoff;
+  bool adaptive_control = true;
+  double sim_timeout_s = 30;          // [s] wall without a feed after the start: the simulator is gone
+};
+
+struct MasterProcessOptions {
+  DdsOptions dds;
+  double sim_timeout_s = 30;          // [s] wall without a clock after the start: the simulator is gone
+};
+
+// Each returns when the simulator says the mission is over. ServeSim returns summary.json.
+nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o);
+void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o);
+void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o);
+
+}  // namespace interceptor

@@ -1,0 +1,203 @@
+#include "app/mission_record.h"
+
+#include <cmath>
+#include <cstdio>
+#include <unistd.h>
+
+namespace interceptor {
+
+namespace {
+constexpr double kTelemetryDt = 0.1;     // [s] 10 Hz
+constexpr double kVehicleHalf = 0.6;     // [m] breach: the vehicle's footprint leaves the arena
+constexpr double kProgressEvery = 0.25;  // [s] wall time between progress-bar redraws
+}  // namespace
+
+void LineLog::Open(const std::string& path, long keep_lines) {
+  if (path.empty()) return;
+  if (keep_lines >= 0) {
+    std::ifstream in(path);
+    std::string kept, line;
+    for (long n = 0; n < keep_lines && std::getline(in, line); ++n) kept += line + "\n";
+    in.close();
+    std::ofstream(path, std::ios::trunc) << kept;
+    file_.open(path, std::ios::app);
+    suppress_ = keep_lines;
+  } else {
+    file_.open(path, std::ios::trunc);
+  }
+}
+
+void LineLog::Write(const std::string& line) {
+  ++lines_;
+  if (!file_) return;
+  if (lines_ <= suppress_) return;  // already on disk from before the restart
+  file_ << line;
+}
+
+MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, long keep_event_lines,
+                             long keep_telemetry_lines)
+    : s_(s), wall0_(std::chrono::steady_clock::now()) {
+  const auto path = [&](const char* name) { return out_dir.empty() ? std::string() : out_dir + "/" + name; };
+  events_.Open(path("events.jsonl"), keep_event_lines);
+  telemetry_.Open(path("telemetry.csv"), keep_telemetry_lines);
+  telemetry_.Write(std::string("t,id,x,y,z,vx,vy,vz,yaw,task\n"));
+  for (const UavConfig& u : s.uavs) uavs_[u.id];
+}
+
+double MissionRecord::wall_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+}
+
+void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events) {
+  for (const sim::SimEvent& e : events) {
+    nlohmann::json j = {{"t", e.t}, {"uav", e.uav}, {"kind", e.kind}};
+    if (!e.other.empty()) j["other"] = e.other;
+    if (e.kind == "pop") {
+      j["balloon"] = e.index;
+      ++popped_;
+      pop_times_.push_back(e.t);
+    }
+    if (e.kind == "landing") {
+      j["in_zone"] = e.in_zone;
+      if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.landed = true, it->second.landed_in_zone = e.in_zone;
+    }
+    if (e.kind == "takeoff")
+      if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.took_off = true, it->second.landed = false;
+    if (e.kind == "grab" && !captured_) captured_ = true, capture_t_ = e.t, captured_by_ = e.uav;
+    // A ball that bounces out of the basket onto the ground was not caught after all.
+    // (The ground under a landed basket touches the ball through it: that is no drop.)
+    if (e.kind == "ball_dropped" && captured_ && !world.Truth().ball_in_basket) captured_ = false, dropped_after_grab_ = true;
+    if (e.kind == "uav_collision") ++collisions_;
+    if (e.kind == "net_contact") ++net_contacts_;
+    if (e.kind == "crash") ++crashes_;
+    if (e.kind == "ball_released" || e.kind == "ball_dropped") j["value"] = e.value;
+    if (e.kind == "ball_released" && !e.uav.empty()) {
+      // Where the ball was relative to the releasing vehicle's basket (body axes): for tuning.
+      const sim::BodyTruth& b = world.Truth().uavs.at(e.uav);
+      const Vec3 rel = b.R_WB.transpose() * (world.Truth().ball.p_W - b.p_W);
+      j["ball_in_body_m"] = {rel.x(), rel.y(), rel.z()};
+    }
+    events_.Write(j);
+  }
+}
+
+void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason) {
+  ++switches_;
+  events_.Write({{"t", t}, {"uav", uav}, {"kind", "task_switch"}, {"from", ToString(from)}, {"to", ToString(to)},
+                 {"reason", reason}});
+  if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = ToString(to);
+}
+
+void MissionRecord::OnAgentEvent(double t, const std::string& uav, const std::string& e) {
+  if (e.rfind("path_fit ", 0) == 0)
+    events_.Write({{"t", t}, {"uav", uav}, {"kind", "path_fit"}, {"detail", e.substr(9)}});
+  else if (e != "takeoff_done" && e != "landed")
+    events_.Write({{"t", t}, {"uav", uav}, {"kind", e}});
+}
+
+void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason) {
+  events_.Write({{"t", t}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
+}
+
+void MissionRecord::OnStep(const sim::World& world, bool progress) {
+  const double t = world.time();
+  const Pose X_AW = s_.arena.X_WA().inverse();
+  // Geo-fence breach: the footprint leaves the arena.
+  for (auto& [id, u] : uavs_) {
+    const Vec3 p_A = X_AW.apply(world.State(id).p_W);
+    const bool outside = std::abs(p_A.x()) > s_.arena.size.x() / 2 - kVehicleHalf ||
+                         std::abs(p_A.y()) > s_.arena.size.y() / 2 - kVehicleHalf || p_A.z() > s_.arena.size.z();
+    if (outside && !u.breaching) {
+      ++breaches_;
+      events_.Write({{"t", t}, {"uav", id}, {"kind", "geofence_breach"}});
+    }
+    u.breaching = outside;
+  }
+  // Separation between airborne interceptors.
+  for (auto i = uavs_.begin(); i != uavs_.end(); ++i)
+    for (auto j = std::next(i); j != uavs_.end(); ++j) {
+      const VehicleState a = world.State(i->first), b = world.State(j->first);
+      if (a.airborne && b.airborne) min_sep_ = std::min(min_sep_, (a.p_W - b.p_W).norm());
+    }
+  if (telemetry_.open() && t - last_tel_ >= kTelemetryDt - 1e-9) {
+    last_tel_ = t;
+    char line[256];
+    const sim::GroundTruth& gt = world.Truth();
+    for (const UavConfig& c : s_.uavs) {
+      const VehicleState st = world.State(c.id);
+      std::snprintf(line, sizeof line, "%.2f,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%s\n", t, c.id.c_str(), st.p_W.x(),
+                    st.p_W.y(), st.p_W.z(), st.v_W.x(), st.v_W.y(), st.v_W.z(), st.yaw, uavs_.at(c.id).task.c_str());
+      telemetry_.Write(std::string(line));
+    }
+    std::snprintf(line, sizeof line, "%.2f,target,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.target.p_W.x(),
+                  gt.target.p_W.y(), gt.target.p_W.z(), gt.target.v_W.x(), gt.target.v_W.y(), gt.target.v_W.z());
+    telemetry_.Write(std::string(line));
+    std::snprintf(line, sizeof line, "%.2f,ball,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.ball.p_W.x(),
+                  gt.ball.p_W.y(), gt.ball.p_W.z(), gt.ball.v_W.x(), gt.ball.v_W.y(), gt.ball.v_W.z());
+    telemetry_.Write(std::string(line));
+  }
+  if (progress) {
+    const double wall = wall_s();
+    const bool tty = isatty(fileno(stderr));
+    if (wall - last_progress_wall_ > (tty ? kProgressEvery : 30.0)) {
+      last_progress_wall_ = wall;
+      const int width = 30, filled = static_cast<int>(width * t / s_.duration);
+      std::string bar(static_cast<size_t>(filled), '#');
+      bar.resize(width, '-');
+      std::string tasks;
+      for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + uavs_.at(c.id).task;
+      std::fprintf(stderr, tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s",
+                   bar.c_str(), t, s_.duration, t / std::max(wall, 1e-6), captured_ ? "yes" : "no", popped_, tasks.c_str());
+      if (!tty) std::fprintf(stderr, "\n");
+    }
+  }
+}
+
+void MissionRecord::EndProgress(bool progress) const {
+  if (progress) std::fprintf(stderr, "\n");
+}
+
+bool MissionRecord::AllDown(const sim::World& world, const std::map<std::string, TaskKind>& tasks) const {
+  bool all_down = true;
+  for (const auto& [id, u] : uavs_) {
+    const VehicleState st = world.State(id);
+    const auto it = tasks.find(id);
+    const bool idle = it == tasks.end() || it->second == TaskKind::kIdle;
+    all_down &= (u.took_off && u.landed && !st.airborne && idle) || st.dead;
+  }
+  return all_down;
+}
+
+nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string& perception, const std::string& guidance) const {
+  nlohmann::json summary;
+  summary["scenario"] = s_.name;
+  summary["seed"] = s_.seed;
+  summary["perception"] = perception;
+  summary["guidance"] = guidance;
+  const double wall = wall_s();
+  int landed_in_zone = 0;
+  bool everyone_home = true;
+  for (const auto& [id, u] : uavs_) {
+    landed_in_zone += u.landed_in_zone;
+    everyone_home &= u.landed_in_zone;
+  }
+  const int total_balloons = static_cast<int>(s_.balloons.positions.size());
+  summary["sim_time_s"] = world.time();
+  summary["wall_time_s"] = wall;
+  summary["real_time_factor"] = world.time() / std::max(wall, 1e-9);
+  summary["ball"] = {{"captured", captured_},
+                     {"capture_time_s", captured_ ? nlohmann::json(capture_t_) : nlohmann::json(nullptr)},
+                     {"captured_by", captured_ ? nlohmann::json(captured_by_) : nlohmann::json(nullptr)},
+                     {"target_speed_at_capture_mps", captured_ ? s_.target.SpeedAt(capture_t_) : 0.0},
+                     {"dropped_after_grab", dropped_after_grab_}};
+  summary["balloons"] = {{"total", total_balloons}, {"popped", popped_}, {"pop_times_s", pop_times_}};
+  summary["landed_in_zone"] = landed_in_zone;
+  summary["safety"] = {{"uav_collisions", collisions_}, {"geofence_breaches", breaches_}, {"net_contacts", net_contacts_},
+                       {"crashes", crashes_}, {"min_separation_m", min_sep_ < 1e8 ? min_sep_ : 0.0}};
+  summary["task_switches"] = switches_;
+  summary["mission_complete"] = captured_ && popped_ >= total_balloons && everyone_home && collisions_ == 0 &&
+                                crashes_ == 0 && net_contacts_ == 0 && world.time() <= s_.duration + 1e-6;
+  return summary;
+}
+
+}  // namespace interceptor

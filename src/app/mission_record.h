@@ -1,0 +1,96 @@
+// What a mission leaves behind, shared by the lockstep runner (`interceptor run`) and the
+// distributed simulator (`interceptor sim --serve`): events.jsonl, telemetry.csv, the counts
+// that make summary.json, the safety checks that need the truth (geo-fence breaches, separation)
+// and the progress bar. The simulator side of the run: it reads the world and what the agents
+// and the master said, and never drives anything.
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "comms/messages.h"
+#include "core/scenario.h"
+#include "sim/world.h"
+
+namespace interceptor {
+
+// The lockstep's rates, in-process or distributed.
+inline constexpr double kControlDt = 0.02;  // [s] 50 Hz agents
+inline constexpr double kMasterDt = 0.2;    // [s] the master
+
+// A line-per-record file of the run folder. On a resume it keeps the lines the checkpoint
+// counted (a killed process may have written more, or half a line) and appends after them;
+// while the runner replays up to the checkpoint, lines are counted, not written.
+class LineLog {
+ public:
+  void Open(const std::string& path, long keep_lines);
+  void Write(const std::string& line);
+  void Write(const nlohmann::json& j) { Write(j.dump() + "\n"); }
+  void Flush() {
+    if (file_) file_.flush();
+  }
+  long lines() const { return lines_; }
+  bool open() const { return static_cast<bool>(file_); }
+
+ private:
+  std::ofstream file_;
+  long lines_ = 0;
+  long suppress_ = 0;
+};
+
+class MissionRecord {
+ public:
+  // out_dir empty: nothing is written. keep_*_lines >= 0: a resume (see LineLog).
+  MissionRecord(const Scenario& s, const std::string& out_dir, long keep_event_lines = -1,
+                long keep_telemetry_lines = -1);
+
+  // The simulator's events of this step (grabs, pops, landings, contacts).
+  void OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events);
+  // An agent's task switch, and its other events (path fits, detections, ...).
+  void OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason);
+  void OnAgentEvent(double t, const std::string& uav, const std::string& event);
+  void OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason);
+  void Write(const nlohmann::json& event) { events_.Write(event); }
+  // Once per control step, after the agents: breaches, separation, telemetry, progress.
+  void OnStep(const sim::World& world, bool progress);
+  // Everyone who flew is down again (or dead), and the agents say they are idle.
+  bool AllDown(const sim::World& world, const std::map<std::string, TaskKind>& tasks) const;
+
+  // summary.json without what only the caller knows (camera timings, bus counts, allocations).
+  nlohmann::json Summary(const sim::World& world, const std::string& perception, const std::string& guidance) const;
+  void Flush() {
+    events_.Flush();
+    telemetry_.Flush();
+  }
+  long event_lines() const { return events_.lines(); }
+  long telemetry_lines() const { return telemetry_.lines(); }
+  int popped() const { return popped_; }
+  bool captured() const { return captured_; }
+  int task_switches() const { return switches_; }
+  double wall_s() const;
+  void EndProgress(bool progress) const;
+
+ private:
+  struct Uav {
+    bool took_off = false, landed = false, landed_in_zone = false, breaching = false;
+    std::string task = "idle";
+  };
+  const Scenario& s_;
+  LineLog events_, telemetry_;
+  std::map<std::string, Uav> uavs_;
+  int collisions_ = 0, net_contacts_ = 0, crashes_ = 0, breaches_ = 0, switches_ = 0, popped_ = 0;
+  bool captured_ = false, dropped_after_grab_ = false;
+  double capture_t_ = -1;
+  std::string captured_by_;
+  std::vector<double> pop_times_;
+  double min_sep_ = 1e9;
+  double last_tel_ = -1e9, last_progress_wall_ = -1;
+  std::chrono::steady_clock::time_point wall0_;
+};
+
+}  // namespace interceptor

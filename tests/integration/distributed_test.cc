@@ -1,0 +1,222 @@
+// Distributed mode on loopback: the simulator, the master and three agents as five processes
+// of the real binary over Cyclone DDS (config/dds/cyclonedds-loopback.xml), each test on its own
+// domain. Faults are real: kill -9 of a process in mid-mission.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <spawn.h>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kMissionWall = 240;  // [s] the longest a test waits for a mission (it takes ~10 s)
+
+class Processes {
+ public:
+  explicit Processes(std::string dir) : dir_(std::move(dir)) {}
+  ~Processes() {
+    for (auto& [name, pid] : pids_) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+  void Start(const std::string& name, std::vector<std::string> args) {
+    args.insert(args.begin(), INTERCEPTOR_BIN);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    const std::string log = dir_ + "/" + name + ".log";
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, INTERCEPTOR_BIN, &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    pids_[name] = pid;
+  }
+  void Kill9(const std::string& name) {
+    const pid_t pid = pids_.at(name);
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    pids_.erase(name);
+  }
+  // The exit status, or -1 when it has not exited within the time.
+  int Wait(const std::string& name, double seconds) {
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    const pid_t pid = pids_.at(name);
+    while (Clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pids_.erase(name);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return -1;
+  }
+  std::string Log(const std::string& name) const {
+    std::ifstream in(dir_ + "/" + name + ".log");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+
+ private:
+  std::string dir_;
+  std::map<std::string, pid_t> pids_;
+};
+
+class DistributedTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::string(TEST_OUT_DIR) + "/" + info->name();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    const std::string src = std::getenv("INTERCEPTOR_SOURCE_DIR") ? std::getenv("INTERCEPTOR_SOURCE_DIR") : INTERCEPTOR_SOURCE_DIR;
+    setenv("CYCLONEDDS_URI", ("file://" + src + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
+    domain_ = std::to_string(10 + static_cast<int>(std::hash<std::string>()(info->name()) % 80));
+    procs_ = std::make_unique<Processes>(dir_);
+  }
+  std::vector<std::string> Common() const { return {"--seed", "4", "--domain", domain_}; }
+  void StartMaster(const std::string& name = "master") {
+    auto a = Common();
+    a.insert(a.begin(), "master");
+    procs_->Start(name, a);
+  }
+  void StartAll() {
+    StartMaster();
+    for (const char* u : {"uav1", "uav2", "uav3"}) {
+      auto a = Common();
+      a.insert(a.begin(), {"agent", "--uav", u});
+      procs_->Start(u, a);
+    }
+    auto a = Common();
+    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run"});
+    procs_->Start("sim", a);
+  }
+  // The simulated time the run has reached, from its events (flushed every simulated second).
+  double SimTime() const {
+    std::ifstream in(dir_ + "/run/events.jsonl");
+    std::string line, last;
+    while (std::getline(in, line))
+      if (!line.empty() && line.back() == '}') last = line;
+    if (last.empty()) return 0;
+    return nlohmann::json::parse(last)["t"].get<double>();
+  }
+  void WaitForSimTime(double t) {
+    const auto end = Clock::now() + std::chrono::duration<double>(kMissionWall);
+    while (SimTime() < t && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_GE(SimTime(), t) << procs_->Log("sim");
+  }
+  nlohmann::json FinishAndSummary() {
+    EXPECT_EQ(procs_->Wait("sim", kMissionWall), 0) << procs_->Log("sim");
+    std::ifstream in(dir_ + "/run/summary.json");
+    EXPECT_TRUE(in.good()) << procs_->Log("sim");
+    return in ? nlohmann::json::parse(in) : nlohmann::json();
+  }
+  std::vector<nlohmann::json> Events(const std::string& kind) const {
+    std::vector<nlohmann::json> out;
+    std::ifstream in(dir_ + "/run/events.jsonl");
+    for (std::string line; std::getline(in, line);)
+      if (auto j = nlohmann::json::parse(line); j["kind"] == kind) out.push_back(j);
+    return out;
+  }
+  std::string dir_, domain_;
+  std::unique_ptr<Processes> procs_;
+};
+
+TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  EXPECT_TRUE(s["mission_complete"].get<bool>()) << s.dump(1);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty());
+  EXPECT_TRUE(s["distributed"]["master_present_at_start"].get<bool>());
+  // Everyone spoke; a UAV's traffic stays small (the paper's point: position and velocity only).
+  for (const char* node : {"master", "uav1", "uav2", "uav3"}) {
+    ASSERT_TRUE(s["distributed"]["traffic"].contains(node)) << node;
+    EXPECT_LT(s["distributed"]["traffic"][node]["bytes_per_s"].get<double>(), 2000) << node;
+  }
+  EXPECT_FALSE(Events("allocation").empty());
+  EXPECT_GT(Events("task_switch").size(), 10u);
+  for (const char* p : {"master", "uav1", "uav2", "uav3"}) EXPECT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
+}
+
+TEST_F(DistributedTest, AfterTheMasterIsKilledTheAgentsCompleteTheirRoles) {
+  StartAll();
+  WaitForSimTime(40);
+  procs_->Kill9("master");
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  EXPECT_TRUE(s["ball"]["captured"].get<bool>()) << s.dump(1);
+  EXPECT_EQ(s["balloons"]["popped"], s["balloons"]["total"]);
+  EXPECT_EQ(s["landed_in_zone"].get<int>(), 3);
+  EXPECT_EQ(s["safety"]["uav_collisions"].get<int>(), 0);
+  // Every agent noticed, and nobody was assigned anything after the kill.
+  int noticed = 0;
+  for (const auto& e : Events("master_lost")) noticed += e["uav"] != "master";
+  EXPECT_EQ(noticed, 3);
+  for (const auto& a : Events("allocation")) EXPECT_LT(a["t"].get<double>(), 41.0) << a.dump();
+}
+
+TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
+  StartAll();
+  WaitForSimTime(50);  // uav3, the popper, is popping
+  const double kill_t = SimTime();
+  procs_->Kill9("uav3");
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  const auto lost = s["distributed"]["agents_lost"];
+  ASSERT_EQ(lost.size(), 1u) << s.dump(1);
+  EXPECT_EQ(lost[0]["uav"], "uav3");
+  bool reallocated = false;
+  for (const auto& a : Events("allocation"))
+    if (a["reason"] == "reallocated from failed uav3") {
+      reallocated = true;
+      EXPECT_GT(a["t"].get<double>(), kill_t);
+      EXPECT_LT(a["t"].get<double>(), kill_t + 6.0);  // the master's heartbeat timeout, 3 s
+    }
+  EXPECT_TRUE(reallocated) << procs_->Log("master");
+  EXPECT_EQ(s["balloons"]["popped"], s["balloons"]["total"]) << s.dump(1);
+  EXPECT_TRUE(s["ball"]["captured"].get<bool>());
+}
+
+TEST_F(DistributedTest, ARestartedMasterRebuildsItsViewFromTheAgentsAndContinues) {
+  StartAll();
+  WaitForSimTime(30);
+  procs_->Kill9("master");
+  WaitForSimTime(45);
+  const double restart_t = SimTime();
+  StartMaster("master2");
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  EXPECT_TRUE(s["mission_complete"].get<bool>()) << s.dump(1);
+  const std::string log = procs_->Log("master2");
+  for (const char* u : {"uav1", "uav2", "uav3"})
+    EXPECT_NE(log.find(std::string("\"uav\":\"") + u + "\""), std::string::npos) << log;
+  EXPECT_NE(log.find("view rebuilt from its last status"), std::string::npos) << log;
+  // The new master's word is taken: an agent switches on one of its assignments.
+  bool obeyed = false;
+  for (const auto& sw : Events("task_switch"))
+    obeyed |= sw["t"].get<double>() > restart_t && sw["reason"].get<std::string>().rfind("master: ", 0) == 0;
+  EXPECT_TRUE(obeyed) << log;
+  int back = 0;
+  for (const auto& e : Events("master_back")) back += e["t"].get<double>() > restart_t;
+  EXPECT_EQ(back, 3);
+}
+
+}  // namespace
