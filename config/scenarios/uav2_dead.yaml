@@ -1,4 +1,4 @@
-# The default mission with uav2 (the popper here) dead at t = 200 s, five balloons in the far corners so that its work is not done: the master notices the lost heartbeat and gives the balloons to a grabber.
+# The default mission with uav2 (the popper here) dead at t = 65 s, in the middle of a pop (five balloons in the far corners): the master notices the lost heartbeat and gives the balloons to a grabber.
 # Positions are in the arena frame: x along the arena's length, y along its width, z up,
 # origin on the ground at the centre. Angles in degrees.
 name: uav2_dead
@@ -25,7 +25,7 @@ uavs:
   - {id: uav1, role: grabber, start_m: [-3, -3]}
   - {id: uav2, role: popper, start_m: [3, -3]}
   - {id: uav3, role: grabber, start_m: [0, 3]}
-faults: [{at_s: 200, uav: uav2, kind: dead}]
+faults: [{at_s: 65, uav: uav2, kind: dead}]
 cameras:                         # intrinsics, rates and mounts of each interceptor's cameras
   hand:   {width_px: 1280, height_px: 720, hfov_deg: 70, rate_hz: 30, tilt_deg: 0}
   gimbal: {width_px: 640, height_px: 480, hfov_deg: 100, rate_hz: 10, tilt_deg: 10}

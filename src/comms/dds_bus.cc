@@ -54,7 +54,7 @@ long CdrSize(const Message& msg) {
         if constexpr (std::is_same_v<T, TaskAssignmentMsg>)
           c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(1);
         if constexpr (std::is_same_v<T, TaskStatusMsg>)
-          c.String(m.uav).Bytes(1).Int32(1).String(m.event).Int32(1).Doubles(1).String(m.detail).Bytes(4);
+          c.String(m.uav).Bytes(1).Int32(1).String(m.event).Int32(1).Doubles(1).String(m.detail).Doubles(3).Bytes(4);
         if constexpr (std::is_same_v<T, TargetEstimateMsg>)
           c.String(m.sender).Doubles(7).Bytes(1).Int32(1).Doubles(3 + 6);
       },
@@ -70,8 +70,8 @@ struct DdsBus::Impl {
   struct Channel {
     dds::Entity topic, writer, reader;
   };
+  dds::PeerLiveliness liveliness;  // before the readers: their listeners call it until they are gone
   Channel state, heartbeat, assignment, status, estimate;
-  dds::PeerLiveliness liveliness;
   std::map<std::string, TrafficCount> sent;
   std::map<std::string, std::map<std::string, TrafficCount>> received;
 

@@ -84,7 +84,7 @@ inline TaskAssignmentMsg FromDds(const interceptor_msgs_msg_dds__TaskAssignment_
 
 inline interceptor_msgs_msg_dds__TaskStatus_ ToDds(const TaskStatusMsg& m, Holder&) {
   return {Str(m.uav), static_cast<uint8_t>(m.task), m.assignment_seq, Str(m.event), m.count, m.stamp, Str(m.detail),
-          m.grabbed, m.path_known, m.balloons_done, m.ball_gone};
+          ToDds(m.point_W), m.grabbed, m.path_known, m.balloons_done, m.ball_gone};
 }
 inline TaskStatusMsg FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
   TaskStatusMsg m;
@@ -95,6 +95,7 @@ inline TaskStatusMsg FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
   m.count = s.count;
   m.stamp = s.stamp;
   m.detail = FromDds(s.detail);
+  m.point_W = FromDds(s.point_w);
   m.grabbed = s.grabbed;
   m.path_known = s.path_known;
   m.balloons_done = s.balloons_done;

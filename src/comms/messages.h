@@ -51,6 +51,7 @@ struct TaskStatusMsg {
   int count = 0;               // popped balloons so far
   double stamp = 0;
   std::string detail;          // task_started: why the task changed
+  Vec3 point_W = Vec3::Constant(std::nan(""));  // popped: where the balloon was
   // What this agent knows of the mission, so that a restarted master rebuilds its view from the
   // agents' last reports.
   bool grabbed = false;        // this agent holds the ball

@@ -67,9 +67,9 @@ SimClockMsg FromDds(const ClockT& c) { return {c.step, c.t, c.done}; }
 
 struct SimServerLink::Impl {
   std::shared_ptr<DdsDomain> domain;
+  dds::PeerLiveliness liveliness;  // before the reader: its listener calls it until it is gone
   dds::Entity clock_topic, clock_writer, setpoint_topic, setpoint_reader;
   std::map<std::string, dds::Entity> feed_topics, feed_writers, image_topics, image_writers;
-  dds::PeerLiveliness liveliness;
   std::unique_ptr<DataWait> wait;
 };
 

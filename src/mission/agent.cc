@@ -1,5 +1,6 @@
 #include "mission/agent.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -47,7 +48,7 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
 void Agent::HearPeer(const TaskStatusMsg& st) {
   if (st.grabbed) team_.grabbed_by = st.uav;
   team_.ball_gone |= st.ball_gone;
-  team_.balloons_done |= st.balloons_done;
+  if (st.event == "popped" && st.point_W.allFinite()) team_.popped.Add(st.point_W);
   if (st.event == "ball_lost" || st.event == "grab_missed") team_.lost_ball_by = st.uav;
   if (st.event == "ball_detected" || st.task == TaskKind::kTrack || st.task == TaskKind::kGrab) team_.lost_ball_by.clear();
 }
@@ -56,19 +57,23 @@ void Agent::ActWithoutMaster(double t, const VehicleState& s, Outputs& out) {
   // What the master would have said, from what the other agents report (the paper's lesson 3:
   // a vehicle cut off from the master finishes the team's work, not only its own task).
   const TaskKind k = task();
+  BalloonTally popped = team_.popped;
+  for (const BalloonRecord& b : know_.balloons)
+    if (b.popped) popped.Add(b.p_W);
+  const bool balloons_done = popped.count() >= cfg_.balloon_count;
   if (cfg_.role == UavRole::kGrabber && !grabbed_ && (!team_.grabbed_by.empty() || team_.ball_gone) &&
       (k == TaskKind::kGrabStandby || k == TaskKind::kExploreGrab || k == TaskKind::kTrack || k == TaskKind::kGrab)) {
     const std::string why = team_.ball_gone ? "the ball is on the ground" : team_.grabbed_by + " grabbed the ball";
-    Switch(team_.balloons_done ? TaskKind::kLand : TaskKind::kExplorePop, "no master: " + why, t, s, out);
-  } else if (team_.balloons_done && k == TaskKind::kExplorePop) {
-    Switch(TaskKind::kLand, "no master: balloons done", t, s, out);
+    Switch(balloons_done ? TaskKind::kLand : TaskKind::kExplorePop, "no master: " + why, t, s, out);
+  } else if (balloons_done && k == TaskKind::kExplorePop) {
+    Switch(TaskKind::kLand, "no master: all balloons popped", t, s, out);
   } else if (k == TaskKind::kGrabStandby && !team_.lost_ball_by.empty()) {
     Switch(TaskKind::kExploreGrab, "no master: handover, " + team_.lost_ball_by + " lost the ball", t, s, out);
     team_.lost_ball_by.clear();
   }
 }
 
-void Agent::Report(const std::string& event, double t, Outputs& out, const std::string& detail) {
+void Agent::Report(const std::string& event, double t, Outputs& out, const std::string& detail, const Vec3& point_W) {
   if (event == "balloons_done") balloons_done_ = true;
   if (event == "ball_on_ground") ball_gone_ = true;
   TaskStatusMsg st;
@@ -79,6 +84,7 @@ void Agent::Report(const std::string& event, double t, Outputs& out, const std::
   st.count = know_.popped;
   st.stamp = t;
   st.detail = detail;
+  st.point_W = point_W;
   st.grabbed = grabbed_;
   st.path_known = know_.fit.good;
   st.balloons_done = balloons_done_;
@@ -140,7 +146,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   if (!o.event.empty()) {
     out.events.push_back(o.event);
     if (o.event == "grabbed") grabbed_ = true;
-    Report(o.event, t, out);
+    Report(o.event, t, out, "", o.event_point_W);
     if (o.done || o.failed) {
       const TaskKind next = NextOnEvent(task(), o.event);
       Switch(next, o.event, t, s, out);

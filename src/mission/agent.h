@@ -75,7 +75,8 @@ class Agent {
   void Switch(TaskKind to, const std::string& reason, double t, const VehicleState& s, Outputs& out);
   TaskKind NextOnEvent(TaskKind current, const std::string& event) const;
   // A task status to the master: what runs now and what happened.
-  void Report(const std::string& event, double t, Outputs& out, const std::string& detail = "");
+  void Report(const std::string& event, double t, Outputs& out, const std::string& detail = "",
+              const Vec3& point_W = Vec3::Constant(std::nan("")));
   // The others' statuses, and what this agent does with them while the master is lost.
   void HearPeer(const TaskStatusMsg& st);
   void ActWithoutMaster(double t, const VehicleState& s, Outputs& out);
@@ -95,7 +96,8 @@ class Agent {
   struct Team {
     std::string grabbed_by;      // a peer holds the ball
     std::string lost_ball_by;    // a peer lost the ball (and nobody has it since)
-    bool ball_gone = false, balloons_done = false;
+    bool ball_gone = false;
+    BalloonTally popped;         // where the peers saw their balloons gone
   } team_;
   bool balloons_done_ = false, ball_gone_ = false;  // reported to the master with every status
   bool started_ = false;

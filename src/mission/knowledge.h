@@ -23,6 +23,22 @@ struct BalloonRecord {
   bool abandoned = false;
 };
 
+// Distinct balloons by position: confirmations of the same balloon (by two vehicles, or twice)
+// count once. Balloons stand metres apart; estimates of one agree to well under that.
+class BalloonTally {
+ public:
+  static constexpr double kSameBalloon = 2.0;  // [m]
+  void Add(const Vec3& p_W) {
+    for (const Vec3& q : points_)
+      if ((q - p_W).norm() < kSameBalloon) return;
+    points_.push_back(p_W);
+  }
+  int count() const { return static_cast<int>(points_.size()); }
+
+ private:
+  std::vector<Vec3> points_;
+};
+
 struct Knowledge {
   TargetEkf ball_ekf;
   double last_ball_seen = -1e9;     // [s]

@@ -34,6 +34,7 @@ MissionConfig MakeMissionConfig(const Scenario& s, const UavConfig& u, int index
   c.ball_radius = s.target.ball.diameter / 2;
   c.tether = s.target.ball.tether;
   c.balloon_radius = s.balloons.diameter / 2;
+  c.balloon_count = static_cast<int>(s.balloons.positions.size());
   c.pole_height = s.balloons.pole_height;
   c.arm_reach = s.vehicle.arm_reach;
   c.max_speed = s.vehicle.max_speed;

@@ -28,6 +28,7 @@ struct MissionConfig {
   Vec3 standby_W = Vec3::Zero();  // grab standby point
   std::vector<Vec3> lawnmower_W;  // popper: exploration waypoints
   double ball_radius = 0.05, tether = 1.45, balloon_radius = 0.3;
+  int balloon_count = 5;          // balloons in the arena (the challenge says how many)
   double pole_height = 1.5;
   Vec3 arena_size = Vec3(100, 60, 20);
   Pose X_WA;

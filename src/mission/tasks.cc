@@ -41,6 +41,8 @@ constexpr double kPopConfirmAngle = 0.35;    // [rad] ... or seen in its directi
 constexpr double kPopConfirmRange = 15.0;    // [m] within this range
 constexpr int kMaxPopAttempts = 2;
 constexpr int kBalloonSightings = 3;         // sightings before a balloon is believed
+constexpr int kTeamPopSightings = 20;  // a confirmed pop the team counts
+constexpr double kPopTimeout = 60;     // [s] the longest one balloon's pop may take
 constexpr double kPopApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
 
 double Altitude(const VehicleState& s) { return s.p_W.z() - kSkid; }
@@ -359,7 +361,7 @@ class ExplorePopTask final : public Task {
         o.done = true;
         return o;
       }
-    if (c.know.popped >= 5) {
+    if (c.know.popped >= c.cfg.balloon_count) {
       o.event = "balloons_done";
       o.done = true;
       return o;
@@ -402,7 +404,7 @@ class PopTask final : public Task {
     }
     target_ = NearestFirst(c.state.p_W, ps, done);
     phase_ = Phase::kApproach;
-    phase_start_ = c.t;
+    phase_start_ = started_ = c.t;
     law_.Reset();
   }
   TaskOutput Update(const TaskContext& c) override {
@@ -413,6 +415,14 @@ class PopTask final : public Task {
       return o;
     }
     BalloonRecord& b = c.know.balloons[static_cast<size_t>(target_)];
+    // However it goes (two vehicles on one balloon keep each other from its approach point), a
+    // pop ends: this balloon is given up and the search goes on.
+    if (c.t - started_ > kPopTimeout) {
+      b.abandoned = true;
+      o.event = "pop_failed";
+      o.failed = true;
+      return o;
+    }
     const Vec3 goal_dir = Vec3(b.p_W.x() - c.state.p_W.x(), b.p_W.y() - c.state.p_W.y(), 0);
     switch (phase_) {
       case Phase::kApproach: {
@@ -485,6 +495,10 @@ class PopTask final : public Task {
               b.popped = true;
               ++c.know.popped;
               o.event = "popped";
+              // Told to the team only for a balloon seen often enough to be sure of where it
+              // was: a stray record seen a few times (a far, poor estimate of a balloon already
+              // known elsewhere) is found "gone" too, and would count one balloon twice.
+              if (b.sightings >= kTeamPopSightings) o.event_point_W = b.p_W;
               o.done = true;
             } else if (++b.attempts >= kMaxPopAttempts) {
               b.abandoned = true;
@@ -510,7 +524,7 @@ class PopTask final : public Task {
   BalloonPassTest pass_{Vec3::Zero(), Vec3::Zero()};
   PursuitLaw law_;
   GuidanceCommand last_;
-  double last_seen_ = 0, look_start_ = -1, phase_start_ = 0;
+  double last_seen_ = 0, look_start_ = -1, phase_start_ = 0, started_ = 0;
   bool still_there_ = false;
 };
 

@@ -39,6 +39,7 @@ struct TaskOutput {
   bool extend_arm = true;
   int priority = 0;           // for avoidance while this task runs
   std::string event;          // what happened this tick, if anything
+  Vec3 event_point_W = Vec3::Constant(std::nan(""));  // where (popped: the balloon)
   bool done = false;
   bool failed = false;
 };

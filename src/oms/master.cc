@@ -89,13 +89,25 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     if (!other.empty() && !balloons_done_) Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
     else if (!other.empty()) Assign(other, TaskKind::kLand, "ball grabbed", t, out);
   } else if (st.event == "balloons_done") {
-    balloons_done_ = true;
-    for (auto& [id, mm] : members_)
-      if (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop) Assign(id, TaskKind::kLand, "balloons done", t, out);
+    // One vehicle has popped or given up all it found; the others' work may go on (one that
+    // pops the last balloon, one that knows of more). Only when every balloon is popped, or
+    // everyone on balloons has said so, are the balloons done for all.
+    m.balloons_said_done = true;
+    bool all_said = true;
+    for (const auto& [id, mm] : members_)
+      if (!mm.failed && !mm.done && (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop)) all_said &= mm.balloons_said_done;
+    if (all_said) BalloonsDone("balloons done", t, out);
   } else if (st.event == "landed") {
     m.done = true;
     m.task = TaskKind::kIdle;
   }
+}
+
+void Master::BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out) {
+  if (balloons_done_) return;
+  balloons_done_ = true;
+  for (auto& [id, mm] : members_)
+    if (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop) Assign(id, TaskKind::kLand, reason, t, out);
 }
 
 std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
@@ -121,6 +133,7 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (st->event == "task_started" || history(*st)) m.task = st->task;
     // Assignments continue the agent's numbering: it takes only a higher one.
     m.seq = std::max(m.seq, st->assignment_seq);
+    if (st->event == "popped" && st->point_W.allFinite()) popped_.Add(st->point_W);
     if (history(*st)) {
       // What the events would have told a master that was there.
       ball_grabbed_ |= st->grabbed;
@@ -135,6 +148,7 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
         st && members_.count(e.from) && st->event != "task_started" && !history(*st))
       OnEvent(*st, t, out);
+  if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size())) BalloonsDone("all balloons popped", t, out);
   // Monitoring: a silent vehicle has failed; its work goes to another.
   for (auto& [id, m] : members_) {
     if (m.failed || m.done || m.heard < -1e8 || t - m.heard < kHeartbeatTimeout) continue;

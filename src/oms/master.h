@@ -19,6 +19,7 @@
 
 #include "comms/messages.h"
 #include "core/scenario.h"
+#include "mission/knowledge.h"
 
 namespace interceptor {
 
@@ -49,12 +50,15 @@ class Master {
     int seq = 0;
     bool failed = false;
     bool done = false;        // landed after its work
+    bool balloons_said_done = false;
     UavStateMsg state;
   };
   void Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
               std::vector<std::pair<std::string, Message>>& out);
   void OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out);
   std::string OtherGrabber(const std::string& uav) const;
+  // Every balloon is popped: whoever is on balloons lands.
+  void BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
 
   const Scenario& scenario_;
   std::map<std::string, Member> members_;
@@ -66,6 +70,7 @@ class Master {
   double last_heartbeat_ = -1e9;
   bool landing_all_ = false;
   double started_at_ = -1e9;  // the time of the first step
+  BalloonTally popped_;       // balloons confirmed gone, by anyone
 };
 
 }  // namespace interceptor

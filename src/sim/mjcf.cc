@@ -88,7 +88,12 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
       << "\" pos=\"" << F(c - 0.4 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       // A low lip at the front keeps a caught ball from rolling out when the vehicle brakes.
       << "        <geom name=\"uav/" << id << "/basket_lip\" type=\"box\" size=\"" << t << " " << r << " " << F(0.2 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(-0.8 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
+      << "\" pos=\"" << F(c + r) << " 0 " << F(-0.8 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
+      // The gate: a flap over the front above the lip that a servo closes once the bottom's limit
+      // switches hold the ball (the world turns its contacts on then), so that the ball stays in
+      // whatever the vehicle does on the way home.
+      << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " " << F(0.8 * r)
+      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << kNoContact << "/>\n";
     for (int side = -1; side <= 1; side += 2)
       x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r << " "
         << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";

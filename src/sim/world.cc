@@ -76,7 +76,7 @@ MujocoModel::~MujocoModel() {
 struct World::Uav {
   UavConfig cfg;
   int body = -1, arm_body = -1, qpos = -1, qvel = -1, actuator = -1;
-  int basket_bottom = -1, needles = -1;
+  int basket_bottom = -1, basket_gate = -1, needles = -1;
   std::vector<int> poppers;  // geoms that pop a balloon: the needles, or the basket's walls
   std::vector<int> skids;
   std::unique_ptr<AutopilotEmulator> autopilot;
@@ -138,6 +138,7 @@ World::World(const Scenario& scenario, const SimOptions& options)
     u->actuator = id(mjOBJ_ACTUATOR, names::UavArmActuator(c.id));
     if (c.role == UavRole::kGrabber) {
       u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
+      u->basket_gate = id(mjOBJ_GEOM, names::BasketGate(c.id));
       for (const char* part : {"basket_back", "basket_bottom", "basket_lid", "basket_lip", "basket_side0", "basket_side1"})
         u->poppers.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/" + part));
     } else {
@@ -461,6 +462,12 @@ void World::ProcessContacts() {
       if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
         u.grab_reported = true;
         Emit({t, "grab", u.cfg.id});
+        // The switches close the basket's gate.
+        if (u.basket_gate >= 0) {
+          m->geom_contype[u.basket_gate] = m->geom_contype[u.basket_bottom];
+          m->geom_conaffinity[u.basket_gate] = m->geom_conaffinity[u.basket_bottom];
+          m->geom_rgba[4 * u.basket_gate + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
+        }
       }
     } else {
       u.grab_since = -1;

@@ -91,16 +91,16 @@ TEST(Mission, MasterUnreachableFrom100To400sTheMissionStillCompletes) {
   (void)heard_again;  // after 400 s the master may have nothing left to say
 }
 
-TEST(Mission, Uav2DeadAt200sItsTaskIsReallocated) {
-  // config/scenarios/uav2_dead.yaml: uav2 is the popper there, busy at 200 s.
+TEST(Mission, Uav2DeadAt65sItsTaskIsReallocated) {
+  // config/scenarios/uav2_dead.yaml: uav2 is the popper there, popping at 65 s.
   const nlohmann::json r = Fly(FromConfig("uav2_dead"), "dead");
-  EXPECT_TRUE(HasAllocation("dead", "uav2", "heartbeat lost", 200));
-  EXPECT_TRUE(HasAllocation("dead", "uav1", "reallocated from failed uav2", 200) ||
-              HasAllocation("dead", "uav3", "reallocated from failed uav2", 200));
+  EXPECT_TRUE(HasAllocation("dead", "uav2", "heartbeat lost", 65));
+  EXPECT_TRUE(HasAllocation("dead", "uav1", "reallocated from failed uav2", 65) ||
+              HasAllocation("dead", "uav3", "reallocated from failed uav2", 65));
   // Noticed within the heartbeat timeout (3 s) and a master period.
   for (const auto& e : Events("dead"))
     if (e["kind"] == "allocation" && e["reason"].get<std::string>().find("reallocated from failed uav2") != std::string::npos) {
-      EXPECT_LT(e["t"].get<double>(), 200 + 3.5);
+      EXPECT_LT(e["t"].get<double>(), 65 + 3.5);
     }
   EXPECT_EQ(r["balloons"]["popped"], 5) << r.dump(2);
   EXPECT_TRUE(HasEvent("dead", "grab"));  // the grabbers' work went on (whether the ball stayed in is #5's)
