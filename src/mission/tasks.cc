@@ -20,6 +20,7 @@ constexpr double kTrackLostAfter = 3.0;      // [s]
 constexpr double kGrabLostAfter = 1.5;       // [s]
 constexpr double kStandoffLostMin = 20.0;    // [s] a stand-off waits at least this long unseen ...
 constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fitted path
+constexpr double kStandoffLostMax = 90.0;    // [s] ... but no longer (a speed estimate spoilt by a fall is low)
 constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
 constexpr double kEngageLead = 1.4;          // [s] start the head-on push this long before the ball arrives
 constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
@@ -253,7 +254,7 @@ class GrabTask final : public Task {
     // Waiting on the path is waiting for the ball to come by: unseen for more than a lap and a
     // half, it is not coming (it fell, or the estimate is wrong).
     const double lap = path.length() / std::max(0.5, c.know.ball_speed_estimate);
-    if (c.t - c.know.last_ball_seen > std::max(kStandoffLostMin, kStandoffLostLaps * lap)) {
+    if (c.t - c.know.last_ball_seen > std::clamp(kStandoffLostLaps * lap, kStandoffLostMin, kStandoffLostMax)) {
       o.event = "ball_lost";
       o.failed = true;
       return o;
@@ -540,6 +541,8 @@ class LandTask final : public Task {
   }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
+    // First among the yielding: a landing vehicle descends slowly, often with the ball aboard.
+    o.priority = 4;
     o.extend_arm = false;
     if (!c.state.armed && !c.state.airborne) {
       o.mode = FlightMode::kHold;
