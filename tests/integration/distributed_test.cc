@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
 #include <cstdlib>
@@ -159,6 +160,7 @@ TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
 TEST_F(DistributedTest, AfterTheMasterIsKilledTheAgentsCompleteTheirRoles) {
   StartAll();
   WaitForSimTime(40);
+  const double kill_t = SimTime();
   procs_->Kill9("master");
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
@@ -168,7 +170,12 @@ TEST_F(DistributedTest, AfterTheMasterIsKilledTheAgentsCompleteTheirRoles) {
   EXPECT_EQ(s["safety"]["uav_collisions"].get<int>(), 0);
   // Every agent noticed, and nobody was assigned anything after the kill.
   int noticed = 0;
-  for (const auto& e : Events("master_lost")) noticed += e["uav"] != "master";
+  for (const auto& e : Events("master_lost"))
+    if (e["uav"] != "master") {
+      ++noticed;
+      std::printf("reaction to the master's death: %s carries on alone %.2f s (simulated) after the kill\n",
+                  e["uav"].get<std::string>().c_str(), e["t"].get<double>() - kill_t);
+    }
   EXPECT_EQ(noticed, 3);
   for (const auto& a : Events("allocation")) EXPECT_LT(a["t"].get<double>(), 41.0) << a.dump();
 }
@@ -177,16 +184,25 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   StartAll();
   WaitForSimTime(50);  // uav3, the popper, is popping
   const double kill_t = SimTime();
+  const double kill_wall =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   procs_->Kill9("uav3");
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
   const auto lost = s["distributed"]["agents_lost"];
   ASSERT_EQ(lost.size(), 1u) << s.dump(1);
   EXPECT_EQ(lost[0]["uav"], "uav3");
+  // The reaction, for the report: the liveliness lease noticed the death (wall clock), then the
+  // master's heartbeat timeout (simulated) reallocated the work.
+  const double noticed_wall = lost[0]["wall_epoch_s"].get<double>() - kill_wall;
+  EXPECT_LT(noticed_wall, 2.0);
   bool reallocated = false;
   for (const auto& a : Events("allocation"))
     if (a["reason"] == "reallocated from failed uav3") {
       reallocated = true;
+      std::printf("reaction to uav3's death: noticed by the simulator after %.2f s (wall), reallocated %.2f s "
+                  "(simulated) after the last step it answered\n",
+                  noticed_wall, a["t"].get<double>() - lost[0]["t"].get<double>());
       EXPECT_GT(a["t"].get<double>(), kill_t);
       EXPECT_LT(a["t"].get<double>(), kill_t + 6.0);  // the master's heartbeat timeout, 3 s
     }

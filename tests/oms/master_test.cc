@@ -1,0 +1,94 @@
+// The master against hand-made inboxes: a restart that rebuilds the view from the agents' last
+// statuses, and the balloons counted once however many vehicles confirm them.
+#include <gtest/gtest.h>
+
+#include "oms/master.h"
+
+namespace interceptor {
+namespace {
+
+Envelope Status(const std::string& uav, TaskKind task, const std::string& event, int seq, double stamp) {
+  TaskStatusMsg st;
+  st.uav = uav;
+  st.task = task;
+  st.event = event;
+  st.assignment_seq = seq;
+  st.stamp = stamp;
+  return {uav, "", stamp, st};
+}
+
+std::vector<TaskAssignmentMsg> Assignments(const std::vector<std::pair<std::string, Message>>& out) {
+  std::vector<TaskAssignmentMsg> a;
+  for (const auto& [to, m] : out)
+    if (const auto* x = std::get_if<TaskAssignmentMsg>(&m)) a.push_back(*x);
+  return a;
+}
+
+TEST(Master, ARestartedMasterRebuildsItsViewAndContinuesTheNumbering) {
+  const Scenario s = LoadDefaultScenario();
+  Master m(s);
+  // Started at 120 s, it hears each agent's last status, sent long before.
+  Envelope grabbed = Status("uav2", TaskKind::kLand, "grabbed", 7, 80.0);
+  std::get<TaskStatusMsg>(grabbed.msg).grabbed = true;
+  const std::vector<Envelope> history = {Status("uav1", TaskKind::kExplorePop, "task_started", 5, 81.0), grabbed,
+                                         Status("uav3", TaskKind::kPop, "popped", 4, 110.0)};
+  const auto out = m.Step(120.0, history);
+  // History is no event: nothing is reassigned (a replayed "grabbed" would send uav2 to land again).
+  EXPECT_TRUE(Assignments(out).empty());
+  EXPECT_EQ(m.TaskOf("uav1"), TaskKind::kExplorePop);
+  EXPECT_EQ(m.TaskOf("uav2"), TaskKind::kLand);
+  EXPECT_EQ(m.TaskOf("uav3"), TaskKind::kPop);
+  int rebuilt = 0;
+  for (const Allocation& a : m.log()) rebuilt += a.reason.find("view rebuilt") != std::string::npos;
+  EXPECT_EQ(rebuilt, 3);
+  // Rebuilt, not forgotten: the ball is held, so a grabber's lost ball hands nothing over.
+  EXPECT_TRUE(Assignments(m.Step(120.2, {Status("uav1", TaskKind::kExplorePop, "grab_missed", 5, 120.1)})).empty());
+  // And its assignments continue each agent's numbering (an agent takes only a higher one).
+  std::vector<Envelope> pops;
+  for (int i = 0; i < 5; ++i) {
+    Envelope e = Status("uav3", TaskKind::kPop, "popped", 4, 120.3);
+    std::get<TaskStatusMsg>(e.msg).point_W = Vec3(10.0 * i, 0, 2);
+    pops.push_back(e);
+  }
+  const auto a = Assignments(m.Step(120.4, pops));
+  ASSERT_FALSE(a.empty());
+  for (const auto& x : a) {
+    EXPECT_EQ(x.task, TaskKind::kLand);
+    if (x.uav == "uav1") {
+      EXPECT_EQ(x.seq, 6);
+    }
+    if (x.uav == "uav3") {
+      EXPECT_EQ(x.seq, 5);
+    }
+  }
+}
+
+TEST(Master, ABalloonConfirmedByTwoVehiclesCountsOnce) {
+  const Scenario s = LoadDefaultScenario();  // five balloons
+  Master m(s);
+  std::vector<Envelope> in;
+  const auto popped = [](const std::string& uav, const Vec3& p, double t) {
+    Envelope e = Status(uav, TaskKind::kPop, "popped", 1, t);
+    std::get<TaskStatusMsg>(e.msg).point_W = p;
+    return e;
+  };
+  in.push_back(Status("uav1", TaskKind::kExplorePop, "task_started", 1, 0.1));
+  in.push_back(Status("uav3", TaskKind::kExplorePop, "task_started", 1, 0.1));
+  m.Step(0.2, in);
+  // Four balloons, one of them confirmed by both vehicles half a metre apart.
+  m.Step(10.0, {popped("uav3", Vec3(10, 10, 2), 9.9), popped("uav1", Vec3(10.5, 10, 2), 9.95),
+                popped("uav3", Vec3(-10, 10, 2), 9.96), popped("uav3", Vec3(20, -10, 2), 9.97)});
+  const auto out = m.Step(10.2, {popped("uav3", Vec3(-20, -10, 2), 10.1)});
+  EXPECT_TRUE(Assignments(out).empty()) << "four distinct balloons are not five";
+  const auto done = m.Step(10.4, {popped("uav1", Vec3(0, 25, 2), 10.3)});
+  const auto a = Assignments(done);
+  ASSERT_EQ(a.size(), 2u);
+  for (const auto& x : a) {
+    EXPECT_EQ(x.task, TaskKind::kLand);
+    EXPECT_EQ(x.reason, "all balloons popped");
+    EXPECT_GT(x.seq, 1);
+  }
+}
+
+}  // namespace
+}  // namespace interceptor
