@@ -22,14 +22,18 @@ constexpr double kStandoffLostMin = 20.0;    // [s] a stand-off waits at least t
 constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fitted path
 constexpr double kStandoffLostMax = 90.0;    // [s] ... but no longer (a speed estimate spoilt by a fall is low)
 constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
-constexpr double kEngageLead = 1.4;          // [s] start the head-on push this long before the ball arrives
+constexpr double kEngageLead = 2.0;          // [s] start the head-on push this long before the ball arrives
 constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
 constexpr double kEngageWindow = 3.5;        // [s] after which a missed pass is given up
 constexpr int kMaxGrabAttempts = 10;
 constexpr double kGrabConfirm = 0.5;         // [s] limit switches on this long
 constexpr double kCarryAccel = 0.8;          // [m/s^2] speed changes while carrying the ball
 constexpr double kCarrySpeed = 3.0;          // [m/s]
-constexpr double kAlignGain = 3.0;           // [1/s] lateral servo of the ball onto the camera's axis
+constexpr double kLocalFitWindow = 4.0;      // [m] of arc: measurements that tell the ball's height at a point
+constexpr size_t kLocalFitMinPoints = 5;
+constexpr double kNavGain = 3.0;             // navigation constant of the head-on miss servo
+constexpr double kMinClosing = 1.0;          // [m/s] closing speed floor for the time to go
+constexpr double kMinTimeToGo = 0.25;        // [s] the last quarter second is flown straight
 constexpr double kReplanEvery = 1.0;         // [s]
 constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
 constexpr double kLandingAligned = 0.4;      // [m]
@@ -193,6 +197,23 @@ class GrabStandbyTask final : public Task {
   }
 };
 
+// The fitted eight is planar; the ball is not: it swings out and up in the turns and hangs
+// lower on the straights. Where the ball passed, near arc length s, relative to the fit: the
+// median height of the measurements there above the fitted curve (0 without enough of them).
+double LocalHeightOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, double s) {
+  std::vector<double> dz;
+  for (const Vec3& p : track_W) {
+    double sp = 0;
+    path.DistanceTo(p, &sp);
+    double ds = std::abs(sp - s);
+    ds = std::min(ds, path.length() - ds);
+    if (ds < kLocalFitWindow) dz.push_back(p.z() - path.Position(sp).z());
+  }
+  if (dz.size() < kLocalFitMinPoints) return 0;
+  std::nth_element(dz.begin(), dz.begin() + static_cast<long>(dz.size() / 2), dz.end());
+  return dz[dz.size() / 2];
+}
+
 // Grabbing: Algorithm 2 (pursuit), or head-on from stand-off points on the fitted path (ours).
 class GrabTask final : public Task {
  public:
@@ -202,7 +223,7 @@ class GrabTask final : public Task {
     phase_ = Phase::kApproach;
     attempts_ = 0;
     last_plan_ = -1e9;
-    (void)c;
+    activated_ = c.t;
   }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
@@ -254,7 +275,9 @@ class GrabTask final : public Task {
     // Waiting on the path is waiting for the ball to come by: unseen for more than a lap and a
     // half, it is not coming (it fell, or the estimate is wrong).
     const double lap = path.length() / std::max(0.5, c.know.ball_speed_estimate);
-    if (c.t - c.know.last_ball_seen > std::clamp(kStandoffLostLaps * lap, kStandoffLostMin, kStandoffLostMax)) {
+    // (Counted from the start of the task at the earliest: it begins where the ball is not.)
+    const double unseen = c.t - std::max(c.know.last_ball_seen, activated_);
+    if (unseen > std::clamp(kStandoffLostLaps * lap, kStandoffLostMin, kStandoffLostMax)) {
       o.event = "ball_lost";
       o.failed = true;
       return o;
@@ -279,6 +302,7 @@ class GrabTask final : public Task {
         if (!keep && !pts.empty() && pts.front().feasible) {
           point_ = pts.front();
           have_point_ = true;
+          point_dz_ = LocalHeightOffset(path, c.know.ball_track_W, point_.s);
         }
         last_plan_ = c.t;
       }
@@ -286,7 +310,7 @@ class GrabTask final : public Task {
       double ahead = std::fmod(dir * (point_.s - s_now), path.length());
       if (ahead < 0) ahead += path.length();
       const double ttg = ahead / speed;
-      const Vec3 goal = point_.p_W - c.cfg.arm_reach * point_.facing_W + Vec3(0, 0, c.cfg.arm_drop);
+      const Vec3 goal = point_.p_W - c.cfg.arm_reach * point_.facing_W + Vec3(0, 0, c.cfg.arm_drop + point_dz_);
       o.v_W = GoTo(goal, c.state, c.cfg.max_speed);
       o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
       if (ttg < kEngageLead) {
@@ -301,19 +325,31 @@ class GrabTask final : public Task {
       return o;
     }
     // Engage: head-on. Forward at a modest speed (the target brings the closing speed) while the
-    // ball's offset from the basket, across the line of approach, is servoed away. The offset is
-    // taken in W from the basket's actual pose, so that the vehicle's pitch does not bias it.
+    // miss is servoed away: the zero-effort miss, where the ball would pass the basket if
+    // neither changed its velocity (measured position, the EKF's velocity, the basket's actual
+    // pose so that the vehicle's pitch does not bias it), taken across the line of approach and
+    // closed over the time to go, as proportional navigation does. The ball's motion across the
+    // line (the path curves; the stand-off faces its chord) is what a servo on the present offset
+    // alone misses.
     const Detection* b = Find(c.percepts.hand, DetectionClass::kBall);
+    const Vec3& f = point_.facing_W;
     if (b && b->range > 0) {
       const Vec3 ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
       const Vec3 basket_W = c.state.p_W + c.state.R_WB * Vec3(c.cfg.arm_reach, 0, -c.cfg.arm_drop);
       const Vec3 d = ball_W - basket_W;
-      const Vec3& f = point_.facing_W;
-      last_offset_W_ = d - d.dot(f) * f;
+      const Vec3 v_rel = c.know.ball_ekf.velocity() - c.state.v_W;
+      const double closing = std::max(kMinClosing, -v_rel.dot(f));
+      const double tgo = std::clamp(d.dot(f) / closing, kMinTimeToGo, kEngageLead * 2);
+      const Vec3 zem = d + tgo * v_rel;
+      last_offset_W_ = zem - zem.dot(f) * f;
+      last_tgo_ = tgo;
       last_offset_t_ = c.t;
     }
-    o.v_W = kEngageSpeed * point_.facing_W;
-    if (c.t - last_offset_t_ < 0.3) o.v_W += kAlignGain * last_offset_W_;
+    o.v_W = kEngageSpeed * f;
+    if (c.t - last_offset_t_ < 0.3) {
+      const Vec3 v_perp = c.state.v_W - c.state.v_W.dot(f) * f;
+      o.v_W += v_perp + kNavGain * last_offset_W_ / last_tgo_;
+    }
     o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
     if (c.t - engage_start_ > kEngageWindow) {
       phase_ = Phase::kApproach;
@@ -333,11 +369,12 @@ class GrabTask final : public Task {
   Phase phase_ = Phase::kApproach;
   StandoffPoint point_;
   bool have_point_ = false;
-  double last_plan_ = -1e9, engage_start_ = 0;
+  double last_plan_ = -1e9, engage_start_ = 0, activated_ = 0;
   double switch_since_ = -1;
   double slow_down_ = 0.9;
-  Vec3 last_offset_W_ = Vec3::Zero();
-  double last_offset_t_ = -1e9;
+  Vec3 last_offset_W_ = Vec3::Zero();  // the predicted miss across the line of approach
+  double last_offset_t_ = -1e9, last_tgo_ = 1;
+  double point_dz_ = 0;  // [m] how far the ball passes above the fitted path at the stand-off point
   int attempts_ = 0;
 };
 

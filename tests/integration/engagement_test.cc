@@ -145,6 +145,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   p.z() = ball.z();
   w.PlaceUav("uav1", p, std::atan2(ball.y() - p.y(), ball.x() - p.x()), true);
   know.fit = FitFigureEight(pts);
+  know.ball_track_W = pts;
   if (std::getenv("ENGAGE_DEBUG")) std::printf("  fit good %d rms %.2f cov %.2f\n", know.fit.good, know.fit.rms, know.fit.coverage);
   if (know.fit.good) know.path.emplace(know.fit.params);
   know.ball_speed_estimate = speed;
@@ -153,6 +154,8 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   Percepts none;
   VehicleState st = w.State("uav1");
   task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know});
+  Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();
+  double closest_path_dz = 0, closest_uav_dz = 0;
   for (int i = 0; i < 4500; ++i) {  // 90 s
     st = w.State("uav1");
     Detections hand;
@@ -163,7 +166,26 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
       p_now.hand = &hand;
     }
     const TaskOutput o = task->Update(TaskContext{w.time(), kDt, st, p_now, cfg, know});
-    if (std::getenv("ENGAGE_DEBUG") && !o.event.empty()) std::printf("  %.1f %s\n", w.time(), o.event.c_str());
+    if (std::getenv("ENGAGE_DEBUG")) {
+      // The closest the ball came to the basket's centre, in body axes (x forward, y left, z up).
+      const Vec3 basket = st.p_W + st.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
+      const Vec3 rel = st.R_WB.transpose() * (w.Truth().ball.p_W - basket);
+      if (rel.norm() < closest.norm()) {
+        closest = rel, closest_v = st.v_W;
+        if (know.path) {
+          double s_on = 0;
+          know.path->DistanceTo(w.Truth().ball.p_W, &s_on);
+          closest_path_dz = w.Truth().ball.p_W.z() - know.path->Position(s_on).z();
+          closest_uav_dz = st.p_W.z() - cfg.arm_drop - know.path->Position(s_on).z();
+        }
+      }
+      if (!o.event.empty()) {
+        std::printf("  %.1f %s  closest ball-basket %.2f m: fwd %.2f left %.2f up %.2f (speed %.1f; ball above its fit "
+                    "%.2f, basket above it %.2f)\n", w.time(), o.event.c_str(), closest.norm(), closest.x(), closest.y(),
+                    closest.z(), closest_v.norm(), closest_path_dz, closest_uav_dz);
+        closest = Vec3::Constant(1e3);
+      }
+    }
     if (o.event == "grabbed") return true;
     VehicleCommand c;
     c.mode = o.mode;
@@ -202,7 +224,10 @@ void CompareStrategies(int engagements, double speed, bool expect_standoff_bette
 TEST(Engagement, StandoffAndPursuitAtThreeMetresPerSecond) { CompareStrategies(4, 3.0, false); }
 
 // The full figure (50 engagements): ctest -L long.
-TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) { CompareStrategies(50, 7.0, true); }
+// ENGAGE_N=k runs only the first k (to look at them with ENGAGE_DEBUG=1).
+TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
+  CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, 7.0, true);
+}
 
 }  // namespace
 }  // namespace interceptor
