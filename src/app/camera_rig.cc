@@ -52,4 +52,12 @@ CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_
   return rig;
 }
 
+std::unique_ptr<sim::Renderer> MakeRendererIf(bool camera, sim::World& world, const std::string& who) {
+  if (!camera) return nullptr;
+  std::string error;
+  auto renderer = sim::Renderer::Create(world, sim::GlBackend::kAuto, &error);
+  if (!renderer) throw std::runtime_error(who + " --perception camera: no headless OpenGL: " + error);
+  return renderer;
+}
+
 }  // namespace interceptor

@@ -11,6 +11,8 @@
 #include "core/scenario.h"
 #include "perception/pipeline.h"
 #include "sim/oracle.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
 
 namespace interceptor {
 
@@ -23,5 +25,9 @@ struct CameraRig {
 };
 // uav_model: a YOLO model for the UAV detector (empty: the classical detector).
 CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_model);
+
+// The headless renderer of the world when camera mode needs one (null otherwise); throws
+// naming `who` when there is no OpenGL.
+std::unique_ptr<sim::Renderer> MakeRendererIf(bool camera, sim::World& world, const std::string& who);
 
 }  // namespace interceptor

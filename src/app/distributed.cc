@@ -79,12 +79,7 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
   sim::World world(s);
   sim::OraclePerception oracle({}, s.seed);
   const bool camera = o.perception == "camera";
-  std::unique_ptr<sim::Renderer> renderer;
-  if (camera) {
-    std::string error;
-    renderer = sim::Renderer::Create(world, sim::GlBackend::kAuto, &error);
-    if (!renderer) throw std::runtime_error("sim --serve --perception camera: no headless OpenGL: " + error);
-  }
+  const std::unique_ptr<sim::Renderer> renderer = MakeRendererIf(camera, world, "sim --serve");
   std::vector<std::string> ids;
   for (const UavConfig& u : s.uavs) ids.push_back(u.id);
   auto domain = Join(o.dds, "sim");

@@ -65,12 +65,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   sim::World world(s);
   sim::OraclePerception oracle({}, s.seed);
   const bool camera = o.perception == "camera";
-  std::unique_ptr<sim::Renderer> renderer;
-  if (camera) {
-    std::string error;
-    renderer = sim::Renderer::Create(world, sim::GlBackend::kAuto, &error);
-    if (!renderer) throw std::runtime_error("run --perception camera: no headless OpenGL: " + error);
-  }
+  const std::unique_ptr<sim::Renderer> renderer = MakeRendererIf(camera, world, "run");
   sim::RenderedFrame frame;
   cv::Mat bgr;
   double render_ms = 0, perceive_ms = 0;

@@ -136,18 +136,36 @@ inline Mat3 MatFromDds(const double in[9]) {
   return R;
 }
 
+// A camera's intrinsics and pose, in the fields the IDL types that carry one share
+// (fx, fy, cx, cy, width, height, p_wc, r_wc).
+template <typename T>
+void CameraToDds(const CameraIntrinsics& K, const Pose& X_WC, T& s) {
+  s.fx = K.fx;
+  s.fy = K.fy;
+  s.cx = K.cx;
+  s.cy = K.cy;
+  s.width = K.width;
+  s.height = K.height;
+  s.p_wc = ToDds(X_WC.p);
+  ToDds(X_WC.R, s.r_wc);
+}
+template <typename T>
+void CameraFromDds(const T& s, CameraIntrinsics& K, Pose& X_WC) {
+  K.fx = s.fx;
+  K.fy = s.fy;
+  K.cx = s.cx;
+  K.cy = s.cy;
+  K.width = s.width;
+  K.height = s.height;
+  X_WC.p = FromDds(s.p_wc);
+  X_WC.R = MatFromDds(s.r_wc);
+}
+
 inline DetectionsT ToDds(const Detections& d, Holder& h) {
   DetectionsT s{};
   s.camera = Str(d.camera);
   s.t_capture = d.t_capture;
-  s.fx = d.K.fx;
-  s.fy = d.K.fy;
-  s.cx = d.K.cx;
-  s.cy = d.K.cy;
-  s.width = d.K.width;
-  s.height = d.K.height;
-  s.p_wc = ToDds(d.X_WC.p);
-  ToDds(d.X_WC.R, s.r_wc);
+  CameraToDds(d.K, d.X_WC, s);
   std::vector<DetectionT>& items = h.detections.emplace_back();
   for (const Detection& x : d.items)
     items.push_back({static_cast<uint8_t>(x.cls), x.track_id, x.center_px.x(), x.center_px.y(), x.box_px.x(), x.box_px.y(),
@@ -162,14 +180,7 @@ inline Detections FromDds(const DetectionsT& s, const std::string& uav) {
   d.uav = uav;
   d.camera = FromDds(s.camera);
   d.t_capture = s.t_capture;
-  d.K.fx = s.fx;
-  d.K.fy = s.fy;
-  d.K.cx = s.cx;
-  d.K.cy = s.cy;
-  d.K.width = s.width;
-  d.K.height = s.height;
-  d.X_WC.p = FromDds(s.p_wc);
-  d.X_WC.R = MatFromDds(s.r_wc);
+  CameraFromDds(s, d.K, d.X_WC);
   for (uint32_t i = 0; i < s.items._length; ++i) {
     const DetectionT& x = s.items._buffer[i];
     Detection o;
