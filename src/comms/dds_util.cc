@@ -91,8 +91,6 @@ std::set<std::string> PeerLiveliness::Alive() const {
   return out;
 }
 
-bool PeerLiveliness::IsAlive(const std::string& node) const { return Alive().count(node) > 0; }
-
 std::vector<PeerLiveliness::Loss> PeerLiveliness::TakeLosses() {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<Loss> out;

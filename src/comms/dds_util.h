@@ -76,7 +76,6 @@ class PeerLiveliness {
  public:
   void Attach(dds_listener_t* listener);
   std::set<std::string> Alive() const;
-  bool IsAlive(const std::string& node) const;
   struct Loss {
     std::string node;
     std::chrono::steady_clock::time_point at;

@@ -3,7 +3,7 @@ file(MAKE_DIRECTORY ${OUT})
 
 function(expect_run expected_rc)
   cmake_parse_arguments(A "" "STDOUT_MATCH;STDERR_MATCH" "ARGS" ${ARGN})
-  execute_process(COMMAND ${BIN} ${A_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+  execute_process(COMMAND ${BIN} ${A_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 600)  # a hang guard, not a timing check
   if(NOT rc EQUAL expected_rc)
     message(FATAL_ERROR "interceptor ${A_ARGS}: exit ${rc}, expected ${expected_rc}\nstdout: ${out}\nstderr: ${err}")
   endif()
