@@ -404,7 +404,12 @@ class ExplorePopTask final : public Task {
         o.done = true;
         return o;
       }
-    if (c.know.popped >= c.cfg.balloon_count) {
+    // Done when as many distinct balloons are confirmed gone as there are (two records of one
+    // balloon, both found gone, are one; and only records seen well enough count).
+    BalloonTally gone;
+    for (const BalloonRecord& b : c.know.balloons)
+      if (b.popped && b.sightings >= kTeamPopSightings) gone.Add(b.p_W);
+    if (gone.count() >= c.cfg.balloon_count) {
       o.event = "balloons_done";
       o.done = true;
       return o;
