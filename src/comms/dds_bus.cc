@@ -86,6 +86,13 @@ struct DdsBus::Impl {
     return c;
   }
 
+  // The writer of each message's topic.
+  dds_entity_t WriterFor(const UavStateMsg&) const { return state.writer.get(); }
+  dds_entity_t WriterFor(const HeartbeatMsg&) const { return heartbeat.writer.get(); }
+  dds_entity_t WriterFor(const TaskAssignmentMsg&) const { return assignment.writer.get(); }
+  dds_entity_t WriterFor(const TaskStatusMsg&) const { return status.writer.get(); }
+  dds_entity_t WriterFor(const TargetEstimateMsg&) const { return estimate.writer.get(); }
+
   void Count(const std::string& from, const Message& m) {
     TrafficCount& t = received[from][TopicOf(m)];
     ++t.messages;
@@ -125,32 +132,17 @@ void DdsBus::Register(const std::string& node) {
     throw std::invalid_argument("DdsBus: this process is node " + impl_->node + ", not " + node);
 }
 
-void DdsBus::Publish(const std::string& from, const std::string& /*to*/, const Message& msg, double /*now*/) {
+void DdsBus::Publish(const std::string& /*from*/, const std::string& /*to*/, const Message& msg, double /*now*/) {
   Impl& i = *impl_;
-  (void)from;
-  TrafficCount& t = i.sent[TopicOf(msg)];
+  const char* topic = TopicOf(msg);
+  TrafficCount& t = i.sent[topic];
   ++t.messages;
   t.bytes += CdrSize(msg);
   std::visit(
       [&](const auto& m) {
-        using T = std::decay_t<decltype(m)>;
         dds::Holder h;
-        if constexpr (std::is_same_v<T, UavStateMsg>) {
-          const auto s = dds::ToDds(m, h);
-          dds::Check(dds_write(i.state.writer.get(), &s), "write uav_state");
-        } else if constexpr (std::is_same_v<T, HeartbeatMsg>) {
-          const auto s = dds::ToDds(m, h);
-          dds::Check(dds_write(i.heartbeat.writer.get(), &s), "write heartbeat");
-        } else if constexpr (std::is_same_v<T, TaskAssignmentMsg>) {
-          const auto s = dds::ToDds(m, h);
-          dds::Check(dds_write(i.assignment.writer.get(), &s), "write task_assignment");
-        } else if constexpr (std::is_same_v<T, TaskStatusMsg>) {
-          const auto s = dds::ToDds(m, h);
-          dds::Check(dds_write(i.status.writer.get(), &s), "write task_status");
-        } else if constexpr (std::is_same_v<T, TargetEstimateMsg>) {
-          const auto s = dds::ToDds(m, h);
-          dds::Check(dds_write(i.estimate.writer.get(), &s), "write target_estimate");
-        }
+        const auto s = dds::ToDds(m, h);
+        dds::Check(dds_write(i.WriterFor(m), &s), topic);
       },
       msg);
 }
