@@ -22,6 +22,9 @@ endfunction()
 
 # interceptor_test(NAME SOURCE DEPS...) : one gtest program per unit, discovered by ctest.
 # Set INTERCEPTOR_TEST_LABEL before the call to label its tests (e.g. closed_loop).
+# The sanitizer build does not run the labels in INTERCEPTOR_SANITIZER_SKIPS (whole missions,
+# rendering, processes over DDS: see the Makefile's test-asan), so it does not build them either.
+set(INTERCEPTOR_SANITIZER_SKIPS closed_loop gl distributed)
 function(interceptor_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
@@ -30,6 +33,10 @@ function(interceptor_test name source)
   set(labels unit)
   if(INTERCEPTOR_TEST_LABEL)
     set(labels ${INTERCEPTOR_TEST_LABEL})
+  endif()
+  if(INTERCEPTOR_SANITIZE AND labels IN_LIST INTERCEPTOR_SANITIZER_SKIPS)
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    return()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${labels})

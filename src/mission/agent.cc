@@ -10,6 +10,8 @@ namespace {
 constexpr double kStateEvery = 0.1;      // [s] 10 Hz state to the others
 constexpr double kHeartbeatEvery = 0.5;  // [s]
 constexpr double kNeighbourStale = 1.0;  // [s]
+constexpr double kTargetObstacleFor = 2.0;  // [s] after the ball was last seen
+constexpr int kTargetPriority = 100;        // the target never yields
 const char* kMaster = "master";
 }  // namespace
 
@@ -157,6 +159,14 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   std::vector<Neighbour> nbrs;
   for (const auto& [id, st] : neighbours_)
     if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
+  // The target (its drone and the ball on the tether, as one obstacle at the tether's middle),
+  // where this vehicle saw it lately, for every task that is not after the ball: a grabber on its
+  // way to a standby point flew through the ball and knocked it off its link.
+  // (Not once the ball is in this vehicle's own basket: it would be repelled from itself.)
+  if (task() != TaskKind::kTrack && task() != TaskKind::kGrab && !grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() &&
+      t - know_.last_ball_seen < kTargetObstacleFor)
+    nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
+                    kTargetPriority});
   VehicleCommand cmd;
   cmd.stamp = t;
   cmd.mode = o.mode;

@@ -31,6 +31,7 @@ constexpr double kCarryAccel = 0.8;          // [m/s^2] speed changes while carr
 constexpr double kCarrySpeed = 3.0;          // [m/s]
 constexpr double kLocalFitWindow = 4.0;      // [m] of arc: measurements that tell the ball's height at a point
 constexpr size_t kLocalFitMinPoints = 5;
+constexpr double kServoRange = 4.0;          // [m] the basket servo takes over from the pursuit this close
 constexpr double kPursueBelow = 5.0;         // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
 constexpr double kNavGain = 3.0;             // navigation constant of the head-on miss servo
 constexpr double kMinClosing = 1.0;          // [m/s] closing speed floor for the time to go
@@ -221,6 +222,7 @@ class GrabTask final : public Task {
   TaskKind kind() const override { return TaskKind::kGrab; }
   void Activate(const TaskContext& c) override {
     pursuit_.Reset();
+    servo_.Reset();
     phase_ = Phase::kApproach;
     attempts_ = 0;
     last_plan_ = -1e9;
@@ -232,7 +234,9 @@ class GrabTask final : public Task {
     // The switches must stay on: a ball that hits them and bounces out is no grab.
     switch_since_ = c.state.limit_switch ? (switch_since_ < 0 ? c.t : switch_since_) : -1;
     if (switch_since_ >= 0) {
-      o.v_W = slow_down_ * c.state.v_W;  // ease off, do not throw the ball out
+      // Hold the velocity: braking now would throw a bouncing ball forward, out of the mouth
+      // (the landing that follows changes speed gently).
+      o.v_W = c.state.v_W;
       o.yaw_rate = 0;
       if (c.t - switch_since_ > kGrabConfirm) {
         o.event = "grabbed";
@@ -261,6 +265,16 @@ class GrabTask final : public Task {
     if (ball) {
       last_ = pursuit_.Update(ball->center_px, ball->radius_px, c.know.ball_speed_estimate, c.percepts.hand->K,
                               c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+      // Ours: the last metres servo the basket onto the ball (the paper's pursuit flies the
+      // camera's LOS into the ball, rim or mouth); the yaw still follows the LOS.
+      if (c.cfg.strategy == GrabStrategy::kStandoff && ball->range > 0 && ball->range < kServoRange &&
+          c.know.ball_ekf.initialised()) {
+        const Vec3 ball_W = c.percepts.hand->X_WC.apply(ball->range * ball->los_C);
+        const Vec3 facing = Vec3(c.state.R_WB(0, 0), c.state.R_WB(1, 0), 0);
+        last_.v_W = servo_.Update(ball_W - BasketW(c), c.know.ball_ekf.velocity(), facing, 1.0 / 30);
+      } else {
+        servo_.Reset();
+      }
     }
     if (c.t - c.know.last_ball_seen > kGrabLostAfter) {
       o.event = "ball_lost";
@@ -340,8 +354,7 @@ class GrabTask final : public Task {
     const Vec3& f = point_.facing_W;
     if (b && b->range > 0) {
       const Vec3 ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
-      const Vec3 basket_W = c.state.p_W + c.state.R_WB * Vec3(c.cfg.arm_reach, 0, -c.cfg.arm_drop);
-      const Vec3 d = ball_W - basket_W;
+      const Vec3 d = ball_W - BasketW(c);
       const Vec3 v_rel = c.know.ball_ekf.velocity() - c.state.v_W;
       const double closing = std::max(kMinClosing, -v_rel.dot(f));
       const double tgo = std::clamp(d.dot(f) / closing, kMinTimeToGo, kEngageLead * 2);
@@ -369,14 +382,19 @@ class GrabTask final : public Task {
     return o;
   }
 
+  // The basket's centre, from the vehicle's actual pose (its pitch moves the basket).
+  static Vec3 BasketW(const TaskContext& c) {
+    return c.state.p_W + c.state.R_WB * Vec3(c.cfg.arm_reach, 0, -c.cfg.arm_drop);
+  }
+
   PursuitLaw pursuit_;
+  BasketServoLaw servo_;
   GuidanceCommand last_;
   Phase phase_ = Phase::kApproach;
   StandoffPoint point_;
   bool have_point_ = false;
   double last_plan_ = -1e9, engage_start_ = 0, activated_ = 0;
   double switch_since_ = -1;
-  double slow_down_ = 0.9;
   Vec3 last_offset_W_ = Vec3::Zero();  // the predicted miss across the line of approach
   double last_offset_t_ = -1e9, last_tgo_ = 1;
   double point_dz_ = 0;  // [m] how far the ball passes above the fitted path at the stand-off point

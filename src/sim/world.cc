@@ -90,6 +90,7 @@ struct World::Uav {
   double switch_force = 0;  // [N] filtered
   double grab_since = -1;
   bool grab_reported = false;
+  bool gate_closed = false;
   double min_vz_on_touch = 0;
 };
 
@@ -457,17 +458,20 @@ void World::ProcessContacts() {
     u.on_ground = on_ground[i];
     u.switch_force += alpha * (switch_force[i] - u.switch_force);
     const bool released = !m->eq_active[magnet_eq_];
+    // The switches close the basket's gate at the ball's first touch after the link let go, not
+    // once it rests: a ball that bounces on the bottom while the vehicle brakes would otherwise
+    // leave over the lip before it settles (seen in campaigns: ball in, bounce, out, on the ground).
+    if (released && !u.gate_closed && switch_force[i] >= kLimitSwitchLoad && u.basket_gate >= 0) {
+      u.gate_closed = true;
+      m->geom_contype[u.basket_gate] = m->geom_contype[u.basket_bottom];
+      m->geom_conaffinity[u.basket_gate] = m->geom_conaffinity[u.basket_bottom];
+      m->geom_rgba[4 * u.basket_gate + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
+    }
     if (released && u.switch_force >= kLimitSwitchLoad) {
       if (u.grab_since < 0) u.grab_since = t;
       if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
         u.grab_reported = true;
         Emit({t, "grab", u.cfg.id});
-        // The switches close the basket's gate.
-        if (u.basket_gate >= 0) {
-          m->geom_contype[u.basket_gate] = m->geom_contype[u.basket_bottom];
-          m->geom_conaffinity[u.basket_gate] = m->geom_conaffinity[u.basket_bottom];
-          m->geom_rgba[4 * u.basket_gate + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
-        }
       }
     } else {
       u.grab_since = -1;
