@@ -55,43 +55,6 @@ GuidanceCommand PursuitLaw::Update(const Vec2& pixel, double radius_px, double t
   return out;
 }
 
-Vec3 BasketServoLaw::Update(const Vec3& d_W, const Vec3& v_ball_W, const Vec3& facing_W, double dt) {
-  if (!d_W.allFinite() || !v_ball_W.allFinite() || !facing_W.allFinite() || facing_W.norm() < 1e-6 ||
-      !std::isfinite(dt) || dt <= 0) {
-    aligned_ = false;
-    return Vec3::Zero();
-  }
-  const Vec3 f = facing_W.normalized();
-  const double along = d_W.dot(f);
-  // The offset across the line, low-passed: a monocular range's noise (5 % at 1.5 m) would
-  // otherwise be fed back at the gain's full strength.
-  const Vec3 raw_perp = d_W - along * f;
-  if (!has_perp_) perp_W_ = raw_perp, has_perp_ = true;
-  perp_W_ += (dt / (p_.smoothing + dt)) * (raw_perp - perp_W_);
-  const Vec3 d_perp = perp_W_;
-  const double miss = d_perp.norm();
-  aligned_ = miss < (aligned_ ? p_.align_release : p_.align_tolerance);
-  double u;  // closing speed along f, relative to the ball
-  if (along > p_.gate && !aligned_) {
-    u = std::min(p_.catch_up_speed, p_.along_gain * (along - p_.gate));
-  } else if (aligned_) {
-    u = p_.close_speed + (along < p_.push_range ? p_.push_speed : 0.0);
-    if (along > p_.gate) u = std::max(u, std::min(p_.catch_up_speed, p_.along_gain * (along - p_.gate)));
-  } else {
-    u = std::max(-p_.back_off_speed, p_.along_gain * (along - p_.gate));  // back to the gate
-  }
-  Vec3 corr = p_.perp_gain * d_perp;
-  if (corr.norm() > p_.max_perp_speed) corr *= p_.max_perp_speed / corr.norm();
-  const Vec3 v_ball_perp = v_ball_W - v_ball_W.dot(f) * f;
-  // Committed (aligned, inside the gate), the forward speed is held where it was: following the
-  // swinging ball's speed changes would pitch the vehicle, and the pitch moves the basket (0.6 m
-  // out) up and down by more than its margin just before contact.
-  const bool committed = aligned_ && along < p_.gate;
-  if (!committed || !committed_) held_along_ = v_ball_W.dot(f);
-  committed_ = committed;
-  return (held_along_ + u) * f + v_ball_perp + corr;
-}
-
 bool BalloonPassTest::Update(const Vec3& p) {
   last_dot_ = (registered_ - p).dot(balloon_ - p);
   if (last_dot_ < 0) seen_negative_ = true;

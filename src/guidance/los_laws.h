@@ -96,42 +96,6 @@ class PursuitLaw {
   bool pushing_ = false;
 };
 
-// The last metres of a tail chase, ours: the paper's pursuit flies the camera's LOS, so the ball
-// arrives wherever the LOS and the basket disagree, and a ball that meets the basket's rim instead
-// of its mouth breaks the magnetic link and falls (most of the lost balls in our campaigns). This
-// law servoes the basket's centre onto the ball: it matches the ball's velocity, closes the offset
-// across the line of approach (the basket's facing), and closes along it only once aligned; not
-// aligned inside the gate, it holds back there. Inputs in W: the ball relative to the basket's
-// centre [m], the ball's velocity [m/s], the basket's horizontal facing (unit). Output: v_W [m/s].
-struct BasketServoParams {
-  double align_tolerance = 0.08;  // [m] offset across the line at which the closing starts ...
-  double align_release = 0.13;    // [m] ... and beyond which, inside the gate, it stops
-  double gate = 1.8;              // [m] ahead of the basket: no closer unless aligned
-  double perp_gain = 2.2;         // [1/s]
-  double along_gain = 1.5;        // [1/s] toward the gate
-  double close_speed = 1.2;       // [m/s] above the ball's, once aligned
-  double push_speed = 0.8;        // [m/s] more inside push_range, to break the link
-  double push_range = 0.45;       // [m]
-  double catch_up_speed = 2.0;    // [m/s] above the ball's, from afar
-  double max_perp_speed = 2.5;    // [m/s] of the correction
-  double smoothing = 0.1;         // [s] time constant of the offset's low-pass
-  double back_off_speed = 2.5;    // [m/s] at most, back to the gate when not aligned inside it
-};
-
-class BasketServoLaw {
- public:
-  explicit BasketServoLaw(const BasketServoParams& p = {}) : p_(p) {}
-  Vec3 Update(const Vec3& ball_from_basket_W, const Vec3& v_ball_W, const Vec3& facing_W, double dt);
-  bool aligned() const { return aligned_; }
-  void Reset() { aligned_ = committed_ = has_perp_ = false; }
-
- private:
-  BasketServoParams p_;
-  bool aligned_ = false, committed_ = false, has_perp_ = false;
-  Vec3 perp_W_ = Vec3::Zero();  // [m] the filtered offset across the line
-  double held_along_ = 0;  // [m/s] the ball's speed along the line when the closing began
-};
-
 // The balloon pass test of the paper's Section 5: from the current position, the vector to the
 // position registered at detection and the vector to the balloon's estimated position point in
 // opposite directions while the balloon is ahead, and the same way once it is behind.

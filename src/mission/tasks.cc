@@ -31,7 +31,6 @@ constexpr double kCarryAccel = 0.8;          // [m/s^2] speed changes while carr
 constexpr double kCarrySpeed = 3.0;          // [m/s]
 constexpr double kLocalFitWindow = 4.0;      // [m] of arc: measurements that tell the ball's height at a point
 constexpr size_t kLocalFitMinPoints = 5;
-constexpr double kServoRange = 4.0;          // [m] the basket servo takes over from the pursuit this close
 constexpr double kPursueBelow = 5.0;         // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
 constexpr double kNavGain = 3.0;             // navigation constant of the head-on miss servo
 constexpr double kMinClosing = 1.0;          // [m/s] closing speed floor for the time to go
@@ -222,7 +221,6 @@ class GrabTask final : public Task {
   TaskKind kind() const override { return TaskKind::kGrab; }
   void Activate(const TaskContext& c) override {
     pursuit_.Reset();
-    servo_.Reset();
     phase_ = Phase::kApproach;
     attempts_ = 0;
     last_plan_ = -1e9;
@@ -265,16 +263,6 @@ class GrabTask final : public Task {
     if (ball) {
       last_ = pursuit_.Update(ball->center_px, ball->radius_px, c.know.ball_speed_estimate, c.percepts.hand->K,
                               c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
-      // Ours: the last metres servo the basket onto the ball (the paper's pursuit flies the
-      // camera's LOS into the ball, rim or mouth); the yaw still follows the LOS.
-      if (c.cfg.strategy == GrabStrategy::kStandoff && ball->range > 0 && ball->range < kServoRange &&
-          c.know.ball_ekf.initialised()) {
-        const Vec3 ball_W = c.percepts.hand->X_WC.apply(ball->range * ball->los_C);
-        const Vec3 facing = Vec3(c.state.R_WB(0, 0), c.state.R_WB(1, 0), 0);
-        last_.v_W = servo_.Update(ball_W - BasketW(c), c.know.ball_ekf.velocity(), facing, 1.0 / 30);
-      } else {
-        servo_.Reset();
-      }
     }
     if (c.t - c.know.last_ball_seen > kGrabLostAfter) {
       o.event = "ball_lost";
@@ -388,7 +376,6 @@ class GrabTask final : public Task {
   }
 
   PursuitLaw pursuit_;
-  BasketServoLaw servo_;
   GuidanceCommand last_;
   Phase phase_ = Phase::kApproach;
   StandoffPoint point_;

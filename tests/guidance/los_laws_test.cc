@@ -62,42 +62,6 @@ TEST(PursuitLaw, FliesTheLosAtTargetSpeedPlusExcess) {
   EXPECT_GT(o.yaw_rate, 0);
 }
 
-// The basket servo, by hand: ball ahead along the facing (+x), moving at 3 m/s along x.
-TEST(BasketServoLaw, AlignedDeadAheadClosesAtTheBallsSpeedPlusTheClosingSpeed) {
-  BasketServoLaw law;  // close 1.2, push 0.8 inside 0.45 m, gate 1.8
-  const Vec3 v_ball(3, 0, 0), f = Vec3::UnitX();
-  const Vec3 v = law.Update(Vec3(1.0, 0, 0), v_ball, f, 1.0 / 30);
-  EXPECT_TRUE(law.aligned());
-  EXPECT_NEAR(v.x(), 4.2, 1e-9);
-  EXPECT_NEAR(v.y(), 0, 1e-9);
-  EXPECT_NEAR(law.Update(Vec3(0.3, 0, 0), v_ball, f, 1.0 / 30).x(), 5.0, 1e-9);  // the push
-}
-
-TEST(BasketServoLaw, OffAxisInsideTheGateCorrectsAcrossAndHoldsBack) {
-  BasketServoLaw law;
-  const Vec3 v_ball(3, 0, 0), f = Vec3::UnitX();
-  // 0.3 m to the left and 1.0 m ahead (inside the 1.8 m gate): not aligned, so it backs off
-  // toward the gate (slower than the ball) while it moves left at the gain's speed.
-  const Vec3 v = law.Update(Vec3(1.0, 0.3, 0), v_ball, f, 1.0 / 30);
-  EXPECT_FALSE(law.aligned());
-  EXPECT_NEAR(v.x(), 3 + 1.5 * (1.0 - 1.8), 1e-9);
-  EXPECT_NEAR(v.y(), 2.2 * 0.3, 1e-9);
-  // Far behind, off-axis: catches up at most 2 m/s above the ball's speed.
-  law.Reset();
-  EXPECT_NEAR(law.Update(Vec3(6.0, 0.3, 0), v_ball, f, 1.0 / 30).x(), 5.0, 1e-9);
-  // The ball crossing the line: its velocity across is matched (fed forward).
-  law.Reset();
-  EXPECT_NEAR(law.Update(Vec3(1.0, 0, 0), Vec3(3, 1, 0), f, 1.0 / 30).y(), 1.0, 1e-9);
-}
-
-TEST(BasketServoLaw, BallBehindTheBasketBacksOffAtMostTheBackOffSpeed) {
-  BasketServoLaw law;
-  const Vec3 v = law.Update(Vec3(-1.0, 0.5, 0), Vec3::Zero(), Vec3::UnitX(), 1.0 / 30);
-  EXPECT_NEAR(v.x(), -2.5, 1e-9);
-  EXPECT_GT(v.y(), 0);
-  EXPECT_EQ(law.Update(Vec3(NAN, 0, 0), Vec3::Zero(), Vec3::UnitX(), 1.0 / 30), Vec3::Zero());
-}
-
 TEST(GuidanceLaws, RejectNonFiniteInput) {
   TrackingLaw t;
   PursuitLaw p;
