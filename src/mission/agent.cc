@@ -130,6 +130,11 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   const BalloonPrior prior{cfg_.pole_height - 0.5, cfg_.pole_height + 2 * cfg_.balloon_radius + 1.5};
   if (p.hand) AbsorbDetections(know_, *p.hand, s.p_W, true, prior);
   if (p.gimbal) AbsorbDetections(know_, *p.gimbal, s.p_W, false, prior);
+  std::vector<Vec3> team_W;
+  for (const auto& [id, st] : neighbours_)
+    if (t - st.stamp < kNeighbourStale) team_W.push_back(st.p_W);
+  for (const Detections* d : {p.hand, p.gimbal})
+    if (d) know_.intruder.Absorb(*d, team_W);
   if (cfg_.role == UavRole::kGrabber && MaybeFitPath(know_, t)) out.events.push_back("path_fit_good");
   if (know_.last_fit == t) {
     char buf[160];
@@ -167,6 +172,10 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
       t - know_.last_ball_seen < kTargetObstacleFor)
     nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
                     kTargetPriority});
+  // The target drone itself, as the cameras see it (it flies on after its ball is gone: a vehicle
+  // standing by on its path was hit at every lap).
+  if (task() != TaskKind::kTrack && task() != TaskKind::kGrab && know_.intruder.Fresh(t, kTargetObstacleFor))
+    nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});
   VehicleCommand cmd;
   cmd.stamp = t;
   cmd.mode = o.mode;

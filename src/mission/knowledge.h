@@ -39,7 +39,26 @@ class BalloonTally {
   std::vector<Vec3> points_;
 };
 
+// The target drone, or any aircraft that is not one of ours, from the cameras' UAV detections:
+// its last position and a velocity from low-passed differences. A detection near a position a
+// teammate shares is that teammate.
+class IntruderTrack {
+ public:
+  static constexpr double kTeammateRadius = 2.5;  // [m]
+  static constexpr double kMaxRange = 40.0;       // [m] farther detections are too uncertain
+  void Absorb(const Detections& d, const std::vector<Vec3>& teammates_W);
+  bool Fresh(double t, double max_age) const { return valid_ && t - stamp_ < max_age; }
+  const Vec3& position() const { return p_W_; }
+  const Vec3& velocity() const { return v_W_; }
+
+ private:
+  Vec3 p_W_ = Vec3::Zero(), v_W_ = Vec3::Zero();
+  double stamp_ = -1e9;
+  bool valid_ = false;
+};
+
 struct Knowledge {
+  IntruderTrack intruder;
   TargetEkf ball_ekf;
   double last_ball_seen = -1e9;     // [s]
   double ball_low_since = -1;       // [s] since when every ball measurement lies near the ground (-1: not)
