@@ -164,18 +164,19 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   std::vector<Neighbour> nbrs;
   for (const auto& [id, st] : neighbours_)
     if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
-  // The target (its drone and the ball on the tether, as one obstacle at the tether's middle),
-  // where this vehicle saw it lately, for every task that is not after the ball: a grabber on its
-  // way to a standby point flew through the ball and knocked it off its link.
-  // (Not once the ball is in this vehicle's own basket: it would be repelled from itself.)
-  if (task() != TaskKind::kTrack && task() != TaskKind::kGrab && !grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() &&
-      t - know_.last_ball_seen < kTargetObstacleFor)
-    nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
-                    kTargetPriority});
-  // The target drone itself, as the cameras see it (it flies on after its ball is gone: a vehicle
-  // standing by on its path was hit at every lap).
-  if (task() != TaskKind::kTrack && task() != TaskKind::kGrab && know_.intruder.Fresh(t, kTargetObstacleFor))
-    nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});
+  // Every task that is not after the ball keeps clear of the target, where this vehicle saw it
+  // lately: the ball on its tether, as one obstacle at the tether's middle (a grabber on its way
+  // to a standby point flew through the ball and knocked it off its link; not once the ball is in
+  // this vehicle's own basket, which would repel it from itself), and the drone itself as the
+  // cameras see it (it flies on after its ball is gone: a vehicle standing by on its path was hit
+  // at every lap).
+  if (task() != TaskKind::kTrack && task() != TaskKind::kGrab) {
+    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor)
+      nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
+                      kTargetPriority});
+    if (know_.intruder.Fresh(t, kTargetObstacleFor))
+      nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});
+  }
   VehicleCommand cmd;
   cmd.stamp = t;
   cmd.mode = o.mode;
