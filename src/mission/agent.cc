@@ -130,11 +130,13 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   const BalloonPrior prior{cfg_.pole_height - 0.5, cfg_.pole_height + 2 * cfg_.balloon_radius + 1.5};
   if (p.hand) AbsorbDetections(know_, *p.hand, s.p_W, true, prior);
   if (p.gimbal) AbsorbDetections(know_, *p.gimbal, s.p_W, false, prior);
-  std::vector<Vec3> team_W;
-  for (const auto& [id, st] : neighbours_)
-    if (t - st.stamp < kNeighbourStale) team_W.push_back(st.p_W);
-  for (const Detections* d : {p.hand, p.gimbal})
-    if (d) know_.intruder.Absorb(*d, team_W);
+  if (p.hand || p.gimbal) {
+    std::vector<Vec3> team_W;  // where the teammates say they are: their detections are no intruder
+    for (const auto& [id, st] : neighbours_)
+      if (t - st.stamp < kNeighbourStale) team_W.push_back(st.p_W);
+    for (const Detections* d : {p.hand, p.gimbal})
+      if (d) know_.intruder.Absorb(*d, team_W);
+  }
   if (cfg_.role == UavRole::kGrabber && MaybeFitPath(know_, t)) out.events.push_back("path_fit_good");
   if (know_.last_fit == t) {
     char buf[160];

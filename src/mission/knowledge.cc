@@ -26,19 +26,17 @@ constexpr double kBallLow = 0.4;           // [m] a ball this low is off its tet
 void IntruderTrack::Absorb(const Detections& d, const std::vector<Vec3>& teammates_W) {
   constexpr double kVelocityGain = 0.3;  // per detection: the box centre is noisy
   constexpr double kRestartAfter = 2.0;  // [s] unseen this long: the velocity starts afresh
-  const Detection* best = nullptr;
+  // The nearest detection that is not a teammate.
   double best_range = kMaxRange;
-  Vec3 best_p = Vec3::Zero();
+  Vec3 best_p = Vec3::Constant(NAN);
   for (const Detection& det : d.items) {
     if (det.cls != DetectionClass::kUav || !(det.range > 0) || det.range >= best_range) continue;
     const Vec3 p = d.X_WC.apply(det.range * det.los_C);
-    if (!p.allFinite()) continue;
-    bool ours = false;
-    for (const Vec3& q : teammates_W) ours |= (q - p).norm() < kTeammateRadius;
-    if (ours) continue;
-    best = &det, best_range = det.range, best_p = p;
+    const auto teammate = [&](const Vec3& q) { return (q - p).norm() < kTeammateRadius; };
+    if (!p.allFinite() || std::any_of(teammates_W.begin(), teammates_W.end(), teammate)) continue;
+    best_range = det.range, best_p = p;
   }
-  if (!best) return;
+  if (!best_p.allFinite()) return;
   const double dt = d.t_capture - stamp_;
   if (valid_ && dt > 1e-3 && dt < kRestartAfter)
     v_W_ += kVelocityGain * ((best_p - p_W_) / dt - v_W_);
