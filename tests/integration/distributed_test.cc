@@ -3,6 +3,7 @@
 // domain. Faults are real: kill -9 of a process in mid-mission.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -168,16 +169,20 @@ TEST_F(DistributedTest, AfterTheMasterIsKilledTheAgentsCompleteTheirRoles) {
   EXPECT_EQ(s["balloons"]["popped"], s["balloons"]["total"]);
   EXPECT_EQ(s["landed_in_zone"].get<int>(), 3);
   EXPECT_EQ(s["safety"]["uav_collisions"].get<int>(), 0);
-  // Every agent noticed, and nobody was assigned anything after the kill.
+  // Every agent noticed, and nobody was assigned anything after the kill. (kill_t is the last
+  // event's time before the kill, a lower bound of the simulated time then: events are seconds
+  // apart. The master is surely dead by the first agent's notice of it.)
   int noticed = 0;
+  double first_notice = 1e18;
   for (const auto& e : Events("master_lost"))
     if (e["uav"] != "master") {
       ++noticed;
+      first_notice = std::min(first_notice, e["t"].get<double>());
       std::printf("reaction to the master's death: %s carries on alone %.2f s (simulated) after the kill\n",
                   e["uav"].get<std::string>().c_str(), e["t"].get<double>() - kill_t);
     }
   EXPECT_EQ(noticed, 3);
-  for (const auto& a : Events("allocation")) EXPECT_LT(a["t"].get<double>(), 41.0) << a.dump();
+  for (const auto& a : Events("allocation")) EXPECT_LT(a["t"].get<double>(), first_notice) << a.dump();
 }
 
 TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
