@@ -32,7 +32,7 @@ test-fast: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long'
 
 $(ASAN_BUILD)/CMakeCache.txt:
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
 	  -DINTERCEPTOR_SANITIZE=ON -DINTERCEPTOR_BUILD_BENCH=OFF -DINTERCEPTOR_BUILD_FUZZ=OFF
 
 test-asan: deps $(ASAN_BUILD)/CMakeCache.txt

@@ -10,10 +10,22 @@ function(interceptor_warnings target)
   endif()
 endfunction()
 
+# Libraries compile as unity builds, a few sources to a translation unit: the header-heavy
+# dependencies (CLI11, nlohmann-json, Eigen, OpenCV) are then parsed and their inline code
+# instantiated once a batch instead of once a file, which is most of the build's time on two cores
+# (a precompiled header saves little: the cost is instantiation, not parsing).
+# -DCMAKE_UNITY_BUILD=OFF on the command line builds file by file (what an IDE wants).
+function(interceptor_unity target)
+  if(NOT DEFINED CMAKE_UNITY_BUILD OR CMAKE_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 # interceptor_library(NAME SOURCES... [DEPS ...]) : one library target per folder of src/.
 function(interceptor_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
+  interceptor_unity(${name})
   add_library(interceptor::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})

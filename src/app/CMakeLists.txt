@@ -3,6 +3,7 @@ target_include_directories(app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(app_lib PUBLIC interceptor::core interceptor::comms_dds interceptor::guidance interceptor::sim interceptor::oms interceptor::perception OpenCV::core OpenCV::imgproc OpenCV::imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::PLPLOT)
 interceptor_warnings(app_lib)
+interceptor_unity(app_lib)
 
 add_executable(interceptor main.cc)
 target_link_libraries(interceptor PRIVATE app_lib)

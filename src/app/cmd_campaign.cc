@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/scenario.h"
+#include "core/stats.h"
 #include "core/units.h"
 
 namespace interceptor {
@@ -45,15 +46,6 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   r["speed_schedule"] = nlohmann::json::array();
   for (const SpeedSegment& seg : s.target.speed_schedule) r["speed_schedule"].push_back({seg.until, seg.speed});
   return r;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
 nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
@@ -93,8 +85,8 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   c["ball_capture_rate"] = n > 0 ? captured / n : 0;
   c["all_balloons_rate"] = n > 0 ? all_balloons / n : 0;
   c["mission_success_rate"] = n > 0 ? complete / n : 0;
-  c["median_mission_time_s"] = Percentile(times, 0.5);
-  c["p90_mission_time_s"] = Percentile(times, 0.9);
+  c["median_mission_time_s"] = times.empty() ? 0.0 : Percentile(times, 0.5);
+  c["p90_mission_time_s"] = times.empty() ? 0.0 : Percentile(times, 0.9);
   c["uav_collisions"] = coll;
   c["geofence_breaches"] = breach;
   c["net_contacts"] = net;

@@ -16,6 +16,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/stats.h"
 #include "perception/color_model.h"
 #include "perception/mot_metrics.h"
 #include "perception/pipeline.h"
@@ -194,15 +195,6 @@ struct EvalOptions {
   std::string dataset, ball_model, balloon_model, uav_detector = "classical", uav_model, overlay;
   bool json_out = false;
 };
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
 
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 

@@ -60,6 +60,17 @@ DdsDomain::~DdsDomain() {
 
 namespace interceptor::dds {
 
+DataWait::DataWait(dds_entity_t participant, dds_entity_t reader)
+    : ws_(Check(dds_create_waitset(participant), "create waitset")),
+      cond_(Check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition")) {
+  Check(dds_waitset_attach(ws_.get(), cond_.get(), 0), "attach");
+}
+
+void DataWait::Wait(double timeout_s) {
+  dds_attach_t x;
+  dds_waitset_wait(ws_.get(), &x, 1, static_cast<dds_duration_t>(timeout_s * 1e9));
+}
+
 void PeerLiveliness::Attach(dds_listener_t* listener) { dds_lset_liveliness_changed_arg(listener, &OnChanged, this, true); }
 
 void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg) {

@@ -90,6 +90,16 @@ class PeerLiveliness {
   std::vector<Loss> losses_;
 };
 
+// Blocks until a reader has data or a timeout passes (a waitset on a read condition).
+class DataWait {
+ public:
+  DataWait(dds_entity_t participant, dds_entity_t reader);
+  void Wait(double timeout_s);
+
+ private:
+  Entity ws_, cond_;
+};
+
 // The node name a participant or endpoint carries in its user data ("" when none).
 std::string UserDataName(const dds_qos_t* qos);
 

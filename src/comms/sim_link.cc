@@ -36,23 +36,6 @@ dds_entity_t Reader(dds_entity_t pp, dds_entity_t topic, const dds::QosSpec& q, 
   return dds::Check(dds_create_reader(pp, topic, dds::MakeQos(q).get(), l), "create reader");
 }
 
-// Blocks until the reader has data or the timeout passes.
-class DataWait {
- public:
-  DataWait(dds_entity_t pp, dds_entity_t reader)
-      : ws_(dds::Check(dds_create_waitset(pp), "create waitset")),
-        cond_(dds::Check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition")) {
-    dds::Check(dds_waitset_attach(ws_.get(), cond_.get(), 0), "attach");
-  }
-  void Wait(double timeout_s) {
-    dds_attach_t x;
-    dds_waitset_wait(ws_.get(), &x, 1, static_cast<dds_duration_t>(timeout_s * 1e9));
-  }
-
- private:
-  dds::Entity ws_, cond_;
-};
-
 const dds::QosSpec kClockQos{true, false, 1, 0, ""};
 const dds::QosSpec kFeedQos{true, false, kFeedDepth, 0, ""};
 const dds::QosSpec kImageQos{true, false, kImageDepth, 0, ""};
@@ -70,7 +53,7 @@ struct SimServerLink::Impl {
   dds::PeerLiveliness liveliness;  // before the reader: its listener calls it until it is gone
   dds::Entity clock_topic, clock_writer, setpoint_topic, setpoint_reader;
   std::map<std::string, dds::Entity> feed_topics, feed_writers, image_topics, image_writers;
-  std::unique_ptr<DataWait> wait;
+  std::unique_ptr<dds::DataWait> wait;
 };
 
 SimServerLink::SimServerLink(std::shared_ptr<DdsDomain> domain, const std::vector<std::string>& uavs)
@@ -92,7 +75,7 @@ SimServerLink::SimServerLink(std::shared_ptr<DdsDomain> domain, const std::vecto
   i.liveliness.Attach(l);
   i.setpoint_reader = dds::Entity(Reader(pp, i.setpoint_topic.get(), kSetpointReaderQos, l));
   dds_delete_listener(l);
-  i.wait = std::make_unique<DataWait>(pp, i.setpoint_reader.get());
+  i.wait = std::make_unique<dds::DataWait>(pp, i.setpoint_reader.get());
 }
 
 SimServerLink::~SimServerLink() = default;
@@ -182,7 +165,7 @@ struct AgentLink::Impl {
   std::shared_ptr<DdsDomain> domain;
   std::string uav;
   dds::Entity clock_topic, clock_reader, feed_topic, feed_reader, image_topic, image_reader, setpoint_topic, setpoint_writer;
-  std::unique_ptr<DataWait> feed_wait, image_wait;
+  std::unique_ptr<dds::DataWait> feed_wait, image_wait;
   std::vector<VehicleFeedMsg> feeds;   // received, not yet returned
   std::vector<ImageMsg> images;
 };
@@ -200,8 +183,8 @@ AgentLink::AgentLink(std::shared_ptr<DdsDomain> domain, const std::string& uav) 
   i.image_reader = dds::Entity(Reader(pp, i.image_topic.get(), kImageQos));
   i.setpoint_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__Setpoint__desc, kSetpointTopic));
   i.setpoint_writer = dds::Entity(Writer(pp, i.setpoint_topic.get(), kSetpointWriterQos, uav));
-  i.feed_wait = std::make_unique<DataWait>(pp, i.feed_reader.get());
-  i.image_wait = std::make_unique<DataWait>(pp, i.image_reader.get());
+  i.feed_wait = std::make_unique<dds::DataWait>(pp, i.feed_reader.get());
+  i.image_wait = std::make_unique<dds::DataWait>(pp, i.image_reader.get());
 }
 
 AgentLink::~AgentLink() = default;
@@ -298,7 +281,7 @@ std::optional<SimClockMsg> AgentLink::LatestClock() {
 struct ClockLink::Impl {
   std::shared_ptr<DdsDomain> domain;
   dds::Entity topic, reader;
-  std::unique_ptr<DataWait> wait;
+  std::unique_ptr<dds::DataWait> wait;
 };
 
 ClockLink::ClockLink(std::shared_ptr<DdsDomain> domain) : impl_(std::make_unique<Impl>()) {
@@ -307,7 +290,7 @@ ClockLink::ClockLink(std::shared_ptr<DdsDomain> domain) : impl_(std::make_unique
   const dds_entity_t pp = i.domain->participant();
   i.topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__SimClock__desc, kClockTopic));
   i.reader = dds::Entity(Reader(pp, i.topic.get(), kClockQos));
-  i.wait = std::make_unique<DataWait>(pp, i.reader.get());
+  i.wait = std::make_unique<dds::DataWait>(pp, i.reader.get());
 }
 
 ClockLink::~ClockLink() = default;

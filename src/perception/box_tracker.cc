@@ -10,7 +10,6 @@
 namespace interceptor::perception {
 
 namespace {
-constexpr double kGated = 1e9;  // cost of a pair outside the gate
 constexpr double kInitialVelocitySigma = 200;  // [px/s]
 using Mat8 = Eigen::Matrix<double, 8, 8>;
 using Mat48 = Eigen::Matrix<double, 4, 8>;
@@ -42,7 +41,7 @@ void BoxTracker::Predict(double dt) {
 const std::vector<BoxTrack>& BoxTracker::Update(const std::vector<BoxMeasurement>& dets, double dt) {
   Predict(dt);
   const int nt = static_cast<int>(tracks_.size()), nd = static_cast<int>(dets.size());
-  cost_.assign(static_cast<size_t>(nt * nd), kGated);
+  cost_.assign(static_cast<size_t>(nt * nd), kGatedCost);
   for (int i = 0; i < nt; ++i) {
     const BoxTrack& t = tracks_[static_cast<size_t>(i)];
     const double gate = std::max(o_.gate_px, o_.gate_size_factor * t.size().maxCoeff());
@@ -60,7 +59,7 @@ const std::vector<BoxTrack>& BoxTracker::Update(const std::vector<BoxMeasurement
     BoxTrack& t = tracks_[static_cast<size_t>(i)];
     const int j = match[static_cast<size_t>(i)];
     t.history <<= 1;
-    if (j < 0 || cost_[static_cast<size_t>(i * nd + j)] >= kGated) {
+    if (j < 0 || cost_[static_cast<size_t>(i * nd + j)] >= kGatedCost) {
       t.updated = false;
       ++t.misses;
       continue;

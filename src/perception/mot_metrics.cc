@@ -7,7 +7,6 @@
 namespace interceptor::perception {
 
 namespace {
-constexpr double kGated = 1e9;
 constexpr long kSequenceStride = 1000000;  // keys: sequence * stride + id
 }  // namespace
 
@@ -39,7 +38,7 @@ void MotAccumulator::Frame(const std::vector<MotObject>& truth, const std::vecto
     if (t_to_h[i] < 0) ti.push_back(i);
   for (size_t j = 0; j < nh; ++j)
     if (!h_taken[j]) hj.push_back(j);
-  std::vector<double> cost(ti.size() * hj.size(), kGated);
+  std::vector<double> cost(ti.size() * hj.size(), kGatedCost);
   for (size_t a = 0; a < ti.size(); ++a)
     for (size_t b = 0; b < hj.size(); ++b) {
       const double d = dist(ti[a], hj[b]);
@@ -48,7 +47,7 @@ void MotAccumulator::Frame(const std::vector<MotObject>& truth, const std::vecto
   const std::vector<int> m = SolveAssignment(cost, static_cast<int>(ti.size()), static_cast<int>(hj.size()));
   for (size_t a = 0; a < ti.size(); ++a) {
     const int b = m[a];
-    if (b < 0 || cost[a * hj.size() + static_cast<size_t>(b)] >= kGated) continue;
+    if (b < 0 || cost[a * hj.size() + static_cast<size_t>(b)] >= kGatedCost) continue;
     t_to_h[ti[a]] = static_cast<int>(hj[static_cast<size_t>(b)]);
     h_taken[hj[static_cast<size_t>(b)]] = 1;
   }

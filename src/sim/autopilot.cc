@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/units.h"
+#include "sim/mjcf.h"
 
 namespace interceptor::sim {
 
@@ -25,7 +26,7 @@ constexpr double kLandingSlowAltitude = 1.5;       // [m] slow down for touchdow
 constexpr double kTouchdownSpeed = 0.4;            // [m/s]
 constexpr double kDisarmDelay = 0.5;               // [s] on the ground before the motors stop
 constexpr double kAltitudeTolerance = 0.15;        // [m]
-constexpr double kSkidHeight = 0.26;               // [m] CoM above ground when resting
+constexpr double kSkidHeight = -AirframeGeometry::kLegBottomZ;  // [m] CoM above ground when resting
 }  // namespace
 
 AutopilotEmulator::AutopilotEmulator(const VehicleConfig& config, const Mat3& inertia_B)

@@ -29,7 +29,6 @@ constexpr double kCrashTilt = 0.8;                      // [rad] lying on the gr
 constexpr double kContactDebounce = 1.0;                // [s] one event per pair per second
 constexpr double kTakeoffAltitude = 0.5;                // [m] above which the vehicle is airborne
 constexpr double kVehicleHalfSize = 0.6;                // [m] footprint half-size (1.2 m box)
-constexpr double kSkidHeight = 0.26;                    // [m]
 }  // namespace
 
 const char* ToString(CameraKind k) {
@@ -315,7 +314,7 @@ void World::ApplyAutopilots(double dt) {
     d->ctrl[u->actuator] = u->out.arm_target;
     // Take-off and landing events from the autopilot's arming.
     const bool armed = u->autopilot->armed();
-    if (armed && !u->airborne_reported && s.p_W.z() - kSkidHeight > kTakeoffAltitude) {
+    if (armed && !u->airborne_reported && s.p_W.z() + AirframeGeometry::kLegBottomZ > kTakeoffAltitude) {
       u->airborne_reported = true;
       Emit({d->time, "takeoff", u->cfg.id});
     }
