@@ -53,7 +53,17 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
     if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball) {
       const PositionMeasurement z = PositionFromPixel(det.center_px, det.range, d.K, d.X_WC, kPixelSigma, kRangeSigma);
       if (k.ball_ekf.initialised() && d.t_capture - k.last_ball_seen > kReacquireAfter) k.ball_ekf = TargetEkf();
-      if (k.ball_ekf.initialised()) k.ball_ekf.Predict(std::max(0.0, d.t_capture - k.last_ball_seen));
+      // The cameras' frames arrive out of order (the gimbal's pipeline is slower than the hand
+      // camera's): an older measurement fused as if it were now pulls the state back along the
+      // path, and the speed estimate down (a 3.9 m/s ball was estimated at 2.2 m/s). It is not
+      // fused; the newer ones carry the information.
+      if (k.ball_ekf.initialised() && d.t_capture < k.ball_ekf_t) {
+        ++k.ball_out_of_sequence;
+        continue;
+      }
+      // Predict from where the state is, which a gated-out measurement also moved it to.
+      if (k.ball_ekf.initialised()) k.ball_ekf.Predict(d.t_capture - k.ball_ekf_t);
+      k.ball_ekf_t = d.t_capture;
       if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
         ball = true;
         k.last_ball_seen = d.t_capture;

@@ -60,6 +60,8 @@ class IntruderTrack {
 struct Knowledge {
   IntruderTrack intruder;
   TargetEkf ball_ekf;
+  double ball_ekf_t = -1e9;         // [s] the time the EKF's state is at
+  long ball_out_of_sequence = 0;    // ball measurements older than the EKF's state, not fused
   double last_ball_seen = -1e9;     // [s]
   double ball_low_since = -1;       // [s] since when every ball measurement lies near the ground (-1: not)
   int ball_hits = 0;                // consecutive frames with the ball

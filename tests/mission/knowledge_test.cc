@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/camera_model.h"
+
 namespace interceptor {
 namespace {
 
@@ -50,6 +52,38 @@ TEST(IntruderTrack, IgnoresNonFiniteAndRangelessDetections) {
   d.items[0].range = 0;
   k.Absorb(d, {});
   EXPECT_FALSE(k.Fresh(0.0, 2.0));
+}
+
+// One ball detection at p_W in a camera at the origin looking along +z (W = C), captured at t.
+Detections BallFrame(double t, const Vec3& p_W) {
+  Detections d;
+  d.t_capture = t;
+  d.K = CameraIntrinsics::FromHorizontalFov(1280, 720, 1.2);
+  Detection b;
+  b.cls = DetectionClass::kBall;
+  b.center_px = *ProjectToPixel(d.K, p_W);
+  b.range = p_W.norm();
+  b.los_C = p_W.normalized();
+  b.radius_px = 10;
+  d.items.push_back(b);
+  return d;
+}
+
+// Two cameras see a ball flying straight at 4 m/s; the second one's frames arrive 0.1 s late,
+// interleaved with the first one's. Fused in arrival order as if each were new, the late frames
+// pulled the estimate back and the speed came out near half (2.2 for 3.9 m/s in a mission).
+TEST(BallEstimate, LateFramesOfASecondCameraDoNotDragTheSpeedDown) {
+  Knowledge k;
+  const auto ball = [](double t) { return Vec3(-10 + 4 * t, 0, 12); };
+  for (int i = 0; i <= 300; ++i) {
+    const double t = i / 30.0;
+    AbsorbDetections(k, BallFrame(t, ball(t)), Vec3::Zero(), true);
+    if (i % 3 == 0 && t >= 0.1) AbsorbDetections(k, BallFrame(t - 0.1, ball(t - 0.1)), Vec3::Zero(), true);
+  }
+  EXPECT_NEAR(k.ball_ekf.state()(3), 4.0, 0.2);
+  EXPECT_NEAR(k.ball_speed_estimate, 4.0, 0.3);
+  EXPECT_NEAR((k.ball_ekf.position() - ball(10.0)).norm(), 0, 0.3);
+  EXPECT_GT(k.ball_out_of_sequence, 90);
 }
 
 TEST(BalloonTally, EstimatesOfOneBalloonCountOnce) {
