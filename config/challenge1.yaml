@@ -32,5 +32,5 @@ cameras:                         # intrinsics, rates and mounts of each intercep
   down:   {width_px: 320, height_px: 240, hfov_deg: 90, rate_hz: 5, tilt_deg: 90}
   stress: {noise_sigma: 0, motion_blur: false, exposure_ms: 10, glare: false, distractors: 0}  # on request
 vehicle: {mass_kg: 10, max_speed_mps: 8.333, max_climb_mps: 3, max_descent_mps: 2,
-          max_tilt_deg: 35, max_yaw_rate_deg: 90, velocity_rise_s: 1.0, arm_reach_m: 0.6,
-          command_timeout_s: 0.5}
+          max_tilt_deg: 35, max_yaw_rate_deg: 90, velocity_rise_s: 1.0, arm_reach_m: 0.7,
+          gripper_radius_m: 0.3, arm_height_m: 0.06, command_timeout_s: 0.5}

@@ -55,7 +55,20 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   std::vector<double> times;
   std::map<std::string, std::pair<int, int>> by_speed;  // speed -> (runs in that phase, captures)
   double min_sep = 1e9;
+  // Where the hanging ball met the vehicles: the grab's alignment, which sizes the gripper. A
+  // contact with the basket's back wall or bottom came in through the mouth; any other part (the
+  // rim, the lid, a rotor) is a miss that may knock the ball off its link.
+  std::vector<double> off_axis;
+  std::map<std::string, int> by_part;
+  int contacts = 0, through_mouth = 0;
   for (const auto& r : runs) {
+    for (const auto& k : r["ball"].value("contacts", nlohmann::json::array())) {
+      ++contacts;
+      const std::string part = k["part"].get<std::string>();
+      ++by_part[part];
+      through_mouth += part == "basket_back" || part == "basket_bottom";
+      off_axis.push_back(k["off_axis_m"].get<double>());
+    }
     const bool cap = r["ball"]["captured"].get<bool>();
     captured += cap;
     all_balloons += r["balloons"]["popped"].get<int>() >= r["balloons"]["total"].get<int>();
@@ -96,6 +109,11 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   for (const auto& [k, v] : by_speed)
     bs[k] = {{"runs", v.first}, {"ball_capture_rate", v.first ? static_cast<double>(v.second) / v.first : 0.0}};
   c["by_target_speed"] = bs;
+  c["ball_contacts"] = {{"contacts", contacts},
+                        {"through_mouth_rate", contacts ? static_cast<double>(through_mouth) / contacts : 0.0},
+                        {"off_axis_p50_m", off_axis.empty() ? 0.0 : Percentile(off_axis, 0.5)},
+                        {"off_axis_p90_m", off_axis.empty() ? 0.0 : Percentile(off_axis, 0.9)},
+                        {"by_part", by_part}};
   return c;
 }
 

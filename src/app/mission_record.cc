@@ -70,12 +70,19 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     if (e.kind == "uav_collision") ++collisions_;
     if (e.kind == "net_contact") ++net_contacts_;
     if (e.kind == "crash") ++crashes_;
-    if (e.kind == "ball_released" || e.kind == "ball_dropped") j["value"] = e.value;
-    if (e.kind == "ball_released" && !e.uav.empty()) {
-      // Where the ball was relative to the releasing vehicle's basket (body axes): for tuning.
+    if (e.kind == "ball_released" || e.kind == "ball_dropped" || e.kind == "ball_contact") j["value"] = e.value;
+    if ((e.kind == "ball_released" || e.kind == "ball_contact") && !e.uav.empty()) {
+      // Where the ball was relative to the vehicle (body axes), and how far off the manipulator's
+      // axis, the basket's: the alignment the grab achieved, which sizes the gripper.
       const sim::BodyTruth& b = world.Truth().uavs.at(e.uav);
       const Vec3 rel = b.R_WB.transpose() * (world.Truth().ball.p_W - b.p_W);
       j["ball_in_body_m"] = {rel.x(), rel.y(), rel.z()};
+      const double off_axis = std::hypot(rel.y(), rel.z() - s_.vehicle.arm_height);
+      j["off_axis_m"] = off_axis;
+      if (e.kind == "ball_contact") {
+        const std::string part = e.other.substr(e.other.rfind('/') + 1);
+        contacts_.push_back({{"t", e.t}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
+      }
     }
     events_.Write(j);
   }
@@ -189,7 +196,8 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
                      {"capture_time_s", captured_ ? nlohmann::json(capture_t_) : nlohmann::json(nullptr)},
                      {"captured_by", captured_ ? nlohmann::json(captured_by_) : nlohmann::json(nullptr)},
                      {"target_speed_at_capture_mps", captured_ ? s_.target.SpeedAt(capture_t_) : 0.0},
-                     {"dropped_after_grab", dropped_after_grab_}};
+                     {"dropped_after_grab", dropped_after_grab_},
+                     {"contacts", contacts_}};
   summary["balloons"] = {{"total", total_balloons}, {"popped", popped_}, {"pop_times_s", pop_times_}};
   summary["landed_in_zone"] = landed_in_zone;
   summary["safety"] = {{"uav_collisions", collisions_}, {"geofence_breaches", breaches_}, {"net_contacts", net_contacts_},

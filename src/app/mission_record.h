@@ -88,6 +88,7 @@ class MissionRecord {
   double capture_t_ = -1;
   std::string captured_by_;
   std::vector<double> pop_times_;
+  nlohmann::json contacts_ = nlohmann::json::array();  // the hanging ball's contacts with the vehicles
   double min_sep_ = 1e9;
   double last_tel_ = -1e9, last_progress_wall_ = -1;
   std::chrono::steady_clock::time_point wall0_;

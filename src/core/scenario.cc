@@ -465,6 +465,8 @@ void ReadVehicle(MapReader m, VehicleConfig& v) {
   m.Angle("max_yaw_rate_deg", v.max_yaw_rate, 5, 720);
   m.Number("velocity_rise_s", v.velocity_rise, 0.2, 10);
   m.Number("arm_reach_m", v.arm_reach, 0.1, 2);
+  m.Number("gripper_radius_m", v.gripper_radius, 0.08, 0.6);
+  m.Number("arm_height_m", v.arm_height, -0.5, 0.5);
   m.Number("command_timeout_s", v.command_timeout, 0.05, 10);
   m.Finish();
 }
@@ -766,6 +768,8 @@ std::string ScenarioToYaml(const Scenario& s) {
   v["max_yaw_rate_deg"] = Num(RadToDeg(s.vehicle.max_yaw_rate));
   v["velocity_rise_s"] = Num(s.vehicle.velocity_rise);
   v["arm_reach_m"] = Num(s.vehicle.arm_reach);
+  v["gripper_radius_m"] = Num(s.vehicle.gripper_radius);
+  v["arm_height_m"] = Num(s.vehicle.arm_height);
   v["command_timeout_s"] = Num(s.vehicle.command_timeout);
   root["vehicle"] = v;
   YAML::Emitter out;

@@ -121,7 +121,14 @@ struct VehicleConfig {
   double max_tilt = 0.6108652381980153;  // [rad] 35 deg
   double max_yaw_rate = 1.5707963267948966;  // [rad/s] 90 deg/s
   double velocity_rise = 1.0;    // [s] time for a velocity step to reach 90 %
-  double arm_reach = 0.6;        // [m] end effector from the centre of mass, extended
+  double arm_reach = 0.7;        // [m] end effector from the centre of mass, extended
+  // The grabber's basket: its effective radius (half its mouth), and the height of the
+  // manipulator's axis above the centre of mass, which carries the basket's centre; the basket's
+  // bottom (arm_height - gripper_radius) must stay above the skids. The paper sized its gripper
+  // at 0.2 m for 5 deg of misalignment at 0.5 m; our grabs meet the ball up to 0.25 m off the
+  // basket's axis (campaign ball_contact events), hence 0.3 m.
+  double gripper_radius = 0.3;   // [m]
+  double arm_height = 0.06;      // [m]
   double command_timeout = 0.5;  // [s] an older command makes the vehicle hold
 };
 

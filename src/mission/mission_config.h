@@ -32,8 +32,8 @@ struct MissionConfig {
   double pole_height = 1.5;
   Vec3 arena_size = Vec3(100, 60, 20);
   Pose X_WA;
-  double arm_reach = 0.6;         // [m] end effector ahead of the CoM
-  double arm_drop = 0.04;         // [m] end effector below the CoM
+  double arm_reach = 0.7;         // [m] end effector ahead of the CoM
+  double arm_drop = -0.06;        // [m] end effector below the CoM (negative: above it)
   double max_speed = 30 / 3.6;
   bool adaptive_control = true;   // Algorithm 4 on the command
   int priority_base = 0;          // tie-break between equal tasks

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/camera_model.h"
+#include "core/error.h"
 #include "core/rng.h"
 #include "core/units.h"
 
@@ -67,18 +68,18 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
   // The manipulator: a boom on a slide; its end effector is 0.3 m out when retracted (inside the
   // 1.2 m footprint) and arm_reach out when extended.
   const double ee_retracted = s.vehicle.arm_reach - G::kArmStroke;
-  x << "      <body name=\"" << names::UavArm(id) << "\" pos=\"0 0 " << F(G::kArmMountZ) << "\">\n"
+  x << "      <body name=\"" << names::UavArm(id) << "\" pos=\"0 0 " << F(s.vehicle.arm_height) << "\">\n"
     << "        <inertial pos=\"" << F(ee_retracted) << " 0 0\" mass=\"0.3\" diaginertia=\"0.005 0.005 0.005\"/>\n"
     << "        <joint name=\"" << names::UavArmJoint(id) << "\" type=\"slide\" axis=\"1 0 0\" range=\"0 " << G::kArmStroke
     << "\" damping=\"" << kArmDamping << "\"/>\n"
-    << "        <geom type=\"capsule\" fromto=\"0 0 0 " << F(ee_retracted - G::kBasketRadius) << " 0 0\" size=\"0.015\" "
+    << "        <geom type=\"capsule\" fromto=\"0 0 0 " << F(ee_retracted - s.vehicle.gripper_radius) << " 0 0\" size=\"0.015\" "
     << "rgba=\"0.6 0.6 0.6 1\" group=\"2\"" << kNoContact << "/>\n";
   if (grabber) {
     // A basket open at the front (+x, where the ball comes from); its net closes the back part of
     // the top as a lid and leaves a slot at the front for the tether. The ball stops at the back
     // wall; pressed on, it cannot ride up over the wall, so the tether's tension rises until the
     // magnetic link lets go, and the ball comes to rest on the bottom's limit switches.
-    const double c = ee_retracted, r = G::kBasketRadius, t = 0.012;
+    const double c = ee_retracted, r = s.vehicle.gripper_radius, t = 0.012;
     const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + " group=\"2\"";
     x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << t << " " << r << " " << r
       << "\" pos=\"" << F(c - r) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
@@ -114,6 +115,13 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
 }  // namespace
 
 std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
+  // The grabber lands on its skids, not on its basket; and the retracted basket stays ahead of the
+  // frame, where the hand camera behind it sees out.
+  if (s.vehicle.arm_height - s.vehicle.gripper_radius < AirframeGeometry::kLegBottomZ + 0.01)
+    throw InputError("vehicle: the basket reaches below the skids (arm_height_m - gripper_radius_m < " +
+                     std::to_string(AirframeGeometry::kLegBottomZ + 0.01) + " m)");
+  if (s.vehicle.arm_reach - AirframeGeometry::kArmStroke - s.vehicle.gripper_radius < 0.05)
+    throw InputError("vehicle: arm_reach_m - 0.3 m of stroke leaves no room behind the basket (gripper_radius_m)");
   const Pose X_WA = s.arena.X_WA();
   const Vec3& size = s.arena.size;
   std::ostringstream x;

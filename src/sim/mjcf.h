@@ -41,8 +41,6 @@ inline const char* kGround = "ground";
 // Geometry of the interceptor airframe that the world and the tests need [m], in B.
 struct AirframeGeometry {
   static constexpr double kArmStroke = 0.3;        // slide travel of the manipulator
-  static constexpr double kArmMountZ = -0.04;      // arm slide axis height below the CoM
-  static constexpr double kBasketRadius = 0.2;     // effective radius of the grabber's basket
   static constexpr double kNeedleRadius = 0.1;     // effective radius of the popper's needles
   static constexpr double kLegBottomZ = -0.26;     // skids below the CoM
   static constexpr double kFrameHalf = 0.25;       // half side of the central frame box

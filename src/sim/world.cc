@@ -398,6 +398,14 @@ void World::ProcessContacts() {
       if (ga != ball_geom_ || ob < 0) continue;
       Uav& u = *uavs_[static_cast<size_t>(ob)];
       last_basket_touch_ = u.cfg.id;
+      // Where a hanging ball meets a vehicle (the basket's mouth, its rim, or the airframe): the
+      // record of how well the grab aligned, for the gripper's sizing.
+      if (m->eq_active[magnet_eq_] && debounce("ball:" + u.cfg.id)) {
+        const char* part = m->names + m->name_geomadr[gb];
+        SimEvent e(t, "ball_contact", u.cfg.id, *part ? part : "airframe");
+        e.value = std::sqrt(f6[0] * f6[0] + f6[1] * f6[1] + f6[2] * f6[2]);
+        Emit(e);
+      }
       if (gb == u.basket_bottom) switch_force[static_cast<size_t>(ob)] += std::abs(f6[0]);
     }
     // Needles and balloons.
@@ -572,7 +580,7 @@ Pose World::CameraPose(const std::string& uav, CameraKind kind) const {
     case CameraKind::kHand: {
       // At the back of the end effector, looking out along the manipulator.
       const BodyTruth arm = Body(u.arm_body);
-      const double back = scenario_.vehicle.arm_reach - AirframeGeometry::kArmStroke - AirframeGeometry::kBasketRadius;
+      const double back = scenario_.vehicle.arm_reach - AirframeGeometry::kArmStroke - scenario_.vehicle.gripper_radius;
       const Vec3 p = arm.p_W + arm.R_WB * Vec3(back + 0.03, 0, 0.05);
       return {arm.R_WB * R_BodyFromOptical(0, c.tilt_down), p};
     }

@@ -31,8 +31,8 @@ struct SimEvent {
   SimEvent(double t_, std::string kind_, std::string uav_ = "", std::string other_ = "")
       : t(t_), kind(std::move(kind_)), uav(std::move(uav_)), other(std::move(other_)) {}
   double t = 0;           // [s]
-  std::string kind;       // grab, pop, ball_released, ball_dropped, uav_collision, net_contact, crash,
-                          // landing, takeoff, geofence_breach, fault
+  std::string kind;       // grab, pop, ball_contact, ball_released, ball_dropped, uav_collision,
+                          // net_contact, crash, landing, takeoff, geofence_breach, fault
   std::string uav;        // the vehicle concerned ("" for none)
   std::string other;      // the other party (a UAV id, "target", a net wall, a fault kind)
   int index = -1;         // balloon index for pop
