@@ -29,7 +29,7 @@ TaskKind Agent::NextOnEvent(TaskKind k, const std::string& e) const {
   if (e == "grabbed") return TaskKind::kLand;
   if (e == "ball_on_ground") return TaskKind::kLand;
   if (e == "balloon_detected") return TaskKind::kPop;
-  if (e == "popped" || e == "pop_failed") return TaskKind::kExplorePop;
+  if (e == "popped" || e == "pop_failed" || e == "popped_by_team") return TaskKind::kExplorePop;
   if (e == "balloons_done") return TaskKind::kLand;
   if (e == "landed") return TaskKind::kIdle;
   return k;
@@ -50,7 +50,10 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
 void Agent::HearPeer(const TaskStatusMsg& st) {
   if (st.grabbed) team_.grabbed_by = st.uav;
   team_.ball_gone |= st.ball_gone;
-  if (st.event == "popped" && st.point_W.allFinite()) team_.popped.Add(st.point_W);
+  if (st.event == "popped" && st.point_W.allFinite()) {
+    team_.popped.Add(st.point_W);
+    MarkPoppedByTeam(know_, st.point_W);
+  }
   if (st.event == "ball_lost" || st.event == "grab_missed") team_.lost_ball_by = st.uav;
   if (st.event == "ball_detected" || st.task == TaskKind::kTrack || st.task == TaskKind::kGrab) team_.lost_ball_by.clear();
 }

@@ -125,6 +125,20 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
   if (ball) k.ball_speed_estimate = 0.97 * k.ball_speed_estimate + 0.03 * std::abs(k.ball_ekf.state()(3));
 }
 
+bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {
+  BalloonRecord* best = nullptr;
+  double best_d = 1e18;
+  for (BalloonRecord& b : k.balloons) {
+    if (b.popped) continue;
+    const double radius = std::min(kBalloonSame + kBalloonSameGrowth * std::min(b.nearest_range, 1e3), kBalloonSameMax);
+    const double d = (b.p_W - p_W).norm();
+    if (d < radius && d < best_d) best = &b, best_d = d;
+  }
+  if (!best) return false;
+  best->popped = true;
+  return true;
+}
+
 bool MaybeFitPath(Knowledge& k, double t) {
   if (t - k.last_fit < kFitEvery || k.ball_track_W.size() < 60 || k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
     return false;

@@ -27,7 +27,7 @@ struct BalloonRecord {
 // count once. Balloons stand metres apart; estimates of one agree to well under that.
 class BalloonTally {
  public:
-  static constexpr double kSameBalloon = 2.0;  // [m]
+  static constexpr double kSameBalloon = 3.0;  // [m] balloons are drawn at least 4 m apart
   void Add(const Vec3& p_W) {
     for (const Vec3& q : points_)
       if ((q - p_W).norm() < kSameBalloon) return;
@@ -86,6 +86,11 @@ struct BalloonPrior {
 };
 void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bool counts_hits,
                       const BalloonPrior& prior = {});
+// A teammate confirmed a pop at p_W: this vehicle's own record of that balloon (the nearest
+// within the radius records merge at) is popped too, so that it does not fly there, find it gone
+// and claim the pop again from its own, farther estimate (counted twice by the team's tally, the
+// mission ended with a balloon standing). Returns whether a record was marked.
+bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
 // Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
 bool MaybeFitPath(Knowledge& k, double t);
 

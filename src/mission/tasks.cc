@@ -36,6 +36,8 @@ constexpr double kNavGain = 3.0;             // navigation constant of the head-
 constexpr double kMinClosing = 1.0;          // [m/s] closing speed floor for the time to go
 constexpr double kMinTimeToGo = 0.25;        // [s] the last quarter second is flown straight
 constexpr double kReplanEvery = 1.0;         // [s]
+constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
+constexpr double kStandbyReplan = 2.0;       // [s]
 constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
 constexpr double kLandingAligned = 0.4;      // [m]
 constexpr double kPopApproach = 5.0;         // [m] start the servo this far from the balloon
@@ -183,19 +185,50 @@ class TrackTask final : public Task {
   GuidanceCommand last_;
 };
 
+// A standby point moved out of the target's way: horizontally at least kStandbyClearance from
+// every place the ball was measured and from the fitted path (the drone flies right above its
+// ball). A grabber that stood by on the path after the ball fell was hit by the drone at every
+// lap: its cameras watched the ball on the ground and never saw the drone coming.
+Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k) {
+  std::vector<Vec2> where;
+  for (const Vec3& q : k.ball_track_W) where.push_back(q.head<2>());
+  if (k.path)
+    for (double s = 0; s < k.path->length(); s += 1.0) where.push_back(k.path->Position(s).head<2>());
+  Vec2 p = p_W.head<2>();
+  for (int iter = 0; iter < 20 && !where.empty(); ++iter) {
+    const Vec2* nearest = nullptr;
+    double best = 1e18;
+    for (const Vec2& q : where)
+      if ((q - p).norm() < best) best = (q - p).norm(), nearest = &q;
+    if (best >= kStandbyClearance) break;
+    const Vec2 away = best > 1e-3 ? Vec2((p - *nearest) / best) : Vec2(1, 0);
+    p = *nearest + (kStandbyClearance + 0.1) * away;
+  }
+  return Vec3(p.x(), p.y(), p_W.z());
+}
+
 class GrabStandbyTask final : public Task {
  public:
   TaskKind kind() const override { return TaskKind::kGrabStandby; }
-  void Activate(const TaskContext&) override {}
+  void Activate(const TaskContext&) override { planned_ = -1e9; }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
-    const Vec3 p = c.point_W.isZero() ? c.cfg.standby_W : c.point_W;
-    o.v_W = GoTo(p, c.state, c.cfg.max_speed);
+    const Vec3 base = c.point_W.isZero() ? c.cfg.standby_W : c.point_W;
+    if (c.t - planned_ > kStandbyReplan || (base - base_).norm() > 1e-6) {
+      base_ = base;
+      point_ = ClearOfTargetPath(base, c.know);
+      planned_ = c.t;
+    }
+    o.v_W = GoTo(point_, c.state, c.cfg.max_speed);
     // Watch the ball if it can be seen, else the arena's centre.
     const Vec3 look = c.know.ball_ekf.initialised() ? c.know.ball_ekf.position() : c.cfg.zone_center_W;
     o.yaw_rate = YawTo(YawOf(look - c.state.p_W), c.state);
     return o;
   }
+
+ private:
+  Vec3 base_ = Vec3::Zero(), point_ = Vec3::Zero();
+  double planned_ = -1e9;
 };
 
 // The fitted eight is planar; the ball is not: it swings out and up in the turns and hangs
@@ -468,6 +501,12 @@ class PopTask final : public Task {
       return o;
     }
     BalloonRecord& b = c.know.balloons[static_cast<size_t>(target_)];
+    // A teammate popped it meanwhile: on to the next, claiming nothing.
+    if (b.popped) {
+      o.event = "popped_by_team";
+      o.done = true;
+      return o;
+    }
     // However it goes (two vehicles on one balloon keep each other from its approach point), a
     // pop ends: this balloon is given up and the search goes on.
     if (c.t - started_ > kPopTimeout) {

@@ -25,6 +25,7 @@ inline std::string UavArmJoint(const std::string& id) { return "uav/" + id + "/a
 inline std::string UavArmActuator(const std::string& id) { return "uav/" + id + "/arm_motor"; }
 inline std::string BasketBottom(const std::string& id) { return "uav/" + id + "/basket_bottom"; }
 inline std::string BasketGate(const std::string& id) { return "uav/" + id + "/basket_gate"; }
+inline std::string BasketSlotGate(const std::string& id) { return "uav/" + id + "/basket_slot_gate"; }
 inline std::string Needles(const std::string& id) { return "uav/" + id + "/needles"; }
 inline std::string Camera(const std::string& id, const std::string& kind) { return "cam/" + id + "/" + kind; }
 inline std::string Balloon(int i) { return "balloon/" + std::to_string(i); }

@@ -75,7 +75,7 @@ MujocoModel::~MujocoModel() {
 struct World::Uav {
   UavConfig cfg;
   int body = -1, arm_body = -1, qpos = -1, qvel = -1, actuator = -1;
-  int basket_bottom = -1, basket_gate = -1, needles = -1;
+  int basket_bottom = -1, basket_gate = -1, basket_slot_gate = -1, needles = -1;
   std::vector<int> poppers;  // geoms that pop a balloon: the needles, or the basket's walls
   std::vector<int> skids;
   std::unique_ptr<AutopilotEmulator> autopilot;
@@ -139,6 +139,7 @@ World::World(const Scenario& scenario, const SimOptions& options)
     if (c.role == UavRole::kGrabber) {
       u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
       u->basket_gate = id(mjOBJ_GEOM, names::BasketGate(c.id));
+      u->basket_slot_gate = id(mjOBJ_GEOM, names::BasketSlotGate(c.id));
       for (const char* part : {"basket_back", "basket_bottom", "basket_lid", "basket_lip", "basket_side0", "basket_side1"})
         u->poppers.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/" + part));
     } else {
@@ -470,9 +471,11 @@ void World::ProcessContacts() {
     // leave over the lip before it settles (seen in campaigns: ball in, bounce, out, on the ground).
     if (released && !u.gate_closed && switch_force[i] >= kLimitSwitchLoad && u.basket_gate >= 0) {
       u.gate_closed = true;
-      m->geom_contype[u.basket_gate] = m->geom_contype[u.basket_bottom];
-      m->geom_conaffinity[u.basket_gate] = m->geom_conaffinity[u.basket_bottom];
-      m->geom_rgba[4 * u.basket_gate + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
+      for (const int g : {u.basket_gate, u.basket_slot_gate}) {
+        m->geom_contype[g] = m->geom_contype[u.basket_bottom];
+        m->geom_conaffinity[g] = m->geom_conaffinity[u.basket_bottom];
+        m->geom_rgba[4 * g + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
+      }
     }
     if (released && u.switch_force >= kLimitSwitchLoad) {
       if (u.grab_since < 0) u.grab_since = t;

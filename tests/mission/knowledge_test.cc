@@ -86,6 +86,22 @@ TEST(BallEstimate, LateFramesOfASecondCameraDoNotDragTheSpeedDown) {
   EXPECT_GT(k.ball_out_of_sequence, 90);
 }
 
+TEST(BalloonRecords, ATeammatesPopMarksTheNearestRecordOfThatBalloonOnly) {
+  Knowledge k;
+  BalloonRecord far;  // seen from 20 m: its estimate may be 3.5 m off
+  far.p_W = Vec3(10, 0, 2);
+  far.nearest_range = 20;
+  BalloonRecord other;  // another balloon, 6 m on
+  other.p_W = Vec3(16, 0, 2);
+  other.nearest_range = 20;
+  k.balloons = {far, other};
+  EXPECT_FALSE(MarkPoppedByTeam(k, Vec3(30, 0, 2)));
+  EXPECT_TRUE(MarkPoppedByTeam(k, Vec3(12.5, 0.5, 2)));
+  EXPECT_TRUE(k.balloons[0].popped);
+  EXPECT_FALSE(k.balloons[1].popped);
+  EXPECT_EQ(k.popped, 0);  // not this vehicle's own pop
+}
+
 TEST(BalloonTally, EstimatesOfOneBalloonCountOnce) {
   BalloonTally t;
   t.Add(Vec3(0, 0, 2));
