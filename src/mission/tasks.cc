@@ -38,6 +38,7 @@ constexpr double kMinTimeToGo = 0.25;        // [s] the last quarter second is f
 constexpr double kReplanEvery = 1.0;         // [s]
 constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
 constexpr double kStandbyReplan = 2.0;       // [s]
+constexpr double kStandbyLookAhead = 4.0;    // [m] farther from its point, a vehicle faces where it flies
 constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
 constexpr double kLandingAligned = 0.4;      // [m]
 constexpr double kPopApproach = 5.0;         // [m] start the servo this far from the balloon
@@ -220,8 +221,14 @@ class GrabStandbyTask final : public Task {
       planned_ = c.t;
     }
     o.v_W = GoTo(point_, c.state, c.cfg.max_speed);
-    // Watch the ball if it can be seen, else the arena's centre.
-    const Vec3 look = c.know.ball_ekf.initialised() ? c.know.ball_ekf.position() : c.cfg.zone_center_W;
+    // On the way, look where it flies: the cameras then see the drone in its way, which the
+    // collision cone avoids (seed 1147: flying to its point while watching the ball on the
+    // ground, a grabber met the drone). There, watch the ball if it can be seen, else the
+    // arena's centre.
+    const Vec3 to_point(point_.x() - c.state.p_W.x(), point_.y() - c.state.p_W.y(), 0);
+    const Vec3 look = to_point.norm() > kStandbyLookAhead ? point_
+                      : c.know.ball_ekf.initialised()     ? c.know.ball_ekf.position()
+                                                          : c.cfg.zone_center_W;
     o.yaw_rate = YawTo(YawOf(look - c.state.p_W), c.state);
     return o;
   }
