@@ -176,7 +176,9 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   // cameras see it (it flies on after its ball is gone: a vehicle standing by on its path was hit
   // at every lap).
   if (task() != TaskKind::kTrack && task() != TaskKind::kGrab) {
-    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor)
+    // (Not a ball lying on the ground: in the zone it pushed a landing vehicle into another.)
+    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor &&
+        know_.ball_low_since < 0)
       nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
                       kTargetPriority});
     if (know_.intruder.Fresh(t, kTargetObstacleFor))
