@@ -135,7 +135,9 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     << "  <size njmax=\"400\" nconmax=\"100\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height << "\"/>\n"
-    << "    <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
+    // Coarser built-in meshes than MuJoCo's 28 x 16 (a 16-gon ball is round to the detector's
+    // circularity): on a software renderer the vertices are the CPU's work, a fifth of a frame.
+    << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\"16\" numstacks=\"8\" numquads=\"1\"/>\n"
     << "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.4 0.4 0.4\" specular=\"0 0 0\"/>\n"
 
     << "  </visual>\n"
