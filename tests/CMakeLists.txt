@@ -45,6 +45,7 @@ interceptor_test(ball_detector_test perception/ball_detector_test.cc interceptor
 interceptor_test(balloon_detector_test perception/balloon_detector_test.cc interceptor::perception)
 interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::perception)
 interceptor_test(knowledge_test mission/knowledge_test.cc interceptor::mission)
+interceptor_test(agent_test mission/agent_test.cc interceptor::mission)
 interceptor_test(master_test oms/master_test.cc interceptor::oms)
 interceptor_test(dds_bus_test comms/dds_bus_test.cc interceptor::comms_dds)
 target_compile_definitions(dds_bus_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

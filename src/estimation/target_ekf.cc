@@ -101,9 +101,9 @@ bool TargetEkf::Update(const PositionMeasurement& z) {
   return true;
 }
 
-Vec3 TargetEkf::velocity() const {
-  return Vec3(x_(3) * std::cos(x_(4)), x_(3) * std::sin(x_(4)), x_(6));
-}
+Vec3 TargetEkf::VelocityOf(const State& x) { return Vec3(x(3) * std::cos(x(4)), x(3) * std::sin(x(4)), x(6)); }
+
+Vec3 TargetEkf::velocity() const { return VelocityOf(x_); }
 
 Vec3 TargetEkf::PredictPosition(int m, double dt) const {
   State x = x_;

@@ -53,6 +53,7 @@ class TargetEkf {
   Vec3 PredictPosition(int m, double dt) const;
 
   static State Propagate(const State& x, double dt);
+  static Vec3 VelocityOf(const State& x);
 
  private:
   TargetEkfParams p_;

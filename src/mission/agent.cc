@@ -12,6 +12,8 @@ constexpr double kHeartbeatEvery = 0.5;  // [s]
 constexpr double kNeighbourStale = 1.0;  // [s]
 constexpr double kTargetObstacleFor = 2.0;  // [s] after the ball was last seen
 constexpr int kTargetPriority = 100;        // the target never yields
+constexpr double kDroneAfterGrabFor = 40.0; // [s] the drone, predicted along its path, stays an obstacle
+constexpr double kBasketConfirm = 1.0;      // [s] switches on this long outside the grab: the ball is aboard
 const char* kMaster = "master";
 }  // namespace
 
@@ -152,12 +154,24 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   if (t > cfg_.duration - cfg_.land_reserve && task() != TaskKind::kLand && task() != TaskKind::kIdle)
     Switch(TaskKind::kLand, "mission time", t, s, out);
 
-  const TaskContext ctx{t, dt, s, p, cfg_, know_, task_point_W_};
+  // The ball in the basket outside the grab: the grab ended (its ball out of view too long)
+  // while the ball still rattled on the switches, or a ball fell in. It is a grab all the same.
+  const double basket_since = basket_.Update(t, s.limit_switch);
+  if (cfg_.role == UavRole::kGrabber && !grabbed_ && task() != TaskKind::kGrab && s.airborne && s.limit_switch &&
+      basket_since >= 0 && t - basket_since > kBasketConfirm) {
+    grabbed_ = true;
+    grabbed_at_ = t;
+    out.events.push_back("grabbed");
+    Report("grabbed", t, out, "the ball in the basket");
+    Switch(TaskKind::kLand, "the ball in the basket", t, s, out);
+  }
+
+  const TaskContext ctx{t, dt, s, p, cfg_, know_, task_point_W_, basket_since};
   TaskOutput o = task_->Update(ctx);
   priority_ = o.priority;
   if (!o.event.empty()) {
     out.events.push_back(o.event);
-    if (o.event == "grabbed") grabbed_ = true;
+    if (o.event == "grabbed") grabbed_ = true, grabbed_at_ = t;
     Report(o.event, t, out, "", o.event_point_W);
     if (o.done || o.failed) {
       const TaskKind next = NextOnEvent(task(), o.event);
@@ -170,17 +184,22 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   for (const auto& [id, st] : neighbours_)
     if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
   // Every task that is not after the ball keeps clear of the target, where this vehicle saw it
-  // lately: the ball on its tether, as one obstacle at the tether's middle (a grabber on its way
+  // lately (carried on to now): the ball on its tether, as one obstacle at the tether's middle (a grabber on its way
   // to a standby point flew through the ball and knocked it off its link; not once the ball is in
   // this vehicle's own basket, which would repel it from itself), and the drone itself as the
   // cameras see it (it flies on after its ball is gone: a vehicle standing by on its path was hit
   // at every lap).
+  // After this vehicle's grab the drone flies on close by, unseen behind it (it overtook a vehicle
+  // on its way to land and hit it): where its path and speed say, the tether above the ball's.
   if (task() != TaskKind::kTrack && task() != TaskKind::kGrab) {
+    Vec3 ball_W, ball_v_W;
+    const bool predicted = PredictBall(know_, t, ball_W, ball_v_W);
     // (Not a ball lying on the ground: in the zone it pushed a landing vehicle into another.)
-    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor &&
+    if (predicted && !grabbed_ && !s.limit_switch && t - know_.last_ball_seen < kTargetObstacleFor &&
         know_.ball_low_since < 0)
-      nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
-                      kTargetPriority});
+      nbrs.push_back({"target", ball_W + Vec3(0, 0, cfg_.tether / 2), ball_v_W, kTargetPriority});
+    if (predicted && grabbed_ && grabbed_at_ >= 0 && t - grabbed_at_ < kDroneAfterGrabFor)
+      nbrs.push_back({"target", ball_W + Vec3(0, 0, cfg_.tether), ball_v_W, kTargetPriority});
     if (know_.intruder.Fresh(t, kTargetObstacleFor))
       nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});
   }

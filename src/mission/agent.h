@@ -92,6 +92,8 @@ class Agent {
   double last_state_sent_ = -1e9, last_heartbeat_ = -1e9;
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
+  double grabbed_at_ = -1;  // [s] when this vehicle grabbed the ball (-1: not, or restored)
+  DebouncedSwitch basket_{kBasketSwitchDropout};  // the basket's limit switches
   bool master_alive_ = false, master_lost_ = false;
   struct Team {
     std::string grabbed_by;      // a peer holds the ball

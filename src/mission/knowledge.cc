@@ -91,7 +91,10 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
         match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
         match->weight += w;
         match->nearest_range = std::min(match->nearest_range, det.range);
-        ++match->sightings;
+        if (d.t_capture - match->last_counted_t > kSightingEvery - 1e-6) {
+          ++match->sightings;
+          match->last_counted_t = d.t_capture;
+        }
       } else {
         BalloonRecord b;
         b.p_W = p;
@@ -99,6 +102,7 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
         b.nearest_range = det.range;
         b.registered_W = p_uav;
         b.sightings = 1;
+        b.last_counted_t = d.t_capture;
         k.balloons.push_back(b);
       }
     }
@@ -116,6 +120,7 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       a.weight += b.weight;
       a.nearest_range = std::min(a.nearest_range, b.nearest_range);
       a.sightings += b.sightings;
+      a.last_counted_t = std::max(a.last_counted_t, b.last_counted_t);
       a.attempts = std::max(a.attempts, b.attempts);
       a.popped = a.popped || b.popped;
       a.abandoned = a.abandoned && b.abandoned;
@@ -136,6 +141,27 @@ bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {
   }
   if (!best) return false;
   best->popped = true;
+  return true;
+}
+
+bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
+  if (!k.ball_ekf.initialised()) return false;
+  const double dt = std::max(0.0, t - k.ball_ekf_t);
+  const Vec3 v_now = k.ball_ekf.velocity();
+  if (k.path && k.fit.good) {
+    double s = 0;
+    k.path->DistanceTo(k.ball_ekf.position(), &s);
+    const double direction = k.path->Tangent(s).dot(v_now) >= 0 ? 1.0 : -1.0;
+    const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
+    const double s_t = s + direction * speed * dt;
+    p_W = k.path->Position(s_t);
+    v_W = direction * speed * k.path->Tangent(s_t);
+    return true;
+  }
+  if (dt > model_horizon) return false;
+  const TargetEkf::State x = TargetEkf::Propagate(k.ball_ekf.state(), dt);
+  p_W = x.head<3>();
+  v_W = TargetEkf::VelocityOf(x);
   return true;
 }
 

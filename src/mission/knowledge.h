@@ -15,7 +15,8 @@ namespace interceptor {
 struct BalloonRecord {
   Vec3 p_W = Vec3::Zero();      // estimated centre
   Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
-  int sightings = 0;
+  int sightings = 0;             // at most one each kSightingEvery, whatever the camera's rate
+  double last_counted_t = -1e9;  // [s] the last sighting counted
   double weight = 0;             // sum of the sightings' inverse variances (1 / range^2)
   double nearest_range = 1e9;    // [m] the closest it was seen from
   int attempts = 0;
@@ -57,6 +58,10 @@ class IntruderTrack {
   bool valid_ = false;
 };
 
+// Sightings of a balloon count at most this often [s] (the survey camera's 10 Hz), so that "seen
+// often enough" means the same time in view to the oracle's 30 Hz and to the cameras' 10 Hz.
+inline constexpr double kSightingEvery = 0.1;
+
 struct Knowledge {
   IntruderTrack intruder;
   TargetEkf ball_ekf;
@@ -91,6 +96,12 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bo
 // and claim the pop again from its own, farther estimate (counted twice by the team's tally, the
 // mission ended with a balloon standing). Returns whether a record was marked.
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
+// Where the ball is expected at time t, from the EKF's last state: along the fitted path at the
+// estimated speed when the fit is good (for as long as asked), otherwise by the EKF's own motion
+// model for at most `model_horizon` seconds (its turn rate does not hold for long). False when
+// neither can say. After the grab it tells where the drone flies on, the ball's height plus the
+// tether: the drone is seen only while a camera looks at it.
+bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
 // Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
 bool MaybeFitPath(Knowledge& k, double t);
 

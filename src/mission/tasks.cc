@@ -49,8 +49,8 @@ constexpr double kPopConfirmRadius = 2.0;    // [m] a balloon seen this close me
 constexpr double kPopConfirmAngle = 0.35;    // [rad] ... or seen in its direction
 constexpr double kPopConfirmRange = 15.0;    // [m] within this range
 constexpr int kMaxPopAttempts = 2;
-constexpr int kBalloonSightings = 3;         // sightings before a balloon is believed
-constexpr int kTeamPopSightings = 20;  // a confirmed pop the team counts
+constexpr int kBalloonSightings = 3;         // sightings (kSightingEvery apart) before a balloon is believed
+constexpr int kTeamPopSightings = 7;   // a confirmed pop the team counts: 0.7 s in view
 constexpr double kPopTimeout = 60;     // [s] the longest one balloon's pop may take
 constexpr double kPopApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
 
@@ -79,6 +79,16 @@ const Detection* Find(const Detections* d, DetectionClass cls, const Vec3* near_
     }
   }
   return best;
+}
+
+// A balloon detection that is the balloon estimated at b_W: seen near the estimate, or in its
+// direction (the estimate's error is mostly along the line of sight).
+bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W) {
+  if (d.cls != DetectionClass::kBalloon) return false;
+  const Vec3 seen = h.X_WC.apply(d.range * d.los_C);
+  const Vec3 expected_C = h.X_WC.inverse().apply(b_W).normalized();
+  return (seen - b_W).norm() < kPopConfirmRadius ||
+         (d.los_C.dot(expected_C) > std::cos(kPopConfirmAngle) && d.range < kPopConfirmRange);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -270,13 +280,12 @@ class GrabTask final : public Task {
     TaskOutput o;
     o.priority = 3;
     // The switches must stay on: a ball that hits them and bounces out is no grab.
-    switch_since_ = c.state.limit_switch ? (switch_since_ < 0 ? c.t : switch_since_) : -1;
-    if (switch_since_ >= 0) {
+    if (c.basket_since >= 0) {
       // Hold the velocity: braking now would throw a bouncing ball forward, out of the mouth
       // (the landing that follows changes speed gently).
       o.v_W = c.state.v_W;
       o.yaw_rate = 0;
-      if (c.t - switch_since_ > kGrabConfirm) {
+      if (c.state.limit_switch && c.t - c.basket_since > kGrabConfirm) {
         o.event = "grabbed";
         o.done = true;
       }
@@ -421,7 +430,6 @@ class GrabTask final : public Task {
   StandoffPoint point_;
   bool have_point_ = false;
   double last_plan_ = -1e9, engage_start_ = 0, activated_ = 0;
-  double switch_since_ = -1;
   Vec3 last_offset_W_ = Vec3::Zero();  // the predicted miss across the line of approach
   double last_offset_t_ = -1e9, last_tgo_ = 1;
   double point_dz_ = 0;  // [m] how far the ball passes above the fitted path at the stand-off point
@@ -548,8 +556,10 @@ class PopTask final : public Task {
         break;
       }
       case Phase::kServo: {
+        // Only this balloon steers the servo: another one in view kept the pop going after this
+        // one burst (never unseen, never passed) and led the vehicle to it, past the timeout.
         const Detection* d = Find(c.percepts.hand, DetectionClass::kBalloon, &b.p_W);
-        if (d) {
+        if (d && IsThisBalloon(*c.percepts.hand, *d, b.p_W)) {
           PursuitParams pp;
           pp.v_excess = kPopSpeed;
           pp.fill_fraction = 10;  // no push for balloons
@@ -581,14 +591,8 @@ class PopTask final : public Task {
           // Still there if a balloon is seen where this one should be: near its estimate, or in
           // its direction (the estimate's error is mostly along the line of sight).
           if (const Detections* h = c.percepts.hand)
-            for (const Detection& d : h->items) {
-              if (d.cls != DetectionClass::kBalloon) continue;
-              const Vec3 seen = h->X_WC.apply(d.range * d.los_C);
-              const Vec3 expected_C = h->X_WC.inverse().apply(b.p_W).normalized();
-              if ((seen - b.p_W).norm() < kPopConfirmRadius ||
-                  (d.los_C.dot(expected_C) > std::cos(kPopConfirmAngle) && d.range < kPopConfirmRange))
-                still_there_ = true;
-            }
+            for (const Detection& d : h->items)
+              if (IsThisBalloon(*h, d, b.p_W)) still_there_ = true;
           if (c.t - look_start_ > kPopLook) {
             if (!still_there_) {
               b.popped = true;

@@ -22,6 +22,32 @@ struct Percepts {
   const Detections* down = nullptr;
 };
 
+// A switch read through its dropouts: one that went off for less than `dropout` seconds is still
+// on. The ball rattling in the basket lifts off the switches for a tenth of a second at a time;
+// read raw, they never stayed on long enough to confirm a grab, and the vehicle went on
+// searching for the ball it carried.
+class DebouncedSwitch {
+ public:
+  explicit DebouncedSwitch(double dropout) : dropout_(dropout) {}
+  // Since when the switch has been on [s] (-1: off).
+  double Update(double t, bool on) {
+    if (on) {
+      if (since_ < 0) since_ = t;
+      last_on_ = t;
+    } else if (since_ >= 0 && t - last_on_ > dropout_) {
+      since_ = -1;
+    }
+    return since_;
+  }
+  double since() const { return since_; }
+
+ private:
+  double dropout_;
+  double since_ = -1, last_on_ = -1;
+};
+
+inline constexpr double kBasketSwitchDropout = 0.3;  // [s] the basket switches' dropouts bridged
+
 struct TaskContext {
   double t = 0, dt = 0;
   const VehicleState& state;
@@ -29,6 +55,7 @@ struct TaskContext {
   const MissionConfig& cfg;
   Knowledge& know;
   Vec3 point_W = Vec3::Zero();  // the assignment's point, where it has one
+  double basket_since = -1;     // [s] since when the basket's switches are on, through dropouts (-1: off)
 };
 
 struct TaskOutput {

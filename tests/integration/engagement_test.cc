@@ -154,6 +154,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   Percepts none;
   VehicleState st = w.State("uav1");
   task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know});
+  DebouncedSwitch switches(kBasketSwitchDropout);  // as the agent reads them
   Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();
   double closest_path_dz = 0, closest_uav_dz = 0;
   for (int i = 0; i < 4500; ++i) {  // 90 s
@@ -165,7 +166,8 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
       AbsorbDetections(know, hand, st.p_W, true);
       p_now.hand = &hand;
     }
-    const TaskOutput o = task->Update(TaskContext{w.time(), kDt, st, p_now, cfg, know});
+    const double basket_since = switches.Update(w.time(), st.limit_switch);
+    const TaskOutput o = task->Update(TaskContext{w.time(), kDt, st, p_now, cfg, know, Vec3::Zero(), basket_since});
     if (std::getenv("ENGAGE_DEBUG")) {
       // The closest the ball came to the basket's centre, in body axes (x forward, y left, z up).
       const Vec3 basket = st.p_W + st.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);

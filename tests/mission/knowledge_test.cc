@@ -86,6 +86,33 @@ TEST(BallEstimate, LateFramesOfASecondCameraDoNotDragTheSpeedDown) {
   EXPECT_GT(k.ball_out_of_sequence, 90);
 }
 
+// After the last sighting the ball (and its drone) is carried on: along the fitted path at the
+// estimated speed when the fit is good, by the motion model for a few seconds when there is none.
+TEST(BallEstimate, IsPredictedAlongThePathOrByTheModelForAFewSeconds) {
+  FigureEightParams eight;
+  eight.length = 14;
+  eight.width = 6;
+  eight.center = Vec3(0, 0, 12);
+  const FigureEightPath path(eight);
+  constexpr double kSpeed = 2.0;
+  Knowledge k;
+  double t = 0;
+  for (; t <= 12.0; t += 1.0 / 30) AbsorbDetections(k, BallFrame(t, path.Position(kSpeed * t)), Vec3::Zero(), true);
+  const double t_last = k.ball_ekf_t;
+  Vec3 p, v;
+  // No path yet: the motion model, close to the truth a second on, and silent after its horizon.
+  ASSERT_TRUE(PredictBall(k, t_last + 1.0, p, v));
+  EXPECT_LT((p - path.Position(kSpeed * (t_last + 1.0))).norm(), 0.6);
+  EXPECT_FALSE(PredictBall(k, t_last + 6.0, p, v));
+  // A good fit: along the path, twenty seconds on.
+  k.path.emplace(eight);
+  k.fit.good = true;
+  ASSERT_TRUE(PredictBall(k, t_last + 20.0, p, v));
+  EXPECT_LT((p - path.Position(kSpeed * (t_last + 20.0))).norm(), 1.5);
+  EXPECT_NEAR(v.norm(), kSpeed, 0.2);
+  EXPECT_GT(v.dot(path.Tangent(kSpeed * (t_last + 20.0))), 0);
+}
+
 TEST(BalloonRecords, ATeammatesPopMarksTheNearestRecordOfThatBalloonOnly) {
   Knowledge k;
   BalloonRecord far;  // seen from 20 m: its estimate may be 3.5 m off
