@@ -4,25 +4,30 @@ namespace interceptor {
 
 namespace {
 constexpr double kSurveyRate = 10;  // [Hz] the hand camera's rate outside an engagement
+constexpr int kBalloonBinning = 2;  // balloons (0.6 m across) need no full resolution
 }  // namespace
 
 // The cameras a task looks through, and how often (camera mode renders nothing else): the hand
 // camera at its full rate while tracking or grabbing, at the survey rate while exploring, in
-// standby and popping; the downward camera to land. The oracle reports every camera.
-double CameraRate(TaskKind task, sim::CameraKind k, const Scenario& s) {
+// standby and popping; the downward camera to land. Looking for and popping balloons, the hand
+// camera reads out binned 2 x 2: a balloon 30 m off is still 9 px across, and the frame costs
+// half as much to render (three vehicles surveying at 10 Hz took most of a camera mission's
+// time). The oracle reports every camera.
+CameraSchedule CameraFor(TaskKind task, sim::CameraKind k, const Scenario& s) {
   switch (k) {
     case sim::CameraKind::kHand:
-      if (task == TaskKind::kTrack || task == TaskKind::kGrab) return s.cameras.hand.rate;
-      if (task == TaskKind::kExploreGrab || task == TaskKind::kExplorePop || task == TaskKind::kPop ||
-          task == TaskKind::kGrabStandby)
-        return std::min(kSurveyRate, s.cameras.hand.rate);
-      return 0;
+      if (task == TaskKind::kTrack || task == TaskKind::kGrab) return {s.cameras.hand.rate, 1};
+      if (task == TaskKind::kExploreGrab || task == TaskKind::kGrabStandby)
+        return {std::min(kSurveyRate, s.cameras.hand.rate), 1};
+      if (task == TaskKind::kExplorePop || task == TaskKind::kPop)
+        return {std::min(kSurveyRate, s.cameras.hand.rate), kBalloonBinning};
+      return {};
     case sim::CameraKind::kDown:
-      return task == TaskKind::kLand ? s.cameras.down.rate : 0;
+      return {task == TaskKind::kLand ? s.cameras.down.rate : 0, 1};
     case sim::CameraKind::kGimbal:
-      return 0;
+      return {};
   }
-  return 0;
+  return {};
 }
 
 namespace {

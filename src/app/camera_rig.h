@@ -16,8 +16,12 @@
 
 namespace interceptor {
 
-// The rate [Hz] at which a task renders camera k (0: not at all).
-double CameraRate(TaskKind task, sim::CameraKind k, const Scenario& s);
+// How a task renders camera k: at what rate [Hz] (0: not at all) and binned by how much.
+struct CameraSchedule {
+  double rate = 0;
+  int binning = 1;
+};
+CameraSchedule CameraFor(TaskKind task, sim::CameraKind k, const Scenario& s);
 
 // One UAV's camera pipelines.
 struct CameraRig {

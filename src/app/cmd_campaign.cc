@@ -23,6 +23,8 @@ namespace interceptor {
 
 namespace {
 
+// JSON has no NaN: an empty campaign reports 0.
+double PercentileOr0(const std::vector<double>& values, double q) { return values.empty() ? 0.0 : Percentile(values, q); }
 
 struct CampaignOptions {
   int runs = 10;
@@ -30,12 +32,14 @@ struct CampaignOptions {
   bool randomize = false, keep_runs = false;
   long long seed = 1;
   int jobs = 1;
+  double duration = -1;  // [s] each mission's, overriding the scenario's (<= 0: the scenario's)
 };
 
 nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index) {
   const std::uint64_t seed = static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(index);
   Scenario s = o.randomize ? RandomizeScenario(base, seed) : base;
   s.seed = seed;
+  if (o.duration > 0) s.duration = o.duration;
   RunOptions ro;
   ro.perception = o.perception;
   ParseGrabStrategy(o.guidance, ro.strategy);
@@ -98,8 +102,8 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   c["ball_capture_rate"] = n > 0 ? captured / n : 0;
   c["all_balloons_rate"] = n > 0 ? all_balloons / n : 0;
   c["mission_success_rate"] = n > 0 ? complete / n : 0;
-  c["median_mission_time_s"] = times.empty() ? 0.0 : Percentile(times, 0.5);
-  c["p90_mission_time_s"] = times.empty() ? 0.0 : Percentile(times, 0.9);
+  c["median_mission_time_s"] = PercentileOr0(times, 0.5);
+  c["p90_mission_time_s"] = PercentileOr0(times, 0.9);
   c["uav_collisions"] = coll;
   c["geofence_breaches"] = breach;
   c["net_contacts"] = net;
@@ -111,8 +115,8 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   c["by_target_speed"] = bs;
   c["ball_contacts"] = {{"contacts", contacts},
                         {"through_mouth_rate", contacts ? static_cast<double>(through_mouth) / contacts : 0.0},
-                        {"off_axis_p50_m", off_axis.empty() ? 0.0 : Percentile(off_axis, 0.5)},
-                        {"off_axis_p90_m", off_axis.empty() ? 0.0 : Percentile(off_axis, 0.9)},
+                        {"off_axis_p50_m", PercentileOr0(off_axis, 0.5)},
+                        {"off_axis_p90_m", PercentileOr0(off_axis, 0.9)},
                         {"by_part", by_part}};
   return c;
 }
@@ -189,7 +193,7 @@ void RunCampaign(const CampaignOptions& o) {
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   WriteOutputs(o.out, runs,
                {{"guidance", o.guidance}, {"perception", o.perception}, {"randomize", o.randomize}, {"seed", o.seed},
-                {"shard", o.shard}, {"scenario", base.name}});
+                {"shard", o.shard}, {"scenario", base.name}, {"duration_s", o.duration > 0 ? o.duration : base.duration}});
 }
 
 void Merge(const std::vector<std::string>& dirs, const std::string& out) {
@@ -203,7 +207,7 @@ void Merge(const std::vector<std::string>& dirs, const std::string& out) {
     std::ifstream cj(d + "/campaign.json");
     if (cj) {
       const nlohmann::json c = nlohmann::json::parse(cj);
-      for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario"})
+      for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario", "duration_s"})
         if (c.contains(key)) meta[key] = c[key];
     }
   }
@@ -223,6 +227,7 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->add_option("--seed", o->seed, "seed of mission 0 (mission i uses seed + i)")->capture_default_str();
   c->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
   c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  c->add_option("--duration", o->duration, "override each mission's duration [s] (the landing reserve stays)");
   c->add_option("--jobs", o->jobs, "parallel processes")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--shard", o->shard, "run only shard K of N (K/N), for job arrays")->capture_default_str();
   c->add_option("--out", o->out, "campaign folder")->capture_default_str();

@@ -141,14 +141,15 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
       f.state = world.State(id);
       for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
         auto& last = last_frame[id].try_emplace(k, -1).first->second;
-        const double rate = camera ? CameraRate(tasks[id], k, s) : sim::CameraConfigOf(s, k).rate;
+        const CameraSchedule cs = camera ? CameraFor(tasks[id], k, s) : CameraSchedule{sim::CameraConfigOf(s, k).rate, 1};
+        const double rate = cs.rate;
         if (rate <= 0 || !clock.Due(1.0 / rate, last)) continue;
         if (!camera) {
           f.percepts.push_back(oracle.Observe(world, id, k));
           continue;
         }
         const auto r0 = Clock::now();
-        renderer->Render(id, k, frame);
+        renderer->Render(id, k, frame, cs.binning);
         const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3, frame.image.rgb.data());
         cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
         render_ms += Since(r0) * 1000;

@@ -112,12 +112,13 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
       Percepts p;
       for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
         auto& last = u.last_frame.try_emplace(k, -1).first->second;
-        const double rate = camera ? CameraRate(u.agent->task(), k, s) : sim::CameraConfigOf(s, k).rate;
+        const CameraSchedule cs = camera ? CameraFor(u.agent->task(), k, s) : CameraSchedule{sim::CameraConfigOf(s, k).rate, 1};
+        const double rate = cs.rate;
         if (rate <= 0 || !clock.Due(1.0 / rate, last)) continue;
         Detections d;
         if (camera) {
           const auto t0 = std::chrono::steady_clock::now();
-          renderer->Render(u.id, k, frame);
+          renderer->Render(u.id, k, frame, cs.binning);
           const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3, frame.image.rgb.data());
           cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
           const auto t1 = std::chrono::steady_clock::now();

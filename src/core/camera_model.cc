@@ -14,6 +14,18 @@ CameraIntrinsics CameraIntrinsics::FromHorizontalFov(int width, int height, doub
   return K;
 }
 
+CameraIntrinsics CameraIntrinsics::Binned(int factor) const {
+  if (factor <= 1) return *this;
+  CameraIntrinsics K = *this;
+  K.width = width / factor;
+  K.height = height / factor;
+  K.fx = fx / factor;
+  K.fy = fy / factor;
+  K.cx = cx / factor;
+  K.cy = cy / factor;
+  return K;
+}
+
 double CameraIntrinsics::VerticalFov() const { return 2 * std::atan((height / 2.0) / fy); }
 double CameraIntrinsics::HorizontalFov() const { return 2 * std::atan((width / 2.0) / fx); }
 

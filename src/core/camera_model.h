@@ -21,6 +21,8 @@ struct CameraIntrinsics {
 
   // Square pixels, principal point at the image centre, from the horizontal field of view [rad].
   static CameraIntrinsics FromHorizontalFov(int width, int height, double hfov);
+  // The same camera read out with factor x factor pixels binned into one (the same field of view).
+  CameraIntrinsics Binned(int factor) const;
   double VerticalFov() const;    // [rad]
   double HorizontalFov() const;  // [rad]
 };

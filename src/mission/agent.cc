@@ -184,7 +184,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   for (const auto& [id, st] : neighbours_)
     if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
   // Every task that is not after the ball keeps clear of the target, where this vehicle saw it
-  // lately (carried on to now): the ball on its tether, as one obstacle at the tether's middle (a grabber on its way
+  // lately: the ball on its tether, as one obstacle at the tether's middle (a grabber on its way
   // to a standby point flew through the ball and knocked it off its link; not once the ball is in
   // this vehicle's own basket, which would repel it from itself), and the drone itself as the
   // cameras see it (it flies on after its ball is gone: a vehicle standing by on its path was hit
@@ -192,14 +192,14 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   // After this vehicle's grab the drone flies on close by, unseen behind it (it overtook a vehicle
   // on its way to land and hit it): where its path and speed say, the tether above the ball's.
   if (task() != TaskKind::kTrack && task() != TaskKind::kGrab) {
-    Vec3 ball_W, ball_v_W;
-    const bool predicted = PredictBall(know_, t, ball_W, ball_v_W);
     // (Not a ball lying on the ground: in the zone it pushed a landing vehicle into another.)
-    if (predicted && !grabbed_ && !s.limit_switch && t - know_.last_ball_seen < kTargetObstacleFor &&
+    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor &&
         know_.ball_low_since < 0)
-      nbrs.push_back({"target", ball_W + Vec3(0, 0, cfg_.tether / 2), ball_v_W, kTargetPriority});
-    if (predicted && grabbed_ && grabbed_at_ >= 0 && t - grabbed_at_ < kDroneAfterGrabFor)
-      nbrs.push_back({"target", ball_W + Vec3(0, 0, cfg_.tether), ball_v_W, kTargetPriority});
+      nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
+                      kTargetPriority});
+    Vec3 drone_W, drone_v_W;
+    if (grabbed_ && grabbed_at_ >= 0 && t - grabbed_at_ < kDroneAfterGrabFor && PredictBall(know_, t, drone_W, drone_v_W))
+      nbrs.push_back({"target", drone_W + Vec3(0, 0, cfg_.tether), drone_v_W, kTargetPriority});
     if (know_.intruder.Fresh(t, kTargetObstacleFor))
       nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});
   }

@@ -122,7 +122,9 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       a.sightings += b.sightings;
       a.last_counted_t = std::max(a.last_counted_t, b.last_counted_t);
       a.attempts = std::max(a.attempts, b.attempts);
+      const bool witnessed = (a.popped && !a.gone_unwitnessed) || (b.popped && !b.gone_unwitnessed);
       a.popped = a.popped || b.popped;
+      a.gone_unwitnessed = a.popped && !witnessed;
       a.abandoned = a.abandoned && b.abandoned;
       k.balloons.erase(k.balloons.begin() + static_cast<long>(j));
     }
@@ -147,21 +149,23 @@ bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {
 bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
   if (!k.ball_ekf.initialised()) return false;
   const double dt = std::max(0.0, t - k.ball_ekf_t);
-  const Vec3 v_now = k.ball_ekf.velocity();
-  if (k.path && k.fit.good) {
-    double s = 0;
-    k.path->DistanceTo(k.ball_ekf.position(), &s);
-    const double direction = k.path->Tangent(s).dot(v_now) >= 0 ? 1.0 : -1.0;
-    const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
-    const double s_t = s + direction * speed * dt;
-    p_W = k.path->Position(s_t);
-    v_W = direction * speed * k.path->Tangent(s_t);
+  if (dt <= model_horizon) {
+    const TargetEkf::State x = TargetEkf::Propagate(k.ball_ekf.state(), dt);
+    p_W = x.head<3>();
+    v_W = TargetEkf::VelocityOf(x);
     return true;
   }
-  if (dt > model_horizon) return false;
-  const TargetEkf::State x = TargetEkf::Propagate(k.ball_ekf.state(), dt);
-  p_W = x.head<3>();
-  v_W = TargetEkf::VelocityOf(x);
+  if (!k.path || !k.fit.good) return false;
+  // From the estimate, by the path's displacement over the arc flown since (the estimate itself,
+  // not its nearest point on the path: a ball in a basket is nowhere near the path).
+  double s = 0;
+  k.path->DistanceTo(k.ball_ekf.position(), &s);
+  const Vec3 v_now = k.ball_ekf.velocity();
+  const double direction = k.path->Tangent(s).dot(v_now) >= 0 ? 1.0 : -1.0;
+  const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
+  const double s_t = s + direction * speed * dt;
+  p_W = k.ball_ekf.position() + k.path->Position(s_t) - k.path->Position(s);
+  v_W = direction * speed * k.path->Tangent(s_t);
   return true;
 }
 

@@ -22,6 +22,7 @@ struct BalloonRecord {
   int attempts = 0;
   bool popped = false;
   bool abandoned = false;
+  bool gone_unwitnessed = false;  // found gone, never seen close: not counted as a pop
 };
 
 // Distinct balloons by position: confirmations of the same balloon (by two vehicles, or twice)
@@ -96,11 +97,11 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bo
 // and claim the pop again from its own, farther estimate (counted twice by the team's tally, the
 // mission ended with a balloon standing). Returns whether a record was marked.
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
-// Where the ball is expected at time t, from the EKF's last state: along the fitted path at the
-// estimated speed when the fit is good (for as long as asked), otherwise by the EKF's own motion
-// model for at most `model_horizon` seconds (its turn rate does not hold for long). False when
-// neither can say. After the grab it tells where the drone flies on, the ball's height plus the
-// tether: the drone is seen only while a camera looks at it.
+// Where the ball is expected at time t, from the EKF's last state: by the EKF's own motion model
+// up to `model_horizon` seconds on (its turn rate does not hold for longer), then along the
+// fitted path at the estimated speed when the fit is good. False when neither can say. After the
+// grab it tells where the drone flies on, the tether above the ball: the drone is seen only
+// while a camera looks at it.
 bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
 // Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
 bool MaybeFitPath(Knowledge& k, double t);

@@ -35,15 +35,17 @@ Detections CameraPipeline::Process(const cv::Mat& bgr, const FrameInfo& f) {
   last_t_ = f.t_capture;
   // The camera's own rotation moves everything in the image: take it out of the predictions.
   if (last_R_WC_) {
-    Mat3 K, Kinv;
+    Mat3 K, K_last;
     K << f.K.fx, 0, f.K.cx, 0, f.K.fy, f.K.cy, 0, 0, 1;
-    Kinv = K.inverse();
+    K_last << last_K_.fx, 0, last_K_.cx, 0, last_K_.fy, last_K_.cy, 0, 0, 1;
+    const Mat3 Kinv = K_last.inverse();
     const Mat3 R_C1C0 = f.X_WC.R.transpose() * *last_R_WC_;
     const Mat3 H = K * R_C1C0 * Kinv;
     uav_tracker_.Warp(H);
     ball_.CompensateCamera(H);
   }
   last_R_WC_ = f.X_WC.R;
+  last_K_ = f.K;
   times_ = {};
 
   uav_tracks_.clear();

@@ -70,6 +70,7 @@ class CameraPipeline {
   LandingPadDetector pad_;
   std::optional<double> last_t_;
   std::optional<Mat3> last_R_WC_;
+  CameraIntrinsics last_K_;  // the previous frame's (the resolution may change between frames)
   StageTimes times_;
   cv::Mat gray_;
   std::vector<BoxMeasurement> uav_boxes_;

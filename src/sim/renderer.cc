@@ -76,7 +76,7 @@ Renderer::~Renderer() {
   }
 }
 
-void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& out) {
+void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& out, int binning) {
   mjModel* m = world_.model().m();
   mjData* d = world_.model().d();
   Impl& I = *impl_;
@@ -85,7 +85,7 @@ void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& ou
   out.uav = uav;
   out.kind = kind;
   out.t_capture = d->time;
-  out.K = world_.Intrinsics(kind);
+  out.K = world_.Intrinsics(kind).Binned(binning);
   out.X_WC = world_.CameraPose(uav, kind);
   // MuJoCo's cameras look along their -z with y up; ours (optical) along +z with y down.
   const Mat3 R_WG = out.X_WC.R * R_GlFromOptical().transpose();

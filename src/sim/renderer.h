@@ -37,8 +37,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Renders one camera now into `out` (reusing its buffer).
-  void Render(const std::string& uav, CameraKind kind, RenderedFrame& out);
+  // Renders one camera now into `out` (reusing its buffer), with `binning` x `binning` pixels
+  // read out as one (the same view at a fraction of the resolution).
+  void Render(const std::string& uav, CameraKind kind, RenderedFrame& out, int binning = 1);
   const GlContext& gl() const { return *gl_; }
 
  private:
