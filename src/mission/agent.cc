@@ -193,8 +193,9 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   // on its way to land and hit it): where its path and speed say, the tether above the ball's.
   if (task() != TaskKind::kTrack && task() != TaskKind::kGrab) {
     // (Not a ball lying on the ground: in the zone it pushed a landing vehicle into another.)
-    if (!grabbed_ && !s.limit_switch && know_.ball_ekf.initialised() && t - know_.last_ball_seen < kTargetObstacleFor &&
-        know_.ball_low_since < 0)
+    // (Nor a ball in a teammate's basket: a vehicle hovered above its landing spot to the end.)
+    if (!grabbed_ && team_.grabbed_by.empty() && !s.limit_switch && know_.ball_ekf.initialised() &&
+        t - know_.last_ball_seen < kTargetObstacleFor && know_.ball_low_since < 0)
       nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
                       kTargetPriority});
     Vec3 drone_W, drone_v_W;

@@ -91,10 +91,7 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
         match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
         match->weight += w;
         match->nearest_range = std::min(match->nearest_range, det.range);
-        if (d.t_capture - match->last_counted_t > kSightingEvery - 1e-6) {
-          ++match->sightings;
-          match->last_counted_t = d.t_capture;
-        }
+        ++match->sightings;
       } else {
         BalloonRecord b;
         b.p_W = p;
@@ -102,7 +99,6 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
         b.nearest_range = det.range;
         b.registered_W = p_uav;
         b.sightings = 1;
-        b.last_counted_t = d.t_capture;
         k.balloons.push_back(b);
       }
     }
@@ -120,11 +116,8 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       a.weight += b.weight;
       a.nearest_range = std::min(a.nearest_range, b.nearest_range);
       a.sightings += b.sightings;
-      a.last_counted_t = std::max(a.last_counted_t, b.last_counted_t);
       a.attempts = std::max(a.attempts, b.attempts);
-      const bool witnessed = (a.popped && !a.gone_unwitnessed) || (b.popped && !b.gone_unwitnessed);
       a.popped = a.popped || b.popped;
-      a.gone_unwitnessed = a.popped && !witnessed;
       a.abandoned = a.abandoned && b.abandoned;
       k.balloons.erase(k.balloons.begin() + static_cast<long>(j));
     }

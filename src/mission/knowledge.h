@@ -15,14 +15,12 @@ namespace interceptor {
 struct BalloonRecord {
   Vec3 p_W = Vec3::Zero();      // estimated centre
   Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
-  int sightings = 0;             // at most one each kSightingEvery, whatever the camera's rate
-  double last_counted_t = -1e9;  // [s] the last sighting counted
+  int sightings = 0;
   double weight = 0;             // sum of the sightings' inverse variances (1 / range^2)
   double nearest_range = 1e9;    // [m] the closest it was seen from
   int attempts = 0;
   bool popped = false;
   bool abandoned = false;
-  bool gone_unwitnessed = false;  // found gone, never seen close: not counted as a pop
 };
 
 // Distinct balloons by position: confirmations of the same balloon (by two vehicles, or twice)
@@ -58,10 +56,6 @@ class IntruderTrack {
   double stamp_ = -1e9;
   bool valid_ = false;
 };
-
-// Sightings of a balloon count at most this often [s] (the survey camera's 10 Hz), so that "seen
-// often enough" means the same time in view to the oracle's 30 Hz and to the cameras' 10 Hz.
-inline constexpr double kSightingEvery = 0.1;
 
 struct Knowledge {
   IntruderTrack intruder;

@@ -48,10 +48,9 @@ constexpr double kPopLook = 1.5;             // [s] looking for the balloon back
 constexpr double kPopConfirmRadius = 2.0;    // [m] a balloon seen this close means it is still there
 constexpr double kPopConfirmAngle = 0.35;    // [rad] ... or seen in its direction
 constexpr double kPopConfirmRange = 15.0;    // [m] within this range
-constexpr double kPopWitnessRange = 4.0;     // [m] a pop is ours if the servo saw the balloon this close
 constexpr int kMaxPopAttempts = 2;
-constexpr int kBalloonSightings = 3;         // sightings (kSightingEvery apart) before a balloon is believed
-constexpr int kTeamPopSightings = 7;   // a confirmed pop the team counts: 0.7 s in view
+constexpr int kBalloonSightings = 3;         // sightings before a balloon is believed
+constexpr int kTeamPopSightings = 20;  // a confirmed pop the team counts
 constexpr double kPopTimeout = 60;     // [s] the longest one balloon's pop may take
 constexpr double kPopApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
 
@@ -462,7 +461,7 @@ class ExplorePopTask final : public Task {
     // balloon, both found gone, are one; and only records seen well enough count).
     BalloonTally gone;
     for (const BalloonRecord& b : c.know.balloons)
-      if (b.popped && !b.gone_unwitnessed && b.sightings >= kTeamPopSightings) gone.Add(b.p_W);
+      if (b.popped && b.sightings >= kTeamPopSightings) gone.Add(b.p_W);
     if (gone.count() >= c.cfg.balloon_count) {
       o.event = "balloons_done";
       o.done = true;
@@ -550,7 +549,6 @@ class PopTask final : public Task {
         o.yaw_rate = YawTo(yaw_des, c.state);
         if ((approach_ - c.state.p_W).norm() < 0.6 && std::abs(WrapAngle(yaw_des - c.state.yaw)) < 0.12) {
           phase_ = Phase::kServo;
-          seen_close_ = false;
           pass_ = BalloonPassTest(approach_, b.p_W);
           last_seen_ = c.t;
           law_.Reset();
@@ -562,7 +560,6 @@ class PopTask final : public Task {
         // one burst (never unseen, never passed) and led the vehicle to it, past the timeout.
         const Detection* d = Find(c.percepts.hand, DetectionClass::kBalloon, &b.p_W);
         if (d && IsThisBalloon(*c.percepts.hand, *d, b.p_W)) {
-          seen_close_ |= d->range > 0 && d->range < kPopWitnessRange;
           PursuitParams pp;
           pp.v_excess = kPopSpeed;
           pp.fill_fraction = 10;  // no push for balloons
@@ -598,18 +595,13 @@ class PopTask final : public Task {
               if (IsThisBalloon(*h, d, b.p_W)) still_there_ = true;
           if (c.t - look_start_ > kPopLook) {
             if (!still_there_) {
-              // Gone. A pop of ours if the servo saw it close and it is gone now; otherwise it
-              // was gone before this vehicle came near (a teammate's pop, heard of or not, seen
-              // here through a poorer estimate 3.5 m off: claimed, one balloon counted twice
-              // and the mission ended with one standing). Either way nobody flies here again.
               b.popped = true;
-              b.gone_unwitnessed = !seen_close_;
-              if (seen_close_) ++c.know.popped;
+              ++c.know.popped;
               o.event = "popped";
               // Told to the team only for a balloon seen often enough to be sure of where it
               // was: a stray record seen a few times (a far, poor estimate of a balloon already
               // known elsewhere) is found "gone" too, and would count one balloon twice.
-              if (seen_close_ && b.sightings >= kTeamPopSightings) o.event_point_W = b.p_W;
+              if (b.sightings >= kTeamPopSightings) o.event_point_W = b.p_W;
               o.done = true;
             } else if (++b.attempts >= kMaxPopAttempts) {
               b.abandoned = true;
@@ -636,7 +628,7 @@ class PopTask final : public Task {
   PursuitLaw law_;
   GuidanceCommand last_;
   double last_seen_ = 0, look_start_ = -1, phase_start_ = 0, started_ = 0;
-  bool still_there_ = false, seen_close_ = false;
+  bool still_there_ = false;
 };
 
 // Landing in the take-off zone, assisted by the downward camera finding the zone's marking.
