@@ -39,7 +39,6 @@ class DebouncedSwitch {
     }
     return since_;
   }
-  double since() const { return since_; }
 
  private:
   double dropout_;
