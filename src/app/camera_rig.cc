@@ -53,6 +53,7 @@ CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_
   perception::PipelineOptions down;
   down.uavs = down.ball = down.balloons = false;
   down.landing_pad = true;
+  down.landing_pad_options.size_m = s.arena.takeoff_zone.size;
   rig.pipelines[sim::CameraKind::kDown] = std::make_unique<perception::CameraPipeline>(down, ball, balloon, nullptr);
   return rig;
 }

@@ -115,8 +115,9 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
   return out;
 }
 
-LandingPadDetector::LandingPadDetector()
-    : white_(BgrLut::FromHsvRule([](const cv::Vec3b& h) { return h[1] < kWhiteMaxSaturation && h[2] > kWhiteMinValue; })) {}
+LandingPadDetector::LandingPadDetector(const LandingPadOptions& options)
+    : o_(options),
+      white_(BgrLut::FromHsvRule([](const cv::Vec3b& h) { return h[1] < kWhiteMaxSaturation && h[2] > kWhiteMinValue; })) {}
 
 bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, const Pose& X_WC, Detection& out) {
   white_.Classify(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), mask_);
@@ -128,6 +129,19 @@ bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, c
   const cv::Rect r = cv::boundingRect(pts);
   if (r.x <= kPadBorder || r.y <= kPadBorder || r.x + r.width >= bgr.cols - kPadBorder || r.y + r.height >= bgr.rows - kPadBorder)
     return false;
+  // Where a pixel's ray meets the ground, if it does.
+  const auto ground = [&](const Vec2& uv, Vec3& p_W) {
+    const Vec3 ray_W = X_WC.R * PixelRay(K, uv);
+    if (ray_W.z() > -1e-3) return false;
+    p_W = X_WC.p + ray_W * (-X_WC.p.z() / ray_W.z());
+    return true;
+  };
+  Vec3 a, b, d, e;
+  if (!ground(Vec2(r.x, r.y), a) || !ground(Vec2(r.x + r.width, r.y + r.height), b) ||
+      !ground(Vec2(r.x + r.width, r.y), d) || !ground(Vec2(r.x, r.y + r.height), e))
+    return false;
+  const double side = ((b - a).norm() + (e - d).norm()) / 2 / std::numbers::sqrt2;
+  if (side < o_.min_size_ratio * o_.size_m.minCoeff() || side > o_.max_size_ratio * o_.size_m.maxCoeff()) return false;
   const Vec2 c(r.x + r.width / 2.0, r.y + r.height / 2.0);
   const Vec3 ray_C = PixelRay(K, c);
   const Vec3 ray_W = X_WC.R * ray_C;

@@ -63,14 +63,22 @@ class BalloonDetector {
   cv::Mat mask_, box_mask_, labels_, stats_, centroids_;
 };
 
+struct LandingPadOptions {
+  Vec2 size_m = {10, 10};  // [m] the marking's outline, side by side
+  // The box's size on the ground, as a fraction of the marking's (a turned square's box is up to
+  // 1.41 times as large): anything else white (a pole seen slantwise, a basket) is not the marking.
+  double min_size_ratio = 0.7, max_size_ratio = 1.6;
+};
+
 // The take-off zone's marking seen by the downward camera: white paint on sand. Its centre's ray
 // meets the ground plane (z = 0 in W) at the returned range. Output: a kLandingPad Detection.
 class LandingPadDetector {
  public:
-  LandingPadDetector();
+  explicit LandingPadDetector(const LandingPadOptions& options = {});
   bool Detect(const cv::Mat& bgr, const CameraIntrinsics& K, const Pose& X_WC, Detection& out);
 
  private:
+  LandingPadOptions o_;
   BgrLut white_;
   cv::Mat mask_;
 };

@@ -21,7 +21,8 @@ CameraPipeline::CameraPipeline(const PipelineOptions& options, const ColorModel&
       uav_detector_(std::move(uav_detector)),
       uav_tracker_(options.uav_tracker),
       ball_(options.ball_options, ball_model),
-      balloons_(options.balloon_options, balloon_model) {}
+      balloons_(options.balloon_options, balloon_model),
+      pad_(options.landing_pad_options) {}
 
 Detections CameraPipeline::Process(const cv::Mat& bgr, const FrameInfo& f) {
   using Clock = std::chrono::steady_clock;

@@ -26,6 +26,7 @@ struct PipelineOptions {
   bool uavs = true, ball = true, balloons = true, landing_pad = false;
   BallDetectorOptions ball_options;
   BalloonDetectorOptions balloon_options;
+  LandingPadOptions landing_pad_options;
   TrackerOptions uav_tracker = [] {
     TrackerOptions t;
     t.min_hits = 2;

@@ -55,22 +55,50 @@ TEST(BalloonDetector, AYellowDiscIsNotABalloon) {
   }
 }
 
-TEST(LandingPadDetector, TheZonesCentreOnTheGround) {
-  // The downward camera 5 m above the ground, looking straight down, the marking's centre 1 m east.
-  const CameraIntrinsics K = CameraIntrinsics::FromHorizontalFov(320, 240, std::numbers::pi / 2);
+// The downward camera 5 m above the ground, looking straight down (C's x is W's x).
+Pose DownCameraAt5m() {
   Pose X_WC;
   X_WC.p = Vec3(0, 0, 5);
-  X_WC.R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // C's z (forward) is W's -z; C's x is W's x
+  X_WC.R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  return X_WC;
+}
+
+TEST(LandingPadDetector, TheZonesCentreOnTheGround) {
+  // A 2.5 m marking (80 px at 5 m, f = 160 px), its centre 1 m east.
+  const CameraIntrinsics K = CameraIntrinsics::FromHorizontalFov(320, 240, std::numbers::pi / 2);
+  const Pose X_WC = DownCameraAt5m();
   cv::Mat img(240, 320, CV_8UC3, testing::kSand);
   const Vec2 c = *ProjectToPixel(K, X_WC.inverse().apply(Vec3(1, 0, 0)));
   cv::rectangle(img, cv::Rect(static_cast<int>(c.x()) - 40, static_cast<int>(c.y()) - 40, 80, 80), cv::Scalar(255, 255, 255), 3);
-  LandingPadDetector pad;
+  LandingPadOptions o;
+  o.size_m = Vec2(2.5, 2.5);
+  LandingPadDetector pad(o);
   Detection d;
   ASSERT_TRUE(pad.Detect(img, K, X_WC, d));
   const Vec3 p_W = X_WC.apply(d.range * d.los_C);
   EXPECT_NEAR(p_W.x(), 1, 0.05);
   EXPECT_NEAR(p_W.y(), 0, 0.05);
   EXPECT_NEAR(p_W.z(), 0, 1e-9);
+}
+
+TEST(LandingPadDetector, SomethingWhiteOfAnotherSizeIsNotTheMarking) {
+  // A pole seen slantwise (seed 1002 with cameras: a carrier 25 m from the zone took one for the
+  // marking and landed 6 m off): a white stroke 1.5 m long, where the marking is 2.5 m or 10 m.
+  const CameraIntrinsics K = CameraIntrinsics::FromHorizontalFov(320, 240, std::numbers::pi / 2);
+  const Pose X_WC = DownCameraAt5m();
+  cv::Mat img(240, 320, CV_8UC3, testing::kSand);
+  cv::line(img, {140, 100}, {174, 134}, cv::Scalar(255, 255, 255), 4);
+  for (const double side : {2.5, 10.0}) {
+    LandingPadOptions o;
+    o.size_m = Vec2(side, side);
+    Detection d;
+    EXPECT_FALSE(LandingPadDetector(o).Detect(img, K, X_WC, d)) << side;
+  }
+  // The same stroke at the marking's size is taken.
+  LandingPadOptions o;
+  o.size_m = Vec2(1.5, 1.5);
+  Detection d;
+  EXPECT_TRUE(LandingPadDetector(o).Detect(img, K, X_WC, d));
 }
 
 }  // namespace
