@@ -48,11 +48,13 @@ void BM_RenderFrame(benchmark::State& state) {
     return;
   }
   const CameraKind kind = state.range(0) == 0 ? CameraKind::kGimbal : CameraKind::kHand;
+  const int binning = static_cast<int>(state.range(1));
   RenderedFrame f;
-  for (auto _ : state) r->Render("uav1", kind, f);
+  for (auto _ : state) r->Render("uav1", kind, f, binning);
   state.SetLabel(std::to_string(f.K.width) + "x" + std::to_string(f.K.height) + " " + r->gl().description());
 }
-BENCHMARK(BM_RenderFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// Arguments: camera (0 gimbal, 1 hand), binning.
+BENCHMARK(BM_RenderFrame)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Args({1, 4})->Unit(benchmark::kMillisecond);
 
 // A whole 120 s run. Arg 0: oracle perception at camera rates; arg 1: every camera rendered at
 // its rate (hand 30 Hz, gimbal 10 Hz, down 5 Hz per interceptor); arg 2: the cameras the mission

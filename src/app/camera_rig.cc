@@ -8,19 +8,20 @@ constexpr int kBalloonBinning = 2;  // balloons (0.6 m across) need no full reso
 }  // namespace
 
 // The cameras a task looks through, and how often (camera mode renders nothing else): the hand
-// camera at its full rate while tracking or grabbing, at the survey rate while exploring, in
-// standby and popping; the downward camera to land. Looking for and popping balloons, the hand
-// camera reads out binned 2 x 2: a balloon 30 m off is still 9 px across, and the frame costs
-// half as much to render (three vehicles surveying at 10 Hz took most of a camera mission's
-// time). The oracle reports every camera.
+// camera at its full rate while tracking, grabbing and popping (the servo steers by it, and a pop
+// counts for the team once its balloon has been seen as often as the oracle sees it), at the
+// survey rate while exploring and in standby; the downward camera to land. Looking for and
+// popping balloons, the hand camera reads out binned 2 x 2: a balloon 30 m off is still 9 px
+// across, and the frame costs half as much to render (three vehicles surveying at 10 Hz took most
+// of a camera mission's time). The oracle reports every camera.
 CameraSchedule CameraFor(TaskKind task, sim::CameraKind k, const Scenario& s) {
   switch (k) {
     case sim::CameraKind::kHand:
       if (task == TaskKind::kTrack || task == TaskKind::kGrab) return {s.cameras.hand.rate, 1};
       if (task == TaskKind::kExploreGrab || task == TaskKind::kGrabStandby)
         return {std::min(kSurveyRate, s.cameras.hand.rate), 1};
-      if (task == TaskKind::kExplorePop || task == TaskKind::kPop)
-        return {std::min(kSurveyRate, s.cameras.hand.rate), kBalloonBinning};
+      if (task == TaskKind::kPop) return {s.cameras.hand.rate, kBalloonBinning};
+      if (task == TaskKind::kExplorePop) return {std::min(kSurveyRate, s.cameras.hand.rate), kBalloonBinning};
       return {};
     case sim::CameraKind::kDown:
       return {task == TaskKind::kLand ? s.cameras.down.rate : 0, 1};

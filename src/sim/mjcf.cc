@@ -152,8 +152,11 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     << "  <worldbody>\n"
     << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 60\" dir=\"0.3 0.2 -1\" diffuse=\"0.6 0.6 0.6\" "
        "specular=\"0 0 0\" castshadow=\"false\"/>\n"
+    // A plane's third size is its grid for rendering, drawn quad by quad: at 0.1 m MuJoCo drew as
+    // many as it may (mjMAXPLANEGRID lines each way), 3 ms of every frame's CPU on llvmpipe; under
+    // a directional sun without specular light the grid changes no pixel.
     << "    <geom name=\"" << names::kGround << "\" type=\"plane\" size=\"" << F(size.x()) << " " << F(size.x())
-    << " 0.1\" material=\"sand\"" << Contact(kStatic, kUavBit | kBallBit) << "/>\n";
+    << " 5\" material=\"sand\"" << Contact(kStatic, kUavBit | kBallBit) << "/>\n";
 
   // The arena: net walls and ceiling (contact volumes), and the painted take-off zone.
   const std::string net_rgba = o.render_net ? "0.3 0.3 0.3 0.12" : "0 0 0 0";
