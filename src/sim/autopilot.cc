@@ -13,7 +13,6 @@ constexpr double kRiseToTimeConstant = 2.302585;  // ln(10): a first-order step 
 constexpr double kVelocityIntegralGain = 0.3;      // [1/s] on the velocity error (drag, load)
 constexpr double kIntegralLimit = 2.0;             // [m/s^2]
 constexpr double kIntegrationBand = 0.5;           // [m/s] integrate the error only inside this band
-constexpr double kHeldSpeed = 1.0;                 // [m/s] ... or, clamped to it, when held against a push
 constexpr double kCapLookahead = 0.4;              // [s] how far ahead the speed cap is enforced
 constexpr double kMaxHorizontalAccel = 5.0;        // [m/s^2]
 constexpr double kMaxVerticalAccel = 4.0;          // [m/s^2]
@@ -42,14 +41,9 @@ Vec3 AutopilotEmulator::VelocityToAcceleration(const Vec3& v_sp_in, const Vehicl
 
   const Vec3 e = v_sp - s.v_W;
   // Integrate only near the set-point (conditional anti-windup): the integral is for steady
-  // disturbances (drag, a load), not for the transient. A vehicle that is slow and asked to be
-  // slow, but off its set-point by more than the band, is held back by a steady push (a strong
-  // wind): there the error integrates too, clamped to the band, or the proportional term alone
-  // holds it and a position loop above settles short of its point (0.75 m in seed 1017's wind).
-  const bool held = s.v_W.norm() < kHeldSpeed && v_sp.norm() < kHeldSpeed;
+  // disturbances (drag, a load), not for the transient.
   for (int k = 0; k < 3; ++k)
-    if (std::abs(e[k]) < kIntegrationBand || held)
-      v_integral_[k] += kVelocityIntegralGain * kv_ * std::clamp(e[k], -kIntegrationBand, kIntegrationBand) * dt;
+    if (std::abs(e[k]) < kIntegrationBand) v_integral_[k] += kVelocityIntegralGain * kv_ * e[k] * dt;
   v_integral_ = v_integral_.cwiseMax(-kIntegralLimit).cwiseMin(kIntegralLimit);
   Vec3 a = kv_ * e + v_integral_;
   const double ah = a.head<2>().norm();
