@@ -41,6 +41,7 @@ constexpr double kStandbyReplan = 2.0;       // [s]
 constexpr double kStandbyLookAhead = 4.0;    // [m] farther from its point, a vehicle faces where it flies
 constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
 constexpr double kLandingAligned = 0.4;      // [m]
+constexpr double kMaxPadCorrection = 1.5;    // [m] the most the zone's marking moves the landing spot
 constexpr double kPopApproach = 5.0;         // [m] start the servo this far from the balloon
 constexpr double kPopSpeed = 1.8;            // [m/s]
 constexpr double kPopUnseenPass = 1.0;       // [s] the balloon out of view this long, and passed
@@ -653,9 +654,13 @@ class LandTask final : public Task {
       return o;
     }
     // The marking, seen from above, corrects the spot for any drift of the position estimate.
+    // A marking that would move the spot farther than any drift is something else: seed 1005
+    // with cameras saw a corner of the outline slantwise, its far part too thin to show, and
+    // landed 1.2 m off, outside the zone.
     if (const Detection* pad = Find(c.percepts.down, DetectionClass::kLandingPad)) {
       const Vec3 seen = c.percepts.down->X_WC.apply(pad->range * pad->los_C);
-      offset_ = 0.8 * offset_ + 0.2 * Vec3(seen.x() - c.cfg.zone_center_W.x(), seen.y() - c.cfg.zone_center_W.y(), 0);
+      const Vec3 off(seen.x() - c.cfg.zone_center_W.x(), seen.y() - c.cfg.zone_center_W.y(), 0);
+      if (off.norm() < kMaxPadCorrection) offset_ = 0.8 * offset_ + 0.2 * off;
     }
     const Vec3 spot = spot_ + offset_;
     if (!descending_) {

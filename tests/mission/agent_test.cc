@@ -1,4 +1,5 @@
 #include "mission/agent.h"
+#include "mission/tasks.h"
 
 #include <gtest/gtest.h>
 
@@ -47,6 +48,42 @@ TEST(Agent, ABallRattlingInTheBasketOutsideTheGrabIsAGrab) {
   EXPECT_TRUE(grabbed_event);
   EXPECT_TRUE(agent.grabbed());
   EXPECT_EQ(agent.task(), TaskKind::kLand);
+}
+
+// On its way to land, 3 m north of its spot, the vehicle sees the zone's marking through the
+// downward camera: a marking 0.5 m east of where it should be (the position estimate's drift)
+// moves the spot, one 6 m east does not.
+TEST(LandTask, TheMarkingCorrectsDriftNotAnythingWhite) {
+  MissionConfig cfg;
+  cfg.landing_spot_W = Vec3(2, 1, 0);
+  cfg.zone_center_W = Vec3(0, 0, 0);
+  Knowledge know;
+  VehicleState s;
+  s.armed = s.airborne = true;
+  s.p_W = Vec3(2, 4, 4.3);  // at the landing altitude
+  Pose X_WC;  // looking straight down
+  X_WC.p = s.p_W;
+  X_WC.R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  const auto eastward = [&](const Vec3& marking_W) {
+    auto task = MakeTask(TaskKind::kLand);
+    Detections down;
+    down.X_WC = X_WC;
+    Detection d;
+    d.cls = DetectionClass::kLandingPad;
+    const Vec3 r_C = X_WC.inverse().apply(marking_W);
+    d.range = r_C.norm();
+    d.los_C = r_C / d.range;
+    down.items.push_back(d);
+    Percepts p;
+    p.down = &down;
+    task->Activate(TaskContext{0, 0.02, s, p, cfg, know});
+    TaskOutput o;
+    for (int i = 0; i < 20; ++i) o = task->Update(TaskContext{0.02 * i, 0.02, s, p, cfg, know});
+    EXPECT_LT(o.v_W.y(), -1);  // south, to the spot
+    return o.v_W.x();
+  };
+  EXPECT_GT(eastward(Vec3(0.5, 0, 0)), 0.3);          // the spot moved 0.5 m east
+  EXPECT_NEAR(eastward(Vec3(6, 0, 0)), 0, 1e-9);      // the spot stayed
 }
 
 }  // namespace
