@@ -129,7 +129,7 @@ bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, c
   const cv::Rect r = cv::boundingRect(pts);
   if (r.x <= kPadBorder || r.y <= kPadBorder || r.x + r.width >= bgr.cols - kPadBorder || r.y + r.height >= bgr.rows - kPadBorder)
     return false;
-  // Where a pixel's ray meets the ground, if it does.
+  // Where a pixel's (unit) ray meets the ground, if it does.
   const auto ground = [&](const Vec2& uv, Vec3& p_W) {
     const Vec3 ray_W = X_WC.R * PixelRay(K, uv);
     if (ray_W.z() > -1e-3) return false;
@@ -143,15 +143,14 @@ bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, c
   const double side = ((b - a).norm() + (e - d).norm()) / 2 / std::numbers::sqrt2;
   if (side < o_.min_size_ratio * o_.size_m.minCoeff() || side > o_.max_size_ratio * o_.size_m.maxCoeff()) return false;
   const Vec2 c(r.x + r.width / 2.0, r.y + r.height / 2.0);
-  const Vec3 ray_C = PixelRay(K, c);
-  const Vec3 ray_W = X_WC.R * ray_C;
-  if (ray_W.z() > -1e-3) return false;  // the ray does not meet the ground
+  Vec3 centre_W;
+  if (!ground(c, centre_W)) return false;
   out = Detection();
   out.cls = DetectionClass::kLandingPad;
   out.center_px = c;
   out.box_px = Vec2(r.width, r.height);
-  out.range = -X_WC.p.z() / ray_W.z();
-  out.los_C = ray_C;
+  out.range = (centre_W - X_WC.p).norm();
+  out.los_C = PixelRay(K, c);
   out.confidence = 1;
   return true;
 }
