@@ -37,6 +37,12 @@ std::string Contact(int type, int affinity) {
   return " contype=\"" + std::to_string(type) + "\" conaffinity=\"" + std::to_string(affinity) + "\"";
 }
 const std::string kNoContact = Contact(0, 0);
+// The tether's hook on the drone: a mocap body has no velocity for MuJoCo's constraints, so a
+// soft equality's damping drags the hook 2 x time constant x speed behind the drone (0.28 m at
+// 7 m/s with the default 0.02 s), and the ball swung as if on a spring-loaded, braked hook. Two
+// physics steps' time constant keeps the lag to 6 cm.
+constexpr double kHookTimeConstant = 0.004;  // [s]
+constexpr double kNetTimeConstant = 0.005;  // [s] the basket's contacts (at least two 2 ms steps)
 
 void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
   using G = AirframeGeometry;
@@ -80,7 +86,13 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
     // wall; pressed on, it cannot ride up over the wall, so the tether's tension rises until the
     // magnetic link lets go, and the ball comes to rest on the bottom's limit switches.
     const double c = ee_retracted, r = s.vehicle.gripper_radius, t = 0.012;
-    const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + " group=\"2\"";
+    // The net stops the ball: MuJoCo's default contact (time constant 0.02 s) lets a 60 g ball
+    // met head-on at 9 m/s sink 6.6 cm into a surface, past the middle of a 2.4 cm wall and out
+    // through it (seen in head-on engagements: the ball came out behind the basket). A stiff,
+    // critically damped contact that wins over the ball's own (priority) sinks it 1.7 cm and
+    // returns it without a bounce, as a net does.
+    const std::string stiff = " priority=\"1\" solref=\"" + F(kNetTimeConstant) + " 1\"";
+    const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + stiff + " group=\"2\"";
     x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << t << " " << r << " " << r
       << "\" pos=\"" << F(c - r) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       << "        <geom name=\"" << names::BasketBottom(id) << "\" type=\"box\" size=\"" << r << " " << r << " " << t
@@ -94,11 +106,11 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
       // switches hold the ball (the world turns its contacts on then), so that the ball stays in
       // whatever the vehicle does on the way home.
       << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " " << F(0.8 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << kNoContact << "/>\n"
+      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n"
       // ... and with it a flap over the tether's slot in the lid, out of which a ball bouncing in
       // the wide basket could leave when the vehicle turns for home.
       << "        <geom name=\"" << names::BasketSlotGate(id) << "\" type=\"box\" size=\"" << F(0.4 * r) << " " << r << " " << t
-      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << kNoContact << "/>\n";
+      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n";
     for (int side = -1; side <= 1; side += 2)
       x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r << " "
         << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
@@ -263,7 +275,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
 
   x << "  <equality>\n"
     << "    <connect name=\"" << names::kHook << "\" body1=\"" << names::kTether << "\" body2=\"" << names::kTarget
-    << "\" anchor=\"0 0 0\"/>\n"
+    << "\" anchor=\"0 0 0\" solref=\"" << F(kHookTimeConstant) << " 1\"/>\n"
     << "    <weld name=\"" << names::kMagnet << "\" body1=\"" << names::kBall << "\" body2=\"" << names::kTether << "\"/>\n"
     << "  </equality>\n";
   x << "  <actuator>\n";
