@@ -25,6 +25,8 @@ interceptor_test(sac_test guidance/sac_test.cc interceptor::guidance)
 interceptor_test(target_ekf_test estimation/target_ekf_test.cc interceptor::estimation)
 interceptor_test(path_fit_test estimation/path_fit_test.cc interceptor::estimation)
 interceptor_test(standoff_test estimation/standoff_test.cc interceptor::estimation)
+interceptor_test(path_phase_test estimation/path_phase_test.cc interceptor::estimation)
+interceptor_test(tethered_ball_test estimation/tethered_ball_test.cc interceptor::estimation)
 # Whole missions and engagements: run in the plain build; the sanitizer pass skips them (label
 # closed_loop) to keep make test inside its time on two cores. Everything they call is covered
 # under the sanitizers by the unit tests of each library.

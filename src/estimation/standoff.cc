@@ -10,6 +10,28 @@ double PathCurvature(const FigureEightPath& path, double s, double ds) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) / (2 * ds);
 }
 
+namespace {
+
+constexpr double kStep = 1.0;  // [m] of arc between the checks below
+
+// The stretch the target flies before it reaches s is straight.
+bool StraightRunIn(const FigureEightPath& path, double s, double dir, const StandoffParams& prm) {
+  for (double back = kStep; back <= prm.run_in; back += kStep)
+    if (PathCurvature(path, s - dir * back) > prm.max_curvature) return false;
+  return true;
+}
+
+// No other leg of the path passes within the clearance of the point at s.
+bool ClearOfOtherLegs(const FigureEightPath& path, double s, const StandoffParams& prm) {
+  const Vec3 p = path.Position(s);
+  const double lap = path.length();
+  for (double ds = prm.clearance_arc; ds <= lap - prm.clearance_arc; ds += kStep)
+    if ((path.Position(s + ds) - p).norm() < prm.clearance) return false;
+  return true;
+}
+
+}  // namespace
+
 std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_target, double v_target,
                                          const Vec3& p_int, const StandoffParams& prm, double direction) {
   const double dir = direction >= 0 ? 1.0 : -1.0;
@@ -21,6 +43,7 @@ std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_t
     c.s = lap * i / prm.samples;
     c.curvature = PathCurvature(path, c.s);
     if (c.curvature > prm.max_curvature) continue;
+    if (!StraightRunIn(path, c.s, dir, prm) || !ClearOfOtherLegs(path, c.s, prm)) continue;
     double ahead = std::fmod(dir * (c.s - s_target), lap);
     if (ahead < 0) ahead += lap;
     c.time_to_go = ahead / v_target;

@@ -6,6 +6,7 @@
 //           below the target, the interceptor's position and speed limit
 //   outputs candidate points sorted by the time the target takes to arrive, each with its
 //           heading, the path's curvature there, and whether the interceptor can be there first.
+//           Only points on a straight run-in and clear of the path's other legs are candidates.
 #pragma once
 
 #include <vector>
@@ -17,7 +18,13 @@ namespace interceptor {
 struct StandoffParams {
   double interceptor_speed = 5.0;   // [m/s] transit speed to the point
   double settle_time = 4.0;         // [s] to arrive, stop and face the target before it comes
-  double max_curvature = 0.05;      // [1/m] only points on nearly straight stretches
+  double max_curvature = 0.05;      // [1/m] only points on nearly straight stretches ...
+  double run_in = 10.0;             // [m] ... that the target has flown straight for this long
+  // The eight crosses itself: a grabber waiting near the crossing, facing one leg, is in the
+  // way of the other (the ball and the drone come at it from the side or from behind). Points
+  // are kept this far from every part of the path more than `clearance_arc` of arc away.
+  double clearance = 5.0;           // [m]
+  double clearance_arc = 15.0;      // [m]
   double ball_drop = 1.5;           // [m] the ball below the target (tether + radius)
   int samples = 96;                 // candidates along one lap
 };

@@ -32,5 +32,19 @@ TEST(Standoff, ArcsHaveTheirRadiusCurvature) {
   EXPECT_NEAR(max_k, 0.1, 0.01);
 }
 
+TEST(Standoff, NoPointNearTheCrossingNorAtTheEndOfACurve) {
+  // The lemniscate is straightest at its crossing, where the other leg passes through.
+  const FigureEightPath path({PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20, {}});
+  StandoffParams prm;
+  const auto pts = PlanStandoffs(path, 0.0, 7.0, Vec3(0, 0, 8.5), prm);
+  ASSERT_FALSE(pts.empty());
+  for (const auto& p : pts) {
+    // Clear of the crossing at the centre (the other leg passes through it)...
+    EXPECT_GT((p.p_W - Vec3(0, 0, 8.5)).head<2>().norm(), prm.clearance - 0.5);
+    // ... and the target has flown straight for the run-in before it.
+    for (double back = 1; back <= prm.run_in; back += 1) EXPECT_LE(PathCurvature(path, p.s - back), prm.max_curvature);
+  }
+}
+
 }  // namespace
 }  // namespace interceptor

@@ -1,0 +1,61 @@
+// Where a ball on a tether will be, from its state now and the path of the drone it hangs from.
+// After the eight's turns the ball swings far (on the lemniscate at 7 m/s, up to 1.5 m across
+// and 1.2 m up) and, on the lemniscate, differently at every lap: neither the fitted path nor
+// where the ball passed before tells where it passes next. The swing itself is plain mechanics:
+// gravity, a little drag, and a taut tether of known length to an anchor that flies the path.
+//
+//   inputs  the ball's position and velocity (W) at t0, the anchor's position as a function of
+//           time (the drone seen above the ball, moved on along the fitted path), the tether
+//   output  the ball's position at t1, by semi-implicit Euler steps with the tether as a
+//           one-sided distance constraint (projection of position and velocity)
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "core/frames.h"
+
+namespace interceptor {
+
+struct TetheredBallParams {
+  double length = 1.5;       // [m] anchor to the ball's centre
+  double drag_rate = 0.07;   // [1/s] linear drag over mass
+  double step = 0.005;       // [s]
+};
+
+struct BallState {
+  Vec3 p_W = Vec3::Zero(), v_W = Vec3::Zero();
+};
+
+BallState PredictTetheredBall(const BallState& now, double t0, double t1, const std::function<Vec3(double)>& anchor_W,
+                              const TetheredBallParams& params = {});
+
+// One frame's sighting of the ball, with the drone above it when the same frame saw it.
+struct TetherFix {
+  double t = 0;
+  Vec3 ball_W = Vec3::Zero();
+  bool has_drone = false;
+  Vec3 drone_W = Vec3::Zero();
+};
+
+struct TetheredBallEstimate {
+  double t = 0;        // [s] the time of the state
+  BallState ball;      // W
+  Vec3 anchor_W = Vec3::Zero();
+};
+
+// The ball's state and its anchor from the fixes of a head-on approach, by fitting the model to
+// the fixes of the last `window` seconds. Head-on, the camera's range error (a few per cent) lies
+// along the line of approach, `along_W`; across it and up the fixes are good to centimetres. The
+// unknowns are the tether's direction and its rate at the window's start (4 numbers), found by
+// Gauss-Newton; the trajectory comes from PredictTetheredBall; the residuals are weighted by the
+// fixes' errors (centimetres across and up, half a metre along). The anchor is the drone's
+// sightings, each moved to a common time by `anchor_shift_W` (the anchor's displacement along its
+// path as a function of time) and averaged. Returns the state at the latest fix; empty with too
+// few fixes in the window or no drone sighting in it.
+std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>& fixes, const Vec3& along_W,
+                                                    const std::function<Vec3(double)>& anchor_shift_W,
+                                                    const TetheredBallParams& params, double window = 0.6);
+
+}  // namespace interceptor

@@ -1,0 +1,54 @@
+#include "estimation/path_phase.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace interceptor {
+namespace {
+
+double ArcError(double a, double b, double lap) {
+  double d = std::fmod(std::abs(a - b), lap);
+  return std::min(d, lap - d);
+}
+
+// A target flying the lemniscate at 7 m/s, seen in short passes (0.3 s at 25 Hz, 0.5 m of noise)
+// every few seconds, as a grabber waiting at a stand-off point sees it.
+TEST(PathPhase, TracksTheArcThroughTheGapsAndTheCrossing) {
+  const FigureEightPath path({PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20, {}});
+  const double lap = path.length(), speed = 7.0;
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> noise(0, 0.5);
+  PathPhaseTracker tr;
+  double worst_late = 0;
+  for (double t = 0; t < 120; t += 0.04) {
+    const bool seen = std::fmod(t, 6.0) < 0.3;
+    const double s_true = std::fmod(15 + speed * t, lap);
+    if (seen) {
+      const Vec3 p = path.Position(s_true) + Vec3(noise(gen), noise(gen), noise(gen));
+      // The hint a fresh filter gives: no velocity yet.
+      tr.Update(path, p, Vec3::Zero(), 6.0, t);
+    }
+    if (t > 30 && tr.valid(t)) worst_late = std::max(worst_late, ArcError(tr.ArcAt(path, t), s_true, lap));
+  }
+  EXPECT_NEAR(tr.rate(), speed, 0.1);
+  EXPECT_LT(worst_late, 1.5);  // [m] of arc, through gaps of almost 6 s
+}
+
+TEST(PathPhase, TheWayRoundComesFromTheVelocityHintThenFromTheFixes) {
+  const FigureEightPath path({PathShape::kRacetrack, Vec3(0, 0, 10), 56, 20, {}});
+  PathPhaseTracker tr;
+  const double s0 = 30;
+  // Going against the arc length: the hint says so from the first fix.
+  for (int i = 0; i < 5; ++i) {
+    const double t = 0.04 * i, s = s0 - 7.0 * t;
+    tr.Update(path, path.Position(s), -7.0 * path.Tangent(s), 7.0, t);
+  }
+  ASSERT_TRUE(tr.valid(0.2));
+  EXPECT_LT(tr.rate(), -6.0);
+  // A measurement off the path is not the target.
+  EXPECT_FALSE(tr.Update(path, path.Position(s0) + Vec3(0, 0, 8), Vec3::Zero(), 7.0, 0.3));
+}
+
+}  // namespace
+}  // namespace interceptor

@@ -1,0 +1,70 @@
+#include "estimation/tethered_ball.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/units.h"
+
+namespace interceptor {
+namespace {
+
+TEST(TetheredBall, HangsStillUnderAStillAnchor) {
+  const Vec3 a(0, 0, 10);
+  const BallState x = PredictTetheredBall({a - Vec3(0, 0, 1.5), Vec3::Zero()}, 0, 2, [&](double) { return a; });
+  EXPECT_NEAR((x.p_W - (a - Vec3(0, 0, 1.5))).norm(), 0, 1e-6);
+}
+
+TEST(TetheredBall, SwingsWithThePendulumsPeriod) {
+  // Released 10 degrees out under a still anchor: back at the same side after one period.
+  const Vec3 a(0, 0, 10);
+  const double L = 1.5, th = DegToRad(10);
+  const BallState start{a + L * Vec3(std::sin(th), 0, -std::cos(th)), Vec3::Zero()};
+  TetheredBallParams prm;
+  prm.drag_rate = 0;
+  prm.step = 0.001;
+  const double period = 2 * std::numbers::pi * std::sqrt(L / kGravity);
+  const BallState half = PredictTetheredBall(start, 0, period / 2, [&](double) { return a; }, prm);
+  const BallState full = PredictTetheredBall(start, 0, period, [&](double) { return a; }, prm);
+  EXPECT_NEAR(half.p_W.x(), -start.p_W.x(), 0.01);
+  EXPECT_NEAR(full.p_W.x(), start.p_W.x(), 0.01);
+  EXPECT_NEAR((full.p_W - a).norm(), L, 1e-6);
+}
+
+TEST(TetheredBall, FitFromFixesOfASwingingBallUnderAFlyingDrone) {
+  // The drone flies along -x at 7 m/s; the ball swings across (y) and along under it. Fixes carry
+  // a range error along x (the line of approach, +-0.3 m) and a centimetre across; the drone's
+  // sightings too. The fitted state must predict where the ball is 1 s on to a decimetre.
+  const Vec3 v_a(-7, 0, 0);
+  const auto shift = [&](double t) { return Vec3(t * v_a); };
+  const auto anchor = [&](double t) { return Vec3(Vec3(20, 0, 10) + shift(t)); };
+  TetheredBallParams prm;
+  const double L = 1.5, th = DegToRad(40), ph = DegToRad(70);
+  BallState truth{anchor(0) + L * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), -std::cos(th)),
+                  v_a + Vec3(0, 1.0, 0)};
+  std::vector<TetherFix> fixes;
+  double t = 0;
+  for (int i = 0; i < 16; ++i) {
+    const double along = (i % 2 ? 0.3 : -0.3), across = (i % 3 - 1) * 0.01;
+    fixes.push_back({t, truth.p_W + Vec3(along, across, 0), true, anchor(t) + Vec3(-along, -across, 0)});
+    truth = PredictTetheredBall(truth, t, t + 0.04, anchor, prm);
+    t += 0.04;
+  }
+  const double t_last = t - 0.04;
+  const auto est = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm);
+  ASSERT_TRUE(est.has_value());
+  EXPECT_NEAR(est->t, t_last, 1e-12);
+  const BallState truth_later = PredictTetheredBall(truth, t, t_last + 1.0, anchor, prm);
+  const BallState from_est = PredictTetheredBall(est->ball, est->t, t_last + 1.0, [&](double tt) {
+    return Vec3(est->anchor_W + shift(tt) - shift(est->t));
+  }, prm);
+  EXPECT_NEAR(from_est.p_W.y(), truth_later.p_W.y(), 0.1);
+  EXPECT_NEAR(from_est.p_W.z(), truth_later.p_W.z(), 0.1);
+  // Too few fixes: no estimate.
+  fixes.resize(4);
+  EXPECT_FALSE(FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm).has_value());
+}
+
+}  // namespace
+}  // namespace interceptor
