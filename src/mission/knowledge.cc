@@ -67,6 +67,10 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
         ball = true;
         k.last_ball_seen = d.t_capture;
+        if (k.path) {
+          const Vec3 v = k.ball_ekf.velocity();
+          k.ball_phase.Update(*k.path, z.p_W, v, k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v.norm(), d.t_capture);
+        }
         if (z.p_W.z() >= kBallLow)
           k.ball_low_since = -1;
         else if (k.ball_low_since < 0)
@@ -176,7 +180,10 @@ bool MaybeFitPath(Knowledge& k, double t) {
   if (fit.status != PathFit::Status::kOk) return false;
   const bool was_good = k.fit.good;
   k.fit = fit;
-  if (fit.good) k.path.emplace(fit.params);
+  if (fit.good) {
+    k.path.emplace(fit.params);
+    k.ball_phase.Reset();
+  }
   return fit.good && !was_good;
 }
 

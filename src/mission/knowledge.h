@@ -8,6 +8,7 @@
 
 #include "core/detections.h"
 #include "estimation/path_fit.h"
+#include "estimation/path_phase.h"
 #include "estimation/target_ekf.h"
 
 namespace interceptor {
@@ -68,6 +69,7 @@ struct Knowledge {
   std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
   double last_track_sample = -1e9;
   std::optional<FigureEightPath> path;   // the fitted path of the ball (where it can be caught)
+  PathPhaseTracker ball_phase;           // where along `path` the ball is, and its speed round it
   PathFit fit;
   double last_fit = -1e9;
   size_t fitted_points = 0;      // ball_track_W size at the last fit

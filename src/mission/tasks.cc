@@ -1,9 +1,12 @@
 #include "mission/tasks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 
 #include "estimation/standoff.h"
+#include "estimation/tethered_ball.h"
 #include "guidance/los_laws.h"
 
 namespace interceptor {
@@ -23,18 +26,30 @@ constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fit
 constexpr double kStandoffLostMax = 90.0;    // [s] ... but no longer (a speed estimate spoilt by a fall is low)
 constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
 constexpr double kEngageLead = 2.0;          // [s] start the head-on push this long before the ball arrives
-constexpr double kEngageSpeed = 2.0;         // [m/s] forward speed of the head-on push
+constexpr double kEngageMinLead = 0.3;       // [s] the basket to where the ball will pass in the time to go, or this
+constexpr double kEngageMaxSpeed = 4.0;      // [m/s] ... this fast at most
+constexpr double kPassFixesFrom = 14.0;       // [m] the ball's fixes closer than this along the straight predict its pass
+constexpr double kDroneAboveBall = 1.5;      // [m] a UAV seen this close to the tether's length above the ball is the drone
+constexpr double kFixOffLine = 3.0;          // [m] farther from the stand-off's line, a ball fix is not the ball
+constexpr double kPassFixesFresh = 0.5;      // [s] the latest fix of the ball at most this old for a prediction
+constexpr double kPassHorizon = 3.0;         // [s] the farthest a pass is predicted
+constexpr double kPassStep = 0.02;           // [s]
+constexpr double kPassFitWindow = 0.6;       // [s] of the latest fixes that the tethered ball's model is fitted to
+constexpr double kPassSmoothing = 0.2;       // [s] time constant of the predicted pass's smoothing
+constexpr double kTransitNear = 2.0;         // [m] closer to its stand-off point, a grabber waits for the ball there
+constexpr double kTransitHorizon = 3.0;      // [s] on the way, the ball's way is kept clear this far ahead ...
+constexpr double kTransitClearance = 3.0;    // [m] ... by this much
+constexpr double kTransitStep = 0.1;         // [s]
+constexpr double kAimAbove = 0.05;           // [m] the ball aimed this far above the basket's centre (the lip is low, the mouth tall)
 constexpr double kEngageWindow = 3.5;        // [s] after which a missed pass is given up
 constexpr int kMaxGrabAttempts = 10;
 constexpr double kGrabConfirm = 0.5;         // [s] limit switches on this long
 constexpr double kCarryAccel = 0.8;          // [m/s^2] speed changes while carrying the ball
 constexpr double kCarrySpeed = 3.0;          // [m/s]
-constexpr double kLocalFitWindow = 4.0;      // [m] of arc: measurements that tell the ball's height at a point
+constexpr double kLocalFitWindow = 1.5;      // [m] of arc: measurements that tell where the ball passes a point
+constexpr size_t kLocalFitSamples = 600;     // the latest measurements only (a minute at 10 Hz): the swing changes with the speed
 constexpr size_t kLocalFitMinPoints = 5;
 constexpr double kPursueBelow = 5.0;         // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
-constexpr double kNavGain = 3.0;             // navigation constant of the head-on miss servo
-constexpr double kMinClosing = 1.0;          // [m/s] closing speed floor for the time to go
-constexpr double kMinTimeToGo = 0.25;        // [s] the last quarter second is flown straight
 constexpr double kReplanEvery = 1.0;         // [s]
 constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
 constexpr double kStandbyReplan = 2.0;       // [s]
@@ -249,21 +264,30 @@ class GrabStandbyTask final : public Task {
   double planned_ = -1e9;
 };
 
-// The fitted eight is planar; the ball is not: it swings out and up in the turns and hangs
-// lower on the straights. Where the ball passed, near arc length s, relative to the fit: the
-// median height of the measurements there above the fitted curve (0 without enough of them).
-double LocalHeightOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, double s) {
-  std::vector<double> dz;
-  for (const Vec3& p : track_W) {
+// The fitted eight is planar; the ball is not: it swings out and up in the turns, and on the
+// straights that follow it swings across as a pendulum (2.4 s on its 1.45 m tether, 17 m of path
+// at 7 m/s), the same way at every lap. Where the ball passed near arc length s, relative to the
+// fit: the median offset of the latest measurements there (zero without enough of them).
+Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, double s) {
+  std::array<std::vector<double>, 3> d;
+  const size_t first = track_W.size() > kLocalFitSamples ? track_W.size() - kLocalFitSamples : 0;
+  for (size_t i = first; i < track_W.size(); ++i) {
     double sp = 0;
-    path.DistanceTo(p, &sp);
+    path.DistanceTo(track_W[i], &sp);
     double ds = std::abs(sp - s);
     ds = std::min(ds, path.length() - ds);
-    if (ds < kLocalFitWindow) dz.push_back(p.z() - path.Position(sp).z());
+    if (ds > kLocalFitWindow) continue;
+    const Vec3 off = track_W[i] - path.Position(sp);
+    for (int k = 0; k < 3; ++k) d[static_cast<size_t>(k)].push_back(off[k]);
   }
-  if (dz.size() < kLocalFitMinPoints) return 0;
-  std::nth_element(dz.begin(), dz.begin() + static_cast<long>(dz.size() / 2), dz.end());
-  return dz[dz.size() / 2];
+  if (d[0].size() < kLocalFitMinPoints) return Vec3::Zero();
+  Vec3 out;
+  for (int k = 0; k < 3; ++k) {
+    auto& v = d[static_cast<size_t>(k)];
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    out[k] = v[v.size() / 2];
+  }
+  return out;
 }
 
 // Grabbing: Algorithm 2 (pursuit), or head-on from stand-off points on the fitted path (ours).
@@ -276,6 +300,8 @@ class GrabTask final : public Task {
     attempts_ = 0;
     last_plan_ = -1e9;
     activated_ = c.t;
+    fixes_.clear();
+    pass_t_ = -1;
   }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
@@ -339,11 +365,18 @@ class GrabTask final : public Task {
       o.failed = true;
       return o;
     }
-    const Vec3 ball = c.know.ball_ekf.position();
-    double s_now = 0;
-    path.DistanceTo(ball, &s_now);
-    const double dir = c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0 : -1.0;
-    const double speed = std::max(0.5, c.know.ball_speed_estimate);
+    // Where the ball is now (the grabber faces the stand-off's way and sees it only as it comes
+    // by): its tracked arc length on the path; without a track, the estimate's nearest point.
+    double s_now = 0, dir = 1, speed = std::max(0.5, c.know.ball_speed_estimate);
+    if (c.know.ball_phase.valid(c.t)) {
+      s_now = c.know.ball_phase.ArcAt(path, c.t);
+      dir = c.know.ball_phase.rate() >= 0 ? 1.0 : -1.0;
+      speed = std::max(0.5, std::abs(c.know.ball_phase.rate()));
+    } else {
+      path.DistanceTo(c.know.ball_ekf.position(), &s_now);
+      dir = c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0 : -1.0;
+    }
+    const Detection* b = Find(c.percepts.hand, DetectionClass::kBall);
     if (phase_ == Phase::kApproach) {
       if (c.t - last_plan_ > kReplanEvery || !have_point_) {
         StandoffParams prm;
@@ -359,17 +392,77 @@ class GrabTask final : public Task {
         if (!keep && !pts.empty() && pts.front().feasible) {
           point_ = pts.front();
           have_point_ = true;
-          point_dz_ = LocalHeightOffset(path, c.know.ball_track_W, point_.s);
+          point_offset_W_ = LocalOffset(path, c.know.ball_track_W, point_.s);
+          fixes_.clear();
+          pass_t_ = -1;
         }
         last_plan_ = c.t;
       }
-      if (!have_point_) return Pursuit(c, o);
-      double ahead = std::fmod(dir * (point_.s - s_now), path.length());
-      if (ahead < 0) ahead += path.length();
-      const double ttg = ahead / speed;
-      const Vec3 goal = point_.p_W - c.cfg.arm_reach * point_.facing_W + Vec3(0, 0, c.cfg.arm_drop + point_dz_);
+      if (!have_point_) {
+        // None to be reached in time now: hold here, watching where the ball is, until the next
+        // lap offers one (chasing a ball this fast from behind loses it).
+        o.v_W = Vec3::Zero();
+        o.yaw_rate = YawTo(YawOf(c.know.ball_ekf.position() - c.state.p_W), c.state);
+        return o;
+      }
+    }
+    double ahead = std::fmod(dir * (point_.s - s_now), path.length());
+    if (ahead < 0) ahead += path.length();
+    const double ttg = ahead / speed;
+    // The ball as it comes down the straight to the point, with the drone above it: where the
+    // tethered ball will cross the basket's plane, by the pendulum's mechanics.
+    const Vec3& f = point_.facing_W;
+    if (b && b->range > 0) {
+      TetherFix fix;
+      fix.t = c.percepts.hand->t_capture;
+      fix.ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
+      const double along = (fix.ball_W - point_.p_W).dot(f);
+      const Vec3 above = fix.ball_W + Vec3(0, 0, c.cfg.tether);
+      if (const Detection* drone = Find(c.percepts.hand, DetectionClass::kUav, &above); drone && drone->range > 0) {
+        fix.drone_W = c.percepts.hand->X_WC.apply(drone->range * drone->los_C);
+        fix.has_drone = (fix.drone_W - above).norm() < kDroneAboveBall;
+      }
+      // (A false detection lies anywhere along its ray: not near the line the ball comes down.)
+      const Vec3 off = fix.ball_W - point_.p_W - along * f;
+      if (along > 0 && along < kPassFixesFrom && off.norm() < kFixOffLine && (fixes_.empty() || fix.t > fixes_.back().t))
+        fixes_.push_back(fix);
+    }
+    Vec3 target = point_.p_W + point_offset_W_;
+    if (const auto pass = PredictPass(c, path, s_now, dir, speed)) {
+      // Each frame's prediction is noisy by a decimetre or two: smoothed over a few frames.
+      const double a = pass_t_ < 0 ? 1.0 : std::min(1.0, (c.t - pass_t_) / kPassSmoothing);
+      pass_W_ = pass_t_ < 0 ? *pass : Vec3(pass_W_ + a * (*pass - pass_W_));
+      pass_t_ = c.t;
+      target = pass_W_;
+    } else if (pass_t_ >= 0 && c.t - pass_t_ < kPassFixesFresh) {
+      target = pass_W_;
+    }
+    target.z() -= kAimAbove;
+    // The vehicle's centre from the basket's, level and facing the ball (by the arm as it is
+    // now, the attitude the manoeuvre takes would feed back into the goal).
+    const Vec3 goal = target - c.cfg.arm_reach * f - Vec3(0, 0, -c.cfg.arm_drop);
+    if (phase_ == Phase::kApproach) {
       o.v_W = GoTo(goal, c.state, c.cfg.max_speed);
-      o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
+      // On the way there, out of the ball's way: where the ball will be in the next seconds (on
+      // its path at its speed) and where this vehicle will be (at its command) must not meet.
+      // (Flying to their points across the path, grabbers met the ball at full speed.)
+      if ((goal - c.state.p_W).norm() > kTransitNear) {
+        for (double tau = 0; tau <= kTransitHorizon; tau += kTransitStep) {
+          const Vec3 ball_then = path.Position(s_now + dir * speed * tau);
+          const Vec3 me_then = c.state.p_W + tau * o.v_W;
+          Vec3 away = me_then - ball_then;
+          away.z() = 0;
+          if (away.norm() < kTransitClearance) {
+            // Off sideways from the ball's way there, at cruise speed, until it has passed.
+            Vec3 side = Vec3::UnitZ().cross(path.Tangent(s_now + dir * speed * tau));
+            side.z() = 0;
+            if (side.dot(c.state.p_W - ball_then) < 0) side = -side;
+            o.v_W = kCruise * side.normalized();
+            break;
+          }
+        }
+      }
+      o.yaw_rate = YawTo(YawOf(f), c.state);
       if (ttg < kEngageLead) {
         if ((goal - c.state.p_W).norm() < 1.0) {
           phase_ = Phase::kEngage;
@@ -381,32 +474,17 @@ class GrabTask final : public Task {
       }
       return o;
     }
-    // Engage: head-on. Forward at a modest speed (the target brings the closing speed) while the
-    // miss is servoed away: the zero-effort miss, where the ball would pass the basket if
-    // neither changed its velocity (measured position, the EKF's velocity, the basket's actual
-    // pose so that the vehicle's pitch does not bias it), taken across the line of approach and
-    // closed over the time to go, as proportional navigation does. The ball's motion across the
-    // line (the path curves; the stand-off faces its chord) is what a servo on the present offset
-    // alone misses.
-    const Detection* b = Find(c.percepts.hand, DetectionClass::kBall);
-    const Vec3& f = point_.facing_W;
-    if (b && b->range > 0) {
-      const Vec3 ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
-      const Vec3 d = ball_W - BasketW(c);
-      const Vec3 v_rel = c.know.ball_ekf.velocity() - c.state.v_W;
-      const double closing = std::max(kMinClosing, -v_rel.dot(f));
-      const double tgo = std::clamp(d.dot(f) / closing, kMinTimeToGo, kEngageLead * 2);
-      const Vec3 zem = d + tgo * v_rel;
-      last_offset_W_ = zem - zem.dot(f) * f;
-      last_tgo_ = tgo;
-      last_offset_t_ = c.t;
-    }
-    o.v_W = kEngageSpeed * f;
-    if (c.t - last_offset_t_ < 0.3) {
-      const Vec3 v_perp = c.state.v_W - c.state.v_W.dot(f) * f;
-      o.v_W += v_perp + kNavGain * last_offset_W_ / last_tgo_;
-    }
-    o.yaw_rate = YawTo(YawOf(point_.facing_W), c.state);
+    // Engage: the basket held where the ball will pass, moved there quickly as the fit of the
+    // swing sharpens; the ball brings the closing speed (a 7 m/s ball stopped by the net pulls
+    // its magnetic link far past its release force).
+    // The velocity that, through the autopilot's first-order lag, carries the vehicle there
+    // when the ball arrives (a proportional law on the error overshoots behind the lag).
+    const Vec3 err = goal - c.state.p_W;
+    const double tau = c.cfg.velocity_rise / std::log(10.0), T = std::max(ttg, kEngageMinLead);
+    const double k = tau * (1 - std::exp(-T / tau));
+    o.v_W = (err - k * c.state.v_W) / (T - k);
+    if (o.v_W.norm() > kEngageMaxSpeed) o.v_W *= kEngageMaxSpeed / o.v_W.norm();
+    o.yaw_rate = YawTo(YawOf(f), c.state);
     if (c.t - engage_start_ > kEngageWindow) {
       phase_ = Phase::kApproach;
       have_point_ = false;
@@ -420,9 +498,30 @@ class GrabTask final : public Task {
     return o;
   }
 
-  // The basket's centre, from the vehicle's actual pose (its pitch moves the basket).
-  static Vec3 BasketW(const TaskContext& c) {
-    return c.state.p_W + c.state.R_WB * Vec3(c.cfg.arm_reach, 0, -c.cfg.arm_drop);
+  // Where the ball will cross the plane of the stand-off point (facing the ball), from the
+  // latest fixes: the anchor flies on along the path at the tracked speed.
+  std::optional<Vec3> PredictPass(const TaskContext& c, const FigureEightPath& path, double s_now, double dir,
+                                  double speed) const {
+    if (fixes_.empty() || c.t - fixes_.back().t > kPassFixesFresh) return std::nullopt;
+    const Vec3& f = point_.facing_W;
+    const double t0 = fixes_.back().t;
+    // The anchor's displacement along the path from t0 (its arc length moves like the ball's).
+    const double s0 = s_now - dir * speed * (c.t - t0);
+    const auto shift = [&](double t) { return Vec3(path.Position(s0 + dir * speed * (t - t0)) - path.Position(s0)); };
+    TetheredBallParams prm;
+    prm.length = c.cfg.tether + c.cfg.ball_radius;
+    const auto est = FitTetheredBall(fixes_, f, shift, prm, kPassFitWindow);
+    if (!est) return std::nullopt;
+    const Vec3 shift_est = shift(est->t);
+    const auto anchor = [&](double t) { return Vec3(est->anchor_W + shift(t) - shift_est); };
+    BallState x = est->ball;
+    for (double t = t0; t < t0 + kPassHorizon; t += kPassStep) {
+      const BallState next = PredictTetheredBall(x, t, t + kPassStep, anchor, prm);
+      const double a = (x.p_W - point_.p_W).dot(f), b = (next.p_W - point_.p_W).dot(f);
+      if (a > 0 && b <= 0) return Vec3(x.p_W + (a / (a - b)) * (next.p_W - x.p_W));
+      x = next;
+    }
+    return std::nullopt;
   }
 
   PursuitLaw pursuit_;
@@ -431,9 +530,10 @@ class GrabTask final : public Task {
   StandoffPoint point_;
   bool have_point_ = false;
   double last_plan_ = -1e9, engage_start_ = 0, activated_ = 0;
-  Vec3 last_offset_W_ = Vec3::Zero();  // the predicted miss across the line of approach
-  double last_offset_t_ = -1e9, last_tgo_ = 1;
-  double point_dz_ = 0;  // [m] how far the ball passes above the fitted path at the stand-off point
+  std::vector<TetherFix> fixes_;  // the ball (and the drone) on the straight before the point
+  Vec3 pass_W_ = Vec3::Zero();    // where the ball will cross the point's plane, smoothed
+  double pass_t_ = -1;
+  Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path
   int attempts_ = 0;
 };
 

@@ -9,12 +9,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <string>
 
 #include "core/scenario.h"
 #include "guidance/los_laws.h"
 #include "mission/knowledge.h"
 #include "mission/tasks.h"
 #include "sim/oracle.h"
+#include "estimation/tethered_ball.h"
 #include "sim/world.h"
 
 namespace interceptor {
@@ -117,6 +119,11 @@ TEST(Engagement, PaperGrabbingEngagementTwoAgainstTwoAndAHalf) {
   EXPECT_TRUE(grabbed);
 }
 
+bool Verdict(std::uint64_t seed, bool grabbed, const std::string& why, double t) {
+  if (std::getenv("ENGAGE_DEBUG")) std::printf("seed %llu: %s at %.1f s\n", static_cast<unsigned long long>(seed), why.c_str(), t);
+  return grabbed;
+}
+
 // One engagement: uav1 starts 15-30 m from the ball, runs the mission's grab task with the
 // path fitted from 60 s of 0.3 m-noise measurements, for at most 90 s. True if the ball is grabbed.
 bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
@@ -155,6 +162,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   VehicleState st = w.State("uav1");
   task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know});
   DebouncedSwitch switches(kBasketSwitchDropout);  // as the agent reads them
+  double first_contact = -1;
   Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();
   double closest_path_dz = 0, closest_uav_dz = 0;
   for (int i = 0; i < 4500; ++i) {  // 90 s
@@ -188,7 +196,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
         closest = Vec3::Constant(1e3);
       }
     }
-    if (o.event == "grabbed") return true;
+    if (o.event == "grabbed") return Verdict(seed, true, "grabbed", w.time());
     VehicleCommand c;
     c.mode = o.mode;
     c.stamp = w.time();
@@ -197,20 +205,41 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
     c.yaw_rate = o.yaw_rate;
     w.SetCommand("uav1", c);
     w.Advance(kDt);
-    for (const auto& e : w.TakeEvents()) {
-      if (std::getenv("ENGAGE_DEBUG")) std::printf("  %.1f sim %s\n", e.t, e.kind.c_str());
-      if (e.kind == "ball_dropped") return false;
+    if (std::getenv("ENGAGE_TRACE") && first_contact >= 0 && w.time() - first_contact < 1.0) {
+      const VehicleState now = w.State("uav1");
+      const Vec3 basket = now.p_W + now.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
+      const Vec3 rel = now.R_WB.transpose() * (w.Truth().ball.p_W - basket);
+      const Vec3 vrel = now.R_WB.transpose() * (w.Truth().ball.v_W - now.v_W);
+      std::printf("    t+%.2f ball fwd %.2f left %.2f up %.2f  v %.1f %.1f %.1f  attached %d\n", w.time() - first_contact,
+                  rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(), w.Truth().ball_attached);
     }
-    if (o.failed && strategy == GrabStrategy::kStandoff) return false;
+    for (const auto& e : w.TakeEvents()) {
+      if (e.kind == "ball_contact" && first_contact < 0) first_contact = e.t;
+      if (std::getenv("ENGAGE_DEBUG")) {
+        const VehicleState now = w.State("uav1");
+        const Vec3 basket = now.p_W + now.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
+        const Vec3 rel = now.R_WB.transpose() * (w.Truth().ball.p_W - basket);
+        const Vec3 vrel = now.R_WB.transpose() * (w.Truth().ball.v_W - now.v_W);
+        std::printf("  %.2f sim %s %s %.2f  ball at fwd %.2f left %.2f up %.2f, moving %.1f %.1f %.1f (vehicle %.1f m/s)\n",
+                    e.t, e.kind.c_str(), e.other.c_str(), e.value, rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(),
+                    now.v_W.norm());
+      }
+      if (e.kind == "ball_dropped") return Verdict(seed, false, "ball_dropped", w.time());
+    }
+    if (o.failed && strategy == GrabStrategy::kStandoff) return Verdict(seed, false, o.event, w.time());
   }
-  return false;
+  return Verdict(seed, false, "time_out", w.time());
 }
 
 void CompareStrategies(int engagements, double speed, bool expect_standoff_better) {
   int standoff = 0, pursuit = 0;
-  for (int i = 0; i < engagements; ++i) {
-    standoff += Engage(GrabStrategy::kStandoff, 100 + i, speed);
-    pursuit += Engage(GrabStrategy::kPursuit, 100 + i, speed);
+  // ENGAGE_ONLY=standoff|pursuit runs one strategy (to look at it).
+  const char* only = std::getenv("ENGAGE_ONLY");
+  const bool run_standoff = !only || std::string(only) == "standoff", run_pursuit = !only || std::string(only) == "pursuit";
+  const int first = std::getenv("ENGAGE_FIRST") ? std::atoi(std::getenv("ENGAGE_FIRST")) : 0;
+  for (int i = first; i < engagements; ++i) {
+    if (run_standoff) standoff += Engage(GrabStrategy::kStandoff, 100 + i, speed);
+    if (run_pursuit) pursuit += Engage(GrabStrategy::kPursuit, 100 + i, speed);
   }
   std::printf("(c) %d engagements at %.0f m/s: stand-off head-on %d captured (%.0f %%), pure pursuit %d (%.0f %%)\n",
               engagements, speed, standoff, 100.0 * standoff / engagements, pursuit, 100.0 * pursuit / engagements);
@@ -229,6 +258,36 @@ TEST(Engagement, StandoffAndPursuitAtThreeMetresPerSecond) { CompareStrategies(4
 // ENGAGE_N=k runs only the first k (to look at them with ENGAGE_DEBUG=1).
 TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
   CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, 7.0, true);
+}
+
+
+// The tethered ball's model (estimation/tethered_ball.h) against the simulated ball, from the
+// true state and the drone's true path: where the ball is 1 s on, on the lemniscate at 7 m/s,
+// where it swings the most. (The model is only as good as the world agrees with it: with the
+// default soft hook, which a mocap drone drags behind it, it was 0.45 m off at 1 s.)
+TEST(Engagement, TetheredBallModelFollowsTheSimulatedBall) {
+  const Scenario s = Target(7.0, PathShape::kLemniscate);
+  sim::World w(s);
+  const FigureEightPath path(s.target.path);
+  const Pose X_WA = s.arena.X_WA();
+  w.Advance(60);
+  std::vector<double> err;
+  for (int k = 0; k < 30; ++k) {
+    w.Advance(0.37);
+    const BallState now{w.Truth().ball.p_W, w.Truth().ball.v_W};
+    const double t0 = w.time(), s0 = w.Truth().target_path_s;
+    const Vec3 drone0 = w.Truth().target.p_W;
+    TetheredBallParams prm;
+    prm.length = (now.p_W - drone0).norm();
+    const BallState p = PredictTetheredBall(now, t0, t0 + 1.0, [&](double t) {
+      return Vec3(drone0 + X_WA.R * (path.Position(s0 + 7.0 * (t - t0)) - path.Position(s0)));
+    }, prm);
+    w.Advance(1.0);
+    err.push_back((w.Truth().ball.p_W - p.p_W).norm());
+  }
+  std::sort(err.begin(), err.end());
+  std::printf("tethered ball model, 1 s ahead: median error %.3f m, worst %.3f m\n", err[err.size() / 2], err.back());
+  EXPECT_LT(err[err.size() / 2], 0.15);
 }
 
 }  // namespace
