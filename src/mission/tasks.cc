@@ -321,8 +321,12 @@ class GrabTask final : public Task {
     // Our strategy picks the law by the target's speed: the paper's pursuit catches a slow
     // target from behind (it did 92 % of the 3 m/s phase in a 200-mission campaign, the stand-off
     // 68 %); a fast one it cannot catch up with, and is met head-on from the fitted path.
-    const bool standoff = c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value() &&
-                          c.know.ball_speed_estimate > kPursueBelow;
+    // (The speed round the fitted path where it is tracked: the filter's speed swings with the
+    // ball, and a 7 m/s ball estimated below the threshold was chased from behind and lost.)
+    const double target_speed = c.know.path && c.know.ball_phase.valid(c.t) ? std::abs(c.know.ball_phase.rate())
+                                                                            : c.know.ball_speed_estimate;
+    const bool standoff =
+        c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value() && target_speed > kPursueBelow;
     if (BallOnGround(c)) {
       o.event = "ball_on_ground";
       o.failed = true;
