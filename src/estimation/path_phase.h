@@ -22,7 +22,9 @@ struct PathPhaseParams {
   double window = 20.0;        // [s] fixes this recent make the fit
   size_t max_fixes = 300;
   double fix_sigma = 0.7;      // [m] of arc, one fix
-  double rate_prior_sigma = 2.0;  // [m/s] of the speed estimate that starts a track
+  // [m/s] of the speed estimate that starts a track: a third of a second of fixes from 25 m
+  // (1 m of range error each) said 4.6 m/s of a 7 m/s target.
+  double rate_prior_sigma = 0.5;
   double search = 8.0;         // [m] of arc searched around the prediction ...
   double search_growth = 0.1;  // ... widened by this fraction of the arc flown since the last fix
   double gate = 3.0;           // [m] a measurement farther than this from the path there is not on it
