@@ -6,6 +6,7 @@ namespace interceptor {
 
 namespace {
 
+constexpr int kDisagreementsToRestart = 3;
 constexpr double kHintMinSpeed = 0.5;  // [m/s] a slower velocity estimate does not tell the way
 
 }  // namespace
@@ -29,12 +30,15 @@ bool PathPhaseTracker::Update(const FigureEightPath& path, const Vec3& p_W, cons
       if (d < best) best = d, s_best = pred + ds;
     }
     if (best > p_.gate) {
-      // Not where the track expects it: the track is wrong; start again from here.
+      // Not where the track expects it: an odd fix (ignored), or, several in a row, a wrong
+      // track (started again from here).
+      if (++disagreements_ < kDisagreementsToRestart) return false;
       fixes_.clear();
     } else {
       s_fix = s_best;
     }
   }
+  disagreements_ = 0;
   fixes_.push_back({t, s_fix});
   while (fixes_.size() > p_.max_fixes || (fixes_.size() > kMinFixes && t - fixes_.front().t > p_.window))
     fixes_.pop_front();

@@ -36,7 +36,7 @@ class PathPhaseTracker {
  public:
   static constexpr size_t kMinFixes = 3;
   explicit PathPhaseTracker(const PathPhaseParams& p = {}) : p_(p) {}
-  void Reset() { fixes_.clear(); }
+  void Reset() { fixes_.clear(), disagreements_ = 0; }
   // Returns false when the measurement is not on the path (it is then ignored). `v_hint_W` and
   // `speed_hint` are the target's velocity and speed as otherwise estimated (a filter's): they
   // start the rate of a new track.
@@ -61,6 +61,7 @@ class PathPhaseTracker {
   std::deque<Fix> fixes_;
   double a_ = 0, b_ = 0, t0_ = 0;  // s = a + b (t - t0)
   int hint_sign_ = 0;
+  int disagreements_ = 0;  // fixes in a row not where the track expects them
 };
 
 }  // namespace interceptor
