@@ -403,9 +403,10 @@ class GrabTask final : public Task {
         last_plan_ = c.t;
       }
       if (!have_point_) {
-        // None to be reached in time now: hold here, watching where the ball is, until the next
-        // lap offers one (chasing a ball this fast from behind loses it).
-        o.v_W = Vec3::Zero();
+        // None to be reached in time now: wait out of the ball's way, watching where it is,
+        // until the next lap offers one (chasing a ball this fast from behind loses it; waiting
+        // where the vehicle happened to be, on the path, it was hit from behind).
+        o.v_W = GoTo(ClearOfTargetPath(c.state.p_W, c.know), c.state, c.cfg.max_speed);
         o.yaw_rate = YawTo(YawOf(c.know.ball_ekf.position() - c.state.p_W), c.state);
         return o;
       }
