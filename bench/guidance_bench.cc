@@ -5,8 +5,10 @@
 
 #include "core/units.h"
 #include "estimation/path_fit.h"
+#include "estimation/path_phase.h"
 #include "estimation/standoff.h"
 #include "estimation/target_ekf.h"
+#include "estimation/tethered_ball.h"
 #include "guidance/avoidance.h"
 #include "guidance/collision_cone.h"
 #include "guidance/geofence.h"
@@ -118,6 +120,41 @@ void BM_StandoffPlan(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(PlanStandoffs(path, 10.0, 7.0, Vec3(0, -20, 8)));
 }
 BENCHMARK(BM_StandoffPlan)->Unit(benchmark::kMicrosecond);
+
+// One fix into the arc-length tracker (the search near the prediction and the refit over its
+// window of fixes), at 25 Hz on the lemniscate.
+void BM_PathPhaseUpdate(benchmark::State& state) {
+  const FigureEightPath path({PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20, {}});
+  PathPhaseTracker tr;
+  double t = 0;
+  for (; t < 20; t += 0.04) tr.Update(path, path.Position(7 * t), Vec3::Zero(), 7, t);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tr.Update(path, path.Position(7 * t), Vec3::Zero(), 7, t));
+    t += 0.04;
+  }
+}
+BENCHMARK(BM_PathPhaseUpdate)->Unit(benchmark::kMicrosecond);
+
+// The tethered ball's state fitted to 0.6 s of fixes at 25 Hz, then its pass predicted 1.5 s on:
+// what the stand-off grabber does each hand-camera frame as the ball comes down the straight.
+void BM_TetheredBallFitAndPredict(benchmark::State& state) {
+  const Vec3 v_a(-7, 0, 0);
+  const auto shift = [&](double t) { return Vec3(t * v_a); };
+  const auto anchor = [&](double t) { return Vec3(Vec3(20, 0, 10) + shift(t)); };
+  TetheredBallParams prm;
+  BallState x{anchor(0) + Vec3(0.3, 0.8, -1.24), v_a + Vec3(0, 1, 0)};
+  std::vector<TetherFix> fixes;
+  for (int i = 0; i < 15; ++i) {
+    const double t = 0.04 * i;
+    fixes.push_back({t, x.p_W + Vec3(i % 2 ? 0.3 : -0.3, 0, 0), true, anchor(t)});
+    x = PredictTetheredBall(x, t, t + 0.04, anchor, prm);
+  }
+  for (auto _ : state) {
+    const auto est = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm);
+    benchmark::DoNotOptimize(PredictTetheredBall(est->ball, est->t, est->t + 1.5, anchor, prm));
+  }
+}
+BENCHMARK(BM_TetheredBallFitAndPredict)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace interceptor
