@@ -42,7 +42,7 @@ const std::string kNoContact = Contact(0, 0);
 // 7 m/s with the default 0.02 s), and the ball swung as if on a spring-loaded, braked hook. Two
 // physics steps' time constant keeps the lag to 6 cm.
 constexpr double kHookTimeConstant = 0.004;  // [s]
-constexpr double kBasketBackThickness = 0.12;  // [m]
+constexpr double kNetTimeConstant = 0.005;  // [s] the basket's contacts (at least two 2 ms steps)
 
 void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
   using G = AirframeGeometry;
@@ -86,17 +86,15 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
     // wall; pressed on, it cannot ride up over the wall, so the tether's tension rises until the
     // magnetic link lets go, and the ball comes to rest on the bottom's limit switches.
     const double c = ee_retracted, r = s.vehicle.gripper_radius, t = 0.012;
-    // The back stops a ball met head-on: MuJoCo's default contact (time constant 0.02 s) lets a
-    // 60 g ball at 9 m/s sink 6.6 cm into a surface, past the middle of a 2.4 cm wall and out
-    // through it (seen in head-on engagements: the ball came out behind the basket). The back is
-    // a 12 cm block, its face where the wall's was, with the soft contact of the rest of the net.
-    // (A stiff contact on the whole basket stops the ball too, 41 of 50 head-on catches against
-    // 42 with the block, but it turns the grazing touches on the rim, which the soft net
-    // deflects, into impulses.)
-    const double back = kBasketBackThickness / 2;
-    const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + " group=\"2\"";
-    x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << F(back) << " " << r << " " << r
-      << "\" pos=\"" << F(c - r + t - back) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
+    // The net stops the ball: MuJoCo's default contact (time constant 0.02 s) lets a 60 g ball
+    // met head-on at 9 m/s sink 6.6 cm into a surface, past the middle of a 2.4 cm wall and out
+    // through it (seen in head-on engagements: the ball came out behind the basket). A stiff,
+    // critically damped contact that wins over the ball's own (priority) sinks it 1.7 cm and
+    // returns it without a bounce, as a net does.
+    const std::string stiff = " priority=\"1\" solref=\"" + F(kNetTimeConstant) + " 1\"";
+    const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + stiff + " group=\"2\"";
+    x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << t << " " << r << " " << r
+      << "\" pos=\"" << F(c - r) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       << "        <geom name=\"" << names::BasketBottom(id) << "\" type=\"box\" size=\"" << r << " " << r << " " << t
       << "\" pos=\"" << F(c) << " 0 " << F(-r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       << "        <geom name=\"uav/" << id << "/basket_lid\" type=\"box\" size=\"" << F(0.6 * r) << " " << r << " " << t
@@ -108,11 +106,11 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
       // switches hold the ball (the world turns its contacts on then), so that the ball stays in
       // whatever the vehicle does on the way home.
       << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " " << F(0.8 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << kNoContact << "/>\n"
+      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n"
       // ... and with it a flap over the tether's slot in the lid, out of which a ball bouncing in
       // the wide basket could leave when the vehicle turns for home.
       << "        <geom name=\"" << names::BasketSlotGate(id) << "\" type=\"box\" size=\"" << F(0.4 * r) << " " << r << " " << t
-      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << kNoContact << "/>\n";
+      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n";
     for (int side = -1; side <= 1; side += 2)
       x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r << " "
         << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
