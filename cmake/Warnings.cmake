@@ -50,12 +50,6 @@ function(interceptor_test name source)
     set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
     return()
   endif()
-  # The distributed tests run five processes each in wall-clock time: beside another closed-loop
-  # test under ctest -j, the restarted master found nothing left to assign (it passed alone).
-  set(serial FALSE)
-  if(labels STREQUAL "distributed")
-    set(serial TRUE)
-  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${labels} RUN_SERIAL ${serial})
+    PROPERTIES ENVIRONMENT "INTERCEPTOR_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${labels})
 endfunction()
