@@ -40,6 +40,7 @@ struct SimCliOptions {
   std::string perception = "oracle";
   DdsOptions dds;
   double wait_s = 60;
+  double speed = 0;  // [simulated s per wall s] 0: unpaced
 };
 
 // A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
@@ -119,7 +120,7 @@ void RunSim(const SimCliOptions& o) {
     so.dds = o.dds;
     so.out_dir = o.out.empty() ? "runs/distributed" : o.out;
     so.perception = o.perception;
-    so.realtime = o.realtime;
+    so.speed = o.realtime ? 1.0 : o.speed;
     so.wait_s = o.wait_s;
     so.progress = !o.json;
     const nlohmann::json summary = ServeSim(scenario, so);
@@ -227,6 +228,9 @@ void RegisterSimCommands(CLI::App& app) {
               "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");
   s->add_option("--perception", o->perception, "--serve: oracle (send detections) or camera (send frames)")->capture_default_str();
   s->add_flag("--realtime", o->realtime, "--serve: pace simulated time to the wall clock");
+  s->add_option("--speed", o->speed, "--serve: pace simulated time to this many times the wall clock (0: unpaced)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->excludes("--realtime");
   s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
   s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
   s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")->capture_default_str();

@@ -200,7 +200,7 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
     for (const std::string& node : bus.TakeLostPeers())
       if (node == "master") record.Write({{"t", t}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
     record.OnStep(world, o.progress);
-    if (o.realtime) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t));
+    if (o.speed > 0) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t / o.speed));
     if (static_cast<int>(step) % 50 == 0) record.Flush();  // a test (or a person) can follow the run
     if (t > 10 && record.AllDown(world, tasks)) break;
   }
@@ -214,7 +214,8 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
   nlohmann::json summary = record.Summary(world, o.perception, "distributed");
   summary["distributed"] = {{"agents", ids},
                             {"master_present_at_start", master_seen},
-                            {"realtime", o.realtime},
+                            {"realtime", o.speed == 1.0},
+                            {"speed", o.speed},
                             {"steps", step},
                             {"feeds", feeds},
                             {"images", images},

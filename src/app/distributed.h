@@ -1,7 +1,7 @@
 // Distributed mode: the simulator, the master and each agent as separate processes over
 // Cyclone DDS (ARCHITECTURE.md's `interceptor sim --serve`, `interceptor master`,
 // `interceptor agent --uav ID`). The simulator owns the clock and steps everyone in lockstep
-// (or paces itself to the wall clock with --realtime); the master steps on the simulator's clock
+// (or paces itself to the wall clock with --realtime, or to a multiple of it with --speed); the master steps on the simulator's clock
 // every 0.2 s; an agent steps on each feed of its UAV and answers with its setpoint.
 #pragma once
 
@@ -23,7 +23,7 @@ struct ServeOptions {
   DdsOptions dds;
   std::string out_dir;
   std::string perception = "oracle";  // oracle: the simulator sends detections; camera: it sends frames
-  bool realtime = false;              // pace simulated time to the wall clock
+  double speed = 0;                   // simulated seconds per wall second at most; 0: as fast as the lockstep goes
   bool progress = false;
   double wait_s = 60;                 // [s] wall: how long to wait for the agents to appear
   double step_timeout_s = 10;         // [s] wall: a live agent that has not answered by then is lost

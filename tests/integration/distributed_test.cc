@@ -99,7 +99,8 @@ class DistributedTest : public ::testing::Test {
     a.insert(a.begin(), "master");
     procs_->Start(name, a);
   }
-  void StartAll() {
+  // speed: the simulator's pace in simulated seconds per wall second (0: as fast as it goes).
+  void StartAll(double speed = 0) {
     StartMaster();
     for (const char* u : {"uav1", "uav2", "uav3"}) {
       auto a = Common();
@@ -107,7 +108,7 @@ class DistributedTest : public ::testing::Test {
       procs_->Start(u, a);
     }
     auto a = Common();
-    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run"});
+    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run", "--speed", std::to_string(speed)});
     procs_->Start("sim", a);
   }
   // The simulated time the run has reached, from its events (flushed every simulated second).
@@ -124,6 +125,17 @@ class DistributedTest : public ::testing::Test {
     while (SimTime() < t && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_GE(SimTime(), t) << procs_->Log("sim");
   }
+  // Until n of the agents (not the simulator's own record of a node) have said `kind`.
+  void WaitForAgentEvents(const std::string& kind, std::size_t n) {
+    const auto count = [&] {
+      std::size_t c = 0;
+      for (const auto& e : Events(kind)) c += e["uav"] != "master";
+      return c;
+    };
+    const auto end = Clock::now() + std::chrono::duration<double>(kMissionWall);
+    while (count() < n && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_GE(count(), n) << procs_->Log("sim");
+  }
   nlohmann::json FinishAndSummary() {
     EXPECT_EQ(procs_->Wait("sim", kMissionWall), 0) << procs_->Log("sim");
     std::ifstream in(dir_ + "/run/summary.json");
@@ -133,8 +145,10 @@ class DistributedTest : public ::testing::Test {
   std::vector<nlohmann::json> Events(const std::string& kind) const {
     std::vector<nlohmann::json> out;
     std::ifstream in(dir_ + "/run/events.jsonl");
-    for (std::string line; std::getline(in, line);)
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line.back() != '}') continue;  // a line the simulator is still writing
       if (auto j = nlohmann::json::parse(line); j["kind"] == kind) out.push_back(j);
+    }
     return out;
   }
   std::string dir_, domain_;
@@ -217,10 +231,13 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
 }
 
 TEST_F(DistributedTest, ARestartedMasterRebuildsItsViewFromTheAgentsAndContinues) {
-  StartAll();
-  WaitForSimTime(30);
+  // Paced, so that the new master's start (a second or two of wall time for discovery) comes
+  // before the grab (~65 s simulated), whose follow-up it assigns: unpaced, a fast machine flies
+  // the whole mission while the new master starts, and it has nothing left to say.
+  StartAll(20);
+  WaitForSimTime(20);
   procs_->Kill9("master");
-  WaitForSimTime(45);
+  WaitForAgentEvents("master_lost", 3);  // every agent carries on alone
   const double restart_t = SimTime();
   StartMaster("master2");
   const nlohmann::json s = FinishAndSummary();
