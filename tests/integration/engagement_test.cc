@@ -153,7 +153,9 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   w.PlaceUav("uav1", p, std::atan2(ball.y() - p.y(), ball.x() - p.x()), true);
   know.fit = FitFigureEight(pts);
   know.ball_track_W = pts;
-  if (std::getenv("ENGAGE_DEBUG")) std::printf("  fit good %d rms %.2f cov %.2f\n", know.fit.good, know.fit.rms, know.fit.coverage);
+  if (std::getenv("ENGAGE_DEBUG"))
+    std::printf("  %s: fit good %d rms %.2f cov %.2f\n", ToString(s.target.path.shape), know.fit.good, know.fit.rms,
+                know.fit.coverage);
   if (know.fit.good) know.path.emplace(know.fit.params);
   know.ball_speed_estimate = speed;
   MissionConfig cfg = MakeMissionConfig(s, s.uavs[0], 0, strategy);
@@ -162,7 +164,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   VehicleState st = w.State("uav1");
   task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know});
   DebouncedSwitch switches(kBasketSwitchDropout);  // as the agent reads them
-  double first_contact = -1;
+  double first_contact = -1, prev_fwd = -1;
   Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();
   double closest_path_dz = 0, closest_uav_dz = 0;
   for (int i = 0; i < 4500; ++i) {  // 90 s
@@ -205,13 +207,27 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
     c.yaw_rate = o.yaw_rate;
     w.SetCommand("uav1", c);
     w.Advance(kDt);
-    if (std::getenv("ENGAGE_TRACE") && first_contact >= 0 && w.time() - first_contact < 1.0) {
+    // ENGAGE_TRACE: the ball relative to the basket (body axes) and to its drone, whenever it is
+    // within 3 m of the basket before the first contact and in the second after it; and where it
+    // crossed the basket's plane (at the mouth, carried on to the centre's plane).
+    if (std::getenv("ENGAGE_TRACE")) {
       const VehicleState now = w.State("uav1");
       const Vec3 basket = now.p_W + now.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
-      const Vec3 rel = now.R_WB.transpose() * (w.Truth().ball.p_W - basket);
-      const Vec3 vrel = now.R_WB.transpose() * (w.Truth().ball.v_W - now.v_W);
-      std::printf("    t+%.2f ball fwd %.2f left %.2f up %.2f  v %.1f %.1f %.1f  attached %d\n", w.time() - first_contact,
-                  rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(), w.Truth().ball_attached);
+      const sim::GroundTruth& gt = w.Truth();
+      const Vec3 rel = now.R_WB.transpose() * (gt.ball.p_W - basket);
+      const Vec3 vrel = now.R_WB.transpose() * (gt.ball.v_W - now.v_W);
+      if (rel.x() <= 0.4 && prev_fwd > 0.4 && rel.norm() < 3.0 && vrel.x() < -0.5) {
+        const double dt_c = rel.x() / -vrel.x();
+        const Vec3 at = gt.ball.p_W + dt_c * gt.ball.v_W;
+        std::printf("  crossing at %.3f s: W %.3f %.3f %.3f, basket %.3f %.3f %.3f\n", w.time() + dt_c, at.x(), at.y(), at.z(),
+                    basket.x(), basket.y(), basket.z());
+      }
+      prev_fwd = rel.x();
+      if ((first_contact >= 0 && w.time() - first_contact < 1.0) || (first_contact < 0 && rel.norm() < 3.0)) {
+        const Vec3 tether = now.R_WB.transpose() * (gt.ball.p_W - gt.target.p_W);
+        std::printf("    %.2f ball fwd %.2f left %.2f up %.2f  v %.1f %.1f %.1f  attached %d  tether %.2f %.2f %.2f\n", w.time(),
+                    rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(), gt.ball_attached, tether.x(), tether.y(), tether.z());
+      }
     }
     for (const auto& e : w.TakeEvents()) {
       if (e.kind == "ball_contact" && first_contact < 0) first_contact = e.t;
@@ -255,7 +271,7 @@ void CompareStrategies(int engagements, double speed, bool expect_standoff_bette
 TEST(Engagement, StandoffAndPursuitAtThreeMetresPerSecond) { CompareStrategies(4, 3.0, false); }
 
 // The full figure (50 engagements): ctest -L long.
-// ENGAGE_N=k runs only the first k (to look at them with ENGAGE_DEBUG=1).
+// ENGAGE_N=k runs the first k instead (fewer, to look at them with ENGAGE_DEBUG=1; or 100).
 TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
   CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, 7.0, true);
 }
