@@ -149,12 +149,18 @@ void BM_TetheredBallFitAndPredict(benchmark::State& state) {
     fixes.push_back({t, x.p_W + Vec3(i % 2 ? 0.3 : -0.3, 0, 0), true, anchor(t)});
     x = PredictTetheredBall(x, t, t + 0.04, anchor, prm);
   }
+  // Arg 1: also from the last frame's fit (two Gauss-Newton starts), as the grab task fits.
+  std::optional<TetheredBallEstimate> previous;
+  if (state.range(0)) {
+    std::vector<TetherFix> earlier(fixes.begin(), fixes.end() - 1);
+    previous = FitTetheredBall(earlier, Vec3(1, 0, 0), shift, prm);
+  }
   for (auto _ : state) {
-    const auto est = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm);
+    const auto est = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm, 0.6, previous ? &*previous : nullptr);
     benchmark::DoNotOptimize(PredictTetheredBall(est->ball, est->t, est->t + 1.5, anchor, prm));
   }
 }
-BENCHMARK(BM_TetheredBallFitAndPredict)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TetheredBallFitAndPredict)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace interceptor

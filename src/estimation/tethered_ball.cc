@@ -48,7 +48,8 @@ constexpr size_t kMinWindowFixes = 8;
 
 std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>& fixes, const Vec3& along_W,
                                                     const std::function<Vec3(double)>& shift,
-                                                    const TetheredBallParams& prm, double window) {
+                                                    const TetheredBallParams& prm, double window,
+                                                    const TetheredBallEstimate* previous) {
   if (fixes.empty()) return std::nullopt;
   const double t_k = fixes.back().t;
   size_t first = fixes.size();
@@ -97,9 +98,36 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
     }
     return r;
   };
-  // Start: the direction from the first fixes' ball minus the anchor, at rest relative to it.
-  P x = P::Zero();
+  const auto solve = [&](P x) {
+    for (int it = 0; it < kIterations; ++it) {
+      const Eigen::VectorXd r = residuals(x);
+      Eigen::MatrixXd J(r.size(), 4);
+      for (int k = 0; k < 4; ++k) {
+        P xp = x;
+        const double h = k < 2 ? 1e-4 : 1e-3;
+        xp(k) += h;
+        J.col(k) = (residuals(xp) - r) / h;
+      }
+      const P dx = -(J.transpose() * J + 1e-6 * Eigen::Matrix4d::Identity()).ldlt().solve(J.transpose() * r);
+      if (!dx.allFinite()) return std::optional<P>();
+      x += dx;
+      x(0) = std::clamp(x(0), -0.99, 0.99);
+      x(1) = std::clamp(x(1), -0.99, 0.99);
+      if (dx.norm() < 1e-5) break;
+    }
+    return std::optional<P>(x);
+  };
+  // The parameters of a ball state at t_a, relative to the anchor.
+  const auto params_of = [&](const BallState& b) {
+    const Vec3 r = (b.p_W - anchor(t_a)) / L, rv = (b.v_W - v_anchor(t_a)) / L;
+    P x;
+    x << std::clamp(r.dot(f), -0.95, 0.95), std::clamp(r.dot(across), -0.95, 0.95), rv.dot(f), rv.dot(across);
+    return x;
+  };
+  // Start: the direction from the first fixes' ball minus the anchor, at the rate between them.
+  std::vector<P> starts;
   {
+    P x = P::Zero();
     const Vec3 r0 = (fixes[first].ball_W - anchor(t_a)) / L;
     x(0) = std::clamp(r0.dot(f), -0.95, 0.95);
     x(1) = std::clamp(r0.dot(across), -0.95, 0.95);
@@ -110,27 +138,26 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
       x(2) = (r1 - r0).dot(f) / dt;
       x(3) = (r1 - r0).dot(across) / dt;
     }
+    starts.push_back(x);
   }
-  for (int it = 0; it < kIterations; ++it) {
-    const Eigen::VectorXd r = residuals(x);
-    Eigen::MatrixXd J(r.size(), 4);
-    for (int k = 0; k < 4; ++k) {
-      P xp = x;
-      const double h = k < 2 ? 1e-4 : 1e-3;
-      xp(k) += h;
-      J.col(k) = (residuals(xp) - r) / h;
+  // ... and the last frame's trajectory, carried to this window's start.
+  if (previous && previous->t_start <= t_a && t_a - previous->t_start < window)
+    starts.push_back(params_of(PredictTetheredBall(previous->start, previous->t_start, t_a, anchor, prm)));
+  std::optional<P> best;
+  double best_cost = 1e300;
+  for (const P& x0 : starts)
+    if (const auto x = solve(x0)) {
+      const double cost = residuals(*x).squaredNorm();
+      if (cost < best_cost) best_cost = cost, best = x;
     }
-    const P dx = -(J.transpose() * J + 1e-6 * Eigen::Matrix4d::Identity()).ldlt().solve(J.transpose() * r);
-    if (!dx.allFinite()) return std::nullopt;
-    x += dx;
-    x(0) = std::clamp(x(0), -0.99, 0.99);
-    x(1) = std::clamp(x(1), -0.99, 0.99);
-    if (dx.norm() < 1e-5) break;
-  }
+  if (!best) return std::nullopt;
   TetheredBallEstimate e;
   e.t = t_k;
-  e.ball = PredictTetheredBall(state(x), t_a, t_k, anchor, prm);
+  e.t_start = t_a;
+  e.start = state(*best);
+  e.ball = PredictTetheredBall(e.start, t_a, t_k, anchor, prm);
   e.anchor_W = anchor(t_k);
+  e.cost = best_cost / static_cast<double>(n);
   return e;
 }
 

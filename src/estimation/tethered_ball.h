@@ -43,6 +43,9 @@ struct TetheredBallEstimate {
   double t = 0;        // [s] the time of the state
   BallState ball;      // W
   Vec3 anchor_W = Vec3::Zero();
+  double t_start = 0;  // [s] the fitted window's start, and the state there (a next fit starts from it)
+  BallState start;
+  double cost = 0;     // the weighted residuals' sum of squares, per fix
 };
 
 // The ball's state and its anchor from the fixes of a head-on approach, by fitting the model to
@@ -54,8 +57,12 @@ struct TetheredBallEstimate {
 // sightings, each moved to a common time by `anchor_shift_W` (the anchor's displacement along its
 // path as a function of time) and averaged. Returns the state at the latest fix; empty with too
 // few fixes in the window or no drone sighting in it.
+// With `previous` (the last frame's estimate), Gauss-Newton also starts from its trajectory and
+// the better of the two fits is kept: from the fixes' first-guess alone, successive frames' fits
+// fell into different minima, and their predicted passes jumped by a metre.
 std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>& fixes, const Vec3& along_W,
                                                     const std::function<Vec3(double)>& anchor_shift_W,
-                                                    const TetheredBallParams& params, double window = 0.6);
+                                                    const TetheredBallParams& params, double window = 0.6,
+                                                    const TetheredBallEstimate* previous = nullptr);
 
 }  // namespace interceptor

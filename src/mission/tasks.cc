@@ -51,6 +51,8 @@ constexpr size_t kLocalFitSamples = 600;     // the latest measurements only (a 
 constexpr size_t kLocalFitMinPoints = 5;
 constexpr double kPursueBelow = 5.0;         // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
 constexpr double kReplanEvery = 1.0;         // [s]
+constexpr double kPhaseSpeedAgrees = 0.5;    // the tracked speed round the path at least this fraction of the filter's
+constexpr double kCarriedOnAtMost = 30.0;    // [s] without a track, the ball's last estimate is carried along the path this long at most
 constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
 constexpr double kStandbyReplan = 2.0;       // [s]
 constexpr double kStandbyLookAhead = 4.0;    // [m] farther from its point, a vehicle faces where it flies
@@ -290,6 +292,13 @@ Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, 
   return out;
 }
 
+// The ball's tracked phase round the path, when there is one and it is not far slower than the
+// filter says: a track that has put a pass on the wrong leg fits a speed that is none (0.3 m/s of
+// a 7 m/s ball). (Faster is no sign: the filter reads low after the ball hits something.)
+bool PhaseUsable(const Knowledge& k, double t) {
+  return k.path && k.ball_phase.valid(t) && std::abs(k.ball_phase.rate()) > kPhaseSpeedAgrees * k.ball_speed_estimate;
+}
+
 // Grabbing: Algorithm 2 (pursuit), or head-on from stand-off points on the fitted path (ours).
 class GrabTask final : public Task {
  public:
@@ -301,6 +310,7 @@ class GrabTask final : public Task {
     last_plan_ = -1e9;
     activated_ = c.t;
     fixes_.clear();
+    last_fit_.reset();
     pass_t_ = -1;
   }
   TaskOutput Update(const TaskContext& c) override {
@@ -323,8 +333,11 @@ class GrabTask final : public Task {
     // 68 %); a fast one it cannot catch up with, and is met head-on from the fitted path.
     // (The speed round the fitted path where it is tracked: the filter's speed swings with the
     // ball, and a 7 m/s ball estimated below the threshold was chased from behind and lost.)
-    const double target_speed = c.know.path && c.know.ball_phase.valid(c.t) ? std::abs(c.know.ball_phase.rate())
-                                                                            : c.know.ball_speed_estimate;
+    // (And the filter's, when it says more: a track restarted on a pass or two can say 4.9 m/s
+    // of a 7 m/s ball, and the pursuit that follows loses it.)
+    const double target_speed = c.know.path && c.know.ball_phase.valid(c.t)
+                                    ? std::max(std::abs(c.know.ball_phase.rate()), c.know.ball_speed_estimate)
+                                    : c.know.ball_speed_estimate;
     const bool standoff =
         c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value() && target_speed > kPursueBelow;
     if (BallOnGround(c)) {
@@ -372,13 +385,20 @@ class GrabTask final : public Task {
     // Where the ball is now (the grabber faces the stand-off's way and sees it only as it comes
     // by): its tracked arc length on the path; without a track, the estimate's nearest point.
     double s_now = 0, dir = 1, speed = std::max(0.5, c.know.ball_speed_estimate);
-    if (c.know.ball_phase.valid(c.t)) {
+    if (PhaseUsable(c.know, c.t)) {
       s_now = c.know.ball_phase.ArcAt(path, c.t);
       dir = c.know.ball_phase.rate() >= 0 ? 1.0 : -1.0;
       speed = std::max(0.5, std::abs(c.know.ball_phase.rate()));
     } else {
+      // (The estimate stands where the ball was last seen; the ball went on along the path. A
+      // grabber that took it as standing waited while it came round and hit it from behind.)
       path.DistanceTo(c.know.ball_ekf.position(), &s_now);
       dir = c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0 : -1.0;
+      if (c.know.ball_ekf.initialised() && c.know.last_ball_seen > -1e8) {
+        s_now = std::fmod(s_now + dir * speed * std::clamp(c.t - c.know.last_ball_seen, 0.0, kCarriedOnAtMost),
+                          path.length());
+        if (s_now < 0) s_now += path.length();
+      }
     }
     const Detection* b = Find(c.percepts.hand, DetectionClass::kBall);
     if (phase_ == Phase::kApproach) {
@@ -398,6 +418,7 @@ class GrabTask final : public Task {
           have_point_ = true;
           point_offset_W_ = LocalOffset(path, c.know.ball_track_W, point_.s);
           fixes_.clear();
+          last_fit_.reset();
           pass_t_ = -1;
         }
         last_plan_ = c.t;
@@ -506,7 +527,7 @@ class GrabTask final : public Task {
   // Where the ball will cross the plane of the stand-off point (facing the ball), from the
   // latest fixes: the anchor flies on along the path at the tracked speed.
   std::optional<Vec3> PredictPass(const TaskContext& c, const FigureEightPath& path, double s_now, double dir,
-                                  double speed) const {
+                                  double speed) {
     if (fixes_.empty() || c.t - fixes_.back().t > kPassFixesFresh) return std::nullopt;
     const Vec3& f = point_.facing_W;
     const double t0 = fixes_.back().t;
@@ -515,8 +536,9 @@ class GrabTask final : public Task {
     const auto shift = [&](double t) { return Vec3(path.Position(s0 + dir * speed * (t - t0)) - path.Position(s0)); };
     TetheredBallParams prm;
     prm.length = c.cfg.tether + c.cfg.ball_radius;
-    const auto est = FitTetheredBall(fixes_, f, shift, prm, kPassFitWindow);
+    const auto est = FitTetheredBall(fixes_, f, shift, prm, kPassFitWindow, last_fit_ ? &*last_fit_ : nullptr);
     if (!est) return std::nullopt;
+    last_fit_ = est;
     const Vec3 shift_est = shift(est->t);
     const auto anchor = [&](double t) { return Vec3(est->anchor_W + shift(t) - shift_est); };
     BallState x = est->ball;
@@ -536,6 +558,7 @@ class GrabTask final : public Task {
   bool have_point_ = false;
   double last_plan_ = -1e9, engage_start_ = 0, activated_ = 0;
   std::vector<TetherFix> fixes_;  // the ball (and the drone) on the straight before the point
+  std::optional<TetheredBallEstimate> last_fit_;  // the swing's latest fit to them
   Vec3 pass_W_ = Vec3::Zero();    // where the ball will cross the point's plane, smoothed
   double pass_t_ = -1;
   Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path

@@ -61,6 +61,20 @@ TEST(TetheredBall, FitFromFixesOfASwingingBallUnderAFlyingDrone) {
   }, prm);
   EXPECT_NEAR(from_est.p_W.y(), truth_later.p_W.y(), 0.1);
   EXPECT_NEAR(from_est.p_W.z(), truth_later.p_W.z(), 0.1);
+  // From the last frame's fit too: never a worse fit than from the fixes alone, and as good a
+  // prediction.
+  const std::vector<TetherFix> earlier(fixes.begin(), fixes.end() - 1);
+  const auto previous = FitTetheredBall(earlier, Vec3(1, 0, 0), shift, prm);
+  ASSERT_TRUE(previous.has_value());
+  EXPECT_LE(previous->t_start, fixes.front().t + 1e-12);
+  const auto warm = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm, 0.6, &*previous);
+  ASSERT_TRUE(warm.has_value());
+  EXPECT_LE(warm->cost, est->cost + 1e-9);
+  const BallState from_warm = PredictTetheredBall(warm->ball, warm->t, t_last + 1.0, [&](double tt) {
+    return Vec3(warm->anchor_W + shift(tt) - shift(warm->t));
+  }, prm);
+  EXPECT_NEAR(from_warm.p_W.y(), truth_later.p_W.y(), 0.1);
+  EXPECT_NEAR(from_warm.p_W.z(), truth_later.p_W.z(), 0.1);
   // Too few fixes: no estimate.
   fixes.resize(4);
   EXPECT_FALSE(FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm).has_value());
