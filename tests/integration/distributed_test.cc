@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <spawn.h>
 #include <string>
@@ -120,9 +121,13 @@ class DistributedTest : public ::testing::Test {
     if (last.empty()) return 0;
     return nlohmann::json::parse(last)["t"].get<double>();
   }
-  void WaitForSimTime(double t) {
+  // Polls `done` until it holds or the mission's wall time is up.
+  static void WaitUntil(const std::function<bool()>& done) {
     const auto end = Clock::now() + std::chrono::duration<double>(kMissionWall);
-    while (SimTime() < t && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!done() && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  void WaitForSimTime(double t) {
+    WaitUntil([&] { return SimTime() >= t; });
     ASSERT_GE(SimTime(), t) << procs_->Log("sim");
   }
   // Until n of the agents (not the simulator's own record of a node) have said `kind`.
@@ -132,8 +137,7 @@ class DistributedTest : public ::testing::Test {
       for (const auto& e : Events(kind)) c += e["uav"] != "master";
       return c;
     };
-    const auto end = Clock::now() + std::chrono::duration<double>(kMissionWall);
-    while (count() < n && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    WaitUntil([&] { return count() >= n; });
     ASSERT_GE(count(), n) << procs_->Log("sim");
   }
   nlohmann::json FinishAndSummary() {
@@ -231,11 +235,12 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
 }
 
 TEST_F(DistributedTest, ARestartedMasterRebuildsItsViewFromTheAgentsAndContinues) {
-  // Paced, so that the new master's start (a second or two of wall time for discovery) comes
-  // before the grab (~65 s simulated), whose follow-up it assigns: unpaced, a fast machine flies
-  // the whole mission while the new master starts, and it has nothing left to say.
+  // Killed early and paced, so that the new master is back (about 5 s simulated after the agents
+  // notice) before the grab, whose follow-up it assigns: the grab comes at 20-75 s, as the
+  // processes' timing has it. Unpaced, a fast machine flies the whole mission while the new
+  // master starts, and it has nothing left to say.
   StartAll(20);
-  WaitForSimTime(20);
+  WaitForSimTime(5);
   procs_->Kill9("master");
   WaitForAgentEvents("master_lost", 3);  // every agent carries on alone
   const double restart_t = SimTime();
