@@ -41,7 +41,9 @@ namespace {
 
 constexpr double kSigmaAcross = 0.03;  // [m] a fix across the line of approach and up
 constexpr double kSigmaAlong = 0.5;    // [m] along it (the range)
-constexpr int kIterations = 6;
+constexpr double kRangeError = 0.05;   // a fix's range error over its range, when its ray is known
+constexpr int kIterations = 12;
+constexpr int kMaxTries = 6;      // raisings of the damping in one iteration
 constexpr size_t kMinWindowFixes = 8;
 
 }  // namespace
@@ -65,24 +67,54 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
   int drones = 0;
   for (size_t i = first; i < fixes.size(); ++i)
     if (fixes[i].has_drone) base += fixes[i].drone_W - shift(fixes[i].t), ++drones;
-  if (drones == 0) return std::nullopt;
-  base /= drones;
+  if (drones > 0) {
+    base /= drones;
+  } else if (previous && t_k - previous->t < window) {
+    // None in the window (close in, the drone above the ball leaves the camera's view): the last
+    // fit's anchor, carried on along its path.
+    base = previous->anchor_W - shift(previous->t);
+  } else {
+    return std::nullopt;
+  }
   const auto anchor = [&](double t) { return Vec3(base + shift(t)); };
   const double t_a = fixes[first].t;
   const double L = prm.length;
   const auto v_anchor = [&](double t) { return Vec3((anchor(t + 0.01) - anchor(t - 0.01)) / 0.02); };
-  // Parameters: the tether's direction (a, b: its components along and across over L) and their
-  // rates at t_a; the ball hangs below its anchor.
+  // Parameters: the tether's swing angles at t_a, fore-aft (about `across`) and sideways, and
+  // their rates. (As angles, every direction of the tether is one smooth point: as components,
+  // a tether swung near the horizontal, as after the lemniscate's turns, sat at their bound.)
   using P = Eigen::Vector4d;
+  const auto direction = [&](double al, double be) {
+    return Vec3(std::sin(al) * std::cos(be) * f + std::sin(be) * across - std::cos(al) * std::cos(be) * up);
+  };
   const auto state = [&](const P& x) {
-    const double a = x(0), b = x(1), h2 = std::max(1e-6, 1 - a * a - b * b), c = -std::sqrt(h2);
-    const double cd = -(a * x(2) + b * x(3)) / c;  // d/dt of -sqrt(1 - a^2 - b^2)
+    const double al = x(0), be = x(1);
+    const Vec3 d_al = std::cos(al) * std::cos(be) * f + std::sin(al) * std::cos(be) * up;
+    const Vec3 d_be = -std::sin(al) * std::sin(be) * f + std::cos(be) * across + std::cos(al) * std::sin(be) * up;
     BallState s;
-    s.p_W = anchor(t_a) + L * (a * f + b * across + c * up);
-    s.v_W = v_anchor(t_a) + L * (x(2) * f + x(3) * across + cd * up);
+    s.p_W = anchor(t_a) + L * direction(al, be);
+    s.v_W = v_anchor(t_a) + L * (x(2) * d_al + x(3) * d_be);
     return s;
   };
   const auto n = static_cast<Eigen::Index>(fixes.size() - first);
+  // Each fix's error axes: along its ray (the range, a few per cent) and across it.
+  struct Frame {
+    Vec3 along, across, up;
+    double sigma_along;
+  };
+  std::vector<Frame> frames;
+  for (size_t i = first; i < fixes.size(); ++i) {
+    const TetherFix& fx = fixes[i];
+    Frame w{f, across, up, kSigmaAlong};
+    const Vec3 ray = fx.ball_W - fx.camera_W;
+    if (fx.has_camera && ray.norm() > 1e-3 && ray.normalized().cross(up).norm() > 1e-3) {
+      w.along = ray.normalized();
+      w.across = up.cross(w.along).normalized();
+      w.up = w.along.cross(w.across);
+      w.sigma_along = std::max(kSigmaAcross, kRangeError * ray.norm());
+    }
+    frames.push_back(w);
+  }
   const auto residuals = [&](const P& x) {
     Eigen::VectorXd r(3 * n);
     BallState s = state(x);
@@ -92,15 +124,19 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
       s = PredictTetheredBall(s, t, fx.t, anchor, prm);
       t = fx.t;
       const Vec3 e = fx.ball_W - s.p_W;
-      r(3 * i) = e.dot(across) / kSigmaAcross;
-      r(3 * i + 1) = e.dot(up) / kSigmaAcross;
-      r(3 * i + 2) = e.dot(f) / kSigmaAlong;
+      const Frame& w = frames[static_cast<size_t>(i)];
+      r(3 * i) = e.dot(w.across) / kSigmaAcross;
+      r(3 * i + 1) = e.dot(w.up) / kSigmaAcross;
+      r(3 * i + 2) = e.dot(w.along) / w.sigma_along;
     }
     return r;
   };
+  // Levenberg-Marquardt: a step is taken only when it lowers the cost (plain Gauss-Newton
+  // steps from a poor start threw the swing's rate to tens of metres a second).
   const auto solve = [&](P x) {
+    Eigen::VectorXd r = residuals(x);
+    double cost = r.squaredNorm(), lambda = 1e-3;
     for (int it = 0; it < kIterations; ++it) {
-      const Eigen::VectorXd r = residuals(x);
       Eigen::MatrixXd J(r.size(), 4);
       for (int k = 0; k < 4; ++k) {
         P xp = x;
@@ -108,48 +144,61 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
         xp(k) += h;
         J.col(k) = (residuals(xp) - r) / h;
       }
-      const P dx = -(J.transpose() * J + 1e-6 * Eigen::Matrix4d::Identity()).ldlt().solve(J.transpose() * r);
-      if (!dx.allFinite()) return std::optional<P>();
-      x += dx;
-      x(0) = std::clamp(x(0), -0.99, 0.99);
-      x(1) = std::clamp(x(1), -0.99, 0.99);
-      if (dx.norm() < 1e-5) break;
+      const Eigen::Matrix4d JtJ = J.transpose() * J;
+      const P g = J.transpose() * r;
+      bool stepped = false;
+      for (int tries = 0; tries < kMaxTries && !stepped; ++tries) {
+        Eigen::Matrix4d A = JtJ;
+        A.diagonal() += lambda * (JtJ.diagonal().array() + 1e-6).matrix();
+        const P dx = -A.ldlt().solve(g);
+        if (!dx.allFinite()) return std::optional<std::pair<P, double>>();
+        const P xn = x + dx;
+        const Eigen::VectorXd rn = residuals(xn);
+        const double cn = rn.squaredNorm();
+        if (cn < cost) {
+          const bool small = dx.norm() < 1e-5 || cost - cn < 1e-6 * cost;
+          x = xn, r = rn, cost = cn, lambda = std::max(1e-7, lambda / 3), stepped = true;
+          if (small) return std::optional<std::pair<P, double>>({x, cost});
+        } else {
+          lambda *= 4;
+        }
+      }
+      if (!stepped) break;
     }
-    return std::optional<P>(x);
+    return std::optional<std::pair<P, double>>({x, cost});
   };
   // The parameters of a ball state at t_a, relative to the anchor.
-  const auto params_of = [&](const BallState& b) {
-    const Vec3 r = (b.p_W - anchor(t_a)) / L, rv = (b.v_W - v_anchor(t_a)) / L;
+  const auto params_of = [&](const BallState& b, const Vec3& a_W) {
+    const Vec3 r = (b.p_W - a_W) / L;
+    const double be = std::asin(std::clamp(r.dot(across), -1.0, 1.0));
+    const double al = std::atan2(r.dot(f), std::max(1e-6, -r.dot(up)));
     P x;
-    x << std::clamp(r.dot(f), -0.95, 0.95), std::clamp(r.dot(across), -0.95, 0.95), rv.dot(f), rv.dot(across);
+    x << al, be, 0, 0;
+    // The rates from the velocity relative to the anchor, by the direction's derivatives.
+    const Vec3 rv = (b.v_W - v_anchor(t_a)) / L;
+    const Vec3 d_al = std::cos(al) * std::cos(be) * f + std::sin(al) * std::cos(be) * up;
+    const Vec3 d_be = -std::sin(al) * std::sin(be) * f + std::cos(be) * across + std::cos(al) * std::sin(be) * up;
+    x(2) = rv.dot(d_al) / std::max(1e-3, d_al.squaredNorm());
+    x(3) = rv.dot(d_be) / std::max(1e-3, d_be.squaredNorm());
     return x;
   };
   // Start: the direction from the first fixes' ball minus the anchor, at the rate between them.
   std::vector<P> starts;
   {
-    P x = P::Zero();
-    const Vec3 r0 = (fixes[first].ball_W - anchor(t_a)) / L;
-    x(0) = std::clamp(r0.dot(f), -0.95, 0.95);
-    x(1) = std::clamp(r0.dot(across), -0.95, 0.95);
     const size_t j = std::min(fixes.size() - 1, first + 3);
     const double dt = fixes[j].t - t_a;
-    if (dt > 1e-3) {
-      const Vec3 r1 = (fixes[j].ball_W - anchor(fixes[j].t)) / L;
-      x(2) = (r1 - r0).dot(f) / dt;
-      x(3) = (r1 - r0).dot(across) / dt;
-    }
-    starts.push_back(x);
+    BallState b0{fixes[first].ball_W, v_anchor(t_a)};
+    if (dt > 1e-3) b0.v_W = (fixes[j].ball_W - fixes[first].ball_W) / dt;
+    starts.push_back(params_of(b0, anchor(t_a)));
   }
   // ... and the last frame's trajectory, carried to this window's start.
   if (previous && previous->t_start <= t_a && t_a - previous->t_start < window)
-    starts.push_back(params_of(PredictTetheredBall(previous->start, previous->t_start, t_a, anchor, prm)));
+    starts.push_back(params_of(PredictTetheredBall(previous->start, previous->t_start, t_a, anchor, prm), anchor(t_a)));
   std::optional<P> best;
   double best_cost = 1e300;
   for (const P& x0 : starts)
-    if (const auto x = solve(x0)) {
-      const double cost = residuals(*x).squaredNorm();
-      if (cost < best_cost) best_cost = cost, best = x;
-    }
+    if (const auto x = solve(x0))
+      if (x->second < best_cost) best_cost = x->second, best = x->first;
   if (!best) return std::nullopt;
   TetheredBallEstimate e;
   e.t = t_k;

@@ -37,6 +37,10 @@ struct TetherFix {
   Vec3 ball_W = Vec3::Zero();
   bool has_drone = false;
   Vec3 drone_W = Vec3::Zero();
+  // Where the camera was: the fix's range error lies along the ray from it (without it, along
+  // the line of approach).
+  bool has_camera = false;
+  Vec3 camera_W = Vec3::Zero();
 };
 
 struct TetheredBallEstimate {
@@ -49,16 +53,18 @@ struct TetheredBallEstimate {
 };
 
 // The ball's state and its anchor from the fixes of a head-on approach, by fitting the model to
-// the fixes of the last `window` seconds. Head-on, the camera's range error (a few per cent) lies
-// along the line of approach, `along_W`; across it and up the fixes are good to centimetres. The
-// unknowns are the tether's direction and its rate at the window's start (4 numbers), found by
-// Gauss-Newton; the trajectory comes from PredictTetheredBall; the residuals are weighted by the
-// fixes' errors (centimetres across and up, half a metre along). The anchor is the drone's
-// sightings, each moved to a common time by `anchor_shift_W` (the anchor's displacement along its
-// path as a function of time) and averaged. Returns the state at the latest fix; empty with too
-// few fixes in the window or no drone sighting in it.
-// With `previous` (the last frame's estimate), Gauss-Newton also starts from its trajectory and
-// the better of the two fits is kept: from the fixes' first-guess alone, successive frames' fits
+// the fixes of the last `window` seconds. A fix's range error (a few per cent) lies along its
+// camera's ray, when the fix says where the camera was, or else along the line of approach
+// `along_W`; across the ray it is good to centimetres. The unknowns are the tether's swing angles
+// (fore-aft and sideways) and their rates at the window's start, found by Levenberg-Marquardt;
+// the trajectory comes from PredictTetheredBall; the residuals are weighted by the fixes' errors.
+// The anchor is the drone's sightings, each moved to a common time by `anchor_shift_W` (the
+// anchor's displacement along its path as a function of time) and averaged; with none in the
+// window, the last fit's anchor carried along (close in, the drone leaves the camera's view).
+// Returns the state at the latest fix; empty with too few fixes in the window, or no drone
+// sighting in it and no last fit.
+// With `previous` (the last frame's estimate), the fit also starts from its trajectory and the
+// better of the two fits is kept: from the fixes' first guess alone, successive frames' fits
 // fell into different minima, and their predicted passes jumped by a metre.
 std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>& fixes, const Vec3& along_W,
                                                     const std::function<Vec3(double)>& anchor_shift_W,

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include "core/units.h"
 
@@ -78,6 +80,52 @@ TEST(TetheredBall, FitFromFixesOfASwingingBallUnderAFlyingDrone) {
   // Too few fixes: no estimate.
   fixes.resize(4);
   EXPECT_FALSE(FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm).has_value());
+}
+
+// Head-on from a camera 1 m below the ball's line, the range error lies along each fix's ray:
+// it tilts up and down with the ray, out of the line of approach. The ball swings fore and aft
+// far out (70 degrees, as after the lemniscate's turns): a tether near the horizontal. The fit
+// from such fixes must predict 0.5 s on to a decimetre; and it goes on when the drone leaves the
+// view, from the last fit's anchor carried along.
+TEST(TetheredBall, FitAlongTheCamerasRaysOfABallSwungFarOut) {
+  const Vec3 v_a(-7, 0, 0);
+  const auto shift = [&](double t) { return Vec3(t * v_a); };
+  const auto anchor = [&](double t) { return Vec3(Vec3(14, 0, 10) + shift(t)); };
+  TetheredBallParams prm;
+  const double L = 1.5, th = DegToRad(70);
+  BallState truth{anchor(0) + L * Vec3(-std::sin(th), 0.1, -std::cos(th)).normalized(), v_a + Vec3(0, 0.5, 0)};
+  const Vec3 camera(0, 0, 7.6);
+  std::vector<TetherFix> fixes;
+  double t = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Vec3 ray = (truth.p_W - camera).normalized();
+    const double e = (i % 2 ? 0.05 : -0.05) * (truth.p_W - camera).norm();  // 5 % of the range
+    TetherFix fx;
+    fx.t = t;
+    fx.ball_W = truth.p_W + e * ray;
+    fx.has_camera = true;
+    fx.camera_W = camera;
+    fx.has_drone = i < 10;  // then out of the view
+    fx.drone_W = anchor(t);
+    fixes.push_back(fx);
+    truth = PredictTetheredBall(truth, t, t + 0.04, anchor, prm);
+    t += 0.04;
+  }
+  const double t_last = t - 0.04;
+  const BallState truth_later = PredictTetheredBall(truth, t, t_last + 0.5, anchor, prm);
+  std::optional<TetheredBallEstimate> est;
+  for (size_t n = 10; n <= fixes.size(); ++n) {
+    const std::vector<TetherFix> seen(fixes.begin(), fixes.begin() + static_cast<long>(n));
+    est = FitTetheredBall(seen, Vec3(1, 0, 0), shift, prm, 0.35, est ? &*est : nullptr);
+    ASSERT_TRUE(est.has_value()) << n << " fixes";
+  }
+  const BallState from_est = PredictTetheredBall(est->ball, est->t, t_last + 0.5, [&](double tt) {
+    return Vec3(est->anchor_W + shift(tt) - shift(est->t));
+  }, prm);
+  EXPECT_LT((from_est.p_W - truth_later.p_W).norm(), 0.1);
+  // Without a last fit, fixes without the drone give no estimate.
+  EXPECT_FALSE(FitTetheredBall(std::vector<TetherFix>(fixes.begin() + 10, fixes.end()), Vec3(1, 0, 0), shift, prm, 0.35)
+                   .has_value());
 }
 
 }  // namespace
