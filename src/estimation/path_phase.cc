@@ -8,6 +8,8 @@ namespace {
 
 constexpr int kDisagreementsToRestart = 3;
 constexpr double kHintMinSpeed = 0.5;  // [m/s] a slower velocity estimate does not tell the way
+constexpr double kDirectionMaxStep = 5.0;  // [m] of arc between successive positions, at most, to count
+constexpr double kDirectionMargin = 2.0;   // so many more steps one way than the other tell the way
 
 }  // namespace
 
@@ -49,6 +51,30 @@ bool PathPhaseTracker::Update(const FigureEightPath& path, const Vec3& p_W, cons
   return true;
 }
 
+int PathDirection(const FigureEightPath& path, const std::vector<Vec3>& track_W) {
+  const double lap = path.length();
+  if (!(lap > 0)) return 0;
+  int with = 0, against = 0;
+  double s_prev = 0;
+  for (size_t i = 0; i < track_W.size(); ++i) {
+    double s = 0;
+    path.DistanceTo(track_W[i], &s);
+    if (i > 0) {
+      // The step between successive positions, the short way round; a jump to the other leg
+      // at the crossing is no step.
+      double ds = std::fmod(s - s_prev, lap);
+      if (ds > lap / 2) ds -= lap;
+      if (ds < -lap / 2) ds += lap;
+      if (std::abs(ds) < kDirectionMaxStep && std::abs(ds) > 1e-9) ++(ds > 0 ? with : against);
+    }
+    s_prev = s;
+  }
+  // Most steps one way, by a clear margin.
+  if (with > kDirectionMargin * against) return 1;
+  if (against > kDirectionMargin * with) return -1;
+  return 0;
+}
+
 void PathPhaseTracker::Refit(double speed_hint) {
   const size_t n = fixes_.size();
   t0_ = fixes_.back().t;
@@ -65,9 +91,12 @@ void PathPhaseTracker::Refit(double speed_hint) {
   const double info_prior = 1.0 / (p_.rate_prior_sigma * p_.rate_prior_sigma);
   const double b_data = stt > 1e-12 ? sts / stt : 0.0;
   // Its sign from the velocity estimate until the fixes span enough time to tell it themselves.
-  const int sign = hint_sign_ != 0 && info_data < info_prior ? hint_sign_ : (b_data >= 0 ? 1 : -1);
+  const int sign = direction_ != 0                              ? direction_
+                   : hint_sign_ != 0 && info_data < info_prior ? hint_sign_
+                                                               : (b_data >= 0 ? 1 : -1);
   const double prior = sign * std::abs(speed_hint);
   b_ = (info_data * b_data + info_prior * prior) / (info_data + info_prior);
+  if (direction_ != 0 && b_ * direction_ < 0) b_ = prior;  // fixes of a glimpse said the other way
   a_ = ms - b_ * mt;
 }
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <deque>
+#include <vector>
 
 #include "core/figure_eight.h"
 
@@ -32,11 +33,21 @@ struct PathPhaseParams {
   double sample = 0.25;        // [m] step of the search along the path
 };
 
+// The way the target goes round the path, from its positions in the order they were measured:
+// +1 with increasing arc length, -1 against it, 0 when they do not tell. (A track started from a
+// glimpse of a passing ball took its way from a filter that had not yet seen it move, and went
+// round the wrong way: the grabber waited facing away from the oncoming ball.)
+int PathDirection(const FigureEightPath& path, const std::vector<Vec3>& track_W);
+
 class PathPhaseTracker {
  public:
   static constexpr size_t kMinFixes = 3;
   explicit PathPhaseTracker(const PathPhaseParams& p = {}) : p_(p) {}
   void Reset() { fixes_.clear(), disagreements_ = 0; }
+  // The way round, when known (+1, -1; 0: not known): the rate then always has its sign. Kept
+  // through Reset.
+  void set_direction(int direction) { direction_ = direction > 0 ? 1 : direction < 0 ? -1 : 0; }
+  int direction() const { return direction_; }
   // Returns false when the measurement is not on the path (it is then ignored). `v_hint_W` and
   // `speed_hint` are the target's velocity and speed as otherwise estimated (a filter's): they
   // start the rate of a new track.
@@ -61,6 +72,7 @@ class PathPhaseTracker {
   std::deque<Fix> fixes_;
   double a_ = 0, b_ = 0, t0_ = 0;  // s = a + b (t - t0)
   int hint_sign_ = 0;
+  int direction_ = 0;
   int disagreements_ = 0;  // fixes in a row not where the track expects them
 };
 

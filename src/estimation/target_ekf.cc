@@ -24,14 +24,16 @@ PositionMeasurement PositionFromPixel(const Vec2& pixel, double range, const Cam
   return z;
 }
 
-void TargetEkf::Initialise(const Vec3& p, const Mat3& cov, double speed_guess) {
+void TargetEkf::Initialise(const Vec3& p, const Mat3& cov, double speed_guess, double heading_guess,
+                           double heading_sigma) {
   x_.setZero();
   x_.head<3>() = p;
   x_(3) = speed_guess;
+  x_(4) = WrapAngle(heading_guess);
   P_.setZero();
   P_.topLeftCorner<3, 3>() = cov;
   P_(3, 3) = 4.0;
-  P_(4, 4) = 4.0;  // heading unknown
+  P_(4, 4) = heading_sigma * heading_sigma;
   P_(5, 5) = 0.25;
   P_(6, 6) = 1.0;
   initialised_ = true;

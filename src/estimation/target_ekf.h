@@ -39,7 +39,10 @@ class TargetEkf {
 
   explicit TargetEkf(const TargetEkfParams& p = {}) : p_(p) {}
   bool initialised() const { return initialised_; }
-  void Initialise(const Vec3& p_W, const Mat3& cov, double speed_guess = 3.0);
+  // From a first position, with a guess of the speed and heading (yaw of the velocity, W) and
+  // the guess's standard deviation (the default: not known).
+  void Initialise(const Vec3& p_W, const Mat3& cov, double speed_guess = 3.0, double heading_guess = 0,
+                  double heading_sigma = 2.0);
   void Predict(double dt);
   // Returns false when the measurement was gated out (and counts it).
   bool Update(const PositionMeasurement& z);

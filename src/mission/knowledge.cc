@@ -21,6 +21,10 @@ constexpr double kMaxBalloonRange = 40.0;  // [m]
 constexpr double kFitMaxRange = 20.0;      // [m]
 constexpr double kReacquireAfter = 2.0;    // [s] unseen this long: start the EKF afresh
 constexpr double kBallLow = 0.4;           // [m] a ball this low is off its tether
+constexpr int kRestartAfterRejected = 3;   // ball measurements in a row gated out: the EKF starts again
+constexpr double kDefaultSpeedGuess = 3.0; // [m/s] a new filter's speed, with no estimate
+constexpr double kOnPath = 3.0;            // [m] a ball this near the fitted path is on it ...
+constexpr double kPathHeadingSigma = 0.5;  // [rad] ... heading the path's way (the nearest leg may be the other)
 }  // namespace
 
 void IntruderTrack::Absorb(const Detections& d, const std::vector<Vec3>& teammates_W) {
@@ -47,6 +51,19 @@ void IntruderTrack::Absorb(const Detections& d, const std::vector<Vec3>& teammat
   valid_ = true;
 }
 
+// A fresh ball filter from one measurement. On a known path, going a known way round, the
+// ball's heading is the path's there and its speed the estimate's.
+void StartBallEkf(Knowledge& k, const PositionMeasurement& z) {
+  k.ball_ekf = TargetEkf();
+  double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : kDefaultSpeedGuess, s = 0;
+  if (k.path && k.ball_phase.direction() != 0 && k.path->DistanceTo(z.p_W, &s) < kOnPath) {
+    const Vec3 t = k.ball_phase.direction() * k.path->Tangent(s);
+    k.ball_ekf.Initialise(z.p_W, z.cov, speed, std::atan2(t.y(), t.x()), kPathHeadingSigma);
+  } else {
+    k.ball_ekf.Initialise(z.p_W, z.cov, speed);
+  }
+}
+
 void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
   bool ball = false;
   for (const Detection& det : d.items) {
@@ -64,7 +81,20 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       // Predict from where the state is, which a gated-out measurement also moved it to.
       if (k.ball_ekf.initialised()) k.ball_ekf.Predict(d.t_capture - k.ball_ekf_t);
       k.ball_ekf_t = d.t_capture;
-      if (k.ball_ekf.Update(z) || !k.ball_ekf.initialised()) {
+      // A filter that gates out the ball frame after frame has lost it (started from one fix
+      // with a poor range, it went the wrong way and refused the ball for good): it starts again.
+      bool fused = false;
+      if (!k.ball_ekf.initialised()) {
+        StartBallEkf(k, z);
+        fused = true;
+      } else if (k.ball_ekf.Update(z)) {
+        fused = true;
+      } else if (k.ball_rejected_in_row + 1 >= kRestartAfterRejected) {
+        StartBallEkf(k, z);
+        fused = true;
+      }
+      k.ball_rejected_in_row = fused ? 0 : k.ball_rejected_in_row + 1;
+      if (fused) {
         ball = true;
         k.last_ball_seen = d.t_capture;
         if (k.path) {
@@ -158,7 +188,9 @@ bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double mode
   double s = 0;
   k.path->DistanceTo(k.ball_ekf.position(), &s);
   const Vec3 v_now = k.ball_ekf.velocity();
-  const double direction = k.path->Tangent(s).dot(v_now) >= 0 ? 1.0 : -1.0;
+  const double direction = k.ball_phase.direction() != 0 ? k.ball_phase.direction()
+                           : k.path->Tangent(s).dot(v_now) >= 0 ? 1.0
+                                                                  : -1.0;
   const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
   const double s_t = s + direction * speed * dt;
   p_W = k.ball_ekf.position() + k.path->Position(s_t) - k.path->Position(s);
@@ -179,12 +211,16 @@ bool MaybeFitPath(Knowledge& k, double t) {
   const PathFit fit = FitFigureEight(recent);
   if (fit.status != PathFit::Status::kOk) return false;
   const bool was_good = k.fit.good;
-  k.fit = fit;
-  if (fit.good) {
-    k.path.emplace(fit.params);
-    k.ball_phase.Reset();
-  }
+  AdoptPathFit(k, fit, recent);
   return fit.good && !was_good;
+}
+
+void AdoptPathFit(Knowledge& k, const PathFit& fit, const std::vector<Vec3>& track_W) {
+  k.fit = fit;
+  if (!fit.good) return;
+  k.path.emplace(fit.params);
+  k.ball_phase.Reset();
+  k.ball_phase.set_direction(PathDirection(*k.path, track_W));
 }
 
 }  // namespace interceptor

@@ -66,6 +66,7 @@ struct Knowledge {
   double last_ball_seen = -1e9;     // [s]
   double ball_low_since = -1;       // [s] since when every ball measurement lies near the ground (-1: not)
   int ball_hits = 0;                // consecutive frames with the ball
+  int ball_rejected_in_row = 0;     // ball measurements in a row that the EKF gated out
   std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
   double last_track_sample = -1e9;
   std::optional<FigureEightPath> path;   // the fitted path of the ball (where it can be caught)
@@ -101,5 +102,8 @@ bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
 bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
 // Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
 bool MaybeFitPath(Knowledge& k, double t);
+// Takes a fit of the ball's path: the path when the fit is good, the way the ball goes round it
+// (from the track it was fitted to, in time order), and a fresh phase track on it.
+void AdoptPathFit(Knowledge& k, const PathFit& fit, const std::vector<Vec3>& track_W);
 
 }  // namespace interceptor

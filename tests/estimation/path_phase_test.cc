@@ -58,5 +58,38 @@ TEST(PathPhase, TheWayRoundComesFromTheVelocityHintThenFromTheFixes) {
   EXPECT_NEAR(std::fmod(tr.ArcAt(path, 0.44) - s0 + 2 * path.length(), path.length()), path.length() / 2, 2.0);
 }
 
+// The way round from a track in time order: positions measured with 0.3 m of noise every 0.1 s
+// (the tracking task's), both ways round; too few to tell, none.
+TEST(PathPhase, TheWayRoundComesFromATrackInTimeOrder) {
+  const FigureEightPath path({PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20, {}});
+  std::mt19937_64 gen(5);
+  std::normal_distribution<double> noise(0, 0.3);
+  for (const double dir : {1.0, -1.0}) {
+    std::vector<Vec3> track;
+    for (double t = 0; t < 60; t += 0.1)
+      track.push_back(path.Position(40 + dir * 7.0 * t) + Vec3(noise(gen), noise(gen), noise(gen)));
+    EXPECT_EQ(PathDirection(path, track), static_cast<int>(dir));
+  }
+  EXPECT_EQ(PathDirection(path, {path.Position(3)}), 0);
+}
+
+// A known way round holds against a glimpse's fixes: a ball seen for a fifth of a second, its
+// fixes a metre off each (range errors), and a fresh filter's hint that points the other way.
+TEST(PathPhase, AKnownWayRoundHoldsAgainstAGlimpse) {
+  const FigureEightPath path({PathShape::kRacetrack, Vec3(0, 0, 10), 56, 20, {}});
+  PathPhaseTracker tr;
+  tr.set_direction(-1);
+  tr.Reset();  // the way round is kept
+  ASSERT_EQ(tr.direction(), -1);
+  const double s0 = 30;
+  const double errors[] = {-1.0, 0.9, 1.1, -0.2, 1.3};
+  for (int i = 0; i < 5; ++i) {
+    const double t = 0.04 * i, s = s0 - 7.0 * t;
+    tr.Update(path, path.Position(s) + errors[i] * path.Tangent(s), 7.0 * path.Tangent(s), 7.0, t);
+  }
+  ASSERT_TRUE(tr.valid(0.2));
+  EXPECT_LT(tr.rate(), -5.0);
+}
+
 }  // namespace
 }  // namespace interceptor

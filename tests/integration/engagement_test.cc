@@ -151,12 +151,11 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   p.y() = std::clamp(p.y(), -20.0, 20.0);
   p.z() = ball.z();
   w.PlaceUav("uav1", p, std::atan2(ball.y() - p.y(), ball.x() - p.x()), true);
-  know.fit = FitFigureEight(pts);
+  AdoptPathFit(know, FitFigureEight(pts), pts);
   know.ball_track_W = pts;
   if (std::getenv("ENGAGE_DEBUG"))
     std::printf("  %s: fit good %d rms %.2f cov %.2f\n", ToString(s.target.path.shape), know.fit.good, know.fit.rms,
                 know.fit.coverage);
-  if (know.fit.good) know.path.emplace(know.fit.params);
   know.ball_speed_estimate = speed;
   MissionConfig cfg = MakeMissionConfig(s, s.uavs[0], 0, strategy);
   auto task = MakeTask(TaskKind::kGrab);

@@ -86,6 +86,37 @@ TEST(BallEstimate, LateFramesOfASecondCameraDoNotDragTheSpeedDown) {
   EXPECT_GT(k.ball_out_of_sequence, 90);
 }
 
+// A filter started from a fix with a poor range gated out the ball for good: seen for a fifth of a second at a time, it never
+// got a track. After a few rejections in a row it starts again; on a known path, going a known
+// way round, it starts with the path's heading.
+TEST(BallEstimate, AFilterThatKeepsRejectingTheBallStartsAgainFromThePath) {
+  FigureEightParams eight;
+  eight.shape = PathShape::kRacetrack;
+  eight.length = 56;
+  eight.width = 20;
+  eight.center = Vec3(0, 0, 12);
+  const FigureEightPath path(eight);
+  Knowledge k;
+  std::vector<Vec3> track;
+  for (double t = 0; t < 30; t += 0.1) track.push_back(path.Position(7.0 * t));
+  PathFit fit;
+  fit.good = true;
+  fit.params = eight;
+  AdoptPathFit(k, fit, track);
+  ASSERT_EQ(k.ball_phase.direction(), 1);
+  k.ball_speed_estimate = 7.0;
+  // A first fix with its range a quarter short, then the ball where it is.
+  const double s0 = 20;
+  AbsorbDetections(k, BallFrame(0.0, 0.75 * path.Position(s0)), Vec3::Zero(), true);
+  for (int i = 1; i < 8; ++i) {
+    const double t = 0.04 * i;
+    AbsorbDetections(k, BallFrame(t, path.Position(s0 + 7.0 * t)), Vec3::Zero(), true);
+  }
+  EXPECT_EQ(k.last_ball_seen, 0.28);
+  EXPECT_LT((k.ball_ekf.position() - path.Position(s0 + 7.0 * 0.28)).norm(), 1.0);  // the range: 8 % of 20 m
+  EXPECT_GT(k.ball_ekf.velocity().dot(path.Tangent(s0 + 7.0 * 0.28)), 5.0);
+}
+
 // After the last sighting the ball (and its drone) is carried on: along the fitted path at the
 // estimated speed when the fit is good, by the motion model for a few seconds when there is none.
 TEST(BallEstimate, IsPredictedAlongThePathOrByTheModelForAFewSeconds) {
