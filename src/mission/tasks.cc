@@ -26,10 +26,11 @@ constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fit
 constexpr double kStandoffLostMax = 90.0;    // [s] ... but no longer (a speed estimate spoilt by a fall is low)
 constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
 constexpr double kEngageLead = 2.0;          // [s] start the head-on push this long before the ball arrives
-constexpr double kEngageMinLead = 0.3;       // [s] the basket to where the ball will pass in the time to go, or this
+constexpr double kEngageMinLead = 0.15;      // [s] the basket to where the ball will pass in the time to go, or this
 constexpr double kEngageMaxSpeed = 4.0;      // [m/s] ... this fast at most
 constexpr double kPassFixesFrom = 14.0;       // [m] the ball's fixes closer than this along the straight predict its pass
-constexpr double kDroneAboveBall = 1.5;      // [m] a UAV seen this close to the tether's length above the ball is the drone
+constexpr double kDroneAcrossSlack = 0.3;    // [m] a UAV seen within the tether's length and this of the ball ...
+constexpr double kDroneRangeError = 0.15;    // ... and along the line of sight this fraction of the range more is its drone
 constexpr double kFixOffLine = 3.0;          // [m] farther from the stand-off's line, a ball fix is not the ball
 constexpr double kPassFixesFresh = 0.5;      // [s] the latest fix of the ball at most this old for a prediction
 constexpr double kPassHorizon = 3.0;         // [s] the farthest a pass is predicted
@@ -292,6 +293,17 @@ Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, 
   return out;
 }
 
+// A UAV seen at drone_W can be the drone that the ball seen at ball_W hangs from: above it and,
+// across the line of sight (where both sightings are good to centimetres), within the tether's
+// length of it; along the line of sight within the length and the two ranges' errors. (Tested as
+// a drone straight above the ball, it was rejected whenever the ball swung out.)
+bool TetheredAbove(const Vec3& drone_W, const Vec3& ball_W, const Vec3& camera_W, double length) {
+  const Vec3 rel = drone_W - ball_W, los = (ball_W - camera_W).normalized();
+  const double along = rel.dot(los), range = (ball_W - camera_W).norm();
+  return rel.z() > 0 && (rel - along * los).norm() < length + kDroneAcrossSlack &&
+         std::abs(along) < length + kDroneRangeError * range;
+}
+
 // The ball's tracked phase round the path, when there is one and it is not far slower than the
 // filter says: a track that has put a pass on the wrong leg fits a speed that is none (0.3 m/s of
 // a 7 m/s ball). (Faster is no sign: the filter reads low after the ball hits something.)
@@ -393,7 +405,9 @@ class GrabTask final : public Task {
       // (The estimate stands where the ball was last seen; the ball went on along the path. A
       // grabber that took it as standing waited while it came round and hit it from behind.)
       path.DistanceTo(c.know.ball_ekf.position(), &s_now);
-      dir = c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0 : -1.0;
+      dir = c.know.ball_phase.direction() != 0                         ? c.know.ball_phase.direction()
+            : c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0
+                                                                       : -1.0;
       if (c.know.ball_ekf.initialised() && c.know.last_ball_seen > -1e8) {
         s_now = std::fmod(s_now + dir * speed * std::clamp(c.t - c.know.last_ball_seen, 0.0, kCarriedOnAtMost),
                           path.length());
@@ -442,11 +456,13 @@ class GrabTask final : public Task {
       TetherFix fix;
       fix.t = c.percepts.hand->t_capture;
       fix.ball_W = c.percepts.hand->X_WC.apply(b->range * b->los_C);
+      fix.has_camera = true;
+      fix.camera_W = c.percepts.hand->X_WC.p;
       const double along = (fix.ball_W - point_.p_W).dot(f);
       const Vec3 above = fix.ball_W + Vec3(0, 0, c.cfg.tether);
       if (const Detection* drone = Find(c.percepts.hand, DetectionClass::kUav, &above); drone && drone->range > 0) {
         fix.drone_W = c.percepts.hand->X_WC.apply(drone->range * drone->los_C);
-        fix.has_drone = (fix.drone_W - above).norm() < kDroneAboveBall;
+        fix.has_drone = TetheredAbove(fix.drone_W, fix.ball_W, c.percepts.hand->X_WC.p, c.cfg.tether + c.cfg.ball_radius);
       }
       // (A false detection lies anywhere along its ray: not near the line the ball comes down.)
       const Vec3 off = fix.ball_W - point_.p_W - along * f;
