@@ -143,12 +143,15 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
     w.Advance(0.1);
     pts.push_back(w.Truth().ball.p_W + Vec3(noise(gen), noise(gen), noise(gen)));
   }
-  // The interceptor somewhere near the middle of the arena, looking at the ball.
+  // The interceptor somewhere near the middle of the arena, looking at the ball. (Kept inside
+  // the arena's frame A: clamped in W, whose x is A's y, vehicles started behind the net.)
   const Vec3 ball = w.Truth().ball.p_W;
   const double az = 2 * std::numbers::pi * u(gen), r = 15 + 15 * u(gen);
-  Vec3 p = ball + r * Vec3(std::cos(az), std::sin(az), 0);
-  p.x() = std::clamp(p.x(), -35.0, 35.0);
-  p.y() = std::clamp(p.y(), -20.0, 20.0);
+  const Pose X_WA = s.arena.X_WA();
+  Vec3 p_A = X_WA.inverse().apply(ball + r * Vec3(std::cos(az), std::sin(az), 0));
+  p_A.x() = std::clamp(p_A.x(), -s.arena.size.x() / 2 + 15, s.arena.size.x() / 2 - 15);
+  p_A.y() = std::clamp(p_A.y(), -s.arena.size.y() / 2 + 10, s.arena.size.y() / 2 - 10);
+  Vec3 p = X_WA.apply(p_A);
   p.z() = ball.z();
   w.PlaceUav("uav1", p, std::atan2(ball.y() - p.y(), ball.x() - p.x()), true);
   AdoptPathFit(know, FitFigureEight(pts), pts);
@@ -235,8 +238,8 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
         const Vec3 basket = now.p_W + now.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
         const Vec3 rel = now.R_WB.transpose() * (w.Truth().ball.p_W - basket);
         const Vec3 vrel = now.R_WB.transpose() * (w.Truth().ball.v_W - now.v_W);
-        std::printf("  %.2f sim %s %s %.2f  ball at fwd %.2f left %.2f up %.2f, moving %.1f %.1f %.1f (vehicle %.1f m/s)\n",
-                    e.t, e.kind.c_str(), e.other.c_str(), e.value, rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(),
+        std::printf("  %.2f sim %s %s %s %.2f  ball at fwd %.2f left %.2f up %.2f, moving %.1f %.1f %.1f (vehicle %.1f m/s)\n",
+                    e.t, e.kind.c_str(), e.uav.c_str(), e.other.c_str(), e.value, rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(),
                     now.v_W.norm());
       }
       if (e.kind == "ball_dropped") return Verdict(seed, false, "ball_dropped", w.time());
