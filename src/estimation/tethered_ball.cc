@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -87,10 +88,14 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
   const auto direction = [&](double al, double be) {
     return Vec3(std::sin(al) * std::cos(be) * f + std::sin(be) * across - std::cos(al) * std::cos(be) * up);
   };
+  // Its derivatives by the two angles.
+  const auto d_direction = [&](double al, double be) {
+    return std::pair<Vec3, Vec3>(std::cos(al) * std::cos(be) * f + std::sin(al) * std::cos(be) * up,
+                                 -std::sin(al) * std::sin(be) * f + std::cos(be) * across + std::cos(al) * std::sin(be) * up);
+  };
   const auto state = [&](const P& x) {
     const double al = x(0), be = x(1);
-    const Vec3 d_al = std::cos(al) * std::cos(be) * f + std::sin(al) * std::cos(be) * up;
-    const Vec3 d_be = -std::sin(al) * std::sin(be) * f + std::cos(be) * across + std::cos(al) * std::sin(be) * up;
+    const auto [d_al, d_be] = d_direction(al, be);
     BallState s;
     s.p_W = anchor(t_a) + L * direction(al, be);
     s.v_W = v_anchor(t_a) + L * (x(2) * d_al + x(3) * d_be);
@@ -168,16 +173,15 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
     return std::optional<std::pair<P, double>>({x, cost});
   };
   // The parameters of a ball state at t_a, relative to the anchor.
-  const auto params_of = [&](const BallState& b, const Vec3& a_W) {
-    const Vec3 r = (b.p_W - a_W) / L;
+  const auto params_of = [&](const BallState& b) {
+    const Vec3 r = (b.p_W - anchor(t_a)) / L;
     const double be = std::asin(std::clamp(r.dot(across), -1.0, 1.0));
     const double al = std::atan2(r.dot(f), std::max(1e-6, -r.dot(up)));
     P x;
     x << al, be, 0, 0;
     // The rates from the velocity relative to the anchor, by the direction's derivatives.
     const Vec3 rv = (b.v_W - v_anchor(t_a)) / L;
-    const Vec3 d_al = std::cos(al) * std::cos(be) * f + std::sin(al) * std::cos(be) * up;
-    const Vec3 d_be = -std::sin(al) * std::sin(be) * f + std::cos(be) * across + std::cos(al) * std::sin(be) * up;
+    const auto [d_al, d_be] = d_direction(al, be);
     x(2) = rv.dot(d_al) / std::max(1e-3, d_al.squaredNorm());
     x(3) = rv.dot(d_be) / std::max(1e-3, d_be.squaredNorm());
     return x;
@@ -189,11 +193,11 @@ std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>
     const double dt = fixes[j].t - t_a;
     BallState b0{fixes[first].ball_W, v_anchor(t_a)};
     if (dt > 1e-3) b0.v_W = (fixes[j].ball_W - fixes[first].ball_W) / dt;
-    starts.push_back(params_of(b0, anchor(t_a)));
+    starts.push_back(params_of(b0));
   }
   // ... and the last frame's trajectory, carried to this window's start.
   if (previous && previous->t_start <= t_a && t_a - previous->t_start < window)
-    starts.push_back(params_of(PredictTetheredBall(previous->start, previous->t_start, t_a, anchor, prm), anchor(t_a)));
+    starts.push_back(params_of(PredictTetheredBall(previous->start, previous->t_start, t_a, anchor, prm)));
   std::optional<P> best;
   double best_cost = 1e300;
   for (const P& x0 : starts)
