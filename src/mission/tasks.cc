@@ -56,7 +56,6 @@ constexpr double kPhaseSpeedAgrees = 0.5;    // the tracked speed round the path
 constexpr double kCarriedOnAtMost = 30.0;    // [s] without a track, the last estimate goes on along the path this long at most
 constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
 constexpr double kStandbyReplan = 2.0;       // [s]
-constexpr double kStandbyInside = 4.0;       // [m] a standby point this far inside the arena's nets at least
 constexpr double kStandbyLookAhead = 4.0;    // [m] farther from its point, a vehicle faces where it flies
 constexpr double kLandingAltitude = 4.0;     // [m] hover above the spot before descending
 constexpr double kLandingAligned = 0.4;      // [m]
@@ -220,16 +219,7 @@ class TrackTask final : public Task {
 // every place the ball was measured and from the fitted path (the drone flies right above its
 // ball). A grabber that stood by on the path after the ball fell was hit by the drone at every
 // lap: its cameras watched the ball on the ground and never saw the drone coming.
-// It stays inside the arena, clear of the nets: pushed away from a path that runs near a net,
-// the point could lie beyond it (the geo-fence would hold the vehicle at the fence instead).
-Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k, const MissionConfig& cfg) {
-  const Pose X_AW = cfg.X_WA.inverse();
-  const auto inside = [&](const Vec2& q) {
-    Vec3 a = X_AW.apply(Vec3(q.x(), q.y(), p_W.z()));
-    a.x() = std::clamp(a.x(), -cfg.arena_size.x() / 2 + kStandbyInside, cfg.arena_size.x() / 2 - kStandbyInside);
-    a.y() = std::clamp(a.y(), -cfg.arena_size.y() / 2 + kStandbyInside, cfg.arena_size.y() / 2 - kStandbyInside);
-    return Vec2(cfg.X_WA.apply(a).head<2>());
-  };
+Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k) {
   std::vector<Vec2> where;
   for (const Vec3& q : k.ball_track_W) where.push_back(q.head<2>());
   if (k.path)
@@ -242,7 +232,7 @@ Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k, const MissionConfig&
       if ((q - p).norm() < best) best = (q - p).norm(), nearest = &q;
     if (best >= kStandbyClearance) break;
     const Vec2 away = best > 1e-3 ? Vec2((p - *nearest) / best) : Vec2(1, 0);
-    p = inside(*nearest + (kStandbyClearance + 0.1) * away);
+    p = *nearest + (kStandbyClearance + 0.1) * away;
   }
   return Vec3(p.x(), p.y(), p_W.z());
 }
@@ -256,7 +246,7 @@ class GrabStandbyTask final : public Task {
     const Vec3 base = c.point_W.isZero() ? c.cfg.standby_W : c.point_W;
     if (c.t - planned_ > kStandbyReplan || (base - base_).norm() > 1e-6) {
       base_ = base;
-      point_ = ClearOfTargetPath(base, c.know, c.cfg);
+      point_ = ClearOfTargetPath(base, c.know);
       planned_ = c.t;
     }
     o.v_W = GoTo(point_, c.state, c.cfg.max_speed);
@@ -451,7 +441,7 @@ class GrabTask final : public Task {
         // None to be reached in time now: wait out of the ball's way, watching where it is,
         // until the next lap offers one (chasing a ball this fast from behind loses it; waiting
         // where the vehicle happened to be, on the path, it was hit from behind).
-        o.v_W = GoTo(ClearOfTargetPath(c.state.p_W, c.know, c.cfg), c.state, c.cfg.max_speed);
+        o.v_W = GoTo(ClearOfTargetPath(c.state.p_W, c.know), c.state, c.cfg.max_speed);
         o.yaw_rate = YawTo(YawOf(c.know.ball_ekf.position() - c.state.p_W), c.state);
         return o;
       }
