@@ -51,10 +51,8 @@ struct TrackingParams {
   bool horizontal_yaw_only = true; // the yaw follows the horizontal projection of the LOS
   // [m/s^2] the commanded velocity changes at most this fast (ours): the camera is fixed to the
   // body, and a step to the target's speed pitched the vehicle 40 degrees, which took the
-  // target out of the top of the view (3.9 m/s^2 is the 21.5 degrees of its half-height; the
-  // autopilot's lag keeps the first second below the slope). At 3 m/s^2 tracking settled so
-  // late that a camera mission had not fitted the path and grabbed by 70 s.
-  double max_accel = 4.5;
+  // target out of the top of the view (3.9 m/s^2 is the 21.5 degrees of its half-height).
+  double max_accel = 3.0;
 };
 
 class TrackingLaw {
