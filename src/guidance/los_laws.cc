@@ -37,13 +37,6 @@ GuidanceCommand TrackingLaw::Update(const Vec2& pixel, double range, const Camer
   // Steps 4 and 6: V_c = +-V_track O^c, the sign from the side of the equilibrium.
   const double ff = std::isfinite(target_speed) && target_speed > 0 ? target_speed : 0.0;
   out.v_W = std::clamp(PotentialSpeed(range) + ff, -p_.max_speed, p_.max_speed) * O_v;
-  if (has_last_ && dt > 0 && p_.max_accel > 0) {
-    const Vec3 dv = out.v_W - last_v_W_;
-    const double step = p_.max_accel * dt;
-    if (dv.norm() > step) out.v_W = last_v_W_ + dv * (step / dv.norm());
-  }
-  last_v_W_ = out.v_W;
-  has_last_ = true;
   out.yaw_rate = yaw_.Update(YawOf(O_v), yaw, dt);
   out.valid = true;
   return out;

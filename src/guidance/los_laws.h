@@ -49,10 +49,6 @@ struct TrackingParams {
   double kp_yaw = 1.8, kd_yaw = 0.15;  // yaw PD
   double max_yaw_rate = 1.5;       // [rad/s]
   bool horizontal_yaw_only = true; // the yaw follows the horizontal projection of the LOS
-  // [m/s^2] the commanded velocity changes at most this fast (ours): the camera is fixed to the
-  // body, and a step to the target's speed pitched the vehicle 40 degrees, which took the
-  // target out of the top of the view (3.9 m/s^2 is the 21.5 degrees of its half-height).
-  double max_accel = 3.0;
 };
 
 class TrackingLaw {
@@ -65,17 +61,12 @@ class TrackingLaw {
   // published, which trails a moving target by the distance its gain needs to match its speed).
   GuidanceCommand Update(const Vec2& pixel, double range, const CameraIntrinsics& K, const Mat3& R_WC, double yaw,
                          double dt, double target_speed = 0.0);
-  // v_now_W: the vehicle's velocity as the law takes over, where the commands' slew starts
-  // (without it, the first command is not limited).
-  void Reset() { yaw_.Reset(), has_last_ = false; }
-  void Reset(const Vec3& v_now_W) { yaw_.Reset(), last_v_W_ = v_now_W, has_last_ = v_now_W.allFinite(); }
+  void Reset() { yaw_.Reset(); }
   const TrackingParams& params() const { return p_; }
 
  private:
   TrackingParams p_;
   YawRateLaw yaw_;
-  Vec3 last_v_W_ = Vec3::Zero();
-  bool has_last_ = false;
 };
 
 struct PursuitParams {

@@ -181,7 +181,7 @@ bool BallOnGround(const TaskContext& c) {
 class TrackTask final : public Task {
  public:
   TaskKind kind() const override { return TaskKind::kTrack; }
-  void Activate(const TaskContext& c) override { law_.Reset(c.state.v_W); }
+  void Activate(const TaskContext&) override { law_.Reset(); }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
     o.priority = 2;

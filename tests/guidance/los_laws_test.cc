@@ -20,17 +20,6 @@ TEST(TrackingLaw, DeadAheadBeyondTheTrackingDistanceApproaches) {
   EXPECT_NEAR(c.yaw_rate, 0, 1e-9);
 }
 
-// From the hover, the command ramps up at the acceleration limit (the body-fixed camera's pitch
-// keeps the target in view) and then holds the law's value.
-TEST(TrackingLaw, FromTheHoverTheCommandRampsAtTheAccelerationLimit) {
-  TrackingLaw law;
-  law.Reset(Vec3::Zero());
-  GuidanceCommand c = law.Update(Vec2(K.cx, K.cy), 12.0, K, R_WC, 0.0, 0.05, 4.0);
-  EXPECT_NEAR(c.v_W.norm(), law.params().max_accel * 0.05, 1e-9);
-  for (int i = 0; i < 100; ++i) c = law.Update(Vec2(K.cx, K.cy), 12.0, K, R_WC, 0.0, 0.05, 4.0);
-  EXPECT_NEAR(c.v_W.x(), 0.6 * 4.0 + 4.0, 1e-9);
-}
-
 TEST(TrackingLaw, InsideTheTrackingDistanceBacksOff) {
   TrackingLaw law;
   const GuidanceCommand c = law.Update(Vec2(K.cx, K.cy), 5.0, K, R_WC, 0.0, 0.05);
