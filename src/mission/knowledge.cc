@@ -188,14 +188,17 @@ bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double mode
   double s = 0;
   k.path->DistanceTo(k.ball_ekf.position(), &s);
   const Vec3 v_now = k.ball_ekf.velocity();
-  const double direction = k.ball_phase.direction() != 0 ? k.ball_phase.direction()
-                           : k.path->Tangent(s).dot(v_now) >= 0 ? 1.0
-                                                                  : -1.0;
+  const double direction = BallDirectionOnPath(k, s);
   const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
   const double s_t = s + direction * speed * dt;
   p_W = k.ball_ekf.position() + k.path->Position(s_t) - k.path->Position(s);
   v_W = direction * speed * k.path->Tangent(s_t);
   return true;
+}
+
+double BallDirectionOnPath(const Knowledge& k, double s) {
+  if (k.ball_phase.direction() != 0) return k.ball_phase.direction();
+  return k.path && k.path->Tangent(s).dot(k.ball_ekf.velocity()) < 0 ? -1.0 : 1.0;
 }
 
 bool MaybeFitPath(Knowledge& k, double t) {

@@ -100,6 +100,9 @@ bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
 // grab it tells where the drone flies on, the tether above the ball: the drone is seen only
 // while a camera looks at it.
 bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
+// The way the ball goes round the fitted path at arc length s: +1 with increasing arc length, -1
+// against it. The way round from the fit when known, else the filter's velocity there.
+double BallDirectionOnPath(const Knowledge& k, double s);
 // Refits the path every few seconds once there are enough estimates. Returns true on a new good fit.
 bool MaybeFitPath(Knowledge& k, double t);
 // Takes a fit of the ball's path: the path when the fit is good, the way the ball goes round it

@@ -405,9 +405,7 @@ class GrabTask final : public Task {
       // (The estimate stands where the ball was last seen; the ball went on along the path. A
       // grabber that took it as standing waited while it came round and hit it from behind.)
       path.DistanceTo(c.know.ball_ekf.position(), &s_now);
-      dir = c.know.ball_phase.direction() != 0                         ? c.know.ball_phase.direction()
-            : c.know.ball_ekf.velocity().dot(path.Tangent(s_now)) >= 0 ? 1.0
-                                                                       : -1.0;
+      dir = BallDirectionOnPath(c.know, s_now);
       if (c.know.ball_ekf.initialised() && c.know.last_ball_seen > -1e8) {
         s_now = std::fmod(s_now + dir * speed * std::clamp(c.t - c.know.last_ball_seen, 0.0, kCarriedOnAtMost),
                           path.length());
