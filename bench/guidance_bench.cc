@@ -36,8 +36,11 @@ void BM_GripperDesign(benchmark::State& state) {
 }
 BENCHMARK(BM_GripperDesign);
 
+// /0: Algorithm 1 as published; /1: with the view keeper (ours).
 void BM_TrackingLaw(benchmark::State& state) {
-  TrackingLaw law;
+  TrackingParams p;
+  p.keep_in_view = state.range(0) != 0;
+  TrackingLaw law(p);
   const Mat3 R = R_BodyFromOpticalForward();
   double x = 600;
   for (auto _ : state) {
@@ -45,7 +48,7 @@ void BM_TrackingLaw(benchmark::State& state) {
     x = x > 700 ? 600 : x + 0.1;
   }
 }
-BENCHMARK(BM_TrackingLaw);
+BENCHMARK(BM_TrackingLaw)->Arg(0)->Arg(1);
 
 void BM_PursuitLaw(benchmark::State& state) {
   PursuitLaw law;

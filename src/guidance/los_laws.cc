@@ -1,5 +1,7 @@
 #include "guidance/los_laws.h"
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,6 +30,14 @@ double TrackingLaw::PotentialSpeed(double d) const {
   return std::clamp(v, -p_.max_speed, p_.max_speed);
 }
 
+TrackingLaw::ViewAccel TrackingLaw::ViewLimits(double elevation, double half_view) const {
+  // Nose-down pitch th puts the target at elevation + th + tilt above the optical axis.
+  const double room = half_view - p_.view_margin;
+  const double down = room - elevation - p_.camera_tilt_down, up = room + elevation + p_.camera_tilt_down;
+  const double floor = std::atan(p_.min_view_accel / kGravity), most = 1.2;  // [rad] about 70 degrees
+  return {kGravity * std::tan(std::clamp(down, floor, most)), kGravity * std::tan(std::clamp(up, floor, most))};
+}
+
 GuidanceCommand TrackingLaw::Update(const Vec2& pixel, double range, const CameraIntrinsics& K, const Mat3& R_WC,
                                     double yaw, double dt, double target_speed) {
   GuidanceCommand out;
@@ -37,6 +47,16 @@ GuidanceCommand TrackingLaw::Update(const Vec2& pixel, double range, const Camer
   // Steps 4 and 6: V_c = +-V_track O^c, the sign from the side of the equilibrium.
   const double ff = std::isfinite(target_speed) && target_speed > 0 ? target_speed : 0.0;
   out.v_W = std::clamp(PotentialSpeed(range) + ff, -p_.max_speed, p_.max_speed) * O_v;
+  const Vec2 ahead_W = (R_WC * Vec3::UnitZ()).head<2>();  // the optical axis, horizontally
+  if (p_.keep_in_view && has_last_ && dt > 0 && ahead_W.norm() > 1e-6) {
+    const Vec2 f = ahead_W.normalized();
+    const ViewAccel lim = ViewLimits(std::asin(std::clamp(O_v.z(), -1.0, 1.0)), K.VerticalFov() / 2);
+    const Vec2 dv = out.v_W.head<2>() - last_v_W_.head<2>();
+    const double along = dv.dot(f);
+    out.v_W.head<2>() = last_v_W_.head<2>() + (dv - along * f) + std::clamp(along, -lim.brake * dt, lim.accel * dt) * f;
+  }
+  last_v_W_ = out.v_W;
+  has_last_ = true;
   out.yaw_rate = yaw_.Update(YawOf(O_v), yaw, dt);
   out.valid = true;
   return out;

@@ -3,7 +3,9 @@
 //   TrackingLaw  the paper's Algorithm 1: an attractive-repulsive potential around the tracking
 //                distance gives a speed along the LOS (toward the target when farther, away when
 //                nearer); the LOS in C is rotated to W; the desired yaw follows the LOS with a PD
-//                yaw-rate law.
+//                yaw-rate law. Ours on top: a view keeper that limits how fast the command's
+//                forward part changes, so that the body-fixed camera's pitch keeps the target
+//                in view.
 //   PursuitLaw   Algorithm 2: pure pursuit along the LOS at V_t + V_excess, the same yaw law, and
 //                the terminal push when the target fills the view, to break the magnetic link.
 //
@@ -49,6 +51,16 @@ struct TrackingParams {
   double kp_yaw = 1.8, kd_yaw = 0.15;  // yaw PD
   double max_yaw_rate = 1.5;       // [rad/s]
   bool horizontal_yaw_only = true; // the yaw follows the horizontal projection of the LOS
+  // Keeping the target in view (ours). The camera is fixed to the body, so the vehicle's pitch
+  // moves the target up or down the image: a multirotor pitches nose-down atan(a/g) to speed up
+  // along its heading at a. The command's forward part changes at most as fast as the pitch that
+  // leaves the target view_margin inside the top (speeding up) or bottom (slowing down) of the
+  // view, given the target's elevation. From the hover, the step to a 4 m/s target's speed had
+  // pitched the vehicle 29 degrees and lost the target off the top of a 43-degree view for 0.7 s.
+  bool keep_in_view = true;
+  double view_margin = 0.06;       // [rad] inside the image's top and bottom edges
+  double camera_tilt_down = 0;     // [rad] the camera's mounting below body x
+  double min_view_accel = 1.0;     // [m/s^2] the forward change allowed however high the target
 };
 
 class TrackingLaw {
@@ -61,12 +73,23 @@ class TrackingLaw {
   // published, which trails a moving target by the distance its gain needs to match its speed).
   GuidanceCommand Update(const Vec2& pixel, double range, const CameraIntrinsics& K, const Mat3& R_WC, double yaw,
                          double dt, double target_speed = 0.0);
-  void Reset() { yaw_.Reset(); }
+  // The view keeper's limit starts from the last command; Reset(v) starts it from the vehicle's
+  // velocity as the law takes over (plain Reset: the first command is not limited).
+  void Reset() { yaw_.Reset(), has_last_ = false; }
+  void Reset(const Vec3& v_now_W) { yaw_.Reset(), last_v_W_ = v_now_W, has_last_ = v_now_W.allFinite(); }
   const TrackingParams& params() const { return p_; }
+  // The most the forward speed may rise (accel) and fall (brake) per second [m/s^2] with the
+  // target at `elevation` [rad] above the horizon, seen by a camera of vertical half-view `half_view`.
+  struct ViewAccel {
+    double accel, brake;
+  };
+  ViewAccel ViewLimits(double elevation, double half_view) const;
 
  private:
   TrackingParams p_;
   YawRateLaw yaw_;
+  Vec3 last_v_W_ = Vec3::Zero();
+  bool has_last_ = false;
 };
 
 struct PursuitParams {

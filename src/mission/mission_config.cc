@@ -38,6 +38,7 @@ MissionConfig MakeMissionConfig(const Scenario& s, const UavConfig& u, int index
   c.pole_height = s.balloons.pole_height;
   c.arm_reach = s.vehicle.arm_reach;
   c.velocity_rise = s.vehicle.velocity_rise;
+  c.hand_tilt_down = s.cameras.hand.tilt_down;
   c.arm_drop = -s.vehicle.arm_height;
   c.max_speed = s.vehicle.max_speed;
   const double hy = s.arena.size.y() / 2 - kScanInset;

@@ -181,7 +181,12 @@ bool BallOnGround(const TaskContext& c) {
 class TrackTask final : public Task {
  public:
   TaskKind kind() const override { return TaskKind::kTrack; }
-  void Activate(const TaskContext&) override { law_.Reset(); }
+  void Activate(const TaskContext& c) override {
+    TrackingParams p;
+    p.camera_tilt_down = c.cfg.hand_tilt_down;  // for the view keeper
+    law_ = TrackingLaw(p);
+    law_.Reset(c.state.v_W);  // the keeper's limit starts from the vehicle's velocity
+  }
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
     o.priority = 2;

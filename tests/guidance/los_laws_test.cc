@@ -4,6 +4,8 @@
 
 #include <numbers>
 
+#include "core/units.h"
+
 namespace interceptor {
 namespace {
 
@@ -37,6 +39,44 @@ TEST(TrackingLaw, OffAxisTurnsTowardTheTarget) {
   EXPECT_LT(c.yaw_rate, 0);  // turn right (clockwise seen from above)
   const double expected_yaw = std::atan2(-200.0, K.fx);
   EXPECT_NEAR(c.yaw_rate, std::max(-1.5, 1.8 * expected_yaw), 1e-6);
+}
+
+TEST(TrackingLaw, FromTheHoverSpeedsUpNoFasterThanThePitchThatKeepsTheTargetInView) {
+  TrackingLaw law;
+  // The target level, dead ahead: a 43-degree view leaves 21.5 - 3.4 (margin) degrees of pitch.
+  const double half = K.VerticalFov() / 2;
+  const double a = kGravity * std::tan(half - 0.06);
+  EXPECT_NEAR(law.ViewLimits(0.0, half).accel, a, 1e-9);
+  EXPECT_NEAR(a, 3.2, 0.05);
+  law.Reset(Vec3::Zero());
+  // The 4 m/s feed-forward asks for 4 m/s at once; the first 0.05 s gives a x 0.05.
+  GuidanceCommand c = law.Update(Vec2(K.cx, K.cy), 8.0, K, R_WC, 0.0, 0.05, 4.0);
+  EXPECT_NEAR(c.v_W.x(), a * 0.05, 1e-9);
+  for (int i = 0; i < 40; ++i) c = law.Update(Vec2(K.cx, K.cy), 8.0, K, R_WC, 0.0, 0.05, 4.0);
+  EXPECT_NEAR(c.v_W.x(), 4.0, 1e-9);  // 2 s later it has reached the law's speed
+  // Slowing down pitches the nose up, which moves the target down the view: the same room.
+  c = law.Update(Vec2(K.cx, K.cy), 2.0, K, R_WC, 0.0, 0.05, 0.0);
+  EXPECT_NEAR(c.v_W.x(), 4.0 - a * 0.05, 1e-9);
+}
+
+TEST(TrackingLaw, ATargetHighInTheViewLeavesLittleRoomToSpeedUpAndMoreToSlowDown) {
+  TrackingLaw law;
+  const double half = K.VerticalFov() / 2;
+  const TrackingLaw::ViewAccel high = law.ViewLimits(0.15, half);
+  EXPECT_NEAR(high.accel, kGravity * std::tan(half - 0.06 - 0.15), 1e-9);
+  EXPECT_NEAR(high.brake, kGravity * std::tan(half - 0.06 + 0.15), 1e-9);
+  // A camera mounted 0.1 rad below body x has the level target 0.1 rad nearer its top already.
+  TrackingParams tilted;
+  tilted.camera_tilt_down = 0.1;
+  EXPECT_NEAR(TrackingLaw(tilted).ViewLimits(0.0, half).accel, kGravity * std::tan(half - 0.06 - 0.1), 1e-9);
+  // Above the view's reach the forward change falls to its floor, not to zero.
+  EXPECT_NEAR(law.ViewLimits(0.8, half).accel, law.params().min_view_accel, 1e-9);
+  // Sideways the command is not limited: the roll moves the target across the wider view.
+  law.Reset(Vec3::Zero());
+  const GuidanceCommand c = law.Update(Vec2(K.cx - 400, K.cy), 20.0, K, R_WC, 0.0, 0.05);
+  const GuidanceCommand free = TrackingLaw().Update(Vec2(K.cx - 400, K.cy), 20.0, K, R_WC, 0.0, 0.05);
+  EXPECT_NEAR(c.v_W.y(), free.v_W.y(), 1e-9);
+  EXPECT_LT(c.v_W.x(), free.v_W.x());
 }
 
 TEST(YawRateLaw, TargetBehindSaturatesTheShortWayRound) {

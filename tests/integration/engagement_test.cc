@@ -60,6 +60,7 @@ TEST(Engagement, TrackingAFigureEightAtFourMetresPerSecondFromEight) {
   w.Advance(1.0);
   PlaceBehind(w, 8.0);
   TrackingLaw law;  // D_track 8 m
+  law.Reset(w.State("uav1").v_W);
   GuidanceCommand last;
   std::vector<double> errors;
   int frames = 0, in_view = 0;
@@ -85,7 +86,7 @@ TEST(Engagement, TrackingAFigureEightAtFourMetresPerSecondFromEight) {
   std::printf("(a) tracking at 4 m/s from 8 m: median distance error %.2f m, ball in view %.1f %% of frames\n", median,
               100 * view);
   EXPECT_LE(median, 1.0);
-  EXPECT_GE(view, 0.98);  // the goal is 0.99: 98.8 % is what the law reaches here (see the closing note)
+  EXPECT_GE(view, 0.99);
 }
 
 TEST(Engagement, PaperGrabbingEngagementTwoAgainstTwoAndAHalf) {
