@@ -274,9 +274,11 @@ void CompareStrategies(int engagements, double speed, bool expect_standoff_bette
 TEST(Engagement, StandoffAndPursuitAtThreeMetresPerSecond) { CompareStrategies(4, 3.0, false); }
 
 // The full figure (50 engagements): ctest -L long.
-// ENGAGE_N=k runs the first k instead (fewer, to look at them with ENGAGE_DEBUG=1; or 100).
+// ENGAGE_N=k runs the first k instead (fewer, to look at them with ENGAGE_DEBUG=1; or 100);
+// ENGAGE_SPEED=v at another speed (below 5 m/s both strategies pursue).
 TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
-  CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, 7.0, true);
+  const double speed = std::getenv("ENGAGE_SPEED") ? std::atof(std::getenv("ENGAGE_SPEED")) : 7.0;
+  CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, speed, speed >= 5.0);
 }
 
 
