@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <spawn.h>
 #include <string>
 #include <sys/wait.h>
@@ -148,7 +149,7 @@ class DistributedTest : public ::testing::Test {
   }
   // What a distributed run owes: the whole mission flown across the processes. The ball is the one
   // part left to chance: a grab misses (the basket's rim or side knocks the ball off its tether) in
-  // about 1 of 10 attempts in the in-process campaigns, and which attempts a distributed run makes
+  // about 1 of 10 missions of the in-process campaigns, and which attempts a distributed run makes
   // depends on when the master's messages land, which the load of the machine decides. So a grab
   // that reached the ball and knocked it off stands for the capture here; the capture rate itself is
   // measured by the in-process missions, which are repeatable (tests/integration/mission_test.cc and
@@ -165,12 +166,12 @@ class DistributedTest : public ::testing::Test {
   // The ball caught, or knocked off its tether by a grabber's basket in its grab task.
   void ExpectAGrabDecidedTheBall(const nlohmann::json& s) const {
     if (s["ball"]["captured"].get<bool>()) return;
-    std::string grabbers;
+    std::set<std::string> grabbers;
     for (const auto& sw : Events("task_switch"))
-      if (sw["to"] == "grab") grabbers += sw["uav"].get<std::string>() + " ";
+      if (sw["to"] == "grab") grabbers.insert(sw["uav"].get<std::string>());
     std::string knocked_by;
     for (const auto& e : Events("ball_released"))
-      if (grabbers.find(e["uav"].get<std::string>() + " ") != std::string::npos) knocked_by = e["uav"];
+      if (grabbers.count(e["uav"].get<std::string>())) knocked_by = e["uav"];
     EXPECT_FALSE(knocked_by.empty()) << "neither caught nor knocked off by a grab: " << s.dump(1);
     std::printf("the ball was not caught: %s's grab knocked it off its tether (contacts: %s)\n", knocked_by.c_str(),
                 s["ball"]["contacts"].dump().c_str());
