@@ -1,10 +1,10 @@
 #include "guidance/los_laws.h"
 
-#include "core/units.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/units.h"
 
 namespace interceptor {
 

@@ -75,8 +75,15 @@ class TrackingLaw {
                          double dt, double target_speed = 0.0);
   // The view keeper's limit starts from the last command; Reset(v) starts it from the vehicle's
   // velocity as the law takes over (plain Reset: the first command is not limited).
-  void Reset() { yaw_.Reset(), has_last_ = false; }
-  void Reset(const Vec3& v_now_W) { yaw_.Reset(), last_v_W_ = v_now_W, has_last_ = v_now_W.allFinite(); }
+  void Reset() {
+    yaw_.Reset();
+    has_last_ = false;
+  }
+  void Reset(const Vec3& v_now_W) {
+    yaw_.Reset();
+    last_v_W_ = v_now_W;
+    has_last_ = v_now_W.allFinite();
+  }
   const TrackingParams& params() const { return p_; }
   // The most the forward speed may rise (accel) and fall (brake) per second [m/s^2] with the
   // target at `elevation` [rad] above the horizon, seen by a camera of vertical half-view `half_view`.
