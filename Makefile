@@ -5,22 +5,34 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?=
 RUN_ARGS   ?=
 
-.PHONY: all deps build run test test-fast test-asan bench clean
+.PHONY: all deps deps-test binary build run test test-fast test-asan bench clean
 
 all: build
 
+# What the binary needs, and (deps-test) what only the tests, benchmarks, fuzzer and linter use.
 deps:
 	./scripts/install-deps.sh
 
-$(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+deps-test:
+	./scripts/install-deps.sh --test
 
-build: deps $(BUILD)/CMakeCache.txt
+# The binary alone: `make run` builds nothing else (no tests, benchmarks or fuzzer). A build tree
+# configured by `make build` keeps its test options; a new one is configured without them.
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DINTERCEPTOR_BUILD_TESTS=OFF -DINTERCEPTOR_BUILD_BENCH=OFF \
+	  -DINTERCEPTOR_BUILD_FUZZ=OFF
+
+binary: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target interceptor
+
+# Everything: the binary, the test programs, the benchmarks and the fuzz target.
+build: deps-test $(BUILD)/CMakeCache.txt
+	cmake -S . -B $(BUILD) -DINTERCEPTOR_BUILD_TESTS=ON -DINTERCEPTOR_BUILD_BENCH=ON -DINTERCEPTOR_BUILD_FUZZ=ON
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The default mission (the embedded challenge1 scenario): three interceptors, the ball and five
 # balloons, with the camera pipeline in the loop; run folder (report.html included) in runs/latest.
-run: build
+run: binary
 	./$(BUILD)/bin/interceptor run $(if $(SCENARIO),--scenario $(SCENARIO)) --perception camera --out runs/latest $(RUN_ARGS)
 
 # The whole suite, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
@@ -35,7 +47,7 @@ $(ASAN_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
 	  -DINTERCEPTOR_SANITIZE=ON -DINTERCEPTOR_BUILD_BENCH=OFF -DINTERCEPTOR_BUILD_FUZZ=OFF
 
-test-asan: deps $(ASAN_BUILD)/CMakeCache.txt
+test-asan: deps-test $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed' --timeout 900
