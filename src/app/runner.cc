@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -186,11 +185,6 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
     if (o.stop_when_done && t > 10 && record.AllDown(world, tasks)) break;
   }
   record.EndProgress(o.progress);
-  if (std::getenv("INTERCEPTOR_DEBUG_BALLOONS"))
-    for (const UavRun& u : uavs)
-      for (const BalloonRecord& b : u.agent->knowledge().balloons)
-        std::fprintf(stderr, "%s balloon at %.2f %.2f %.2f sightings %d popped %d abandoned %d attempts %d\n", u.id.c_str(),
-                     b.p_W.x(), b.p_W.y(), b.p_W.z(), b.sightings, b.popped, b.abandoned, b.attempts);
   nlohmann::json summary = record.Summary(world, o.perception, ToString(o.strategy));
   if (resuming) summary["resumed_from_s"] = resume_t;
   if (camera)
