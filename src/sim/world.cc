@@ -19,7 +19,6 @@ constexpr double kBalloonLift = 0.15;       // [N] net lift of the gas above the
 constexpr double kBalloonSwayForce = 0.06;  // [N] amplitude of the sinusoidal sway
 constexpr double kBalloonSwayHz = 0.25;     // [Hz]
 constexpr double kGustHz = 0.1;             // [Hz] gust cycle
-constexpr double kGustDrag = 0.6;           // [N s/m] how gusts push (same drag as the mean wind)
 constexpr int kMagnetOverSteps = 2;         // steps over the release force before the link breaks
 constexpr double kLimitSwitchLoad = 0.050 * kGravity;  // [N] 50 g on the switches
 constexpr double kLimitSwitchFilter = 0.05;             // [s] low-pass on the switch force
@@ -285,8 +284,7 @@ void World::ApplyEnvironment() {
   };
   for (const auto& u : uavs_) {
     const Vec3 v(d->qvel[u->qvel], d->qvel[u->qvel + 1], d->qvel[u->qvel + 2]);
-    if (!u->on_ground) push(u->body, (u->cfg.role == UavRole::kGrabber ? kUavDrag : kUavDrag) * (wind - v) +
-                                         (kGustDrag - kUavDrag) * Vec3::Zero());
+    if (!u->on_ground) push(u->body, kUavDrag * (wind - v));
   }
   const BodyTruth ball = Body(ball_body_);
   push(ball_body_, kBallDrag * (wind - ball.v_W) + ball_external_force_);
@@ -523,19 +521,6 @@ void World::UpdateTruth() {
     truth_.balloons_W[i] = Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
     truth_.balloon_popped[i] = m->geom_contype[g] == 0;
   }
-}
-
-void World::TeleportBall(const Vec3& p_W, const Vec3& v_W) {
-  mjModel* m = model_->m();
-  mjData* d = model_->d();
-  m->eq_active[magnet_eq_] = 0;
-  const int j = m->body_jntadr[ball_body_];
-  const int qa = m->jnt_qposadr[j], va = m->jnt_dofadr[j];
-  for (int k = 0; k < 3; ++k) {
-    d->qpos[qa + k] = p_W[k];
-    d->qvel[va + k] = v_W[k];
-  }
-  mj_forward(m, d);
 }
 
 void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended) {

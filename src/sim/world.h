@@ -108,14 +108,12 @@ class World {
 
   // Test hooks that a scripted scenario needs.
   void SetTargetFrozen(bool frozen) { target_frozen_ = frozen; }
-  void TeleportBall(const Vec3& p_W, const Vec3& v_W);  // for scripted link tests (releases the link)
   // Puts a UAV at p_W facing yaw, at rest, armed in the air, its manipulator out or in.
   void PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended);
   // Changes a vehicle's mass by a factor (a grabbed load): its autopilot still flies the nominal.
   void SetMassScale(const std::string& uav, double factor);
   // A steady external force on the ball [N] in W (until changed), for link tests.
   void SetBallExternalForce(const Vec3& f_W) { ball_external_force_ = f_W; }
-  double MagnetForce() const { return magnet_force_; }    // [N] last step's link force
   bool LimitSwitch(const std::string& uav) const;
 
   const Scenario& scenario() const { return scenario_; }
