@@ -315,12 +315,11 @@ std::optional<Detection> BallDetector::Update(const cv::Mat& bgr, const cv::Mat&
   regions_ = {};
   std::optional<Detection> d;
   // The flow check needs the previous frame: a search starts one frame after it is first possible.
-  if (phase_ == BallPhase::kSearch && (prev_gray_.empty() || prev_gray_.size() != gray.size()))
-    ;
-  else if (phase_ == BallPhase::kSearch)
-    d = Search(bgr, gray, uavs, dt);
-  else
+  const bool have_previous = !prev_gray_.empty() && prev_gray_.size() == gray.size();
+  if (phase_ != BallPhase::kSearch)
     d = TrackOrGrab(bgr, uavs, dt);
+  else if (have_previous)
+    d = Search(bgr, gray, uavs, dt);
   gray.copyTo(prev_gray_);
   return d;
 }
