@@ -128,6 +128,7 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
         ++match->sightings;
       } else {
         BalloonRecord b;
+        b.id = k.next_balloon_id++;
         b.p_W = p;
         b.weight = w;
         b.nearest_range = det.range;
@@ -153,10 +154,22 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       a.attempts = std::max(a.attempts, b.attempts);
       a.popped = a.popped || b.popped;
       a.abandoned = a.abandoned && b.abandoned;
+      a.merged_ids.push_back(b.id);
+      a.merged_ids.insert(a.merged_ids.end(), b.merged_ids.begin(), b.merged_ids.end());
       k.balloons.erase(k.balloons.begin() + static_cast<long>(j));
     }
   if (counts_hits) k.ball_hits = ball ? k.ball_hits + 1 : 0;
   if (ball) k.ball_speed_estimate = 0.97 * k.ball_speed_estimate + 0.03 * std::abs(k.ball_ekf.state()(3));
+}
+
+int BalloonIndex(const Knowledge& k, int id) {
+  if (id < 0) return -1;
+  for (size_t i = 0; i < k.balloons.size(); ++i) {
+    const BalloonRecord& b = k.balloons[i];
+    if (b.id == id || std::find(b.merged_ids.begin(), b.merged_ids.end(), id) != b.merged_ids.end())
+      return static_cast<int>(i);
+  }
+  return -1;
 }
 
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {

@@ -14,6 +14,10 @@
 namespace interceptor {
 
 struct BalloonRecord {
+  // Stable while the record lives, unlike its index: records that converge onto one balloon are
+  // merged and the later one erased, its id (and those it had taken in) kept in merged_ids.
+  int id = -1;
+  std::vector<int> merged_ids;
   Vec3 p_W = Vec3::Zero();      // estimated centre
   Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
   int sightings = 0;
@@ -75,6 +79,7 @@ struct Knowledge {
   double last_fit = -1e9;
   size_t fitted_points = 0;      // ball_track_W size at the last fit
   std::vector<BalloonRecord> balloons;
+  int next_balloon_id = 0;
   int popped = 0;
   double ball_speed_estimate = 0;   // [m/s]
 };
@@ -94,6 +99,9 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bo
 // and claim the pop again from its own, farther estimate (counted twice by the team's tally, the
 // mission ended with a balloon standing). Returns whether a record was marked.
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
+// The index of the record of balloon `id` now: the record itself, or the one it was merged into;
+// -1 when there is none.
+int BalloonIndex(const Knowledge& k, int id);
 // Where the ball is expected at time t, from the EKF's last state: by the EKF's own motion model
 // up to `model_horizon` seconds on (its turn rate does not hold for longer), then along the
 // fitted path at the estimated speed when the fit is good. False when neither can say. After the

@@ -651,7 +651,8 @@ class PopTask final : public Task {
       ps.push_back(b.p_W);
       done.push_back(b.popped || b.abandoned || b.sightings < kBalloonSightings);  // a lone sighting is no balloon
     }
-    target_ = NearestFirst(c.state.p_W, ps, done);
+    const int nearest = NearestFirst(c.state.p_W, ps, done);
+    target_id_ = nearest < 0 ? -1 : c.know.balloons[static_cast<size_t>(nearest)].id;
     phase_ = Phase::kApproach;
     phase_start_ = started_ = c.t;
     law_.Reset();
@@ -659,11 +660,14 @@ class PopTask final : public Task {
   TaskOutput Update(const TaskContext& c) override {
     TaskOutput o;
     o.priority = 1;
-    if (target_ < 0) {
+    // The balloon by its id: records merge and move while it flies (by index, it once went on
+    // with another balloon's record, or past the end of the list).
+    const int target = BalloonIndex(c.know, target_id_);
+    if (target < 0) {
       o.done = true;
       return o;
     }
-    BalloonRecord& b = c.know.balloons[static_cast<size_t>(target_)];
+    BalloonRecord& b = c.know.balloons[static_cast<size_t>(target)];
     // A teammate popped it meanwhile: on to the next, claiming nothing.
     if (b.popped) {
       o.event = "popped_by_team";
@@ -769,7 +773,7 @@ class PopTask final : public Task {
 
  private:
   enum class Phase { kApproach, kServo, kReturn };
-  int target_ = -1;
+  int target_id_ = -1;
   Phase phase_ = Phase::kApproach;
   Vec3 approach_ = Vec3::Zero();
   BalloonPassTest pass_{Vec3::Zero(), Vec3::Zero()};

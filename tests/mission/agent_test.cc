@@ -86,5 +86,41 @@ TEST(LandTask, TheMarkingCorrectsDriftNotAnythingWhite) {
   EXPECT_NEAR(eastward(Vec3(6, 0, 0)), 0, 1e-9);      // the spot stayed
 }
 
+// The pop task keeps to its balloon when the records merge under it: it goes for B at (21, 0, 3)
+// (the nearest), a later detection merges B into A at (20, 0, 3), erasing B, and C at (40, 0, 3)
+// takes B's place in the list. The task flies on to the merged record, not to C.
+TEST(PopTask, KeepsItsBalloonWhenRecordsMerge) {
+  MissionConfig cfg;
+  cfg.uav = "uav3";
+  cfg.role = UavRole::kPopper;
+  cfg.max_speed = 20;
+  Knowledge know;
+  for (const Vec3& p : {Vec3(20, 0, 3), Vec3(40, 0, 3)}) {
+    BalloonRecord r;
+    r.id = know.next_balloon_id++;
+    r.p_W = p;
+    r.sightings = 25;
+    know.balloons.push_back(r);
+  }
+  BalloonRecord b;
+  b.id = know.next_balloon_id++;
+  b.p_W = Vec3(21, 0, 3);
+  b.sightings = 25;
+  know.balloons.insert(know.balloons.begin() + 1, b);
+  VehicleState s;
+  s.armed = s.airborne = true;
+  s.p_W = Vec3(21, -20, 3);
+  Percepts p;
+  auto task = MakeTask(TaskKind::kPop);
+  task->Activate(TaskContext{0, 0.02, s, p, cfg, know});
+  const TaskOutput before = task->Update(TaskContext{0.02, 0.02, s, p, cfg, know});
+  AbsorbDetections(know, Detections{}, s.p_W, false);  // the merge pass
+  ASSERT_EQ(know.balloons.size(), 2u);
+  const TaskOutput after = task->Update(TaskContext{0.04, 0.02, s, p, cfg, know});
+  EXPECT_NEAR(after.v_W.x(), before.v_W.x(), 1.0);  // still to x of about 20.5, not to 40
+  EXPECT_LT(after.v_W.x(), 2.0);
+  EXPECT_EQ(BalloonIndex(know, b.id), 0);
+}
+
 }  // namespace
 }  // namespace interceptor
