@@ -30,6 +30,7 @@ if(INTERCEPTOR_BUILD_TESTS)
 endif()
 
 add_subdirectory(src/core)
+add_subdirectory(src/msgs)
 add_subdirectory(src/perception)
 add_subdirectory(src/estimation)
 add_subdirectory(src/guidance)

@@ -1,3 +1,4 @@
+interceptor_test(vocabulary_test msgs/vocabulary_test.cc interceptor::msgs)
 interceptor_test(frames_test core/frames_test.cc interceptor::core)
 interceptor_test(figure_eight_test core/figure_eight_test.cc interceptor::core)
 interceptor_test(scenario_test core/scenario_test.cc interceptor::core)
@@ -48,6 +49,7 @@ interceptor_test(balloon_detector_test perception/balloon_detector_test.cc inter
 interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::perception)
 interceptor_test(knowledge_test mission/knowledge_test.cc interceptor::mission)
 interceptor_test(agent_test mission/agent_test.cc interceptor::mission)
+interceptor_test(debounced_switch_test mission/debounced_switch_test.cc interceptor::mission)
 interceptor_test(master_test oms/master_test.cc interceptor::oms)
 interceptor_test(dds_bus_test comms/dds_bus_test.cc interceptor::comms_dds)
 target_compile_definitions(dds_bus_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/scenario.h"
 #include "perception/pipeline.h"
 #include "sim/oracle.h"

@@ -187,7 +187,7 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
     // What the agents and the master said, for the record.
     for (const Envelope& e : bus.Receive("sim", t)) {
       if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg)) {
-        if (st->event == "task_started") {
+        if (st->event == MissionEvent::kTaskStarted) {
           record.OnTaskSwitch(st->stamp, st->uav, reported[st->uav], st->task, st->detail);
           reported[st->uav] = st->task;
         } else {

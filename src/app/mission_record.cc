@@ -95,11 +95,12 @@ void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from
   if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = ToString(to);
 }
 
-void MissionRecord::OnAgentEvent(double t, const std::string& uav, const std::string& e) {
-  if (e.rfind("path_fit ", 0) == 0)
-    events_.Write({{"t", t}, {"uav", uav}, {"kind", "path_fit"}, {"detail", e.substr(9)}});
-  else if (e != "takeoff_done" && e != "landed")
-    events_.Write({{"t", t}, {"uav", uav}, {"kind", e}});
+void MissionRecord::OnAgentEvent(double t, const std::string& uav, MissionEvent e, const std::string& detail) {
+  // Take-off and landing are the simulator's events (with where it landed); the agent's say no more.
+  if (e == MissionEvent::kTakeoffDone || e == MissionEvent::kLanded) return;
+  nlohmann::json j = {{"t", t}, {"uav", uav}, {"kind", ToString(e)}};
+  if (!detail.empty()) j["detail"] = detail;
+  events_.Write(j);
 }
 
 void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason) {

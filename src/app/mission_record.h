@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/scenario.h"
 #include "sim/world.h"
 
@@ -53,7 +53,7 @@ class MissionRecord {
   void OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events);
   // An agent's task switch, and its other events (path fits, detections, ...).
   void OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason);
-  void OnAgentEvent(double t, const std::string& uav, const std::string& event);
+  void OnAgentEvent(double t, const std::string& uav, MissionEvent event, const std::string& detail = "");
   void OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason);
   void Write(const nlohmann::json& event) { events_.Write(event); }
   // Once per control step, after the agents: breaches, separation, telemetry, progress.

@@ -139,7 +139,7 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
       if (!st.dead)
         for (auto& [to, msg] : out.outbox) bus.Publish(u.id, to, msg, t);
       for (const TaskSwitch& sw : out.switches) record.OnTaskSwitch(sw.t, sw.uav, sw.from, sw.to, sw.reason);
-      for (const std::string& e : out.events) record.OnAgentEvent(t, u.id, e);
+      for (const AgentEvent& e : out.events) record.OnAgentEvent(t, u.id, e.kind, e.detail);
     }
     record.OnStep(world, o.progress);
 

@@ -1,6 +1,6 @@
 interceptor_library(comms
   SOURCES bus.cc
-  PUBLIC_DEPS interceptor::core)
+  PUBLIC_DEPS interceptor::msgs)
 
 # Distributed mode: the Bus and the simulator link over Cyclone DDS. The IDL types are generated
 # by idlc and compiled as C, outside our warning flags; nothing of the autonomy links this.

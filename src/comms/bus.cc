@@ -2,22 +2,6 @@
 
 namespace interceptor {
 
-const char* ToString(TaskKind k) {
-  switch (k) {
-    case TaskKind::kIdle: return "idle";
-    case TaskKind::kTakeoff: return "takeoff";
-    case TaskKind::kExploreGrab: return "explore_grab";
-    case TaskKind::kTrack: return "track";
-    case TaskKind::kGrabStandby: return "grab_standby";
-    case TaskKind::kGrab: return "grab";
-    case TaskKind::kExplorePop: return "explore_pop";
-    case TaskKind::kPop: return "pop";
-    case TaskKind::kLand: return "land";
-    case TaskKind::kHold: return "hold";
-  }
-  return "?";
-}
-
 bool InProcessBus::CutOff(const std::string& node, double now) const {
   for (const Partition& p : options_.partitions)
     if (p.node == node && now >= p.from_s && now < p.until_s) return true;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/rng.h"
 
 namespace interceptor {

@@ -54,7 +54,7 @@ long CdrSize(const Message& msg) {
         if constexpr (std::is_same_v<T, TaskAssignmentMsg>)
           c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(1);
         if constexpr (std::is_same_v<T, TaskStatusMsg>)
-          c.String(m.uav).Bytes(1).Int32(1).String(m.event).Int32(1).Doubles(1).String(m.detail).Doubles(3).Bytes(4);
+          c.String(m.uav).Bytes(1).Int32(1).String(ToString(m.event)).Int32(1).Doubles(1).String(m.detail).Doubles(3).Bytes(4);
         if constexpr (std::is_same_v<T, TargetEstimateMsg>)
           c.String(m.sender).Doubles(7).Bytes(1).Int32(1).Doubles(3 + 6);
       },
@@ -170,8 +170,7 @@ std::vector<Envelope> DdsBus::Receive(const std::string& node, double /*now*/) {
     add("master", m, m.stamp);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto&) {
-    TaskStatusMsg m = dds::FromDds(s);
-    add(m.uav, m, m.stamp);
+    if (std::optional<TaskStatusMsg> m = dds::FromDds(s)) add(m->uav, *m, m->stamp);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(), [&](const auto& s, const auto&) {
     TargetEstimateMsg m = dds::FromDds(s);

@@ -1,5 +1,5 @@
 // The Bus over Cyclone DDS (distributed mode): each process is one node with its own
-// participant; the messages of comms/messages.h travel as the IDL types of
+// participant; the messages of msgs/messages.h travel as the IDL types of
 // src/comms/idl/interceptor_msgs.idl, named as ROS 2 names them:
 //
 //   topic                          type                                        QoS

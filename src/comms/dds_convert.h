@@ -3,11 +3,13 @@
 // (sequences): both must outlive the dds_write. Internal to comms_dds.
 #pragma once
 
+#include <cmath>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/detections.h"
 #include "core/vehicle.h"
 #include "interceptor_msgs.h"
@@ -68,6 +70,13 @@ inline UavStateMsg FromDds(const interceptor_msgs_msg_dds__UavState_& s) {
 inline interceptor_msgs_msg_dds__Heartbeat_ ToDds(const HeartbeatMsg& m, Holder&) { return {Str(m.sender), m.stamp}; }
 inline HeartbeatMsg FromDds(const interceptor_msgs_msg_dds__Heartbeat_& s) { return {FromDds(s.sender), s.stamp}; }
 
+// An absent point crosses the wire as NaN, the IDL having no optional members (rosidl's rule).
+inline Vector3T ToDds(const std::optional<Vec3>& p) { return ToDds(p.value_or(Vec3::Constant(std::nan("")))); }
+inline std::optional<Vec3> OptionalFromDds(const Vector3T& v) {
+  const Vec3 p = FromDds(v);
+  return p.allFinite() ? std::optional<Vec3>(p) : std::nullopt;
+}
+
 inline interceptor_msgs_msg_dds__TaskAssignment_ ToDds(const TaskAssignmentMsg& m, Holder&) {
   return {Str(m.uav), m.seq, static_cast<uint8_t>(m.task), ToDds(m.point_W), Str(m.reason), m.stamp};
 }
@@ -76,26 +85,30 @@ inline TaskAssignmentMsg FromDds(const interceptor_msgs_msg_dds__TaskAssignment_
   m.uav = FromDds(s.uav);
   m.seq = s.seq;
   m.task = static_cast<TaskKind>(s.task);
-  m.point_W = FromDds(s.point_w);
+  m.point_W = OptionalFromDds(s.point_w);
   m.reason = FromDds(s.reason);
   m.stamp = s.stamp;
   return m;
 }
 
 inline interceptor_msgs_msg_dds__TaskStatus_ ToDds(const TaskStatusMsg& m, Holder&) {
-  return {Str(m.uav), static_cast<uint8_t>(m.task), m.assignment_seq, Str(m.event), m.count, m.stamp, Str(m.detail),
+  return {Str(m.uav), static_cast<uint8_t>(m.task), m.assignment_seq, const_cast<char*>(ToString(m.event)), m.count, m.stamp,
+          Str(m.detail),
           ToDds(m.point_W), m.grabbed, m.path_known, m.balloons_done, m.ball_gone};
 }
-inline TaskStatusMsg FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
+// A status whose event has no name in our vocabulary is no status of ours: nullopt.
+inline std::optional<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
+  const std::optional<MissionEvent> event = ParseMissionEvent(FromDds(s.event));
+  if (!event) return std::nullopt;
   TaskStatusMsg m;
   m.uav = FromDds(s.uav);
   m.task = static_cast<TaskKind>(s.task);
   m.assignment_seq = s.assignment_seq;
-  m.event = FromDds(s.event);
+  m.event = *event;
   m.count = s.count;
   m.stamp = s.stamp;
   m.detail = FromDds(s.detail);
-  m.point_W = FromDds(s.point_w);
+  m.point_W = OptionalFromDds(s.point_w);
   m.grabbed = s.grabbed;
   m.path_known = s.path_known;
   m.balloons_done = s.balloons_done;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "comms/dds_domain.h"
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/detections.h"
 #include "core/vehicle.h"
 

@@ -17,13 +17,15 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "comms/messages.h"
 #include "guidance/mixer.h"
 #include "guidance/sac.h"
-#include "mission/tasks.h"
+#include "mission/debounced_switch.h"
+#include "mission/tasks/task.h"
+#include "msgs/messages.h"
 
 namespace interceptor {
 
@@ -34,8 +36,16 @@ struct TaskSwitch {
   std::string reason;
 };
 
-// What survives a restart of the process: enough to resume without losing or repeating a pop,
-// a grab or a task.
+// An event the agent concluded this tick, with what the record says of it (path_fit: the fit's
+// figures).
+struct AgentEvent {
+  MissionEvent kind;
+  std::string detail;
+  bool operator==(MissionEvent k) const { return kind == k; }
+};
+
+// What the run's checkpoint keeps of an agent, compared after a replay to prove the resumed run
+// is the one that was killed: its task, progress and knowledge of the balloons and the ball.
 struct AgentSnapshot {
   TaskKind task = TaskKind::kIdle;
   int assignment_seq = 0;
@@ -53,7 +63,7 @@ class Agent {
     VehicleCommand cmd;
     std::vector<std::pair<std::string, Message>> outbox;  // (to, message); to "" = everyone
     std::vector<TaskSwitch> switches;
-    std::vector<std::string> events;
+    std::vector<AgentEvent> events;
   };
   Outputs Step(double t, double dt, const VehicleState& state, const Percepts& percepts,
                const std::vector<Envelope>& inbox);
@@ -61,22 +71,32 @@ class Agent {
   TaskKind task() const { return task_ ? task_->kind() : TaskKind::kIdle; }
   const Knowledge& knowledge() const { return know_; }
   const MissionConfig& config() const { return cfg_; }
-  bool MasterAlive(double t) const { return t - master_heard_ < kMasterTimeout; }
+  bool MasterAlive(double t) const { return master_heard_ && t - *master_heard_ < kMasterTimeout; }
   bool grabbed() const { return grabbed_; }
   int fence_interventions() const { return fenced_; }
   int rejected_inputs() const { return mixer_.rejected(); }
 
   AgentSnapshot Snapshot() const;
-  void Restore(const AgentSnapshot& s, double t);
 
   static constexpr double kMasterTimeout = 2.0;  // [s]
 
  private:
+  // The stages of one Step, in order.
+  void ReadInbox(double t, const VehicleState& s, const std::vector<Envelope>& inbox, Outputs& out);
+  void WatchMaster(double t, const VehicleState& s, Outputs& out);
+  void Perceive(double t, const VehicleState& s, const Percepts& p, Outputs& out);
+  void Supervise(double t, const VehicleState& s, std::optional<double> basket_since, Outputs& out);
+  TaskOutput RunTask(const TaskContext& ctx, Outputs& out);
+  std::vector<Neighbour> Obstacles(double t, const VehicleState& s) const;
+  VehicleCommand Command(double t, double dt, const VehicleState& s, const TaskOutput& o,
+                         const std::vector<Neighbour>& nbrs);
+  void Share(double t, const VehicleState& s, Outputs& out);
+
   void Switch(TaskKind to, const std::string& reason, double t, const VehicleState& s, Outputs& out);
-  TaskKind NextOnEvent(TaskKind current, const std::string& event) const;
+  TaskKind NextOnEvent(TaskKind current, MissionEvent event) const;
   // A task status to the master: what runs now and what happened.
-  void Report(const std::string& event, double t, Outputs& out, const std::string& detail = "",
-              const Vec3& point_W = Vec3::Constant(std::nan("")));
+  void Report(MissionEvent event, double t, Outputs& out, const std::string& detail = "",
+              const std::optional<Vec3>& point_W = std::nullopt);
   // The others' statuses, and what this agent does with them while the master is lost.
   void HearPeer(const TaskStatusMsg& st);
   void ActWithoutMaster(double t, const VehicleState& s, Outputs& out);
@@ -86,13 +106,13 @@ class Agent {
   AdaptiveVelocityController sac_;
   Knowledge know_;
   std::unique_ptr<Task> task_;
-  Vec3 task_point_W_ = Vec3::Zero();
+  std::optional<Vec3> task_point_W_;
   int assignment_seq_ = 0;
-  double master_heard_ = -1e9;
-  double last_state_sent_ = -1e9, last_heartbeat_ = -1e9;
+  std::optional<double> master_heard_;                 // [s] the master's last word
+  std::optional<double> last_state_sent_, last_heartbeat_;
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
-  double grabbed_at_ = -1;  // [s] when this vehicle grabbed the ball (-1: not, or restored)
+  std::optional<double> grabbed_at_;  // [s] when this vehicle grabbed the ball
   DebouncedSwitch basket_{kBasketSwitchDropout};  // the basket's limit switches
   bool master_alive_ = false, master_lost_ = false;
   struct Team {

@@ -45,62 +45,105 @@ void Master::Assign(const std::string& uav, TaskKind task, const std::string& re
 
 void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out) {
   Member& m = members_[st.uav];
-  if (st.event == "task_started") {
-    m.task = st.task;  // the agent's own switch (it may act before the master does)
-    return;
-  }
   const std::string other = OtherGrabber(st.uav);
+  switch (st.event) {
+    case MissionEvent::kTaskStarted:
+      m.task = st.task;  // the agent's own switch (it may act before the master does)
+      return;
+    case MissionEvent::kTakeoffDone:
+      // Only if the agent has not moved on by itself already.
+      if (m.task == TaskKind::kTakeoff || m.task == TaskKind::kIdle)
+        Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop, "static allocation", t,
+               out);
+      return;
+    case MissionEvent::kBallDetected:
+      if (!ball_grabbed_ && !ball_gone_) OnBallDetected(st.uav, other, t, out);
+      return;
+    case MissionEvent::kPathEstimated:
+      path_known_ = true;
+      Assign(st.uav, TaskKind::kGrab, "path estimated", t, out);
+      return;
+    case MissionEvent::kBallLost:
+    case MissionEvent::kGrabMissed:
+      if (!ball_grabbed_) OnBallLost(st.uav, other, t, out);
+      return;
+    case MissionEvent::kBallOnGround:
+      if (!ball_grabbed_) OnBallOnGround(t, out);
+      return;
+    case MissionEvent::kGrabbed:
+      OnGrabbed(st.uav, other, t, out);
+      return;
+    case MissionEvent::kBalloonsDone:
+      m.balloons_said_done = true;
+      OnBalloonsSaidDone(t, out);
+      return;
+    case MissionEvent::kLanded:
+      m.done = true;
+      m.task = TaskKind::kIdle;
+      return;
+    case MissionEvent::kPassMissed:
+    case MissionEvent::kBalloonDetected:
+    case MissionEvent::kPopped:
+    case MissionEvent::kPopFailed:
+    case MissionEvent::kPoppedByTeam:
+    case MissionEvent::kMasterLost:
+    case MissionEvent::kMasterBack:
+    case MissionEvent::kPathFitGood:
+    case MissionEvent::kPathFit:
+      return;  // the agent's own business (pops count through their points, in Step)
+  }
+}
+
+void Master::OnBallDetected(const std::string& uav, const std::string& other, double t,
+                            std::vector<std::pair<std::string, Message>>& out) {
   const auto busy_with_ball = [&](const std::string& id) {
     const TaskKind k = members_[id].task;
     return k == TaskKind::kTrack || k == TaskKind::kGrab;
   };
-  if (st.event == "takeoff_done") {
-    // Only if the agent has not moved on by itself already.
-    if (m.task == TaskKind::kTakeoff || m.task == TaskKind::kIdle)
-      Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop, "static allocation", t, out);
-  } else if (st.event == "ball_detected" && !ball_grabbed_ && !ball_gone_) {
-    if (!other.empty() && busy_with_ball(other)) {
-      Assign(st.uav, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
-    } else {
-      Assign(st.uav, path_known_ ? TaskKind::kGrab : TaskKind::kTrack, "ball detected", t, out);
-      if (!other.empty()) Assign(other, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
-    }
-  } else if (st.event == "path_estimated") {
-    path_known_ = true;
-    Assign(st.uav, TaskKind::kGrab, "path estimated", t, out);
-  } else if ((st.event == "ball_lost" || st.event == "grab_missed") && !ball_grabbed_) {
-    // Hand over: the other grabber resumes, this one stands by.
-    if (!other.empty()) {
-      Assign(other, TaskKind::kExploreGrab, "handover: " + st.uav + " lost the ball", t, out);
-      Assign(st.uav, TaskKind::kGrabStandby, "ball lost, other grabber resumes", t, out);
-    } else {
-      Assign(st.uav, TaskKind::kExploreGrab, "ball lost", t, out);
-    }
-  } else if (st.event == "ball_on_ground" && !ball_grabbed_) {
-    // Nothing left to catch: both grabbers are free for the balloons, or go home.
-    ball_gone_ = true;
-    for (auto& [id, mm] : members_)
-      if (mm.role == UavRole::kGrabber && !mm.failed)
-        Assign(id, balloons_done_ ? TaskKind::kLand : TaskKind::kExplorePop, "the ball is on the ground", t, out);
-  } else if (st.event == "grabbed") {
-    ball_grabbed_ = true;
-    Assign(st.uav, TaskKind::kLand, "ball grabbed", t, out);
-    // Redundancy: the other grabber is free for the balloons.
-    if (!other.empty() && !balloons_done_) Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
-    else if (!other.empty()) Assign(other, TaskKind::kLand, "ball grabbed", t, out);
-  } else if (st.event == "balloons_done") {
-    // One vehicle has popped or given up all it found; the others' work may go on (one that
-    // pops the last balloon, one that knows of more). Only when every balloon is popped, or
-    // everyone on balloons has said so, are the balloons done for all.
-    m.balloons_said_done = true;
-    bool all_said = true;
-    for (const auto& [id, mm] : members_)
-      if (!mm.failed && !mm.done && (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop)) all_said &= mm.balloons_said_done;
-    if (all_said) BalloonsDone("balloons done", t, out);
-  } else if (st.event == "landed") {
-    m.done = true;
-    m.task = TaskKind::kIdle;
+  if (!other.empty() && busy_with_ball(other)) {
+    Assign(uav, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
+    return;
   }
+  Assign(uav, path_known_ ? TaskKind::kGrab : TaskKind::kTrack, "ball detected", t, out);
+  if (!other.empty()) Assign(other, TaskKind::kGrabStandby, "the other grabber has the ball", t, out);
+}
+
+void Master::OnBallLost(const std::string& uav, const std::string& other, double t,
+                        std::vector<std::pair<std::string, Message>>& out) {
+  // Hand over: the other grabber resumes, this one stands by.
+  if (!other.empty()) {
+    Assign(other, TaskKind::kExploreGrab, "handover: " + uav + " lost the ball", t, out);
+    Assign(uav, TaskKind::kGrabStandby, "ball lost, other grabber resumes", t, out);
+  } else {
+    Assign(uav, TaskKind::kExploreGrab, "ball lost", t, out);
+  }
+}
+
+void Master::OnBallOnGround(double t, std::vector<std::pair<std::string, Message>>& out) {
+  // Nothing left to catch: both grabbers are free for the balloons, or go home.
+  ball_gone_ = true;
+  for (auto& [id, mm] : members_)
+    if (mm.role == UavRole::kGrabber && !mm.failed)
+      Assign(id, balloons_done_ ? TaskKind::kLand : TaskKind::kExplorePop, "the ball is on the ground", t, out);
+}
+
+void Master::OnGrabbed(const std::string& uav, const std::string& other, double t,
+                       std::vector<std::pair<std::string, Message>>& out) {
+  ball_grabbed_ = true;
+  Assign(uav, TaskKind::kLand, "ball grabbed", t, out);
+  // Redundancy: the other grabber is free for the balloons.
+  if (!other.empty() && !balloons_done_) Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
+  else if (!other.empty()) Assign(other, TaskKind::kLand, "ball grabbed", t, out);
+}
+
+void Master::OnBalloonsSaidDone(double t, std::vector<std::pair<std::string, Message>>& out) {
+  // One vehicle has popped or given up all it found; the others' work may go on (one that
+  // pops the last balloon, one that knows of more). Only when every balloon is popped, or
+  // everyone on balloons has said so, are the balloons done for all.
+  bool all_said = true;
+  for (const auto& [id, mm] : members_)
+    if (!mm.failed && !mm.done && (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop)) all_said &= mm.balloons_said_done;
+  if (all_said) BalloonsDone("balloons done", t, out);
 }
 
 void Master::BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out) {
@@ -130,23 +173,23 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg)) m.state = *st;
     const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
     if (!st) continue;
-    if (st->event == "task_started" || history(*st)) m.task = st->task;
+    if (st->event == MissionEvent::kTaskStarted || history(*st)) m.task = st->task;
     // Assignments continue the agent's numbering: it takes only a higher one.
     m.seq = std::max(m.seq, st->assignment_seq);
-    if (st->event == "popped" && st->point_W.allFinite()) popped_.Add(st->point_W);
+    if (st->event == MissionEvent::kPopped && st->point_W) popped_.Add(*st->point_W);
     if (history(*st)) {
       // What the events would have told a master that was there.
       ball_grabbed_ |= st->grabbed;
       path_known_ |= st->path_known;
       balloons_done_ |= st->balloons_done;
       ball_gone_ |= st->ball_gone;
-      if (st->event == "landed") m.done = true, m.task = TaskKind::kIdle;
-      log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + st->event + ")"});
+      if (st->event == MissionEvent::kLanded) m.done = true, m.task = TaskKind::kIdle;
+      log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + std::string(ToString(st->event)) + ")"});
     }
   }
   for (const Envelope& e : inbox)
     if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
-        st && members_.count(e.from) && st->event != "task_started" && !history(*st))
+        st && members_.count(e.from) && st->event != MissionEvent::kTaskStarted && !history(*st))
       OnEvent(*st, t, out);
   if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size())) BalloonsDone("all balloons popped", t, out);
   // Monitoring: a silent vehicle has failed; its work goes to another.

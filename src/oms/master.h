@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "comms/messages.h"
+#include "msgs/messages.h"
 #include "core/scenario.h"
 #include "mission/knowledge.h"
 
@@ -53,6 +53,14 @@ class Master {
     bool balloons_said_done = false;
     UavStateMsg state;
   };
+  void OnBallDetected(const std::string& uav, const std::string& other, double t,
+                      std::vector<std::pair<std::string, Message>>& out);
+  void OnBallLost(const std::string& uav, const std::string& other, double t,
+                  std::vector<std::pair<std::string, Message>>& out);
+  void OnBallOnGround(double t, std::vector<std::pair<std::string, Message>>& out);
+  void OnGrabbed(const std::string& uav, const std::string& other, double t,
+                 std::vector<std::pair<std::string, Message>>& out);
+  void OnBalloonsSaidDone(double t, std::vector<std::pair<std::string, Message>>& out);
   void Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
               std::vector<std::pair<std::string, Message>>& out);
   void OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out);

@@ -54,7 +54,7 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
   st.uav = "uav1";
   st.task = TaskKind::kTrack;
   st.assignment_seq = 2;
-  st.event = "ball_detected";
+  st.event = MissionEvent::kBallDetected;
   st.grabbed = true;
   st.stamp = 12.6;
   uav1.Publish("uav1", "master", st, 12.6);
@@ -78,11 +78,13 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
   EXPECT_EQ(got.seq, 3);
   EXPECT_EQ(got.task, TaskKind::kGrab);
   EXPECT_EQ(got.reason, "path estimated");
-  EXPECT_DOUBLE_EQ(got.point_W.y(), 2);
+  ASSERT_TRUE(got.point_W.has_value());
+  EXPECT_DOUBLE_EQ(got.point_W->y(), 2);
   EXPECT_EQ(at_uav2[0].from, "master");
   ASSERT_EQ(at_master.size(), 1u);
   const auto& s = std::get<TaskStatusMsg>(at_master[0].msg);
-  EXPECT_EQ(s.event, "ball_detected");
+  EXPECT_EQ(s.event, MissionEvent::kBallDetected);
+  EXPECT_FALSE(s.point_W.has_value());  // sent without one: NaN on the wire, none again
   EXPECT_TRUE(s.grabbed);
   EXPECT_FALSE(s.path_known);
   // uav1 hears neither the assignment for uav2 nor its own status.
@@ -99,7 +101,7 @@ TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
   for (int i = 0; i < 3; ++i) {
     TaskStatusMsg st;
     st.uav = "uav1";
-    st.event = i == 2 ? "popped" : "task_started";
+    st.event = i == 2 ? MissionEvent::kPopped : MissionEvent::kTaskStarted;
     st.count = i;
     st.stamp = i;
     uav1.Publish("uav1", "master", st, i);
@@ -112,7 +114,7 @@ TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
     for (auto& e : master.Receive("master", 0)) got.push_back(e);
     return got.size() >= 3;
   })) << got.size();
-  EXPECT_EQ(std::get<TaskStatusMsg>(got.back().msg).event, "popped");
+  EXPECT_EQ(std::get<TaskStatusMsg>(got.back().msg).event, MissionEvent::kPopped);
   EXPECT_EQ(std::get<TaskStatusMsg>(got.back().msg).count, 2);
 }
 

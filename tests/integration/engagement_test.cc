@@ -14,7 +14,8 @@
 #include "core/scenario.h"
 #include "guidance/los_laws.h"
 #include "mission/knowledge.h"
-#include "mission/tasks.h"
+#include "mission/debounced_switch.h"
+#include "mission/tasks/task.h"
 #include "sim/oracle.h"
 #include "estimation/tethered_ball.h"
 #include "sim/world.h"
@@ -165,7 +166,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   auto task = MakeTask(TaskKind::kGrab);
   Percepts none;
   VehicleState st = w.State("uav1");
-  task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know});
+  task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know, std::nullopt, std::nullopt});
   DebouncedSwitch switches(kBasketSwitchDropout);  // as the agent reads them
   double first_contact = -1, prev_fwd = -1;
   Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();
@@ -179,8 +180,8 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
       AbsorbDetections(know, hand, st.p_W, true);
       p_now.hand = &hand;
     }
-    const double basket_since = switches.Update(w.time(), st.limit_switch);
-    const TaskOutput o = task->Update(TaskContext{w.time(), kDt, st, p_now, cfg, know, Vec3::Zero(), basket_since});
+    const std::optional<double> basket_since = switches.Update(w.time(), st.limit_switch);
+    const TaskOutput o = task->Update(TaskContext{w.time(), kDt, st, p_now, cfg, know, std::nullopt, basket_since});
     if (std::getenv("ENGAGE_DEBUG")) {
       // The closest the ball came to the basket's centre, in body axes (x forward, y left, z up).
       const Vec3 basket = st.p_W + st.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
@@ -194,14 +195,14 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
           closest_uav_dz = st.p_W.z() - cfg.arm_drop - know.path->Position(s_on).z();
         }
       }
-      if (!o.event.empty()) {
+      if (o.event) {
         std::printf("  %.1f %s  closest ball-basket %.2f m: fwd %.2f left %.2f up %.2f (speed %.1f; ball above its fit "
-                    "%.2f, basket above it %.2f)\n", w.time(), o.event.c_str(), closest.norm(), closest.x(), closest.y(),
+                    "%.2f, basket above it %.2f)\n", w.time(), ToString(*o.event), closest.norm(), closest.x(), closest.y(),
                     closest.z(), closest_v.norm(), closest_path_dz, closest_uav_dz);
         closest = Vec3::Constant(1e3);
       }
     }
-    if (o.event == "grabbed") return Verdict(seed, true, "grabbed", w.time());
+    if (o.event == MissionEvent::kGrabbed) return Verdict(seed, true, "grabbed", w.time());
     VehicleCommand c;
     c.mode = o.mode;
     c.stamp = w.time();
@@ -245,7 +246,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
       }
       if (e.kind == "ball_dropped") return Verdict(seed, false, "ball_dropped", w.time());
     }
-    if (o.failed && strategy == GrabStrategy::kStandoff) return Verdict(seed, false, o.event, w.time());
+    if (o.failed && strategy == GrabStrategy::kStandoff) return Verdict(seed, false, o.event ? ToString(*o.event) : "", w.time());
   }
   return Verdict(seed, false, "time_out", w.time());
 }

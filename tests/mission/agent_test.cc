@@ -1,5 +1,5 @@
 #include "mission/agent.h"
-#include "mission/tasks.h"
+#include "mission/tasks/task.h"
 
 #include <gtest/gtest.h>
 
@@ -8,18 +8,6 @@
 
 namespace interceptor {
 namespace {
-
-TEST(DebouncedSwitch, BridgesShortDropoutsOnly) {
-  DebouncedSwitch sw(0.3);
-  EXPECT_LT(sw.Update(0.0, false), 0);
-  EXPECT_DOUBLE_EQ(sw.Update(1.0, true), 1.0);
-  EXPECT_DOUBLE_EQ(sw.Update(1.1, false), 1.0);  // the ball lifts off for a moment
-  EXPECT_DOUBLE_EQ(sw.Update(1.25, false), 1.0);
-  EXPECT_DOUBLE_EQ(sw.Update(1.3, true), 1.0);
-  EXPECT_DOUBLE_EQ(sw.Update(1.5, false), 1.0);
-  EXPECT_LT(sw.Update(1.65, false), 0);           // off for longer than the dropout: off
-  EXPECT_DOUBLE_EQ(sw.Update(2.0, true), 2.0);
-}
 
 // A grabber searching for the ball while the ball rattles in its basket (switches on 0.2 s,
 // off 0.15 s): it is a grab all the same, and the vehicle goes to land with it.
@@ -40,7 +28,7 @@ TEST(Agent, ABallRattlingInTheBasketOutsideTheGrabIsAGrab) {
     const double since_switches = t - 2.0;  // switches from t = 2 s
     s.limit_switch = since_switches >= 0 && std::fmod(since_switches, 0.35) < 0.2;
     const Agent::Outputs out = agent.Step(t, dt, s, Percepts{}, {});
-    grabbed_event |= std::find(out.events.begin(), out.events.end(), "grabbed") != out.events.end();
+    grabbed_event |= std::find(out.events.begin(), out.events.end(), MissionEvent::kGrabbed) != out.events.end();
     if (t < 2.0) {
       EXPECT_FALSE(agent.grabbed()) << t;
     }
@@ -76,9 +64,9 @@ TEST(LandTask, TheMarkingCorrectsDriftNotAnythingWhite) {
     down.items.push_back(d);
     Percepts p;
     p.down = &down;
-    task->Activate(TaskContext{0, 0.02, s, p, cfg, know});
+    task->Activate(TaskContext{0, 0.02, s, p, cfg, know, std::nullopt, std::nullopt});
     TaskOutput o;
-    for (int i = 0; i < 20; ++i) o = task->Update(TaskContext{0.02 * i, 0.02, s, p, cfg, know});
+    for (int i = 0; i < 20; ++i) o = task->Update(TaskContext{0.02 * i, 0.02, s, p, cfg, know, std::nullopt, std::nullopt});
     EXPECT_LT(o.v_W.y(), -1);  // south, to the spot
     return o.v_W.x();
   };
@@ -112,11 +100,11 @@ TEST(PopTask, KeepsItsBalloonWhenRecordsMerge) {
   s.p_W = Vec3(21, -20, 3);
   Percepts p;
   auto task = MakeTask(TaskKind::kPop);
-  task->Activate(TaskContext{0, 0.02, s, p, cfg, know});
-  const TaskOutput before = task->Update(TaskContext{0.02, 0.02, s, p, cfg, know});
+  task->Activate(TaskContext{0, 0.02, s, p, cfg, know, std::nullopt, std::nullopt});
+  const TaskOutput before = task->Update(TaskContext{0.02, 0.02, s, p, cfg, know, std::nullopt, std::nullopt});
   AbsorbDetections(know, Detections{}, s.p_W, false);  // the merge pass
   ASSERT_EQ(know.balloons.size(), 2u);
-  const TaskOutput after = task->Update(TaskContext{0.04, 0.02, s, p, cfg, know});
+  const TaskOutput after = task->Update(TaskContext{0.04, 0.02, s, p, cfg, know, std::nullopt, std::nullopt});
   EXPECT_NEAR(after.v_W.x(), before.v_W.x(), 1.0);  // still to x of about 20.5, not to 40
   EXPECT_LT(after.v_W.x(), 2.0);
   EXPECT_EQ(BalloonIndex(know, b.id), 0);

@@ -7,7 +7,7 @@
 namespace interceptor {
 namespace {
 
-Envelope Status(const std::string& uav, TaskKind task, const std::string& event, int seq, double stamp) {
+Envelope Status(const std::string& uav, TaskKind task, MissionEvent event, int seq, double stamp) {
   TaskStatusMsg st;
   st.uav = uav;
   st.task = task;
@@ -28,10 +28,10 @@ TEST(Master, ARestartedMasterRebuildsItsViewAndContinuesTheNumbering) {
   const Scenario s = LoadDefaultScenario();
   Master m(s);
   // Started at 120 s, it hears each agent's last status, sent long before.
-  Envelope grabbed = Status("uav2", TaskKind::kLand, "grabbed", 7, 80.0);
+  Envelope grabbed = Status("uav2", TaskKind::kLand, MissionEvent::kGrabbed, 7, 80.0);
   std::get<TaskStatusMsg>(grabbed.msg).grabbed = true;
-  const std::vector<Envelope> history = {Status("uav1", TaskKind::kExplorePop, "task_started", 5, 81.0), grabbed,
-                                         Status("uav3", TaskKind::kPop, "popped", 4, 110.0)};
+  const std::vector<Envelope> history = {Status("uav1", TaskKind::kExplorePop, MissionEvent::kTaskStarted, 5, 81.0), grabbed,
+                                         Status("uav3", TaskKind::kPop, MissionEvent::kPopped, 4, 110.0)};
   const auto out = m.Step(120.0, history);
   // History is no event: nothing is reassigned (a replayed "grabbed" would send uav2 to land again).
   EXPECT_TRUE(Assignments(out).empty());
@@ -42,11 +42,11 @@ TEST(Master, ARestartedMasterRebuildsItsViewAndContinuesTheNumbering) {
   for (const Allocation& a : m.log()) rebuilt += a.reason.find("view rebuilt") != std::string::npos;
   EXPECT_EQ(rebuilt, 3);
   // Rebuilt, not forgotten: the ball is held, so a grabber's lost ball hands nothing over.
-  EXPECT_TRUE(Assignments(m.Step(120.2, {Status("uav1", TaskKind::kExplorePop, "grab_missed", 5, 120.1)})).empty());
+  EXPECT_TRUE(Assignments(m.Step(120.2, {Status("uav1", TaskKind::kExplorePop, MissionEvent::kGrabMissed, 5, 120.1)})).empty());
   // And its assignments continue each agent's numbering (an agent takes only a higher one).
   std::vector<Envelope> pops;
   for (int i = 0; i < 5; ++i) {
-    Envelope e = Status("uav3", TaskKind::kPop, "popped", 4, 120.3);
+    Envelope e = Status("uav3", TaskKind::kPop, MissionEvent::kPopped, 4, 120.3);
     std::get<TaskStatusMsg>(e.msg).point_W = Vec3(10.0 * i, 0, 2);
     pops.push_back(e);
   }
@@ -68,12 +68,12 @@ TEST(Master, ABalloonConfirmedByTwoVehiclesCountsOnce) {
   Master m(s);
   std::vector<Envelope> in;
   const auto popped = [](const std::string& uav, const Vec3& p, double t) {
-    Envelope e = Status(uav, TaskKind::kPop, "popped", 1, t);
+    Envelope e = Status(uav, TaskKind::kPop, MissionEvent::kPopped, 1, t);
     std::get<TaskStatusMsg>(e.msg).point_W = p;
     return e;
   };
-  in.push_back(Status("uav1", TaskKind::kExplorePop, "task_started", 1, 0.1));
-  in.push_back(Status("uav3", TaskKind::kExplorePop, "task_started", 1, 0.1));
+  in.push_back(Status("uav1", TaskKind::kExplorePop, MissionEvent::kTaskStarted, 1, 0.1));
+  in.push_back(Status("uav3", TaskKind::kExplorePop, MissionEvent::kTaskStarted, 1, 0.1));
   m.Step(0.2, in);
   // Four balloons, one of them confirmed by both vehicles half a metre apart.
   m.Step(10.0, {popped("uav3", Vec3(10, 10, 2), 9.9), popped("uav1", Vec3(10.5, 10, 2), 9.95),

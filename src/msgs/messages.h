@@ -1,20 +1,18 @@
 // The messages agents and the master exchange (the paper's Section 6: agents share only position
 // and velocity among themselves; the master also gets task status and assigns tasks).
-// Plain structs; the DDS bus maps each to an IDL type of the same fields.
+// Plain structs; the DDS bus maps each to an IDL type of the same fields (comms/dds_convert.h,
+// where an absent point travels as NaN and an event as its name).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "core/frames.h"
+#include "msgs/vocabulary.h"
 
 namespace interceptor {
-
-enum class TaskKind {
-  kIdle, kTakeoff, kExploreGrab, kTrack, kGrabStandby, kGrab, kExplorePop, kPop, kLand, kHold
-};
-const char* ToString(TaskKind k);
 
 struct UavStateMsg {
   std::string uav;
@@ -36,22 +34,22 @@ struct TaskAssignmentMsg {
   std::string uav;
   int seq = 0;
   TaskKind task = TaskKind::kIdle;
-  Vec3 point_W = Vec3::Zero();  // standby point or landing spot, where the task uses one
+  std::optional<Vec3> point_W;  // standby point or landing spot, where the task uses one
   std::string reason;
   double stamp = 0;
 };
 
-// An agent's report: what it runs, and what happened (ball_detected, ball_lost, path_estimated,
-// grabbed, popped, balloons_done, landed, task_done, task_failed).
+// An agent's report: what it runs, and what happened (task_started with every switch, and each
+// MissionEvent its tasks conclude).
 struct TaskStatusMsg {
   std::string uav;
   TaskKind task = TaskKind::kIdle;
   int assignment_seq = 0;
-  std::string event;
+  MissionEvent event = MissionEvent::kTaskStarted;
   int count = 0;               // popped balloons so far
   double stamp = 0;
   std::string detail;          // task_started: why the task changed
-  Vec3 point_W = Vec3::Constant(std::nan(""));  // popped: where the balloon was
+  std::optional<Vec3> point_W;  // popped: where the balloon was
   // What this agent knows of the mission, so that a restarted master rebuilds its view from the
   // agents' last reports.
   bool grabbed = false;        // this agent holds the ball

@@ -1,0 +1,56 @@
+#include "mission/tasks/explore_pop.h"
+
+#include "mission/tasks/task_util.h"
+
+namespace interceptor {
+
+using namespace tasks;
+
+void ExplorePopTask::Activate(const TaskContext& c) {
+  double best = 1e18;
+  for (size_t i = 0; i < c.cfg.lawnmower_W.size(); ++i) {
+    const double d = (c.cfg.lawnmower_W[i] - c.state.p_W).norm();
+    if (d < best) best = d, next_ = i;
+  }
+  known_at_start_ = static_cast<int>(c.know.balloons.size());
+}
+
+TaskOutput ExplorePopTask::Update(const TaskContext& c) {
+  TaskOutput o;
+  for (const BalloonRecord& b : c.know.balloons)
+    if (!b.popped && !b.abandoned && b.sightings >= kBalloonSightings) {
+      o.event = MissionEvent::kBalloonDetected;
+      o.done = true;
+      return o;
+    }
+  // Done when as many distinct balloons are confirmed gone as there are (two records of one
+  // balloon, both found gone, are one; and only records seen well enough count).
+  BalloonTally gone;
+  for (const BalloonRecord& b : c.know.balloons)
+    if (b.popped && b.sightings >= kTeamPopSightings) gone.Add(b.p_W);
+  if (gone.count() >= c.cfg.balloon_count) {
+    o.event = MissionEvent::kBalloonsDone;
+    o.done = true;
+    return o;
+  }
+  const Vec3& goal = c.cfg.lawnmower_W[next_];
+  if ((goal - c.state.p_W).norm() < kArrived) {
+    next_ = (next_ + 1) % c.cfg.lawnmower_W.size();
+    if (next_ == 0) {
+      // A round is over: rounds without anything new end the popping.
+      const int known = static_cast<int>(c.know.balloons.size());
+      empty_rounds_ = known == known_at_start_ ? empty_rounds_ + 1 : 0;
+      known_at_start_ = known;
+      if (empty_rounds_ >= kEmptyRounds) {
+        o.event = MissionEvent::kBalloonsDone;
+        o.done = true;
+        return o;
+      }
+    }
+  }
+  o.v_W = GoTo(goal, c.state, kCruise);
+  o.yaw_rate = YawTo(YawOf(goal - c.state.p_W), c.state);
+  return o;
+}
+
+}  // namespace interceptor

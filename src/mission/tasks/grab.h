@@ -1,0 +1,72 @@
+// Grabbing the ball: Algorithm 2 (pursuit along the hand camera's line of sight, the paper's), or,
+// with the stand-off strategy and a target faster than kPursueBelow round a fitted path, head-on
+// from stand-off points on the path (ours). Head-on, the grabber waits at its point, timing the
+// ball by its tracked arc length; the hand camera's fixes of the ball (and of the drone above it)
+// on the straight before the point are fitted to the tethered ball's model, and the basket is
+// flown to where the model says the ball will cross, arriving as it does through the autopilot's
+// lag. Done with grabbed once the basket's switches stay on kGrabConfirm; failed with ball_lost,
+// ball_on_ground, or grab_missed after kMaxAttempts passes.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "estimation/standoff.h"
+#include "estimation/tethered_ball.h"
+#include "guidance/los_laws.h"
+#include "mission/tasks/task.h"
+
+namespace interceptor {
+
+class GrabTask final : public Task {
+ public:
+  static constexpr double kPursueBelow = 5.0;  // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
+  static constexpr double kGrabConfirm = 0.5;  // [s] limit switches on this long
+  static constexpr double kLostAfter = 1.5;    // [s] pursuit: the ball unseen this long
+  static constexpr int kMaxAttempts = 10;      // head-on passes before the grab gives up
+
+  TaskKind kind() const override { return TaskKind::kGrab; }
+  void Activate(const TaskContext& c) override;
+  TaskOutput Update(const TaskContext& c) override;
+
+ private:
+  enum class Phase { kApproach, kEngage };
+  // Where the ball is on the fitted path now: arc length, direction and speed round it.
+  struct OnPath {
+    double s = 0, dir = 1, speed = 0.5;
+  };
+
+  TaskOutput Pursuit(const TaskContext& c, TaskOutput& o);
+  TaskOutput Standoff(const TaskContext& c, TaskOutput& o);
+  OnPath BallOnPath(const TaskContext& c) const;
+  void PlanPoint(const TaskContext& c, const OnPath& ball);
+  void CollectFix(const TaskContext& c);
+  Vec3 AimPoint(const TaskContext& c, const OnPath& ball);
+  void Approach(const TaskContext& c, const OnPath& ball, const Vec3& goal, double ttg, TaskOutput& o);
+  void Engage(const TaskContext& c, const Vec3& goal, double ttg, TaskOutput& o);
+  std::optional<Vec3> PredictPass(const TaskContext& c, const OnPath& ball);
+
+  PursuitLaw pursuit_;
+  GuidanceCommand last_;
+  Phase phase_ = Phase::kApproach;
+  StandoffPoint point_;
+  bool have_point_ = false;
+  std::optional<double> last_plan_;  // [s] when the stand-off point was last planned
+  double engage_start_ = 0, activated_ = 0;
+  std::vector<TetherFix> fixes_;  // the ball (and the drone) on the straight before the point
+  std::optional<TetheredBallEstimate> last_fit_;  // the swing's latest fit to them
+  Vec3 pass_W_ = Vec3::Zero();    // where the ball will cross the point's plane, smoothed
+  std::optional<double> pass_t_;  // [s] when pass_W_ was last predicted
+  Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path
+  int attempts_ = 0;
+};
+
+// Where the ball passed near arc length s of the fitted eight, relative to it: the median offset
+// of the latest measurements there (zero without enough of them).
+Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, double s);
+// A UAV seen at drone_W can be the drone that the ball seen at ball_W hangs from: above it and,
+// across the line of sight, within the tether's length of it; along the line of sight within the
+// length and the two ranges' errors.
+bool TetheredAbove(const Vec3& drone_W, const Vec3& ball_W, const Vec3& camera_W, double length);
+
+}  // namespace interceptor

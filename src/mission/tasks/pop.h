@@ -1,0 +1,57 @@
+// Popping one balloon, after the paper's flow chart: approach a point kApproach short of it,
+// servo through it on the hand camera (Algorithm 2 without the push), pass test, return to the
+// approach point and look. Gone: popped (told to the team with its point when it was seen
+// kTeamPopSightings times). Still there: another attempt, up to kMaxAttempts. The verdict on the
+// balloon comes back in TaskOutput::balloon; the task never writes the knowledge.
+#pragma once
+
+#include <optional>
+
+#include "guidance/los_laws.h"
+#include "mission/tasks/task.h"
+
+namespace interceptor {
+
+class PopTask final : public Task {
+ public:
+  static constexpr double kApproach = 5.0;         // [m] start the servo this far from the balloon
+  static constexpr double kSpeed = 1.8;            // [m/s]
+  static constexpr double kUnseenPass = 1.0;       // [s] the balloon out of view this long, and passed
+  static constexpr double kUnseenGiveUp = 4.0;     // [s] out of view this long: back to look, passed or not
+  static constexpr double kLook = 1.5;             // [s] looking for the balloon back at the approach point
+  static constexpr double kConfirmRadius = 2.0;    // [m] a balloon seen this close means it is still there
+  static constexpr double kConfirmAngle = 0.35;    // [rad] ... or seen in its direction
+  static constexpr double kConfirmRange = 15.0;    // [m] within this range
+  static constexpr int kMaxAttempts = 2;
+  static constexpr double kTimeout = 60;           // [s] the longest one balloon's pop may take
+  static constexpr double kApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
+
+  TaskKind kind() const override { return TaskKind::kPop; }
+  // Picks the nearest believed balloon that is neither popped nor given up.
+  void Activate(const TaskContext& c) override;
+  TaskOutput Update(const TaskContext& c) override;
+
+ private:
+  enum class Phase { kApproach, kServo, kReturn };
+  void Approach(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
+  void Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
+  void Return(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
+  void GiveUp(TaskOutput& o) const;
+
+  int target_id_ = -1;  // the balloon's record id (-1: none to pop)
+  size_t target_ = 0;   // its record's index this tick
+  Phase phase_ = Phase::kApproach;
+  Vec3 approach_ = Vec3::Zero();
+  BalloonPassTest pass_{Vec3::Zero(), Vec3::Zero()};
+  PursuitLaw law_;
+  GuidanceCommand last_;
+  double last_seen_ = 0, phase_start_ = 0, started_ = 0;
+  std::optional<double> look_start_;
+  bool still_there_ = false;
+};
+
+// A balloon detection that is the balloon estimated at b_W: seen near the estimate, or in its
+// direction (the estimate's error is mostly along the line of sight).
+bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W);
+
+}  // namespace interceptor

@@ -1,0 +1,46 @@
+#include "mission/tasks/track.h"
+
+#include <algorithm>
+
+#include "mission/tasks/task_util.h"
+
+namespace interceptor {
+
+using namespace tasks;
+
+void TrackTask::Activate(const TaskContext& c) {
+  TrackingParams p;
+  p.camera_tilt_down = c.cfg.hand_tilt_down;  // for the view keeper
+  law_ = TrackingLaw(p);
+  law_.Reset(c.state.v_W);  // the keeper's limit starts from the vehicle's velocity
+}
+
+TaskOutput TrackTask::Update(const TaskContext& c) {
+  TaskOutput o;
+  o.priority = 2;
+  const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
+  if (ball) last_ = law_.Update(ball->center_px, ball->range, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+  if (BallOnGround(c)) {
+    o.event = MissionEvent::kBallOnGround;
+    o.failed = true;
+    return o;
+  }
+  if (c.t - c.know.last_ball_seen > kLostAfter) {
+    o.event = MissionEvent::kBallLost;
+    o.failed = true;
+    return o;
+  }
+  if (last_.valid) {
+    o.v_W = last_.v_W;
+    o.yaw_rate = last_.yaw_rate;
+  }
+  // Stay out of the ground and the net's top.
+  if (Altitude(c.state) < kKeepAbove) o.v_W.z() = std::max(o.v_W.z(), kKeepAboveClimb);
+  if (c.know.fit.good) {
+    o.event = MissionEvent::kPathEstimated;
+    o.done = true;
+  }
+  return o;
+}
+
+}  // namespace interceptor
