@@ -1,0 +1,72 @@
+#include "mission/tasks/explore_pop.h"
+
+#include <gtest/gtest.h>
+
+#include "mission/tasks/task_util.h"
+#include "task_fixture.h"
+
+namespace interceptor {
+namespace {
+
+using testing::TaskBench;
+
+BalloonRecord Balloon(const Vec3& p_W, int sightings, bool popped = false) {
+  BalloonRecord b;
+  b.p_W = p_W;
+  b.sightings = sightings;
+  b.popped = popped;
+  return b;
+}
+
+// From (9, -9, 4) the nearest waypoint is (10, -10, 4): 1.41 m, so 0.9/s x 1.41 m = 1.27 m/s.
+TEST(ExplorePopTask, ResumesFromTheNearestWaypoint) {
+  TaskBench b(TaskKind::kExplorePop);
+  b.state.p_W = Vec3(9, -9, 4);
+  b.Activate(0);
+  const TaskOutput o = b.Update(0.02);
+  EXPECT_NEAR(o.v_W.x(), 0.9, 1e-9);
+  EXPECT_NEAR(o.v_W.y(), -0.9, 1e-9);
+}
+
+TEST(ExplorePopTask, DoneOnABalloonSeenThreeTimes) {
+  TaskBench b(TaskKind::kExplorePop);
+  b.Activate(0);
+  b.know.balloons = {Balloon(Vec3(5, 5, 3), 2)};
+  EXPECT_FALSE(b.Update(1).done);
+  b.know.balloons[0].sightings = 3;
+  const TaskOutput o = b.Update(2);
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kBalloonDetected);
+}
+
+// Two distinct balloons confirmed gone, each seen 20 times (the scenario has two): done. A second
+// record of one of them, 1 m off, is the same balloon.
+TEST(ExplorePopTask, BalloonsDoneWhenAsManyDistinctBalloonsAreGoneAsThereAre) {
+  TaskBench b(TaskKind::kExplorePop);
+  b.Activate(0);
+  b.know.balloons = {Balloon(Vec3(5, 5, 3), 25, true), Balloon(Vec3(6, 5, 3), 25, true)};
+  EXPECT_FALSE(b.Update(1).done);
+  b.know.balloons.push_back(Balloon(Vec3(-20, 5, 3), 20, true));
+  const TaskOutput o = b.Update(2);
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kBalloonsDone);
+}
+
+// Two whole rounds of the three waypoints without a new record end the search.
+TEST(ExplorePopTask, BalloonsDoneAfterTwoEmptyRounds) {
+  TaskBench b(TaskKind::kExplorePop);
+  b.state.p_W = b.cfg.lawnmower_W[0];
+  b.Activate(0);
+  double t = 0;
+  TaskOutput o;
+  for (int round = 0; round < 2 && !o.done; ++round)
+    for (size_t i = 0; i < b.cfg.lawnmower_W.size() && !o.done; ++i) {
+      b.state.p_W = b.cfg.lawnmower_W[i];
+      o = b.Update(t += 1);
+    }
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kBalloonsDone);
+}
+
+}  // namespace
+}  // namespace interceptor

@@ -1,0 +1,120 @@
+#include "mission/tasks/grab.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "task_fixture.h"
+
+namespace interceptor {
+namespace {
+
+using testing::ForwardCamera;
+using testing::SeenAt;
+using testing::TaskBench;
+
+// A slow ball (3 m/s, below the 5 m/s of the head-on strategy): Algorithm 2's pursuit along the
+// hand camera's line of sight.
+struct GrabBench : TaskBench {
+  Detections hand;
+  GrabBench() : TaskBench(TaskKind::kGrab) {
+    know.ball_speed_estimate = 3;
+    hand.X_WC = ForwardCamera(state.p_W);
+  }
+  void SeeBallAt(const Vec3& ball_W, double t) {
+    Detection d = SeenAt(hand.X_WC, ball_W, DetectionClass::kBall);
+    d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
+    d.radius_px = 10;
+    hand.items = {d};
+    hand.t_capture = t;
+    percepts.hand = &hand;
+    know.last_ball_seen = t;
+  }
+};
+
+// Dead ahead, the pursuit flies at the target's speed plus its excess, straight at the ball.
+TEST(GrabTask, PursuesASlowBallAlongTheLineOfSight) {
+  GrabBench b;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(6, 0, 0), 0.02);
+  const TaskOutput o = b.Update(0.02);
+  EXPECT_GT(o.v_W.x(), 3);
+  EXPECT_NEAR(o.v_W.y(), 0, 1e-6);
+  EXPECT_NEAR(o.yaw_rate, 0, 1e-6);
+  EXPECT_EQ(o.priority, 3);
+  EXPECT_FALSE(o.done || o.failed);
+}
+
+TEST(GrabTask, PursuitFailsWithBallLostOneAndAHalfSecondsUnseen) {
+  GrabBench b;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(6, 0, 0), 1.0);
+  b.Update(1.0);
+  b.percepts.hand = nullptr;
+  EXPECT_FALSE(b.Update(2.4).failed);
+  const TaskOutput o = b.Update(2.6);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.event, MissionEvent::kBallLost);
+}
+
+// The basket's switches on: the velocity is held (braking would throw the ball out), and the grab
+// is confirmed once they have stayed on for 0.5 s.
+TEST(GrabTask, GrabbedOnceTheSwitchesStayOnHalfASecond) {
+  GrabBench b;
+  b.Activate(0);
+  b.state.v_W = Vec3(2, 1, 0);
+  b.state.limit_switch = true;
+  b.basket_since = 10.0;
+  TaskOutput o = b.Update(10.4);
+  EXPECT_FALSE(o.done);
+  EXPECT_DOUBLE_EQ(o.v_W.x(), 2);
+  EXPECT_DOUBLE_EQ(o.v_W.y(), 1);
+  EXPECT_DOUBLE_EQ(o.yaw_rate, 0);
+  o = b.Update(10.6);
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kGrabbed);
+}
+
+TEST(GrabTask, FailsWithBallOnGround) {
+  GrabBench b;
+  b.Activate(0);
+  b.know.ball_low_since = 10.0;
+  b.know.last_ball_seen = 11.6;
+  const TaskOutput o = b.Update(11.6);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.event, MissionEvent::kBallOnGround);
+}
+
+// Head-on (a 7 m/s ball round a fitted path): a grabber that has not seen the ball for a lap and
+// a half of the path (clamped to 20-90 s) gives it up.
+TEST(GrabTask, HeadOnGivesUpABallUnseenForALapAndAHalf) {
+  GrabBench b;
+  b.know.path.emplace(FigureEightParams{});
+  b.know.ball_speed_estimate = 7;
+  b.know.last_ball_seen = 0;
+  b.Activate(0);
+  const double limit = std::clamp(1.5 * b.know.path->length() / 7, 20.0, 90.0);
+  EXPECT_FALSE(b.Update(limit - 0.1).failed);
+  const TaskOutput o = b.Update(limit + 0.1);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.event, MissionEvent::kBallLost);
+}
+
+TEST(TetheredAbove, TheDroneWithinTheTethersLengthAcrossTheLineOfSight) {
+  const Vec3 camera(0, 0, 5), ball(10, 0, 5);
+  EXPECT_TRUE(TetheredAbove(ball + Vec3(0, 0, 1.5), ball, camera, 1.5));
+  EXPECT_TRUE(TetheredAbove(ball + Vec3(0, 1.0, 1.0), ball, camera, 1.5));   // swung out sideways
+  EXPECT_FALSE(TetheredAbove(ball + Vec3(0, 2.5, 0.5), ball, camera, 1.5));  // too far across
+  EXPECT_FALSE(TetheredAbove(ball - Vec3(0, 0, 1.0), ball, camera, 1.5));    // below
+}
+
+TEST(LocalOffset, TheMedianOffsetOfTheMeasurementsNearAnArcLength) {
+  const FigureEightPath path{FigureEightParams{}};
+  std::vector<Vec3> track;
+  for (int i = 0; i < 9; ++i) track.push_back(path.Position(10 + 0.1 * i) + Vec3(0, 0, i == 4 ? 5.0 : 0.4));
+  EXPECT_NEAR(LocalOffset(path, track, 10.4).z(), 0.4, 1e-6);  // the outlier is not the median
+  EXPECT_TRUE(LocalOffset(path, track, 40).isZero());          // nothing measured there
+}
+
+}  // namespace
+}  // namespace interceptor

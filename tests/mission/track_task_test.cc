@@ -1,0 +1,95 @@
+#include "mission/tasks/track.h"
+
+#include <gtest/gtest.h>
+
+#include "task_fixture.h"
+
+namespace interceptor {
+namespace {
+
+using testing::ForwardCamera;
+using testing::SeenAt;
+using testing::TaskBench;
+
+// The ball dead ahead, 10 m off (2 m beyond the tracking distance of 8 m): Algorithm 1's
+// attraction is 0.6/s x 2 m = 1.2 m/s along the line of sight. Flying at that already, the view
+// keeper leaves it alone, and with no bearing error there is no yaw rate.
+struct TrackBench : TaskBench {
+  Detections hand;
+  TrackBench() : TaskBench(TaskKind::kTrack) {
+    state.v_W = Vec3(1.2, 0, 0);
+    hand.X_WC = ForwardCamera(state.p_W);
+    hand.K = CameraIntrinsics{};
+  }
+  void SeeBallAt(const Vec3& ball_W, double t) {
+    Detection d = SeenAt(hand.X_WC, ball_W, DetectionClass::kBall);
+    d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
+    hand.items = {d};
+    hand.t_capture = t;
+    percepts.hand = &hand;
+    know.last_ball_seen = t;
+  }
+};
+
+TEST(TrackTask, FollowsTheBallByAlgorithmOne) {
+  TrackBench b;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(10, 0, 0), 0.02);
+  const TaskOutput o = b.Update(0.02);
+  EXPECT_NEAR(o.v_W.x(), 1.2, 1e-6);
+  EXPECT_NEAR(o.v_W.y(), 0, 1e-6);
+  EXPECT_NEAR(o.v_W.z(), 0, 1e-6);
+  EXPECT_NEAR(o.yaw_rate, 0, 1e-6);
+  EXPECT_EQ(o.priority, 2);
+  EXPECT_FALSE(o.done || o.failed);
+}
+
+// Between frames the last command holds; under 2 m above the skids it climbs at 0.5 m/s at least.
+TEST(TrackTask, HoldsTheLastCommandBetweenFramesAndKeepsOffTheGround) {
+  TrackBench b;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(10, 0, 0), 0.02);
+  b.Update(0.02);
+  b.percepts.hand = nullptr;
+  b.state.p_W.z() = 1.5;
+  const TaskOutput o = b.Update(0.04);
+  EXPECT_NEAR(o.v_W.x(), 1.2, 1e-6);
+  EXPECT_DOUBLE_EQ(o.v_W.z(), 0.5);
+}
+
+TEST(TrackTask, FailsWithBallLostThreeSecondsUnseen) {
+  TrackBench b;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(10, 0, 0), 1.0);
+  b.Update(1.0);
+  b.percepts.hand = nullptr;
+  EXPECT_FALSE(b.Update(3.9).failed);
+  const TaskOutput o = b.Update(4.1);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.event, MissionEvent::kBallLost);
+}
+
+TEST(TrackTask, FailsWithBallOnGroundSeenLowForASecondAndAHalf) {
+  TrackBench b;
+  b.Activate(0);
+  b.know.ball_low_since = 10.0;
+  b.know.last_ball_seen = 11.4;
+  EXPECT_FALSE(b.Update(11.45).failed);  // low for 1.45 s
+  b.know.last_ball_seen = 11.6;
+  const TaskOutput o = b.Update(11.6);
+  EXPECT_TRUE(o.failed);
+  EXPECT_EQ(o.event, MissionEvent::kBallOnGround);
+}
+
+TEST(TrackTask, DoneWhenThePathIsEstimated) {
+  TrackBench b;
+  b.Activate(0);
+  b.know.last_ball_seen = 1;
+  b.know.fit.good = true;
+  const TaskOutput o = b.Update(1);
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kPathEstimated);
+}
+
+}  // namespace
+}  // namespace interceptor
