@@ -39,6 +39,7 @@ MissionConfig MakeMissionConfig(const Scenario& s, const UavConfig& u, int index
   c.arm_reach = s.vehicle.arm_reach;
   c.velocity_rise = s.vehicle.velocity_rise;
   c.hand_tilt_down = s.cameras.hand.tilt_down;
+  if (s.cameras.hand.rate > 0) c.hand_frame_dt = 1.0 / s.cameras.hand.rate;
   c.arm_drop = -s.vehicle.arm_height;
   c.max_speed = s.vehicle.max_speed;
   const double hy = s.arena.size.y() / 2 - kScanInset;

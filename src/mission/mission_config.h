@@ -36,6 +36,7 @@ struct MissionConfig {
   double arm_drop = -0.06;        // [m] end effector below the CoM (negative: above it)
   double velocity_rise = 1.0;     // [s] the autopilot's velocity step reaches 90 % in this time
   double hand_tilt_down = 0;      // [rad] the hand camera's mounting below body x
+  double hand_frame_dt = 1.0 / 30; // [s] between the hand camera's frames while tracking, grabbing and popping
   double max_speed = 30 / 3.6;
   bool adaptive_control = true;   // Algorithm 4 on the command
   int priority_base = 0;          // tie-break between equal tasks

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "core/scenario.h"
 #include "task_fixture.h"
 
 namespace interceptor {
@@ -55,6 +58,23 @@ TEST(TrackTask, HoldsTheLastCommandBetweenFramesAndKeepsOffTheGround) {
   const TaskOutput o = b.Update(0.04);
   EXPECT_NEAR(o.v_W.x(), 1.2, 1e-6);
   EXPECT_DOUBLE_EQ(o.v_W.z(), 0.5);
+}
+
+// The yaw law's derivative is taken over the hand camera's frame interval, from the scenario: at
+// 10 Hz, a bearing that goes from 0.10 to 0.12 rad between two frames gives
+// 1.8 x 0.12 + 0.15 x 0.02 / 0.1 = 0.246 rad/s (at a fixed 1/30 s it was 0.306).
+TEST(TrackTask, TheYawDerivativeOverTheConfiguredFrameInterval) {
+  TrackBench b;
+  Scenario s = LoadDefaultScenario();
+  s.cameras.hand.rate = 10;
+  b.cfg.hand_frame_dt = MakeMissionConfig(s, s.uavs[0], 0, GrabStrategy::kStandoff).hand_frame_dt;
+  EXPECT_DOUBLE_EQ(b.cfg.hand_frame_dt, 0.1);
+  b.Activate(0);
+  const auto bearing = [&](double a) -> Vec3 { return b.state.p_W + 10 * Vec3(std::cos(a), std::sin(a), 0); };
+  b.SeeBallAt(bearing(0.10), 0.1);
+  EXPECT_NEAR(b.Update(0.1).yaw_rate, 1.8 * 0.10, 1e-9);
+  b.SeeBallAt(bearing(0.12), 0.2);
+  EXPECT_NEAR(b.Update(0.2).yaw_rate, 1.8 * 0.12 + 0.15 * 0.02 / 0.1, 1e-9);
 }
 
 TEST(TrackTask, FailsWithBallLostThreeSecondsUnseen) {

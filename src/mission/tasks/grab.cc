@@ -127,7 +127,7 @@ TaskOutput GrabTask::Pursuit(const TaskContext& c, TaskOutput& o) {
   const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
   if (ball) {
     last_ = pursuit_.Update(ball->center_px, ball->radius_px, c.know.ball_speed_estimate, c.percepts.hand->K,
-                            c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+                            c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
   }
   if (c.t - c.know.last_ball_seen > kLostAfter) {
     o.event = MissionEvent::kBallLost;

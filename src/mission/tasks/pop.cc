@@ -102,7 +102,7 @@ void PopTask::Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o)
     pp.v_excess = kSpeed;
     pp.fill_fraction = 10;  // no push for balloons
     law_ = PursuitLaw(pp);
-    last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+    last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
     last_seen_ = c.t;
   }
   if (last_.valid) {

@@ -19,7 +19,7 @@ TaskOutput TrackTask::Update(const TaskContext& c) {
   TaskOutput o;
   o.priority = 2;
   const Detection* ball = Find(c.percepts.hand, DetectionClass::kBall);
-  if (ball) last_ = law_.Update(ball->center_px, ball->range, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, 1.0 / 30);
+  if (ball) last_ = law_.Update(ball->center_px, ball->range, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
   if (BallOnGround(c)) {
     o.event = MissionEvent::kBallOnGround;
     o.failed = true;
