@@ -146,6 +146,28 @@ TEST(PopTask, KeepsItsBalloonWhenRecordsMerge) {
   EXPECT_EQ(BalloonIndex(b.know, 1), 0);
 }
 
+// Two frames of the servo, the balloon's bearing from 0.10 to 0.12 rad: Algorithm 2's yaw PD
+// (kp 2, kd 0.1) over the 30 Hz frame interval gives 2 x 0.12 + 0.1 x 0.02 x 30 = 0.30 rad/s. A law
+// made anew for each frame had no derivative: 0.24 rad/s.
+TEST(PopTask, TheServosYawLawKeepsItsDerivative) {
+  PopBench b;
+  b.Activate(0);
+  b.Step(0.02);  // the servo starts
+  const auto bearing = [&](double a) -> Vec3 { return b.state.p_W + 5 * Vec3(std::cos(a), std::sin(a), 0); };
+  const auto see = [&](double a) {
+    b.know.balloons[0].p_W = bearing(a);
+    Detection d = SeenAt(b.hand.X_WC, bearing(a), DetectionClass::kBalloon);
+    d.center_px = Vec2(b.hand.K.cx + b.hand.K.fx * d.los_C.x() / d.los_C.z(), b.hand.K.cy + b.hand.K.fy * d.los_C.y() / d.los_C.z());
+    d.radius_px = 20;
+    b.hand.items = {d};
+    b.percepts.hand = &b.hand;
+  };
+  see(0.10);
+  EXPECT_NEAR(b.Step(0.04).yaw_rate, 2 * 0.10, 1e-9);
+  see(0.12);
+  EXPECT_NEAR(b.Step(0.06).yaw_rate, 2 * 0.12 + 0.1 * 0.02 * 30, 1e-9);
+}
+
 TEST(IsThisBalloon, NearTheEstimateOrInItsDirection) {
   const Pose X_WC = ForwardCamera(Vec3::Zero());
   Detections h;

@@ -10,6 +10,18 @@ namespace interceptor {
 
 using namespace tasks;
 
+namespace {
+// Algorithm 2 on a balloon: at kSpeed, without the terminal push.
+PursuitParams BalloonPursuit() {
+  PursuitParams pp;
+  pp.v_excess = PopTask::kSpeed;
+  pp.fill_fraction = 10;  // no push for balloons
+  return pp;
+}
+}  // namespace
+
+PopTask::PopTask() : law_(BalloonPursuit()) {}
+
 bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W) {
   if (d.cls != DetectionClass::kBalloon) return false;
   const Vec3 seen = h.X_WC.apply(d.range * d.los_C);
@@ -98,10 +110,6 @@ void PopTask::Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o)
   // burst (never unseen, never passed) and led the vehicle to it, past the timeout.
   const Detection* d = Find(c.percepts.hand, DetectionClass::kBalloon, &b.p_W);
   if (d && IsThisBalloon(*c.percepts.hand, *d, b.p_W)) {
-    PursuitParams pp;
-    pp.v_excess = kSpeed;
-    pp.fill_fraction = 10;  // no push for balloons
-    law_ = PursuitLaw(pp);
     last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
     last_seen_ = c.t;
   }

@@ -1,7 +1,9 @@
 // Popping one balloon, after the paper's flow chart: approach a point kApproach short of it,
 // servo through it on the hand camera (Algorithm 2 without the push), pass test, return to the
 // approach point and look. Gone: popped (told to the team with its point when it was seen
-// kTeamPopSightings times). Still there: another attempt, up to kMaxAttempts. The verdict on the
+// kTeamPopSightings times). Still there: another attempt, up to kMaxAttempts. One pursuit law
+// serves the whole servo, so that its yaw derivative acts between frames
+// (tests/mission/pop_task_test.cc, PopTask.TheServosYawLawKeepsItsDerivative). The verdict on the
 // balloon comes back in TaskOutput::balloon; the task never writes the knowledge.
 #pragma once
 
@@ -26,6 +28,7 @@ class PopTask final : public Task {
   static constexpr double kTimeout = 60;           // [s] the longest one balloon's pop may take
   static constexpr double kApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
 
+  PopTask();
   TaskKind kind() const override { return TaskKind::kPop; }
   // Picks the nearest believed balloon that is neither popped nor given up.
   void Activate(const TaskContext& c) override;
