@@ -6,6 +6,8 @@ interceptor_test(clock_rng_test core/clock_rng_test.cc interceptor::core)
 interceptor_test(collision_cone_test guidance/collision_cone_test.cc interceptor::guidance)
 interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor::guidance)
 
+interceptor_test(mission_record_test app/mission_record_test.cc app_lib)
+
 # The command line as a user meets it: exit codes, messages, --help, --json.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor> -DSRC=${PROJECT_SOURCE_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)

@@ -194,7 +194,7 @@ void RunSim(const SimCliOptions& o) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::json summary = {{"sim_time_s", world.time()}, {"wall_time_s", wall},
+  nlohmann::json summary = {{"sim_time_s", OnTheClock(world.time())}, {"wall_time_s", wall},
                             {"real_time_factor", world.time() / std::max(wall, 1e-9)}, {"frames_written", frames},
                             {"events", events.size()}};
   if (o.json) {

@@ -117,7 +117,7 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
     if (!alive.erase(id)) return;
     // The vehicle's own fail-safe without its companion computer: it lands and takes nothing more.
     world.KillVehicle(id);
-    const nlohmann::json e = {{"t", world.time()}, {"uav", id}, {"kind", "agent_lost"}, {"why", why},
+    const nlohmann::json e = {{"t", OnTheClock(world.time())}, {"uav", id}, {"kind", "agent_lost"}, {"why", why},
                               {"wall_epoch_s", EpochSeconds()}};
     record.Write(e);
     losses.push_back(e);
@@ -198,7 +198,7 @@ nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
       }
     }
     for (const std::string& node : bus.TakeLostPeers())
-      if (node == "master") record.Write({{"t", t}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
+      if (node == "master") record.Write({{"t", OnTheClock(t)}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
     record.OnStep(world, o.progress);
     if (o.speed > 0) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t / o.speed));
     if (static_cast<int>(step) % 50 == 0) record.Flush();  // a test (or a person) can follow the run
@@ -296,7 +296,7 @@ void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o) {
       sp.task = agent.task();
       link.PublishSetpoint(sp);
       for (const TaskSwitch& sw : out.switches)
-        PrintJsonLine({{"t", sw.t}, {"uav", sw.uav}, {"kind", "task_switch"}, {"from", ToString(sw.from)},
+        PrintJsonLine({{"t", OnTheClock(sw.t)}, {"uav", sw.uav}, {"kind", "task_switch"}, {"from", ToString(sw.from)},
                        {"to", ToString(sw.to)}, {"reason", sw.reason}});
     }
     if (auto c = link.LatestClock(); c && c->done) return;
@@ -332,7 +332,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);
     for (; logged < master.log().size(); ++logged) {
       const Allocation& a = master.log()[logged];
-      PrintJsonLine({{"t", a.t}, {"uav", a.uav}, {"kind", "allocation"}, {"task", ToString(a.task)}, {"reason", a.reason}});
+      PrintJsonLine({{"t", OnTheClock(a.t)}, {"uav", a.uav}, {"kind", "allocation"}, {"task", ToString(a.task)}, {"reason", a.reason}});
     }
   }
 }

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <unistd.h>
 
+#include "core/clock.h"
+
 namespace interceptor {
 
 namespace {
@@ -50,12 +52,12 @@ double MissionRecord::wall_s() const {
 
 void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events) {
   for (const sim::SimEvent& e : events) {
-    nlohmann::json j = {{"t", e.t}, {"uav", e.uav}, {"kind", e.kind}};
+    nlohmann::json j = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"kind", e.kind}};
     if (!e.other.empty()) j["other"] = e.other;
     if (e.kind == "pop") {
       j["balloon"] = e.index;
       ++popped_;
-      pop_times_.push_back(e.t);
+      pop_times_.push_back(OnTheClock(e.t));
     }
     if (e.kind == "landing") {
       j["in_zone"] = e.in_zone;
@@ -81,7 +83,7 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
       j["off_axis_m"] = off_axis;
       if (e.kind == "ball_contact") {
         const std::string part = e.other.substr(e.other.rfind('/') + 1);
-        contacts_.push_back({{"t", e.t}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
+        contacts_.push_back({{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
       }
     }
     events_.Write(j);
@@ -90,7 +92,7 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
 
 void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason) {
   ++switches_;
-  events_.Write({{"t", t}, {"uav", uav}, {"kind", "task_switch"}, {"from", ToString(from)}, {"to", ToString(to)},
+  events_.Write({{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "task_switch"}, {"from", ToString(from)}, {"to", ToString(to)},
                  {"reason", reason}});
   if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = ToString(to);
 }
@@ -98,13 +100,13 @@ void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from
 void MissionRecord::OnAgentEvent(double t, const std::string& uav, MissionEvent e, const std::string& detail) {
   // Take-off and landing are the simulator's events (with where it landed); the agent's say no more.
   if (e == MissionEvent::kTakeoffDone || e == MissionEvent::kLanded) return;
-  nlohmann::json j = {{"t", t}, {"uav", uav}, {"kind", ToString(e)}};
+  nlohmann::json j = {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", ToString(e)}};
   if (!detail.empty()) j["detail"] = detail;
   events_.Write(j);
 }
 
 void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason) {
-  events_.Write({{"t", t}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
+  events_.Write({{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
 }
 
 void MissionRecord::OnStep(const sim::World& world, bool progress) {
@@ -117,7 +119,7 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
                          std::abs(p_A.y()) > s_.arena.size.y() / 2 - kVehicleHalf || p_A.z() > s_.arena.size.z();
     if (outside && !u.breaching) {
       ++breaches_;
-      events_.Write({{"t", t}, {"uav", id}, {"kind", "geofence_breach"}});
+      events_.Write({{"t", OnTheClock(t)}, {"uav", id}, {"kind", "geofence_breach"}});
     }
     u.breaching = outside;
   }
@@ -190,11 +192,11 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
     everyone_home &= u.landed_in_zone;
   }
   const int total_balloons = static_cast<int>(s_.balloons.positions.size());
-  summary["sim_time_s"] = world.time();
+  summary["sim_time_s"] = OnTheClock(world.time());
   summary["wall_time_s"] = wall;
   summary["real_time_factor"] = world.time() / std::max(wall, 1e-9);
   summary["ball"] = {{"captured", captured_},
-                     {"capture_time_s", captured_ ? nlohmann::json(capture_t_) : nlohmann::json(nullptr)},
+                     {"capture_time_s", captured_ ? nlohmann::json(OnTheClock(capture_t_)) : nlohmann::json(nullptr)},
                      {"captured_by", captured_ ? nlohmann::json(captured_by_) : nlohmann::json(nullptr)},
                      {"target_speed_at_capture_mps", captured_ ? s_.target.SpeedAt(capture_t_) : 0.0},
                      {"dropped_after_grab", dropped_after_grab_},

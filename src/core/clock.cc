@@ -8,6 +8,10 @@ std::int64_t SecondsToMicros(double s) {
   return static_cast<std::int64_t>(std::llround(s * SimClock::kMicrosPerSecond));
 }
 
+double OnTheClock(double s) {
+  return static_cast<double>(SecondsToMicros(s)) / static_cast<double>(SimClock::kMicrosPerSecond);
+}
+
 void SimClock::Advance(double dt) { now_us_ += SecondsToMicros(dt); }
 
 bool SimClock::Due(double period, std::int64_t& last_us) const {

@@ -28,5 +28,8 @@ class SimClock {
 };
 
 std::int64_t SecondsToMicros(double s);
+// A time as the clock keeps it, to the microsecond: what the run record prints (the simulator's
+// own float sum of its steps reads 54.64400000002082 where the clock says 54.644).
+double OnTheClock(double s);
 
 }  // namespace interceptor
