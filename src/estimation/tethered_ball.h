@@ -12,9 +12,13 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "core/frames.h"
+#include "estimation/solver_summary.h"
 
 namespace interceptor {
 
@@ -52,20 +56,71 @@ struct TetheredBallEstimate {
   double cost = 0;     // the weighted residuals' sum of squares, per fix
 };
 
+// How the tethered ball is fitted; Validate() says what is wrong, empty when nothing is.
+struct TetheredBallFitOptions {
+  double window_s = 0.6;          // [s] of the latest fixes fitted
+  size_t min_fixes = 8;           // in the window, or no fit
+  int max_iterations = 12;        // Levenberg-Marquardt iterations per start
+  int max_damping_raises = 6;     // raisings of the damping within one iteration
+  double sigma_across_m = 0.03;   // a fix's error across its ray and up
+  double sigma_along_m = 0.5;     // ... along the line of approach, when its ray is unknown
+  double range_error = 0.05;      // ... along its ray, over its range, when the ray is known
+  double step_tolerance = 1e-5;   // converged: a step shorter than this (radians, rad/s) ...
+  double cost_tolerance = 1e-6;   // ... or a relative decrease of the cost below this
+  std::string Validate() const;
+};
+
 // The ball's state and its anchor from the fixes of a head-on approach, by fitting the model to
-// the fixes of the last `window` seconds. A fix's range error (a few per cent) lies along its
+// the fixes of the last `window_s` seconds. A fix's range error (a few per cent) lies along its
 // camera's ray, when the fix says where the camera was, or else along the line of approach
 // `along_W`; across the ray it is good to centimetres. The unknowns are the tether's swing angles
-// (fore-aft and sideways) and their rates at the window's start, found by Levenberg-Marquardt;
-// the trajectory comes from PredictTetheredBall; the residuals are weighted by the fixes' errors.
-// The anchor is the drone's sightings, each moved to a common time by `anchor_shift_W` (the
-// anchor's displacement along its path as a function of time) and averaged; with none in the
-// window, the last fit's anchor carried along (close in, the drone leaves the camera's view).
-// Returns the state at the latest fix; empty with too few fixes in the window, or no drone
-// sighting in it and no last fit.
+// (fore-aft and sideways) and their rates at the window's start, found by Levenberg-Marquardt
+// (a step is taken only when it lowers the cost); the trajectory comes from PredictTetheredBall;
+// the residuals are weighted by the fixes' errors. The anchor is the drone's sightings, each moved
+// to a common time by `anchor_shift_W` (the anchor's displacement along its path as a function of
+// time) and averaged; with none in the window, the last fit's anchor carried along (close in, the
+// drone leaves the camera's view).
 // With `previous` (the last frame's estimate), the fit also starts from its trajectory and the
-// better of the two fits is kept: from the fixes' first guess alone, successive frames' fits
-// fell into different minima, and their predicted passes jumped by a metre.
+// better of the two fits is kept: from the fixes' first guess alone, successive frames' fits fell
+// into different minima, and their predicted passes jumped by a metre.
+// A fitter keeps its buffers from one fit to the next (a grab task fits every frame); summary()
+// says why the last fit stopped (tests/estimation/tethered_ball_test.cc).
+class TetheredBallFitter {
+ public:
+  explicit TetheredBallFitter(const TetheredBallFitOptions& options = {});
+  // The state at the latest fix; empty with too few fixes in the window, no drone sighting in it
+  // and no last fit, a degenerate line of approach, or invalid options.
+  std::optional<TetheredBallEstimate> Fit(const std::vector<TetherFix>& fixes, const Vec3& along_W,
+                                          const std::function<Vec3(double)>& anchor_shift_W,
+                                          const TetheredBallParams& params,
+                                          const TetheredBallEstimate* previous = nullptr);
+  const SolverSummary& summary() const { return summary_; }
+  const TetheredBallFitOptions& options() const { return options_; }
+
+ private:
+  struct ErrorAxes {
+    Vec3 along, across, up;
+    double sigma_along;
+  };
+  struct Problem;  // one fit's window, axes, anchor and model (tethered_ball.cc)
+  struct Start {
+    Eigen::Vector4d x;
+    double cost = 0, initial_cost = 0;
+    int iterations = 0;
+    SolverTermination termination = SolverTermination::kMaxIterations;
+  };
+  void Residuals(const Problem& p, const Eigen::Vector4d& x, Eigen::VectorXd& r) const;
+  std::optional<Start> Solve(const Problem& p, Eigen::Vector4d x);
+  std::optional<TetheredBallEstimate> Fail(SolverTermination why, const std::string& message);
+
+  TetheredBallFitOptions options_;
+  SolverSummary summary_;
+  std::vector<ErrorAxes> axes_;
+  Eigen::VectorXd r_, r_trial_, r_probe_;
+  Eigen::MatrixXd J_;
+};
+
+// One fit with a fitter of its own (window_s from `window`).
 std::optional<TetheredBallEstimate> FitTetheredBall(const std::vector<TetherFix>& fixes, const Vec3& along_W,
                                                     const std::function<Vec3(double)>& anchor_shift_W,
                                                     const TetheredBallParams& params, double window = 0.6,

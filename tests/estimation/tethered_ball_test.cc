@@ -130,3 +130,57 @@ TEST(TetheredBall, FitAlongTheCamerasRaysOfABallSwungFarOut) {
 
 }  // namespace
 }  // namespace interceptor
+
+namespace interceptor {
+namespace {
+
+// The fitter says why it stopped: converged on a clean swing (its cost fell from the start's),
+// too few fixes, no anchor, a degenerate line of approach, invalid options. Its buffers carry
+// over: a second fit of the same fixes gives the same estimate.
+TEST(TetheredBallFitter, SaysWhyItStopped) {
+  const Vec3 v_a(-7, 0, 0);
+  const auto shift = [&](double t) { return Vec3(t * v_a); };
+  const auto anchor = [&](double t) { return Vec3(Vec3(20, 0, 10) + shift(t)); };
+  TetheredBallParams prm;
+  BallState truth{anchor(0) + Vec3(0.3, 0.5, -1.36), v_a + Vec3(0, 0.5, 0)};
+  std::vector<TetherFix> fixes;
+  for (int i = 0; i < 16; ++i) {
+    const double t = 0.04 * i;
+    fixes.push_back({t, truth.p_W + Vec3(i % 2 ? 0.2 : -0.2, 0, 0), true, anchor(t)});
+    truth = PredictTetheredBall(truth, t, t + 0.04, anchor, prm);
+  }
+  TetheredBallFitter fitter;
+  const auto est = fitter.Fit(fixes, Vec3(1, 0, 0), shift, prm);
+  ASSERT_TRUE(est.has_value());
+  EXPECT_TRUE(fitter.summary().usable());
+  EXPECT_EQ(fitter.summary().termination, SolverTermination::kConverged) << fitter.summary().message;
+  EXPECT_GT(fitter.summary().iterations, 0);
+  EXPECT_LT(fitter.summary().final_cost, fitter.summary().initial_cost);
+  EXPECT_NEAR(est->cost * 16, fitter.summary().final_cost, 1e-9 * fitter.summary().final_cost);  // per fix, 16 in 0.6 s
+  const auto again = fitter.Fit(fixes, Vec3(1, 0, 0), shift, prm);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->ball.p_W, est->ball.p_W);
+
+  EXPECT_FALSE(fitter.Fit({fixes.begin(), fixes.begin() + 5}, Vec3(1, 0, 0), shift, prm));
+  EXPECT_EQ(fitter.summary().termination, SolverTermination::kTooFewPoints);
+  EXPECT_FALSE(fitter.summary().usable());
+
+  std::vector<TetherFix> no_drone = fixes;
+  for (TetherFix& f : no_drone) f.has_drone = false;
+  EXPECT_FALSE(fitter.Fit(no_drone, Vec3(1, 0, 0), shift, prm));
+  EXPECT_EQ(fitter.summary().termination, SolverTermination::kNoAnchor);
+
+  EXPECT_FALSE(fitter.Fit(fixes, Vec3(0, 0, 1), shift, prm));
+  EXPECT_EQ(fitter.summary().termination, SolverTermination::kBadInput);
+
+  TetheredBallFitOptions bad;
+  bad.window_s = 0;
+  EXPECT_FALSE(bad.Validate().empty());
+  TetheredBallFitter invalid(bad);
+  EXPECT_FALSE(invalid.Fit(fixes, Vec3(1, 0, 0), shift, prm));
+  EXPECT_EQ(invalid.summary().termination, SolverTermination::kInvalidOptions);
+  EXPECT_EQ(invalid.summary().message, bad.Validate());
+}
+
+}  // namespace
+}  // namespace interceptor

@@ -26,7 +26,6 @@ constexpr double kFixOffLine = 3.0;          // [m] farther from the stand-off's
 constexpr double kPassFixesFresh = 0.5;      // [s] the latest fix of the ball at most this old for a prediction
 constexpr double kPassHorizon = 3.0;         // [s] the farthest a pass is predicted
 constexpr double kPassStep = 0.02;           // [s]
-constexpr double kPassFitWindow = 0.6;       // [s] of the latest fixes that the tethered ball's model is fitted to
 constexpr double kPassSmoothing = 0.2;       // [s] time constant of the predicted pass's smoothing
 constexpr double kTransitNear = 2.0;         // [m] closer to its stand-off point, a grabber waits for the ball there
 constexpr double kTransitHorizon = 3.0;      // [s] on the way, the ball's way is kept clear this far ahead ...
@@ -79,6 +78,12 @@ bool TetheredAbove(const Vec3& drone_W, const Vec3& ball_W, const Vec3& camera_W
   return rel.z() > 0 && (rel - along * los).norm() < length + kDroneAcrossSlack &&
          std::abs(along) < length + kDroneRangeError * range;
 }
+
+GrabTask::GrabTask() : fitter_([] {
+  TetheredBallFitOptions o;
+  o.window_s = kPassFitWindow;
+  return o;
+}()) {}
 
 void GrabTask::Activate(const TaskContext& c) {
   pursuit_.Reset();
@@ -326,7 +331,7 @@ std::optional<Vec3> GrabTask::PredictPass(const TaskContext& c, const OnPath& ba
   };
   TetheredBallParams prm;
   prm.length = c.cfg.tether + c.cfg.ball_radius;
-  const auto est = FitTetheredBall(fixes_, f, shift, prm, kPassFitWindow, last_fit_ ? &*last_fit_ : nullptr);
+  const auto est = fitter_.Fit(fixes_, f, shift, prm, last_fit_ ? &*last_fit_ : nullptr);
   if (!est) return std::nullopt;
   last_fit_ = est;
   const Vec3 shift_est = shift(est->t);

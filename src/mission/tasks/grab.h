@@ -24,7 +24,9 @@ class GrabTask final : public Task {
   static constexpr double kGrabConfirm = 0.5;  // [s] limit switches on this long
   static constexpr double kLostAfter = 1.5;    // [s] pursuit: the ball unseen this long
   static constexpr int kMaxAttempts = 10;      // head-on passes before the grab gives up
+  static constexpr double kPassFitWindow = 0.6;  // [s] of the latest fixes that the tethered ball's model is fitted to
 
+  GrabTask();
   TaskKind kind() const override { return TaskKind::kGrab; }
   void Activate(const TaskContext& c) override;
   TaskOutput Update(const TaskContext& c) override;
@@ -54,7 +56,8 @@ class GrabTask final : public Task {
   std::optional<double> last_plan_;  // [s] when the stand-off point was last planned
   double engage_start_ = 0, activated_ = 0;
   std::vector<TetherFix> fixes_;  // the ball (and the drone) on the straight before the point
-  std::optional<TetheredBallEstimate> last_fit_;  // the swing's latest fit to them
+  TetheredBallFitter fitter_;                     // the swing's fit to them, its buffers kept
+  std::optional<TetheredBallEstimate> last_fit_;  // its latest fit
   Vec3 pass_W_ = Vec3::Zero();    // where the ball will cross the point's plane, smoothed
   std::optional<double> pass_t_;  // [s] when pass_W_ was last predicted
   Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path
