@@ -76,40 +76,47 @@ PlaneFit FitPlane(const std::vector<Vec3>& pts) {
   return f;
 }
 
-PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, const PathFitParams& params) {
-  PathFit fit;
-  fit.points = static_cast<int>(pts_W.size());
-  fit.params.shape = shape;
-  if (fit.points < params.min_points) {
-    fit.status = PathFit::Status::kTooFewPoints;
-    fit.reason = "needs at least " + std::to_string(params.min_points) + " points";
-    return fit;
-  }
-  const PlaneFit plane = FitPlane(pts_W);
-  if (!plane.ok) {
-    fit.status = PathFit::Status::kDegenerate;
-    fit.reason = "the points do not span a plane";
-    return fit;
-  }
-  // At most kMaxFitPoints, evenly subsampled: the curve is fully determined long before that.
+std::string PathFitParams::Validate() const {
+  if (min_points < 6) return "min_points must be at least 6 (the curve has 5 unknowns)";
+  if (max_iterations < 1 || max_damping_raises < 1) return "max_iterations and max_damping_raises must be at least 1";
+  if (!(good_rms > 0) || !(good_coverage >= 0 && good_coverage <= 1)) return "good_rms must be positive, good_coverage in [0, 1]";
+  if (!(cost_tolerance >= 0) || !(step_tolerance >= 0)) return "the tolerances must not be negative";
+  return "";
+}
+
+namespace {
+
+// At most kMaxFitPoints of the points, evenly subsampled, in the plane frame (the curve is fully
+// determined long before that).
+std::vector<Vec2> InPlane(const std::vector<Vec3>& pts_W, const PlaneFit& plane) {
   std::vector<Vec2> pts;
   const size_t stride = std::max<size_t>(1, pts_W.size() / kMaxFitPoints);
   for (size_t i = 0; i < pts_W.size(); i += stride)
     pts.push_back((plane.R_WP.transpose() * (pts_W[i] - plane.centroid)).head<2>());
-  // Initial guess: centred, axis-aligned with the major spread, the extents from the data.
+  return pts;
+}
+
+// Centred, axis-aligned with the major spread, the extents from the data.
+Params InitialGuess(PathShape shape, const std::vector<Vec2>& pts) {
   Params q;
   double hx = 0, hy = 0;
   for (const Vec2& p : pts) hx = std::max(hx, std::abs(p.x())), hy = std::max(hy, std::abs(p.y()));
   q << 0, 0, 0, hx, hy;
   if (shape == PathShape::kRacetrack && !(hx > 2 * hy)) q(3) = 2.05 * hy;
+  return q;
+}
 
-  // Levenberg-Marquardt with forward-difference Jacobians.
-  Eigen::VectorXd r = Residuals(shape, q, pts);
+// Levenberg-Marquardt with forward-difference Jacobians; q is the start and the result. A step
+// is taken only when it lowers the cost (a non-finite one never does).
+SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathFitParams& params, Params& q) {
+  SolverSummary sum;
+  sum.termination = SolverTermination::kMaxIterations;
+  Eigen::VectorXd r = Residuals(shape, q, pts), rn;
+  Eigen::MatrixXd J(r.size(), 5);
   double cost = r.squaredNorm();
+  sum.initial_cost = cost;
   double lambda = 1e-2;
-  int it = 0;
-  for (; it < params.max_iterations; ++it) {
-    Eigen::MatrixXd J(r.size(), 5);
+  for (int it = 0; it < params.max_iterations; ++it) {
     for (int k = 0; k < 5; ++k) {
       Params qk = q;
       const double h = kFiniteStep * std::max(1.0, std::abs(q(k)));
@@ -118,38 +125,42 @@ PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, con
     }
     const Eigen::Matrix<double, 5, 5> A = J.transpose() * J;
     const Params g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
+    bool improved = false, converged = false;
+    for (int tries = 0; tries < params.max_damping_raises && !improved; ++tries) {
       Eigen::Matrix<double, 5, 5> M = A;
       M.diagonal() += lambda * A.diagonal().cwiseMax(1e-6);
       const Params step = -M.ldlt().solve(g);
       const Params qn = q + step;
-      const Eigen::VectorXd rn = Residuals(shape, qn, pts);
+      rn = Residuals(shape, qn, pts);
       const double cn = rn.squaredNorm();
-      if (cn < cost) {
-        improved = true;
-        const double rel = (cost - cn) / std::max(cost, 1e-12);
-        q = qn;
-        r = rn;
-        cost = cn;
-        lambda = std::max(lambda / 3, 1e-9);
-        if (rel < 1e-9 || step.norm() < 1e-7) it = params.max_iterations;  // converged
-      } else {
+      if (cn >= cost) {
         lambda *= 4;
+        continue;
       }
+      improved = true;
+      const double rel = (cost - cn) / std::max(cost, 1e-12);
+      q = qn;
+      r.swap(rn);
+      cost = cn;
+      lambda = std::max(lambda / 3, 1e-9);
+      ++sum.iterations;
+      converged = rel < params.cost_tolerance || step.norm() < params.step_tolerance;
     }
-    if (!improved) break;
+    if (converged) {
+      sum.termination = SolverTermination::kConverged;
+      break;
+    }
+    if (!improved) {
+      sum.termination = SolverTermination::kNoDecrease;
+      break;
+    }
   }
-  fit.iterations = it;
-  fit.rms = std::sqrt(cost / static_cast<double>(pts.size()));
-  // Back to W: the plane frame rotated in-plane by q(2), the centre shifted in-plane.
-  const Mat3 R_in = RotZ(q(2));
-  const Mat3 R = plane.R_WP * R_in;
-  fit.params.center = plane.centroid + plane.R_WP * Vec3(q(0), q(1), 0);
-  fit.params.length = 2 * std::abs(q(3));
-  fit.params.width = 2 * std::abs(q(4));
-  fit.params.orientation = EulerZYXFromRotation(R);
-  // Coverage: the share of the curve with data near it.
+  sum.final_cost = cost;
+  return sum;
+}
+
+// The share of the curve with data near it.
+double Coverage(PathShape shape, const Params& q, const std::vector<Vec2>& pts) {
   const auto curve = CurvePoints(shape, q);
   int covered = 0;
   for (const Vec2& c : curve) {
@@ -161,18 +172,49 @@ PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, con
       }
     covered += near;
   }
-  fit.coverage = curve.empty() ? 0.0 : static_cast<double>(covered) / static_cast<double>(curve.size());
-  fit.status = PathFit::Status::kOk;
+  return curve.empty() ? 0.0 : static_cast<double>(covered) / static_cast<double>(curve.size());
+}
+
+}  // namespace
+
+PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, const PathFitParams& params) {
+  PathFit fit;
+  fit.points = static_cast<int>(pts_W.size());
+  fit.params.shape = shape;
+  const auto fail = [&fit](SolverTermination why, const std::string& message) {
+    fit.summary.termination = why;
+    fit.summary.message = message;
+    return fit;
+  };
+  if (const std::string why = params.Validate(); !why.empty()) return fail(SolverTermination::kInvalidOptions, why);
+  if (fit.points < params.min_points)
+    return fail(SolverTermination::kTooFewPoints, "needs at least " + std::to_string(params.min_points) + " points");
+  const PlaneFit plane = FitPlane(pts_W);
+  if (!plane.ok) return fail(SolverTermination::kBadInput, "the points do not span a plane");
+  const std::vector<Vec2> pts = InPlane(pts_W, plane);
+  Params q = InitialGuess(shape, pts);
+  fit.summary = SolveLm(shape, pts, params, q);
+  fit.summary.message = std::string(ToString(fit.summary.termination)) + ": cost " +
+                        std::to_string(fit.summary.initial_cost) + " -> " + std::to_string(fit.summary.final_cost) +
+                        " in " + std::to_string(fit.summary.iterations) + " steps";
+  if (!fit.summary.usable()) return fit;
+  fit.rms = std::sqrt(fit.summary.final_cost / static_cast<double>(pts.size()));
+  // Back to W: the plane frame rotated in-plane by q(2), the centre shifted in-plane.
+  const Mat3 R = plane.R_WP * RotZ(q(2));
+  fit.params.center = plane.centroid + plane.R_WP * Vec3(q(0), q(1), 0);
+  fit.params.length = 2 * std::abs(q(3));
+  fit.params.width = 2 * std::abs(q(4));
+  fit.params.orientation = EulerZYXFromRotation(R);
+  fit.coverage = Coverage(shape, q, pts);
   fit.good = fit.rms < params.good_rms && fit.coverage > params.good_coverage;
-  if (!fit.good) fit.reason = "residual or coverage not yet good enough";
   return fit;
 }
 
 PathFit FitFigureEight(const std::vector<Vec3>& pts, const PathFitParams& params) {
   const PathFit a = FitFigureEightShape(pts, PathShape::kLemniscate, params);
   const PathFit b = FitFigureEightShape(pts, PathShape::kRacetrack, params);
-  if (a.status != PathFit::Status::kOk) return b.status == PathFit::Status::kOk ? b : a;
-  if (b.status != PathFit::Status::kOk) return a;
+  if (!a.summary.usable()) return b.summary.usable() ? b : a;
+  if (!b.summary.usable()) return a;
   return b.rms < a.rms ? b : a;
 }
 

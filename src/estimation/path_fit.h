@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/figure_eight.h"
+#include "estimation/solver_summary.h"
 
 namespace interceptor {
 
@@ -25,23 +26,25 @@ struct PlaneFit {
 
 PlaneFit FitPlane(const std::vector<Vec3>& points_W);
 
+// The fit's options; Validate() says what is wrong, empty when nothing is.
 struct PathFitParams {
   double good_rms = 1.2;        // [m] residual below which the fit is usable (it includes the
                                 //     measurement noise; the curve itself is far better)
   double good_coverage = 0.8;   // share of the curve that has data near it
   int min_points = 60;
   int max_iterations = 60;
+  int max_damping_raises = 8;   // raisings of the damping within one iteration
+  double cost_tolerance = 1e-9; // converged: a relative decrease of the cost below this ...
+  double step_tolerance = 1e-7; // ... or a step shorter than this
+  std::string Validate() const;
 };
 
 struct PathFit {
-  enum class Status { kOk, kTooFewPoints, kDegenerate, kNotConverged };
-  Status status = Status::kTooFewPoints;
-  std::string reason;
+  SolverSummary summary;        // why the solver stopped; usable() when params hold a fit
   FigureEightParams params;     // in W: centre, size and the plane's orientation
   double rms = 0;               // [m] distance of the points to the fitted curve
   double coverage = 0;          // [0, 1]
   int points = 0;
-  int iterations = 0;
   bool good = false;            // rms and coverage good enough to use
 };
 

@@ -225,7 +225,7 @@ bool MaybeFitPath(Knowledge& k, double t) {
   const std::vector<Vec3> recent(k.ball_track_W.begin() + static_cast<long>(n > kFitWindow ? n - kFitWindow : 0),
                                  k.ball_track_W.end());
   const PathFit fit = FitFigureEight(recent);
-  if (fit.status != PathFit::Status::kOk) return false;
+  if (!fit.summary.usable()) return false;
   const bool was_good = k.fit.good;
   AdoptPathFit(k, fit, recent);
   return fit.good && !was_good;

@@ -27,7 +27,8 @@ TEST_P(PathFitTest, RecoversTheEightWithinHalfAMetre) {
   std::vector<Vec3> pts;
   for (double t = 0; t < 60; t += 0.1) pts.push_back(truth.Position(c.speed * t) + Vec3(noise(gen), noise(gen), noise(gen)));
   const PathFit fit = FitFigureEight(pts);
-  ASSERT_EQ(fit.status, PathFit::Status::kOk) << fit.reason;
+  ASSERT_TRUE(fit.summary.usable()) << fit.summary.message;
+  EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);
   EXPECT_EQ(fit.params.shape, c.truth.shape);
   // RMS distance of the true curve to the fitted one.
   const FigureEightPath fitted(fit.params);
@@ -40,7 +41,7 @@ TEST_P(PathFitTest, RecoversTheEightWithinHalfAMetre) {
   }
   const double rms = std::sqrt(sum / (n / 8.0));
   std::printf("%s: fit RMS error %.3f m (residual %.3f m, coverage %.2f, %d iterations)\n", c.name, rms, fit.rms,
-              fit.coverage, fit.iterations);
+              fit.coverage, fit.summary.iterations);
   EXPECT_LE(rms, 0.5);
   EXPECT_TRUE(fit.good);
 }
@@ -62,7 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(PathFit, TooFewPointsSaysSo) {
   const PathFit fit = FitFigureEight({Vec3(0, 0, 0), Vec3(1, 0, 0)});
-  EXPECT_EQ(fit.status, PathFit::Status::kTooFewPoints);
+  EXPECT_EQ(fit.summary.termination, SolverTermination::kTooFewPoints);
   EXPECT_FALSE(fit.good);
 }
 
@@ -73,6 +74,29 @@ TEST(PathFit, PlaneNormalOfATiltedSet) {
   const PlaneFit p = FitPlane(pts);
   EXPECT_NEAR(std::abs(p.normal.dot(R.col(2))), 1, 1e-9);
   EXPECT_NEAR(p.rms, 0, 1e-6);
+}
+
+}  // namespace
+}  // namespace interceptor
+
+namespace interceptor {
+namespace {
+
+// The fit says why it did not fit: points on a line span no plane; options that cannot work are
+// refused before anything is fitted.
+TEST(PathFit, DegenerateInputAndInvalidOptionsSaySo) {
+  std::vector<Vec3> line;
+  for (int i = 0; i < 100; ++i) line.emplace_back(0.5 * i, 0, 10);
+  const PathFit flat = FitFigureEight(line);
+  EXPECT_EQ(flat.summary.termination, SolverTermination::kBadInput);
+  EXPECT_FALSE(flat.summary.usable());
+  EXPECT_FALSE(flat.good);
+  PathFitParams bad;
+  bad.min_points = 3;
+  EXPECT_FALSE(bad.Validate().empty());
+  const PathFit refused = FitFigureEightShape(line, PathShape::kLemniscate, bad);
+  EXPECT_EQ(refused.summary.termination, SolverTermination::kInvalidOptions);
+  EXPECT_EQ(refused.summary.message, bad.Validate());
 }
 
 }  // namespace
