@@ -129,9 +129,11 @@ nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
         } else {
           d = oracle.Observe(world, u.id, k);
         }
-        if (k == sim::CameraKind::kHand) hand = std::move(d), p.hand = &hand;
-        if (k == sim::CameraKind::kGimbal) gimbal = std::move(d), p.gimbal = &gimbal;
-        if (k == sim::CameraKind::kDown) down = std::move(d), p.down = &down;
+        switch (k) {
+          case sim::CameraKind::kHand: hand = std::move(d), p.hand = &hand; break;
+          case sim::CameraKind::kGimbal: gimbal = std::move(d), p.gimbal = &gimbal; break;
+          case sim::CameraKind::kDown: down = std::move(d), p.down = &down; break;
+        }
       }
       const std::vector<Envelope> inbox = bus.Receive(u.id, t);
       Agent::Outputs out = u.agent->Step(t, kControlDt, st, p, inbox);

@@ -112,7 +112,7 @@ AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCo
     cmd.mode = FlightMode::kLand;  // the autopilot's own fail-safe: land where it is
     cmd.extend_arm = false;
   } else if (stale) {
-    cmd.mode = armed_ ? FlightMode::kHold : FlightMode::kHold;
+    cmd.mode = FlightMode::kHold;
     cmd.v_W.setZero();
     cmd.yaw_rate = 0;
   }

@@ -27,7 +27,6 @@ constexpr double kHardLandingSpeed = 1.5;               // [m/s] skid touchdown 
 constexpr double kCrashTilt = 0.8;                      // [rad] lying on the ground at this tilt
 constexpr double kContactDebounce = 1.0;                // [s] one event per pair per second
 constexpr double kTakeoffAltitude = 0.5;                // [m] above which the vehicle is airborne
-constexpr double kVehicleHalfSize = 0.6;                // [m] footprint half-size (1.2 m box)
 }  // namespace
 
 const char* ToString(CameraKind k) {
