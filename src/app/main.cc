@@ -8,7 +8,9 @@
 #include "core/error.h"
 #include "core/log.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"interceptor: find, track and intercept aerial targets with a team of UAVs (MBZIRC 2020 Challenge 1)",
                "interceptor"};
   app.require_subcommand(1);
@@ -31,12 +33,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+
+// Every exception ends here: none escapes main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
   } catch (const interceptor::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return 1;
+  } catch (...) {
+    std::cerr << "internal error: an unknown exception\n";
+    return 1;
   }
-  return 0;
 }

@@ -83,13 +83,8 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       k.ball_ekf_t = d.t_capture;
       // A filter that gates out the ball frame after frame has lost it (started from one fix
       // with a poor range, it went the wrong way and refused the ball for good): it starts again.
-      bool fused = false;
-      if (!k.ball_ekf.initialised()) {
-        StartBallEkf(k, z);
-        fused = true;
-      } else if (k.ball_ekf.Update(z)) {
-        fused = true;
-      } else if (k.ball_rejected_in_row + 1 >= kRestartAfterRejected) {
+      bool fused = k.ball_ekf.initialised() && k.ball_ekf.Update(z);
+      if (!fused && (!k.ball_ekf.initialised() || k.ball_rejected_in_row + 1 >= kRestartAfterRejected)) {
         StartBallEkf(k, z);
         fused = true;
       }

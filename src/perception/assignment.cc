@@ -12,7 +12,8 @@ std::vector<int> SolveAssignment(const std::vector<double>& cost, int rows, int 
   const bool transpose = rows > cols;
   const int n = transpose ? cols : rows, m = transpose ? rows : cols;
   const auto a = [&](int i, int j) {  // 1-based
-    return transpose ? cost[static_cast<size_t>((j - 1) * cols + (i - 1))] : cost[static_cast<size_t>((i - 1) * cols + (j - 1))];
+    const size_t row = static_cast<size_t>(transpose ? j - 1 : i - 1), col = static_cast<size_t>(transpose ? i - 1 : j - 1);
+    return cost[row * static_cast<size_t>(cols) + col];
   };
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> u(static_cast<size_t>(n + 1)), v(static_cast<size_t>(m + 1));

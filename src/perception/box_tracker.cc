@@ -41,13 +41,13 @@ void BoxTracker::Predict(double dt) {
 const std::vector<BoxTrack>& BoxTracker::Update(const std::vector<BoxMeasurement>& dets, double dt) {
   Predict(dt);
   const int nt = static_cast<int>(tracks_.size()), nd = static_cast<int>(dets.size());
-  cost_.assign(static_cast<size_t>(nt * nd), kGatedCost);
+  cost_.assign(static_cast<size_t>(nt) * static_cast<size_t>(nd), kGatedCost);
   for (int i = 0; i < nt; ++i) {
     const BoxTrack& t = tracks_[static_cast<size_t>(i)];
     const double gate = std::max(o_.gate_px, o_.gate_size_factor * t.size().maxCoeff());
     for (int j = 0; j < nd; ++j) {
       const double d = (dets[static_cast<size_t>(j)].center_px - t.center()).norm();
-      if (d <= gate) cost_[static_cast<size_t>(i * nd + j)] = d;
+      if (d <= gate) cost_[static_cast<size_t>(i) * static_cast<size_t>(nd) + static_cast<size_t>(j)] = d;
     }
   }
   const std::vector<int> match = SolveAssignment(cost_, nt, nd);
@@ -59,7 +59,7 @@ const std::vector<BoxTrack>& BoxTracker::Update(const std::vector<BoxMeasurement
     BoxTrack& t = tracks_[static_cast<size_t>(i)];
     const int j = match[static_cast<size_t>(i)];
     t.history <<= 1;
-    if (j < 0 || cost_[static_cast<size_t>(i * nd + j)] >= kGatedCost) {
+    if (j < 0 || cost_[static_cast<size_t>(i) * static_cast<size_t>(nd) + static_cast<size_t>(j)] >= kGatedCost) {
       t.updated = false;
       ++t.misses;
       continue;
