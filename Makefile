@@ -5,7 +5,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?=
 RUN_ARGS   ?=
 
-.PHONY: all deps deps-test binary build run test test-fast test-asan bench clean
+.PHONY: all deps deps-test binary build run test test-fast test-asan lint bench clean
 
 all: build
 
@@ -52,10 +52,14 @@ test-asan: deps-test $(ASAN_BUILD)/CMakeCache.txt
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed' --timeout 900
 
+# clang-tidy over src/ (.clang-tidy: bugprone checks, function size and cognitive complexity).
+lint: deps-test
+	./scripts/lint.sh
+
 # Google Benchmark programs, then the long closed-loop campaigns (ctest label `long`).
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done
 	cd $(BUILD) && ctest --output-on-failure -L long --timeout 3600
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) build-lint

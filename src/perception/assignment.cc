@@ -5,6 +5,13 @@
 
 namespace interceptor::perception {
 
+namespace {
+// The cost of (row, col), 0-based, of a row-major matrix `cols` wide.
+double At(const std::vector<double>& cost, int cols, int row, int col) {
+  return cost[static_cast<size_t>(row) * static_cast<size_t>(cols) + static_cast<size_t>(col)];
+}
+}  // namespace
+
 std::vector<int> SolveAssignment(const std::vector<double>& cost, int rows, int cols) {
   std::vector<int> result(static_cast<size_t>(rows), -1);
   if (rows == 0 || cols == 0) return result;
@@ -12,8 +19,7 @@ std::vector<int> SolveAssignment(const std::vector<double>& cost, int rows, int 
   const bool transpose = rows > cols;
   const int n = transpose ? cols : rows, m = transpose ? rows : cols;
   const auto a = [&](int i, int j) {  // 1-based
-    const size_t row = static_cast<size_t>(transpose ? j - 1 : i - 1), col = static_cast<size_t>(transpose ? i - 1 : j - 1);
-    return cost[row * static_cast<size_t>(cols) + col];
+    return transpose ? At(cost, cols, j - 1, i - 1) : At(cost, cols, i - 1, j - 1);
   };
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> u(static_cast<size_t>(n + 1)), v(static_cast<size_t>(m + 1));
