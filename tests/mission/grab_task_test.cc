@@ -10,7 +10,6 @@ namespace interceptor {
 namespace {
 
 using testing::ForwardCamera;
-using testing::SeenAt;
 using testing::TaskBench;
 
 // A slow ball (3 m/s, below the 5 m/s of the head-on strategy): Algorithm 2's pursuit along the
@@ -22,12 +21,7 @@ struct GrabBench : TaskBench {
     hand.X_WC = ForwardCamera(state.p_W);
   }
   void SeeBallAt(const Vec3& ball_W, double t) {
-    Detection d = SeenAt(hand.X_WC, ball_W, DetectionClass::kBall);
-    d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
-    d.radius_px = 10;
-    hand.items = {d};
-    hand.t_capture = t;
-    percepts.hand = &hand;
+    testing::SeeInHand(hand, percepts, ball_W, DetectionClass::kBall, t);
     know.last_ball_seen = t;
   }
 };

@@ -156,11 +156,7 @@ TEST(PopTask, TheServosYawLawKeepsItsDerivative) {
   const auto bearing = [&](double a) -> Vec3 { return b.state.p_W + 5 * Vec3(std::cos(a), std::sin(a), 0); };
   const auto see = [&](double a) {
     b.know.balloons[0].p_W = bearing(a);
-    Detection d = SeenAt(b.hand.X_WC, bearing(a), DetectionClass::kBalloon);
-    d.center_px = Vec2(b.hand.K.cx + b.hand.K.fx * d.los_C.x() / d.los_C.z(), b.hand.K.cy + b.hand.K.fy * d.los_C.y() / d.los_C.z());
-    d.radius_px = 20;
-    b.hand.items = {d};
-    b.percepts.hand = &b.hand;
+    testing::SeeInHand(b.hand, b.percepts, bearing(a), DetectionClass::kBalloon, 0, 20);
   };
   see(0.10);
   EXPECT_NEAR(b.Step(0.04).yaw_rate, 2 * 0.10, 1e-9);

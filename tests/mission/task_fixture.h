@@ -58,4 +58,16 @@ inline Detection SeenAt(const Pose& X_WC, const Vec3& target_W, DetectionClass c
   return d;
 }
 
+// The hand camera's frame holds one detection of class cls at target_W, with its pixel by the
+// camera's intrinsics, captured at t; the bench's percepts point at it.
+inline void SeeInHand(Detections& hand, Percepts& percepts, const Vec3& target_W, DetectionClass cls, double t,
+                      double radius_px = 10) {
+  Detection d = SeenAt(hand.X_WC, target_W, cls);
+  d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
+  d.radius_px = radius_px;
+  hand.items = {d};
+  hand.t_capture = t;
+  percepts.hand = &hand;
+}
+
 }  // namespace interceptor::testing

@@ -11,7 +11,6 @@ namespace interceptor {
 namespace {
 
 using testing::ForwardCamera;
-using testing::SeenAt;
 using testing::TaskBench;
 
 // The ball dead ahead, 10 m off (2 m beyond the tracking distance of 8 m): Algorithm 1's
@@ -25,11 +24,7 @@ struct TrackBench : TaskBench {
     hand.K = CameraIntrinsics{};
   }
   void SeeBallAt(const Vec3& ball_W, double t) {
-    Detection d = SeenAt(hand.X_WC, ball_W, DetectionClass::kBall);
-    d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
-    hand.items = {d};
-    hand.t_capture = t;
-    percepts.hand = &hand;
+    testing::SeeInHand(hand, percepts, ball_W, DetectionClass::kBall, t);
     know.last_ball_seen = t;
   }
 };

@@ -134,16 +134,8 @@ TaskOutput GrabTask::Pursuit(const TaskContext& c, TaskOutput& o) {
     last_ = pursuit_.Update(ball->center_px, ball->radius_px, c.know.ball_speed_estimate, c.percepts.hand->K,
                             c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
   }
-  if (c.t - c.know.last_ball_seen > kLostAfter) {
-    o.event = MissionEvent::kBallLost;
-    o.failed = true;
-    return o;
-  }
-  if (last_.valid) {
-    o.v_W = last_.v_W;
-    o.yaw_rate = last_.yaw_rate;
-  }
-  if (Altitude(c.state) < kKeepAbove) o.v_W.z() = std::max(o.v_W.z(), kKeepAboveClimb);
+  if (BallLostFor(c, kLostAfter, o)) return o;
+  FollowLaw(last_, c.state, o);
   return o;
 }
 

@@ -36,6 +36,21 @@ const Detection* Find(const Detections* d, DetectionClass cls, const Vec3* near_
   return best;
 }
 
+void FollowLaw(const GuidanceCommand& last, const VehicleState& s, TaskOutput& o) {
+  if (last.valid) {
+    o.v_W = last.v_W;
+    o.yaw_rate = last.yaw_rate;
+  }
+  if (Altitude(s) < kKeepAbove) o.v_W.z() = std::max(o.v_W.z(), kKeepAboveClimb);
+}
+
+bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o) {
+  if (c.t - c.know.last_ball_seen <= lost_after) return false;
+  o.event = MissionEvent::kBallLost;
+  o.failed = true;
+  return true;
+}
+
 bool BallOnGround(const TaskContext& c) {
   return c.know.ball_low_since >= 0 && c.t - c.know.last_ball_seen < 0.5 && c.t - c.know.ball_low_since > kBallOnGroundFor;
 }

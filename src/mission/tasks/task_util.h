@@ -5,6 +5,7 @@
 
 #include "core/detections.h"
 #include "core/vehicle.h"
+#include "guidance/los_laws.h"
 #include "mission/knowledge.h"
 #include "mission/tasks/task.h"
 
@@ -29,6 +30,11 @@ double YawOf(const Vec3& d);
 // The detection of a class: the most confident, or (near_W given) the nearest to near_W of those
 // with a range.
 const Detection* Find(const Detections* d, DetectionClass cls, const Vec3* near_W = nullptr);
+// Chasing the ball by a line-of-sight law: its last command, held between frames, climbing at
+// kKeepAboveClimb at least below kKeepAbove (out of the ground and the net's top).
+void FollowLaw(const GuidanceCommand& last, const VehicleState& s, TaskOutput& o);
+// Failed with ball_lost when the ball has been unseen for longer than `lost_after` [s].
+bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o);
 // The ball, seen just now, lies on the ground: the link broke or it fell out of a basket. There
 // is nothing left to catch.
 bool BallOnGround(const TaskContext& c);

@@ -25,17 +25,8 @@ TaskOutput TrackTask::Update(const TaskContext& c) {
     o.failed = true;
     return o;
   }
-  if (c.t - c.know.last_ball_seen > kLostAfter) {
-    o.event = MissionEvent::kBallLost;
-    o.failed = true;
-    return o;
-  }
-  if (last_.valid) {
-    o.v_W = last_.v_W;
-    o.yaw_rate = last_.yaw_rate;
-  }
-  // Stay out of the ground and the net's top.
-  if (Altitude(c.state) < kKeepAbove) o.v_W.z() = std::max(o.v_W.z(), kKeepAboveClimb);
+  if (BallLostFor(c, kLostAfter, o)) return o;
+  FollowLaw(last_, c.state, o);
   if (c.know.fit.good) {
     o.event = MissionEvent::kPathEstimated;
     o.done = true;
