@@ -9,21 +9,12 @@
 namespace interceptor {
 namespace {
 
-using testing::ForwardCamera;
 using testing::TaskBench;
 
 // A slow ball (3 m/s, below the 5 m/s of the head-on strategy): Algorithm 2's pursuit along the
 // hand camera's line of sight.
 struct GrabBench : TaskBench {
-  Detections hand;
-  GrabBench() : TaskBench(TaskKind::kGrab) {
-    know.ball_speed_estimate = 3;
-    hand.X_WC = ForwardCamera(state.p_W);
-  }
-  void SeeBallAt(const Vec3& ball_W, double t) {
-    testing::SeeInHand(hand, percepts, ball_W, DetectionClass::kBall, t);
-    know.last_ball_seen = t;
-  }
+  GrabBench() : TaskBench(TaskKind::kGrab) { know.ball_speed_estimate = 3; }
 };
 
 // Dead ahead, the pursuit flies at the target's speed plus its excess, straight at the ball.

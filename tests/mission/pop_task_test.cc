@@ -16,7 +16,6 @@ using testing::TaskBench;
 // A balloon at (10, 0, 3) seen 25 times; the approach point is 5 m short of it along the line
 // from the vehicle, at the balloon's height less the needles' drop (arm_drop -0.06: 2.94 m).
 struct PopBench : TaskBench {
-  Detections hand;
   PopBench() : TaskBench(TaskKind::kPop) {
     BalloonRecord r;
     r.p_W = Vec3(10, 0, 3);
@@ -24,7 +23,7 @@ struct PopBench : TaskBench {
     r.sightings = 25;
     know.balloons = {r};
     state.p_W = Vec3(5, 0, 2.94);  // at the approach point, facing the balloon
-    hand.X_WC = ForwardCamera(state.p_W);
+    AimHandCamera();
   }
   // Applies the verdict as the agent does.
   TaskOutput Step(double t) {

@@ -14,6 +14,7 @@ struct TaskBench {
   Knowledge know;
   VehicleState state;
   Percepts percepts;
+  Detections hand;  // the hand camera, looking along +x from where the vehicle starts
   std::optional<Vec3> point_W;
   std::optional<double> basket_since;
   std::unique_ptr<Task> task;
@@ -30,7 +31,11 @@ struct TaskBench {
     state.armed = state.airborne = true;
     state.arm_extended = true;
     state.p_W = Vec3(0, 0, 5);
+    AimHandCamera();
   }
+  void AimHandCamera();
+  // The hand camera sees the ball at ball_W at time t, and so does the knowledge.
+  void SeeBallAt(const Vec3& ball_W, double t);
   TaskContext Ctx(double t, double dt = 0.02) const {
     return TaskContext{t, dt, state, percepts, cfg, know, point_W, basket_since};
   }
@@ -68,6 +73,13 @@ inline void SeeInHand(Detections& hand, Percepts& percepts, const Vec3& target_W
   hand.items = {d};
   hand.t_capture = t;
   percepts.hand = &hand;
+}
+
+inline void TaskBench::AimHandCamera() { hand.X_WC = ForwardCamera(state.p_W); }
+
+inline void TaskBench::SeeBallAt(const Vec3& ball_W, double t) {
+  SeeInHand(hand, percepts, ball_W, DetectionClass::kBall, t);
+  know.last_ball_seen = t;
 }
 
 }  // namespace interceptor::testing

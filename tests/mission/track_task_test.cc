@@ -10,23 +10,13 @@
 namespace interceptor {
 namespace {
 
-using testing::ForwardCamera;
 using testing::TaskBench;
 
 // The ball dead ahead, 10 m off (2 m beyond the tracking distance of 8 m): Algorithm 1's
 // attraction is 0.6/s x 2 m = 1.2 m/s along the line of sight. Flying at that already, the view
 // keeper leaves it alone, and with no bearing error there is no yaw rate.
 struct TrackBench : TaskBench {
-  Detections hand;
-  TrackBench() : TaskBench(TaskKind::kTrack) {
-    state.v_W = Vec3(1.2, 0, 0);
-    hand.X_WC = ForwardCamera(state.p_W);
-    hand.K = CameraIntrinsics{};
-  }
-  void SeeBallAt(const Vec3& ball_W, double t) {
-    testing::SeeInHand(hand, percepts, ball_W, DetectionClass::kBall, t);
-    know.last_ball_seen = t;
-  }
+  TrackBench() : TaskBench(TaskKind::kTrack) { state.v_W = Vec3(1.2, 0, 0); }
 };
 
 TEST(TrackTask, FollowsTheBallByAlgorithmOne) {

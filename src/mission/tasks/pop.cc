@@ -55,8 +55,8 @@ TaskOutput PopTask::Update(const TaskContext& c) {
     o.done = true;
     return o;
   }
-  target_ = static_cast<size_t>(index);
-  const BalloonRecord& b = c.know.balloons[target_];
+  const auto i = static_cast<size_t>(index);
+  const BalloonRecord& b = c.know.balloons[i];
   // A teammate popped it meanwhile: on to the next, claiming nothing.
   if (b.popped) {
     o.event = MissionEvent::kPoppedByTeam;
@@ -66,24 +66,24 @@ TaskOutput PopTask::Update(const TaskContext& c) {
   // However it goes (two vehicles on one balloon keep each other from its approach point), a
   // pop ends: this balloon is given up and the search goes on.
   if (c.t - started_ > kTimeout) {
-    GiveUp(o);
+    GiveUp(i, o);
     return o;
   }
   switch (phase_) {
-    case Phase::kApproach: Approach(c, b, o); break;
+    case Phase::kApproach: Approach(c, b, i, o); break;
     case Phase::kServo: Servo(c, b, o); break;
-    case Phase::kReturn: Return(c, b, o); break;
+    case Phase::kReturn: Return(c, b, i, o); break;
   }
   return o;
 }
 
-void PopTask::GiveUp(TaskOutput& o) const {
+void PopTask::GiveUp(size_t index, TaskOutput& o) const {
   o.event = MissionEvent::kPopFailed;
   o.failed = true;
-  o.balloon = BalloonVerdict{.index = target_, .abandoned = true};
+  o.balloon = BalloonVerdict{.index = index, .abandoned = true};
 }
 
-void PopTask::Approach(const TaskContext& c, const BalloonRecord& b, TaskOutput& o) {
+void PopTask::Approach(const TaskContext& c, const BalloonRecord& b, size_t index, TaskOutput& o) {
   const Vec3 goal_dir = Vec3(b.p_W.x() - c.state.p_W.x(), b.p_W.y() - c.state.p_W.y(), 0);
   if (approach_.isZero() || (c.state.p_W - b.p_W).norm() > 2 * kApproach) {
     const Vec3 d = goal_dir.norm() > 1e-3 ? Vec3(goal_dir.normalized()) : Vec3::UnitX();
@@ -92,7 +92,7 @@ void PopTask::Approach(const TaskContext& c, const BalloonRecord& b, TaskOutput&
   }
   o.v_W = GoTo(approach_, c.state, c.cfg.max_speed);
   if (c.t - phase_start_ > kApproachTimeout) {
-    GiveUp(o);
+    GiveUp(index, o);
     return;
   }
   const double yaw_des = YawOf(b.p_W - approach_);
@@ -128,7 +128,7 @@ void PopTask::Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o)
   }
 }
 
-void PopTask::Return(const TaskContext& c, const BalloonRecord& b, TaskOutput& o) {
+void PopTask::Return(const TaskContext& c, const BalloonRecord& b, size_t index, TaskOutput& o) {
   o.v_W = GoTo(approach_, c.state, 4.0);
   o.yaw_rate = YawTo(YawOf(b.p_W - approach_), c.state);
   if ((approach_ - c.state.p_W).norm() >= 0.8) return;
@@ -141,7 +141,7 @@ void PopTask::Return(const TaskContext& c, const BalloonRecord& b, TaskOutput& o
   if (!still_there_) {
     o.event = MissionEvent::kPopped;
     o.done = true;
-    o.balloon = BalloonVerdict{.index = target_, .popped = true};
+    o.balloon = BalloonVerdict{.index = index, .popped = true};
     // Told to the team only for a balloon seen often enough to be sure of where it was: a stray
     // record seen a few times (a far, poor estimate of a balloon already known elsewhere) is
     // found "gone" too, and would count one balloon twice.
@@ -149,9 +149,9 @@ void PopTask::Return(const TaskContext& c, const BalloonRecord& b, TaskOutput& o
   } else if (b.attempts + 1 >= kMaxAttempts) {
     o.event = MissionEvent::kPopFailed;
     o.failed = true;
-    o.balloon = BalloonVerdict{.index = target_, .attempt = true, .abandoned = true};
+    o.balloon = BalloonVerdict{.index = index, .attempt = true, .abandoned = true};
   } else {
-    o.balloon = BalloonVerdict{.index = target_, .attempt = true};  // and once more
+    o.balloon = BalloonVerdict{.index = index, .attempt = true};  // and once more
     phase_ = Phase::kApproach;
     phase_start_ = c.t;
   }

@@ -36,13 +36,13 @@ class PopTask final : public Task {
 
  private:
   enum class Phase { kApproach, kServo, kReturn };
-  void Approach(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
+  // index: the balloon's record in the knowledge this tick (its verdict's index).
+  void Approach(const TaskContext& c, const BalloonRecord& b, size_t index, TaskOutput& o);
   void Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
-  void Return(const TaskContext& c, const BalloonRecord& b, TaskOutput& o);
-  void GiveUp(TaskOutput& o) const;
+  void Return(const TaskContext& c, const BalloonRecord& b, size_t index, TaskOutput& o);
+  void GiveUp(size_t index, TaskOutput& o) const;
 
   int target_id_ = -1;  // the balloon's record id (-1: none to pop)
-  size_t target_ = 0;   // its record's index this tick
   Phase phase_ = Phase::kApproach;
   Vec3 approach_ = Vec3::Zero();
   BalloonPassTest pass_{Vec3::Zero(), Vec3::Zero()};
