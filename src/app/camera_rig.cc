@@ -59,6 +59,13 @@ CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_
   return rig;
 }
 
+std::optional<Detections> CameraRig::Perceive(sim::CameraKind k, const cv::Mat& bgr,
+                                              const perception::FrameInfo& info) {
+  const auto it = pipelines.find(k);
+  if (it == pipelines.end()) return std::nullopt;
+  return it->second->Process(bgr, info);
+}
+
 std::unique_ptr<sim::Renderer> MakeRendererIf(bool camera, sim::World& world, const std::string& who) {
   if (!camera) return nullptr;
   std::string error;

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "msgs/messages.h"
@@ -26,6 +27,8 @@ CameraSchedule CameraFor(TaskKind task, sim::CameraKind k, const Scenario& s);
 // One UAV's camera pipelines.
 struct CameraRig {
   std::map<sim::CameraKind, std::unique_ptr<perception::CameraPipeline>> pipelines;
+  // The detections in camera k's frame `bgr`; none when the rig has no pipeline for k.
+  std::optional<Detections> Perceive(sim::CameraKind k, const cv::Mat& bgr, const perception::FrameInfo& info);
 };
 // uav_model: a YOLO model for the UAV detector (empty: the classical detector).
 CameraRig MakeRig(const UavConfig& u, const Scenario& s, const std::string& uav_model);

@@ -41,7 +41,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   s.seed = seed;
   if (o.duration > 0) s.duration = o.duration;
   RunOptions ro;
-  ro.perception = o.perception;
+  ro.perception = ParsePerceptionMode(o.perception, "campaign");
   ParseGrabStrategy(o.guidance, ro.strategy);
   ro.report = false;  // a campaign's runs keep their data files; plots would cost more than the missions
   if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);

@@ -51,7 +51,7 @@ void RegisterDistributedCommands(CLI::App& app) {
     AgentProcessOptions o;
     o.dds = a->dds;
     o.uav = a->uav;
-    o.perception = a->perception;
+    o.perception = ParsePerceptionMode(a->perception, "agent");
     o.uav_model = a->uav_model;
     o.adaptive_control = !a->no_sac;
     if (!ParseGrabStrategy(a->guidance, o.strategy)) throw InputError("agent: --guidance must be pursuit or standoff");

@@ -79,7 +79,7 @@ void RegisterRunCommands(CLI::App& app) {
       if (o->duration > 0) s.duration = o->duration;
     }
     ro.out_dir = o->out;
-    ro.perception = o->perception;
+    ro.perception = ParsePerceptionMode(o->perception, "run");
     ro.uav_model = o->uav_model;
     ro.adaptive_control = !o->no_sac;
     ro.abort_at = o->abort_at;

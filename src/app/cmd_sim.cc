@@ -119,7 +119,7 @@ void RunSim(const SimCliOptions& o) {
     ServeOptions so;
     so.dds = o.dds;
     so.out_dir = o.out.empty() ? "runs/distributed" : o.out;
-    so.perception = o.perception;
+    so.perception = ParsePerceptionMode(o.perception, "sim --serve");
     so.speed = o.realtime ? 1.0 : o.speed;
     so.wait_s = o.wait_s;
     so.progress = !o.json;

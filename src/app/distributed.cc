@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/camera_rig.h"
+#include "app/lockstep.h"
 #include "app/mission_record.h"
 #include "app/report.h"
 #include "comms/dds_bus.h"
@@ -71,239 +72,297 @@ nlohmann::json TrafficJson(const std::map<std::string, std::map<std::string, Tra
 
 }  // namespace
 
-// ---------------------------------------------------------------- the simulator
+namespace {
 
-nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
-  if (o.perception != "oracle" && o.perception != "camera") throw InputError("sim --serve: --perception must be camera or oracle");
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
-  sim::World world(s);
-  sim::OraclePerception oracle({}, s.seed);
-  const bool camera = o.perception == "camera";
-  const std::unique_ptr<sim::Renderer> renderer = MakeRendererIf(camera, world, "sim --serve");
+// The simulator of the distributed lockstep: each step it publishes the clock and every live
+// agent's feed (its state and this step's percepts or frames), then waits for each live agent's
+// set-point for that step; an agent that does not answer in time, or whose liveliness is lost,
+// is lost for the rest of the mission (its vehicle lands, as its autopilot would).
+class SimServer {
+ public:
+  SimServer(const Scenario& s, const ServeOptions& o);
+  nlohmann::json Serve();
+
+ private:
+  void WaitForAgents();
+  void PublishFeed(double t, const std::string& id);
+  void CollectSetpoints();
+  void RecordBus(double t);
+  void Lose(const std::string& id, const std::string& why);
+  nlohmann::json Summary(double wall_s);
+
+  const Scenario& s_;
+  const ServeOptions& o_;
+  std::vector<std::string> ids_;
+  SimLockstep lockstep_;
+  std::shared_ptr<DdsDomain> domain_;
+  SimServerLink link_;
+  DdsBus bus_;
+  MissionRecord record_;
+  bool master_seen_ = false;
+  std::set<std::string> alive_;
+  std::map<std::string, TaskKind> tasks_, reported_;
+  nlohmann::json losses_ = nlohmann::json::array();
+  std::uint64_t step_ = 0;
+  long feeds_ = 0, images_ = 0;
+};
+
+std::vector<std::string> UavIds(const Scenario& s) {
   std::vector<std::string> ids;
   for (const UavConfig& u : s.uavs) ids.push_back(u.id);
-  auto domain = Join(o.dds, "sim");
-  SimServerLink link(domain, ids);
-  DdsBus bus({domain, /*monitor=*/true});
-  MissionRecord record(s, o.out_dir);
+  return ids;
+}
 
-  // Everyone in: a hello from every agent (the master is not waited for: the agents fly their
-  // roles without it).
-  std::set<std::string> waiting(ids.begin(), ids.end());
+SimServer::SimServer(const Scenario& s, const ServeOptions& o)
+    : s_(s),
+      o_(o),
+      ids_(UavIds(s)),
+      lockstep_(s, o.perception, "sim --serve"),
+      domain_(Join(o.dds, "sim")),
+      link_(domain_, ids_),
+      bus_({domain_, /*monitor=*/true}),
+      record_(s, o.out_dir),
+      alive_(ids_.begin(), ids_.end()) {}
+
+nlohmann::json SimServer::Serve() {
+  WaitForAgents();
+  const auto wall0 = Clock::now();
+  sim::World& world = lockstep_.world();
+  while (world.time() < s_.duration - 1e-9) {
+    const double t = lockstep_.Advance();
+    ++step_;
+    record_.OnSimEvents(world, world.TakeEvents());
+    link_.PublishClock({step_, t, false});
+    for (const std::string& id : ids_)
+      if (alive_.count(id)) PublishFeed(t, id);
+    CollectSetpoints();
+    RecordBus(t);
+    record_.OnStep(world, o_.progress);
+    if (o_.speed > 0) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t / o_.speed));
+    if (step_ % 50 == 0) record_.Flush();  // a test (or a person) can follow the run
+    if (t > 10 && record_.AllDown(world, tasks_)) break;
+  }
+  record_.EndProgress(o_.progress);
+  for (int i = 0; i < 3; ++i) {  // the end, said until it is heard
+    link_.PublishClock({step_ + 1, world.time(), true});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  bus_.Receive("sim", world.time());
+  return Summary(Since(wall0));
+}
+
+// Everyone in: a hello from every agent (the master is not waited for: the agents fly their roles
+// without it).
+void SimServer::WaitForAgents() {
+  std::set<std::string> waiting(ids_.begin(), ids_.end());
   const auto t_wait = Clock::now();
-  while (!waiting.empty() && Since(t_wait) < o.wait_s)
-    for (const SetpointMsg& sp : link.TakeSetpoints(kPoll))
+  while (!waiting.empty() && Since(t_wait) < o_.wait_s)
+    for (const SetpointMsg& sp : link_.TakeSetpoints(kPoll))
       if (sp.step == 0) waiting.erase(sp.uav);
   if (!waiting.empty()) {
     std::string missing;
     for (const std::string& id : waiting) missing += " " + id;
-    throw std::runtime_error("sim --serve: no agent came for" + missing + " in " + std::to_string(o.wait_s) +
+    throw std::runtime_error("sim --serve: no agent came for" + missing + " in " + std::to_string(o_.wait_s) +
                              " s (start `interceptor agent --uav ID` for each, on the same domain)");
   }
-  const bool master_seen = bus.AlivePeers().count("master") > 0;
+  master_seen_ = bus_.AlivePeers().count("master") > 0;
+}
 
-  std::set<std::string> alive(ids.begin(), ids.end());
-  std::map<std::string, TaskKind> tasks, reported;
-  std::map<std::string, std::map<sim::CameraKind, std::int64_t>> last_frame;
-  nlohmann::json losses = nlohmann::json::array();
-  SimClock clock;
-  sim::RenderedFrame frame;
-  cv::Mat bgr;
-  std::uint64_t step = 0;
-  long feeds = 0, images = 0;
-  double render_ms = 0;
-  const auto wall0 = Clock::now();
-  const auto lose = [&](const std::string& id, const std::string& why) {
-    if (!alive.erase(id)) return;
-    // The vehicle's own fail-safe without its companion computer: it lands and takes nothing more.
-    world.KillVehicle(id);
-    const nlohmann::json e = {{"t", OnTheClock(world.time())}, {"uav", id}, {"kind", "agent_lost"}, {"why", why},
-                              {"wall_epoch_s", EpochSeconds()}};
-    record.Write(e);
-    losses.push_back(e);
-  };
+// A live agent's feed: its state and this step's percepts, or its frames as images before it.
+void SimServer::PublishFeed(double t, const std::string& id) {
+  VehicleFeedMsg f;
+  f.uav = id;
+  f.step = step_;
+  f.t = t;
+  f.state = lockstep_.world().State(id);
+  lockstep_.Sense(id, tasks_[id], [&](const CameraSample& c) {
+    if (!c.bgr) return f.percepts.push_back(c.oracle);
+    ImageMsg im;
+    im.uav = id;
+    im.camera = sim::ToString(c.camera);
+    im.step = step_;
+    im.t_capture = c.info.t_capture;
+    im.K = c.info.K;
+    im.X_WC = c.info.X_WC;
+    im.bgr.assign(c.bgr->data, c.bgr->data + c.bgr->total() * c.bgr->elemSize());
+    link_.PublishImage(im);
+    ++f.images, ++images_;
+  });
+  link_.PublishFeed(f);
+  ++feeds_;
+}
 
-  while (world.time() < s.duration - 1e-9) {
-    world.Advance(kControlDt);
-    const double t = world.time();
-    ++step;
-    clock.Reset(SecondsToMicros(t));
-    record.OnSimEvents(world, world.TakeEvents());
-    link.PublishClock({step, t, false});
-
-    // Each live agent's feed: its state and this step's percepts or frames.
-    for (const std::string& id : ids) {
-      if (!alive.count(id)) continue;
-      VehicleFeedMsg f;
-      f.uav = id;
-      f.step = step;
-      f.t = t;
-      f.state = world.State(id);
-      for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
-        auto& last = last_frame[id].try_emplace(k, -1).first->second;
-        const CameraSchedule cs = camera ? CameraFor(tasks[id], k, s) : CameraSchedule{sim::CameraConfigOf(s, k).rate, 1};
-        const double rate = cs.rate;
-        if (rate <= 0 || !clock.Due(1.0 / rate, last)) continue;
-        if (!camera) {
-          f.percepts.push_back(oracle.Observe(world, id, k));
-          continue;
-        }
-        const auto r0 = Clock::now();
-        renderer->Render(id, k, frame, cs.binning);
-        const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3, frame.image.rgb.data());
-        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-        render_ms += Since(r0) * 1000;
-        ImageMsg im;
-        im.uav = id;
-        im.camera = sim::ToString(k);
-        im.step = step;
-        im.t_capture = frame.t_capture;
-        im.K = frame.K;
-        im.X_WC = frame.X_WC;
-        im.bgr.assign(bgr.data, bgr.data + bgr.total() * bgr.elemSize());
-        link.PublishImage(im);
-        ++f.images, ++images;
-      }
-      link.PublishFeed(f);
-      ++feeds;
+// Lockstep: every live agent's set-point for this step, or its loss.
+void SimServer::CollectSetpoints() {
+  std::set<std::string> pending = alive_;
+  const auto t_step = Clock::now();
+  while (!pending.empty()) {
+    for (const SetpointMsg& sp : link_.TakeSetpoints(kPoll)) {
+      if (sp.step != step_ || !pending.count(sp.uav)) continue;
+      pending.erase(sp.uav);
+      tasks_[sp.uav] = sp.task;
+      if (!lockstep_.world().State(sp.uav).dead) lockstep_.world().SetCommand(sp.uav, sp.cmd);
     }
-    // Lockstep: wait for every live agent's setpoint for this step.
-    std::set<std::string> pending = alive;
-    const auto t_step = Clock::now();
-    while (!pending.empty()) {
-      for (const SetpointMsg& sp : link.TakeSetpoints(kPoll)) {
-        if (sp.step != step || !pending.count(sp.uav)) continue;
-        pending.erase(sp.uav);
-        tasks[sp.uav] = sp.task;
-        if (!world.State(sp.uav).dead) world.SetCommand(sp.uav, sp.cmd);
-      }
-      for (const std::string& id : link.TakeLostAgents()) {
-        pending.erase(id);
-        lose(id, "liveliness lost");
-      }
-      if (!pending.empty() && Since(t_step) > o.step_timeout_s)
-        for (const std::string& id : std::set<std::string>(pending)) pending.erase(id), lose(id, "no setpoint in time");
+    for (const std::string& id : link_.TakeLostAgents()) {
+      pending.erase(id);
+      Lose(id, "liveliness lost");
     }
-    // What the agents and the master said, for the record.
-    for (const Envelope& e : bus.Receive("sim", t)) {
-      if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg)) {
-        if (st->event == MissionEvent::kTaskStarted) {
-          record.OnTaskSwitch(st->stamp, st->uav, reported[st->uav], st->task, st->detail);
-          reported[st->uav] = st->task;
-        } else {
-          record.OnAgentEvent(st->stamp, st->uav, st->event);
-        }
-      } else if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg)) {
-        record.OnAllocation(a->stamp, a->uav, a->task, a->reason);
-      }
-    }
-    for (const std::string& node : bus.TakeLostPeers())
-      if (node == "master") record.Write({{"t", OnTheClock(t)}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
-    record.OnStep(world, o.progress);
-    if (o.speed > 0) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t / o.speed));
-    if (static_cast<int>(step) % 50 == 0) record.Flush();  // a test (or a person) can follow the run
-    if (t > 10 && record.AllDown(world, tasks)) break;
+    if (!pending.empty() && Since(t_step) > o_.step_timeout_s)
+      for (const std::string& id : std::set<std::string>(pending)) pending.erase(id), Lose(id, "no setpoint in time");
   }
-  record.EndProgress(o.progress);
-  for (int i = 0; i < 3; ++i) {  // the end, said until it is heard
-    link.PublishClock({step + 1, world.time(), true});
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+
+// What the agents and the master said, for the record.
+void SimServer::RecordBus(double t) {
+  for (const Envelope& e : bus_.Receive("sim", t)) {
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg)) {
+      if (st->event == MissionEvent::kTaskStarted) {
+        record_.OnTaskSwitch(st->stamp, st->uav, reported_[st->uav], st->task, st->detail);
+        reported_[st->uav] = st->task;
+      } else {
+        record_.OnAgentEvent(st->stamp, st->uav, st->event);
+      }
+    } else if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg)) {
+      record_.OnAllocation(a->stamp, a->uav, a->task, a->reason);
+    }
   }
-  bus.Receive("sim", world.time());
-  const double wall = Since(wall0);
-  nlohmann::json summary = record.Summary(world, o.perception, "distributed");
-  summary["distributed"] = {{"agents", ids},
-                            {"master_present_at_start", master_seen},
-                            {"realtime", o.speed == 1.0},
-                            {"speed", o.speed},
-                            {"steps", step},
-                            {"feeds", feeds},
-                            {"images", images},
-                            {"agents_lost", losses},
-                            {"traffic", TrafficJson(bus.received(), world.time(), wall)}};
-  if (camera) summary["camera"] = {{"frames", images}, {"render_ms_per_frame", images ? render_ms / static_cast<double>(images) : 0.0}};
-  if (!o.out_dir.empty()) {
-    record.Flush();
-    std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
-    WriteRunReport(o.out_dir, s, {});
+  for (const std::string& node : bus_.TakeLostPeers())
+    if (node == "master")
+      record_.Write({{"t", OnTheClock(t)}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
+}
+
+void SimServer::Lose(const std::string& id, const std::string& why) {
+  if (!alive_.erase(id)) return;
+  // The vehicle's own fail-safe without its companion computer: it lands and takes nothing more.
+  lockstep_.world().KillVehicle(id);
+  const nlohmann::json e = {{"t", OnTheClock(lockstep_.world().time())}, {"uav", id}, {"kind", "agent_lost"}, {"why", why},
+                            {"wall_epoch_s", EpochSeconds()}};
+  record_.Write(e);
+  losses_.push_back(e);
+}
+
+nlohmann::json SimServer::Summary(double wall_s) {
+  const sim::World& world = lockstep_.world();
+  nlohmann::json summary = record_.Summary(world, ToString(o_.perception), "distributed");
+  summary["distributed"] = {{"agents", ids_},
+                            {"master_present_at_start", master_seen_},
+                            {"realtime", o_.speed == 1.0},
+                            {"speed", o_.speed},
+                            {"steps", step_},
+                            {"feeds", feeds_},
+                            {"images", images_},
+                            {"agents_lost", losses_},
+                            {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
+  if (o_.perception == PerceptionMode::kCamera)
+    summary["camera"] = {{"frames", images_},
+                         {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0}};
+  if (!o_.out_dir.empty()) {
+    record_.Flush();
+    std::ofstream(o_.out_dir + "/summary.json") << summary.dump(2) << "\n";
+    WriteRunReport(o_.out_dir, s_, {});
   }
   return summary;
 }
 
-// ---------------------------------------------------------------- an agent
+// One vehicle's agent as a process: hello until the simulator starts, then one step per feed of
+// its vehicle, answered with the set-point, until the simulator says the mission is over.
+class AgentProcess {
+ public:
+  AgentProcess(const Scenario& s, const AgentProcessOptions& o);
+  void Run();
 
-void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o) {
-  if (o.perception != "oracle" && o.perception != "camera") throw InputError("agent: --perception must be camera or oracle");
-  const UavConfig* me = nullptr;
-  std::map<UavRole, int> per_role;
-  MissionConfig cfg;
-  for (const UavConfig& u : s.uavs) {
-    const int index = per_role[u.role]++;
-    if (u.id == o.uav) me = &u, cfg = MakeMissionConfig(s, u, index, o.strategy);
-  }
-  if (!me) throw InputError("agent: --uav " + o.uav + " is not in the scenario");
-  cfg.adaptive_control = o.adaptive_control;
-  const Geofence fence = Geofence::ForArena(s.arena.size, s.arena.X_WA());
-  INTERCEPTOR_CHECK(fence.ok(), "the arena hull failed");
-  Agent agent(cfg, fence);
-  CameraRig rig;
-  if (o.perception == "camera") rig = MakeRig(*me, s, o.uav_model);
+ private:
+  bool Hello();  // false: the mission ended before it started
+  void OnFeed(VehicleFeedMsg& feed);
+  PerceptSet Perceive(VehicleFeedMsg& feed);
 
-  auto domain = Join(o.dds, o.uav);
-  DdsBus bus({domain, false});
-  AgentLink link(domain, o.uav);
+  const AgentProcessOptions& o_;
+  std::unique_ptr<Agent> agent_;
+  CameraRig rig_;
+  std::shared_ptr<DdsDomain> domain_;
+  DdsBus bus_;
+  AgentLink link_;
+  std::optional<VehicleFeedMsg> feed_;
+};
+
+AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
+    : o_(o),
+      agent_(MakeAgent(s, o.uav, o.strategy, o.adaptive_control)),
+      domain_(Join(o.dds, o.uav)),
+      bus_({domain_, false}),
+      link_(domain_, o.uav) {
+  if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
+}
+
+bool AgentProcess::Hello() {
   SetpointMsg hello;
-  hello.uav = o.uav;
-  std::optional<VehicleFeedMsg> feed;
+  hello.uav = o_.uav;
   const auto t_hello = Clock::now();
-  while (!(feed = link.WaitFeed(kHelloEvery))) {
-    link.PublishSetpoint(hello);
-    if (auto c = link.LatestClock(); c && c->done) return;
-    if (Since(t_hello) > 10 * o.sim_timeout_s) throw std::runtime_error("agent: no simulator came");
+  while (!(feed_ = link_.WaitFeed(kHelloEvery))) {
+    link_.PublishSetpoint(hello);
+    if (auto c = link_.LatestClock(); c && c->done) return false;
+    if (Since(t_hello) > 10 * o_.sim_timeout_s) throw std::runtime_error("agent: no simulator came");
   }
+  return true;
+}
+
+void AgentProcess::Run() {
+  if (!Hello()) return;
   std::uint64_t last_step = 0;
   auto last_feed = Clock::now();
   for (;;) {
-    if (feed && feed->step > last_step) {
-      last_step = feed->step;
+    if (feed_ && feed_->step > last_step) {
+      last_step = feed_->step;
       last_feed = Clock::now();
-      const double t = feed->t;
-      Detections hand, gimbal, down;
-      Percepts p;
-      std::vector<Detections> percepts = std::move(feed->percepts);
-      if (feed->images > 0)
-        for (const ImageMsg& im : link.TakeImages(feed->step, feed->images, o.sim_timeout_s)) {
-          sim::CameraKind k = sim::CameraKind::kHand;
-          if (im.camera == "down") k = sim::CameraKind::kDown;
-          if (im.camera == "gimbal") k = sim::CameraKind::kGimbal;
-          auto it = rig.pipelines.find(k);
-          if (it == rig.pipelines.end()) continue;
-          const cv::Mat img(im.K.height, im.K.width, CV_8UC3, const_cast<std::uint8_t*>(im.bgr.data()));
-          percepts.push_back(it->second->Process(img, {o.uav, im.camera, im.t_capture, im.K, im.X_WC}));
-        }
-      for (Detections& d : percepts) {
-        if (d.camera == "hand") hand = std::move(d), p.hand = &hand;
-        else if (d.camera == "gimbal") gimbal = std::move(d), p.gimbal = &gimbal;
-        else if (d.camera == "down") down = std::move(d), p.down = &down;
-      }
-      Agent::Outputs out = agent.Step(t, kControlDt, feed->state, p, bus.Receive(o.uav, t));
-      if (!feed->state.dead)
-        for (auto& [to, msg] : out.outbox) bus.Publish(o.uav, to, msg, t);
-      SetpointMsg sp;
-      sp.uav = o.uav;
-      sp.step = feed->step;
-      sp.cmd = out.cmd;
-      sp.task = agent.task();
-      link.PublishSetpoint(sp);
-      for (const TaskSwitch& sw : out.switches)
-        PrintJsonLine({{"t", OnTheClock(sw.t)}, {"uav", sw.uav}, {"kind", "task_switch"}, {"from", ToString(sw.from)},
-                       {"to", ToString(sw.to)}, {"reason", sw.reason}});
+      OnFeed(*feed_);
     }
-    if (auto c = link.LatestClock(); c && c->done) return;
-    if (Since(last_feed) > o.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
-    feed = link.WaitFeed(kPoll * 20);
+    if (auto c = link_.LatestClock(); c && c->done) return;
+    if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
+    feed_ = link_.WaitFeed(kPoll * 20);
   }
 }
+
+// The feed's percepts, and its frames perceived here.
+PerceptSet AgentProcess::Perceive(VehicleFeedMsg& feed) {
+  PerceptSet set;
+  for (Detections& d : feed.percepts)
+    if (const std::optional<sim::CameraKind> k = sim::ParseCameraKind(d.camera)) set.Put(*k, std::move(d));
+  if (feed.images == 0) return set;
+  for (const ImageMsg& im : link_.TakeImages(feed.step, feed.images, o_.sim_timeout_s)) {
+    const std::optional<sim::CameraKind> k = sim::ParseCameraKind(im.camera);
+    if (!k) continue;
+    const cv::Mat img(im.K.height, im.K.width, CV_8UC3, const_cast<std::uint8_t*>(im.bgr.data()));
+    if (std::optional<Detections> d = rig_.Perceive(*k, img, {o_.uav, im.camera, im.t_capture, im.K, im.X_WC}))
+      set.Put(*k, std::move(*d));
+  }
+  return set;
+}
+
+void AgentProcess::OnFeed(VehicleFeedMsg& feed) {
+  const double t = feed.t;
+  const PerceptSet percepts = Perceive(feed);
+  Agent::Outputs out = agent_->Step(t, kControlDt, feed.state, percepts.View(), bus_.Receive(o_.uav, t));
+  if (!feed.state.dead)
+    for (auto& [to, msg] : out.outbox) bus_.Publish(o_.uav, to, msg, t);
+  SetpointMsg sp;
+  sp.uav = o_.uav;
+  sp.step = feed.step;
+  sp.cmd = out.cmd;
+  sp.task = agent_->task();
+  link_.PublishSetpoint(sp);
+  for (const TaskSwitch& sw : out.switches)
+    PrintJsonLine({{"t", OnTheClock(sw.t)}, {"uav", sw.uav}, {"kind", "task_switch"}, {"from", ToString(sw.from)},
+                   {"to", ToString(sw.to)}, {"reason", sw.reason}});
+}
+
+}  // namespace
+
+nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  return SimServer(s, o).Serve();
+}
+
+void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o) { AgentProcess(s, o).Run(); }
 
 // ---------------------------------------------------------------- the master
 

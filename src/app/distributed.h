@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/perception_mode.h"
 #include "core/scenario.h"
 #include "mission/mission_config.h"
 
@@ -23,7 +24,7 @@ struct DdsOptions {
 struct ServeOptions {
   DdsOptions dds;
   std::string out_dir;
-  std::string perception = "oracle";  // oracle: the simulator sends detections; camera: it sends frames
+  PerceptionMode perception = PerceptionMode::kOracle;  // oracle: the simulator sends detections; camera: frames
   double speed = 0;                   // simulated seconds per wall second at most; 0: as fast as the lockstep goes
   bool progress = false;
   double wait_s = 60;                 // [s] wall: how long to wait for the agents to appear
@@ -33,7 +34,7 @@ struct ServeOptions {
 struct AgentProcessOptions {
   DdsOptions dds;
   std::string uav;
-  std::string perception = "oracle";
+  PerceptionMode perception = PerceptionMode::kOracle;
   std::string uav_model;
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;

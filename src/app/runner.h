@@ -1,8 +1,8 @@
-// The lockstep runner of ARCHITECTURE.md: one whole mission, the simulator, the agents, the
+// The lockstep runner (docs/architecture.md): one whole mission, the simulator, the agents, the
 // master and the in-process bus wired together, ticking in simulated time.
 //
-//   sim.advance(dt) -> percepts (oracle or camera) -> agent.step per UAV -> master.step (0.2 s)
-//   -> bus delivery (latency, loss, partitions from the scenario's comm_loss faults) -> events
+//   SimLockstep::Advance(dt) -> percepts per UAV (SimLockstep::Sense: oracle or camera)
+//   -> agent.step per UAV -> master.step (0.2 s) -> bus delivery (latency, loss, partitions from the scenario's comm_loss faults) -> events
 //
 // It writes the run folder (summary.json, events.jsonl, telemetry.csv) and returns the summary.
 #pragma once
@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/perception_mode.h"
 #include "core/scenario.h"
 #include "mission/mission_config.h"
 
@@ -21,7 +22,7 @@ namespace interceptor {
 
 struct RunOptions {
   std::string out_dir;                  // empty: write nothing
-  std::string perception = "oracle";    // oracle | camera
+  PerceptionMode perception = PerceptionMode::kOracle;
   std::string uav_model;                // camera mode: a YOLO model for the UAV detector (empty: classical)
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;

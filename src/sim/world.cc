@@ -38,6 +38,12 @@ const char* ToString(CameraKind k) {
   return "?";
 }
 
+std::optional<CameraKind> ParseCameraKind(std::string_view name) {
+  for (CameraKind k : kCameraKinds)
+    if (name == ToString(k)) return k;
+  return std::nullopt;
+}
+
 const CameraConfig& CameraConfigOf(const Scenario& s, CameraKind k) {
   switch (k) {
     case CameraKind::kHand: return s.cameras.hand;

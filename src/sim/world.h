@@ -4,9 +4,13 @@
 // autonomy: the runner hands it VehicleCommands and reads VehicleStates, events and truth.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "core/camera_model.h"
@@ -60,7 +64,9 @@ struct GroundTruth {
 };
 
 enum class CameraKind { kHand, kGimbal, kDown };
+inline constexpr std::array<CameraKind, 3> kCameraKinds = {CameraKind::kHand, CameraKind::kGimbal, CameraKind::kDown};
 const char* ToString(CameraKind k);
+std::optional<CameraKind> ParseCameraKind(std::string_view name);  // "hand", "gimbal", "down"
 const CameraConfig& CameraConfigOf(const Scenario& s, CameraKind k);
 
 // RAII owner of a compiled MuJoCo model and its data.

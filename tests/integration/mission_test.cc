@@ -145,7 +145,7 @@ TEST(Mission, WithCamerasInTheLoopTheBallIsFoundTrackedAndGrabbed) {
   // The default scenario with the camera pipeline instead of the oracle, the first 70 s: the
   // grabbers find the ball in their hand cameras, one tracks it, fits its path and grabs it.
   RunOptions o;
-  o.perception = "camera";
+  o.perception = PerceptionMode::kCamera;
   o.abort_at = 70;
   EXPECT_TRUE(Fly(LoadDefaultScenario(), "camera", o).is_null());
   bool detected = false, fitted = false, grabbed = false;
