@@ -103,14 +103,14 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
       << "        <geom name=\"uav/" << id << "/basket_lip\" type=\"box\" size=\"" << t << " " << r << " " << F(0.2 * r)
       << "\" pos=\"" << F(c + r) << " 0 " << F(-0.8 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       // The gate: a flap over the front above the lip that a servo closes once the bottom's limit
-      // switches hold the ball (the world turns its contacts on then), so that the ball stays in
-      // whatever the vehicle does on the way home.
+      // switches hold the ball, so that the ball stays in whatever the vehicle does on the way
+      // home. Until then it is gone (World::GeomGone): no contacts, not rendered.
       << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " " << F(0.8 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n"
+      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       // ... and with it a flap over the tether's slot in the lid, out of which a ball bouncing in
       // the wide basket could leave when the vehicle turns for home.
       << "        <geom name=\"" << names::BasketSlotGate(id) << "\" type=\"box\" size=\"" << F(0.4 * r) << " " << r << " " << t
-      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0\" group=\"2\"" << stiff << kNoContact << "/>\n";
+      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
     for (int side = -1; side <= 1; side += 2)
       x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r << " "
         << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";

@@ -30,6 +30,17 @@ struct Renderer::Impl {
 
 Renderer::Renderer(World& world) : world_(world) {}
 
+// The world's geoms that are gone (popped balloons, open gates) leave the scene, in order.
+void Renderer::DropGoneGeoms(mjvScene_& scene) const {
+  int kept = 0;
+  for (int i = 0; i < scene.ngeom; ++i) {
+    const mjvGeom& g = scene.geoms[i];
+    if (g.objtype == mjOBJ_GEOM && world_.GeomGone(g.objid)) continue;
+    scene.geoms[kept++] = g;
+  }
+  scene.ngeom = kept;
+}
+
 std::unique_ptr<Renderer> Renderer::Create(World& world, GlBackend backend, std::string* error) {
   int w = 0, h = 0;
   for (CameraKind k : {CameraKind::kHand, CameraKind::kGimbal, CameraKind::kDown}) {
@@ -99,6 +110,7 @@ void Renderer::Render(const std::string& uav, CameraKind kind, RenderedFrame& ou
   camera.type = mjCAMERA_FIXED;
   camera.fixedcamid = cam;
   mjv_updateScene(m, d, &I.option, nullptr, &camera, mjCAT_ALL, &I.scene);
+  DropGoneGeoms(I.scene);
   const mjrRect viewport{0, 0, out.K.width, out.K.height};
   mjr_render(viewport, &I.scene, &I.context);
 

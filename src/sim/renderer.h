@@ -11,6 +11,8 @@
 #include "sim/gl_context.h"
 #include "sim/world.h"
 
+struct mjvScene_;
+
 namespace interceptor::sim {
 
 // An 8-bit RGB image, rows top to bottom.
@@ -45,6 +47,7 @@ class Renderer {
  private:
   struct Impl;
   explicit Renderer(World& world);
+  void DropGoneGeoms(mjvScene_& scene) const;
   World& world_;
   std::unique_ptr<GlContext> gl_;
   std::unique_ptr<Impl> impl_;

@@ -27,6 +27,39 @@ constexpr double kHardLandingSpeed = 1.5;               // [m/s] skid touchdown 
 constexpr double kCrashTilt = 0.8;                      // [rad] lying on the ground at this tilt
 constexpr double kContactDebounce = 1.0;                // [s] one event per pair per second
 constexpr double kTakeoffAltitude = 0.5;                // [m] above which the vehicle is airborne
+
+// Debounce kinds of contact events.
+enum PairEvent : int { kBallTouchEvent, kCollisionEvent, kNetEvent };
+
+// The world whose model MuJoCo is running collision detection for on this thread (null outside
+// the world's own calls into MuJoCo). MuJoCo's contact filter is one process-wide callback.
+thread_local const World* g_colliding = nullptr;
+
+// A scope in which MuJoCo's collision detection runs for `w`.
+struct Colliding {
+  explicit Colliding(const World& w) { g_colliding = &w; }
+  ~Colliding() { g_colliding = nullptr; }
+  Colliding(const Colliding&) = delete;
+  Colliding& operator=(const Colliding&) = delete;
+};
+
+// MuJoCo 2.2's own filter (mj_contactFilter, which it does not export): the contype/conaffinity
+// bitmasks, one welded body, and parent and child unless the model disables that.
+bool BuiltinFilter(const mjModel* m, int g1, int g2) {
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) && !(m->geom_contype[g2] & m->geom_conaffinity[g1]))
+    return true;
+  const int weld1 = m->body_weldid[m->geom_bodyid[g1]], weld2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (weld1 == weld2) return true;
+  const int parent1 = m->body_weldid[m->body_parentid[weld1]], parent2 = m->body_weldid[m->body_parentid[weld2]];
+  const bool filter_parent = !(m->opt.disableflags & mjDSBL_FILTERPARENT) && weld1 && weld2;
+  return filter_parent && (weld1 == parent2 || weld2 == parent1);
+}
+
+// 1: no contact between the geoms. The built-in rule, and nothing with a geom that is gone.
+int ContactFilter(const mjModel* m, mjData* /*d*/, int g1, int g2) {
+  if (g_colliding && (g_colliding->GeomGone(g1) || g_colliding->GeomGone(g2))) return 1;
+  return BuiltinFilter(m, g1, g2) ? 1 : 0;
+}
 }  // namespace
 
 const char* ToString(CameraKind k) {
@@ -158,10 +191,54 @@ World::World(const Scenario& scenario, const SimOptions& options)
     uav_ids_.push_back(c.id);
     uavs_.push_back(std::move(u));
   }
+  BuildGeomTables();
+  mjcb_contactfilter = ContactFilter;
+  const Colliding colliding(*this);
   mj_forward(m, model_->d());
   DriveTarget(0);
   mj_forward(m, model_->d());
   UpdateTruth();
+}
+
+void World::BuildGeomTables() {
+  const mjModel* m = model_->m();
+  geoms_.assign(static_cast<size_t>(m->ngeom), GeomInfo{});
+  for (int g = 0; g < m->ngeom; ++g) {
+    for (int b = m->geom_bodyid[g]; b > 0 && geoms_[static_cast<size_t>(g)].owner == -1; b = m->body_parentid[b]) {
+      if (b == target_body_) geoms_[static_cast<size_t>(g)].owner = kTargetOwner;
+      for (size_t i = 0; i < uavs_.size(); ++i)
+        if (uavs_[i]->body == b) geoms_[static_cast<size_t>(g)].owner = static_cast<int>(i);
+    }
+  }
+  for (const int g : net_geoms_) geoms_[static_cast<size_t>(g)].net = true;
+  for (size_t i = 0; i < balloon_geoms_.size(); ++i) geoms_[static_cast<size_t>(balloon_geoms_[i])].balloon = static_cast<int>(i);
+  for (const auto& u : uavs_) {
+    for (const int g : u->poppers) geoms_[static_cast<size_t>(g)].popper = true;
+    for (const int g : u->skids) geoms_[static_cast<size_t>(g)].skid = true;
+    if (u->basket_bottom < 0) continue;
+    geoms_[static_cast<size_t>(u->basket_bottom)].basket_bottom = true;
+    geoms_[static_cast<size_t>(u->basket_gate)].gate = true;
+    geoms_[static_cast<size_t>(u->basket_slot_gate)].gate = true;
+  }
+  // Lines of sight pass the baskets and needles (group 2), the net and the thin tether (3), and
+  // what is invisible.
+  constexpr std::array<bool, mjNGROUP> kRayGroups = {true, true, false, false, true, true};
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int mat = m->geom_matid[g];
+    const float alpha = mat < 0 ? m->geom_rgba[4 * g + 3] : m->mat_rgba[4 * mat + 3];
+    const bool plane = m->geom_type[g] == mjGEOM_PLANE;
+    const bool group = kRayGroups[static_cast<size_t>(std::clamp(m->geom_group[g], 0, mjNGROUP - 1))];
+    if (alpha != 0 && (plane || group)) ray_geoms_.push_back(g);
+  }
+  balloon_popped_.assign(balloon_geoms_.size(), false);
+  step_switch_force_.assign(uavs_.size(), 0.0);
+  step_on_ground_.assign(uavs_.size(), false);
+}
+
+bool World::GeomGone(int geom) const {
+  const GeomInfo& g = geoms_[static_cast<size_t>(geom)];
+  if (g.balloon >= 0) return balloon_popped_[static_cast<size_t>(g.balloon)];
+  return g.gate && !uavs_[static_cast<size_t>(g.owner)]->gate_closed;
 }
 
 World::~World() = default;
@@ -295,7 +372,7 @@ void World::ApplyEnvironment() {
   push(ball_body_, kBallDrag * (wind - ball.v_W) + ball_external_force_);
   const mjModel* m = model_->m();
   for (size_t i = 0; i < balloon_bodies_.size(); ++i) {
-    if (m->geom_contype[balloon_geoms_[i]] == 0) continue;  // popped
+    if (balloon_popped_[i]) continue;
     const double sway = kBalloonSwayForce * std::sin(2 * std::numbers::pi * kBalloonSwayHz * t + balloon_sway_phase_[i]);
     const double weight = m->body_mass[balloon_bodies_[i]] * kGravity;
     // Lift acts at the balloon's centre (the geom), sway and wind too: it floats above its pole.
@@ -339,8 +416,12 @@ void World::Step() {
   const double dt = m->opt.timestep;
   DriveTarget(dt);
   ApplyEnvironment();
+  ApplyLoads();
   ApplyAutopilots(dt);
-  mj_step(m, d);
+  {
+    const Colliding colliding(*this);
+    mj_step(m, d);
+  }
   ProcessContacts();
 
   // The magnetic link: its translational constraint force against the release threshold.
@@ -365,137 +446,134 @@ void World::Step() {
   }
 }
 
+// The contacts of the physics step just taken: grabs, pops, collisions, landings and crashes, the
+// net, the ball on the ground; then each vehicle's limit switches and gate. Reads the geom tables
+// built once, and allocates nothing but the events it emits.
 void World::ProcessContacts() {
-  mjModel* m = model_->m();
+  std::fill(step_switch_force_.begin(), step_switch_force_.end(), 0.0);
+  std::fill(step_on_ground_.begin(), step_on_ground_.end(), false);
+  const mjData* d = model_->d();
+  for (int i = 0; i < d->ncon; ++i)
+    if (d->contact[i].exclude == 0) OnContact(i);
+  for (size_t i = 0; i < uavs_.size(); ++i) UpdateSwitches(i);
+}
+
+void World::OnContact(int i) {
+  const mjModel* m = model_->m();
   mjData* d = model_->d();
-  const double t = d->time;
-  const double dt = m->opt.timestep;
-  // Which UAV (index) owns a geom's body; -2 for the target drone.
-  const auto owner = [&](int geom) -> int {
-    int b = m->geom_bodyid[geom];
-    while (b > 0) {
-      if (b == target_body_) return -2;
-      for (size_t i = 0; i < uavs_.size(); ++i)
-        if (uavs_[i]->body == b) return static_cast<int>(i);
-      b = m->body_parentid[b];
-    }
-    return -1;
-  };
-  const auto debounce = [&](const std::string& key) {
-    auto it = last_pair_event_.find(key);
-    if (it != last_pair_event_.end() && t - it->second < kContactDebounce) return false;
-    last_pair_event_[key] = t;
-    return true;
-  };
-  std::vector<double> switch_force(uavs_.size(), 0.0);
-  std::vector<bool> on_ground(uavs_.size(), false);
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    if (c.exclude != 0) continue;
-    const int g1 = c.geom1, g2 = c.geom2;
-    const int o1 = owner(g1), o2 = owner(g2);
-    mjtNum f6[6];
-    mj_contactForce(m, d, i, f6);
-    // Ball and baskets.
-    for (int k = 0; k < 2; ++k) {
-      const int ga = k ? g2 : g1, gb = k ? g1 : g2, ob = k ? o1 : o2;
-      if (ga != ball_geom_ || ob < 0) continue;
-      Uav& u = *uavs_[static_cast<size_t>(ob)];
-      last_basket_touch_ = u.cfg.id;
-      // Where a hanging ball meets a vehicle (the basket's mouth, its rim, or the airframe): the
-      // record of how well the grab aligned, for the gripper's sizing.
-      if (m->eq_active[magnet_eq_] && debounce("ball:" + u.cfg.id)) {
-        const char* part = m->names + m->name_geomadr[gb];
-        SimEvent e(t, "ball_contact", u.cfg.id, *part ? part : "airframe");
-        e.value = std::sqrt(f6[0] * f6[0] + f6[1] * f6[1] + f6[2] * f6[2]);
-        Emit(e);
-      }
-      if (gb == u.basket_bottom) switch_force[static_cast<size_t>(ob)] += std::abs(f6[0]);
-    }
-    // Needles and balloons.
-    for (size_t b = 0; b < balloon_geoms_.size(); ++b) {
-      const int bg = balloon_geoms_[b];
-      if (g1 != bg && g2 != bg) continue;
-      const int other = g1 == bg ? g2 : g1;
-      const int ou = owner(other);
-      if (ou < 0) continue;
-      const auto& pop_geoms = uavs_[static_cast<size_t>(ou)]->poppers;
-      if (std::find(pop_geoms.begin(), pop_geoms.end(), other) == pop_geoms.end()) continue;
-      if (m->geom_contype[bg] == 0) continue;
-      m->geom_contype[bg] = 0;
-      m->geom_conaffinity[bg] = 0;
-      m->geom_rgba[4 * bg + 3] = 0;  // gone
-      SimEvent e(t, "pop", uavs_[static_cast<size_t>(ou)]->cfg.id);
-      e.index = static_cast<int>(b);
+  const int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
+  mjtNum f6[6];
+  mj_contactForce(m, d, i, f6);
+  OnBallTouch(g1, g2, f6);
+  OnBallTouch(g2, g1, f6);
+  OnBalloonTouch(g1, g2);
+  OnBalloonTouch(g2, g1);
+  OnVehiclesTouch(g1, g2);
+  OnWorldTouch(g1, g2);
+  OnWorldTouch(g2, g1);
+  // The ball on the ground: a lost ball, once.
+  const bool ball_ground = (g1 == ball_geom_ && g2 == ground_geom_) || (g2 == ball_geom_ && g1 == ground_geom_);
+  if (ball_ground && !ball_on_ground_) {
+    ball_on_ground_ = true;
+    Emit({d->time, "ball_dropped", "", ""});
+  }
+}
+
+bool World::Debounce(int kind, int a, int b) {
+  const double t = time();
+  const auto [it, first] = last_pair_event_.try_emplace({kind, a, b}, t);
+  if (first) return true;
+  if (t - it->second < kContactDebounce) return false;
+  it->second = t;
+  return true;
+}
+
+// The ball against a vehicle: who touched it last (the link's release names them), where a
+// hanging ball meets the vehicle (the basket's mouth, its rim, or the airframe: the record of how
+// well the grab aligned, for the gripper's sizing), and the load on the basket's bottom.
+void World::OnBallTouch(int ball, int other, const double f6[6]) {
+  const int ob = geoms_[static_cast<size_t>(other)].owner;
+  if (ball != ball_geom_ || ob < 0) return;
+  const mjModel* m = model_->m();
+  Uav& u = *uavs_[static_cast<size_t>(ob)];
+  last_basket_touch_ = u.cfg.id;
+  if (m->eq_active[magnet_eq_] && Debounce(kBallTouchEvent, ob, 0)) {
+    const char* part = m->names + m->name_geomadr[other];
+    SimEvent e(time(), "ball_contact", u.cfg.id, *part ? part : "airframe");
+    e.value = std::sqrt(f6[0] * f6[0] + f6[1] * f6[1] + f6[2] * f6[2]);
+    Emit(e);
+  }
+  if (other == u.basket_bottom) step_switch_force_[static_cast<size_t>(ob)] += std::abs(f6[0]);
+}
+
+// A vehicle's needles (or its basket) against a balloon: the balloon is popped.
+void World::OnBalloonTouch(int balloon, int other) {
+  const int b = geoms_[static_cast<size_t>(balloon)].balloon;
+  const GeomInfo& o = geoms_[static_cast<size_t>(other)];
+  if (b < 0 || o.owner < 0 || !o.popper || balloon_popped_[static_cast<size_t>(b)]) return;
+  balloon_popped_[static_cast<size_t>(b)] = true;
+  SimEvent e(time(), "pop", uavs_[static_cast<size_t>(o.owner)]->cfg.id);
+  e.index = b;
+  Emit(e);
+}
+
+// Vehicle against vehicle, the target drone included (the ball's touches are grabs, not collisions).
+void World::OnVehiclesTouch(int g1, int g2) {
+  const int o1 = geoms_[static_cast<size_t>(g1)].owner, o2 = geoms_[static_cast<size_t>(g2)].owner;
+  if (o1 == -1 || o2 == -1 || o1 == o2 || g1 == ball_geom_ || g2 == ball_geom_) return;
+  if (!Debounce(kCollisionEvent, std::min(o1, o2), std::max(o1, o2))) return;
+  const auto name = [&](int o) { return o == kTargetOwner ? std::string("target") : uavs_[static_cast<size_t>(o)]->cfg.id; };
+  Emit({time(), "uav_collision", name(o1 == kTargetOwner ? o2 : o1), name(o1 == kTargetOwner ? o1 : o2)});
+}
+
+// A vehicle against the world: the ground (a skid's touch, a hard landing or a crash) and the net.
+void World::OnWorldTouch(int own, int other) {
+  const GeomInfo& g = geoms_[static_cast<size_t>(own)];
+  if (g.owner < 0) return;
+  Uav& u = *uavs_[static_cast<size_t>(g.owner)];
+  if (other == ground_geom_) {
+    const double vz = model_->d()->qvel[u.qvel + 2];
+    if (g.skid) step_on_ground_[static_cast<size_t>(g.owner)] = true;
+    if (!u.crashed && (!g.skid || (!u.on_ground && vz < -kHardLandingSpeed))) {
+      u.crashed = true;
+      SimEvent e(time(), "crash", u.cfg.id, g.skid ? "hard_landing" : "ground");
+      e.value = vz;
       Emit(e);
     }
-    // UAV against UAV (the target drone included).
-    if (o1 != -1 && o2 != -1 && o1 != o2) {
-      const std::string a = o1 == -2 ? "target" : uavs_[static_cast<size_t>(o1)]->cfg.id;
-      const std::string b = o2 == -2 ? "target" : uavs_[static_cast<size_t>(o2)]->cfg.id;
-      const bool ball_involved = g1 == ball_geom_ || g2 == ball_geom_;
-      if (!ball_involved && debounce("collision:" + std::min(a, b) + ":" + std::max(a, b)))
-        Emit({t, "uav_collision", o1 == -2 ? b : a, o1 == -2 ? a : b});
-    }
-    // UAV against the world: the ground (landing or crash) and the net.
-    for (int k = 0; k < 2; ++k) {
-      const int ga = k ? g2 : g1, gb = k ? g1 : g2, oa = k ? o2 : o1;
-      if (oa < 0) continue;
-      Uav& u = *uavs_[static_cast<size_t>(oa)];
-      if (gb == ground_geom_) {
-        const bool skid = std::find(u.skids.begin(), u.skids.end(), ga) != u.skids.end();
-        const double vz = d->qvel[u.qvel + 2];
-        if (skid) on_ground[static_cast<size_t>(oa)] = true;
-        if (!u.crashed && (!skid || (!u.on_ground && vz < -kHardLandingSpeed))) {
-          u.crashed = true;
-          SimEvent e(t, "crash", u.cfg.id, skid ? "hard_landing" : "ground");
-          e.value = vz;
-          Emit(e);
-        }
-      }
-      if (std::find(net_geoms_.begin(), net_geoms_.end(), gb) != net_geoms_.end() && debounce("net:" + u.cfg.id))
-        Emit({t, "net_contact", u.cfg.id, m->names + m->name_geomadr[gb]});
-    }
-    // The ball on the ground: a lost ball.
-    if ((g1 == ball_geom_ && g2 == ground_geom_) || (g2 == ball_geom_ && g1 == ground_geom_))
-      if (!ball_on_ground_) {
-        ball_on_ground_ = true;  // once: a lost ball
-        Emit({t, "ball_dropped", "", ""});
-      }
   }
-  const double alpha = std::min(1.0, dt / kLimitSwitchFilter);
-  for (size_t i = 0; i < uavs_.size(); ++i) {
-    Uav& u = *uavs_[i];
-    u.on_ground = on_ground[i];
-    u.switch_force += alpha * (switch_force[i] - u.switch_force);
-    const bool released = !m->eq_active[magnet_eq_];
-    // The switches close the basket's gate at the ball's first touch after the link let go, not
-    // once it rests: a ball that bounces on the bottom while the vehicle brakes would otherwise
-    // leave over the lip before it settles (seen in campaigns: ball in, bounce, out, on the ground).
-    if (released && !u.gate_closed && switch_force[i] >= kLimitSwitchLoad && u.basket_gate >= 0) {
-      u.gate_closed = true;
-      for (const int g : {u.basket_gate, u.basket_slot_gate}) {
-        m->geom_contype[g] = m->geom_contype[u.basket_bottom];
-        m->geom_conaffinity[g] = m->geom_conaffinity[u.basket_bottom];
-        m->geom_rgba[4 * g + 3] = m->geom_rgba[4 * u.basket_bottom + 3];
-      }
+  if (geoms_[static_cast<size_t>(other)].net && Debounce(kNetEvent, g.owner, 0)) {
+    const mjModel* m = model_->m();
+    Emit({time(), "net_contact", u.cfg.id, m->names + m->name_geomadr[other]});
+  }
+}
+
+// Vehicle i after the step's contacts: on the ground or not, its limit switches (low-passed), the
+// gate they close, the grab they confirm, and lying on its side.
+void World::UpdateSwitches(size_t i) {
+  const double t = time();
+  const double alpha = std::min(1.0, model_->m()->opt.timestep / kLimitSwitchFilter);
+  Uav& u = *uavs_[i];
+  u.on_ground = step_on_ground_[i];
+  u.switch_force += alpha * (step_switch_force_[i] - u.switch_force);
+  const bool released = !model_->m()->eq_active[magnet_eq_];
+  // The switches close the basket's gate at the ball's first touch after the link let go, not
+  // once it rests: a ball that bounces on the bottom while the vehicle brakes would otherwise
+  // leave over the lip before it settles (ball in, bounce, out, on the ground).
+  if (released && !u.gate_closed && step_switch_force_[i] >= kLimitSwitchLoad && u.basket_gate >= 0) u.gate_closed = true;
+  if (released && u.switch_force >= kLimitSwitchLoad) {
+    if (u.grab_since < 0) u.grab_since = t;
+    if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
+      u.grab_reported = true;
+      Emit({t, "grab", u.cfg.id});
     }
-    if (released && u.switch_force >= kLimitSwitchLoad) {
-      if (u.grab_since < 0) u.grab_since = t;
-      if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
-        u.grab_reported = true;
-        Emit({t, "grab", u.cfg.id});
-      }
-    } else {
-      u.grab_since = -1;
-    }
-    // Lying on its side on the ground is a crash too.
-    if (!u.crashed && u.on_ground) {
-      const BodyTruth b = Body(u.body);
-      if (std::acos(std::clamp(b.R_WB(2, 2), -1.0, 1.0)) > kCrashTilt) {
-        u.crashed = true;
-        Emit({t, "crash", u.cfg.id, "tipped_over"});
-      }
+  } else {
+    u.grab_since = -1;
+  }
+  if (!u.crashed && u.on_ground) {
+    const BodyTruth b = Body(u.body);
+    if (std::acos(std::clamp(b.R_WB(2, 2), -1.0, 1.0)) > kCrashTilt) {
+      u.crashed = true;
+      Emit({t, "crash", u.cfg.id, "tipped_over"});
     }
   }
 }
@@ -524,7 +602,7 @@ void World::UpdateTruth() {
   for (size_t i = 0; i < balloon_geoms_.size(); ++i) {
     const int g = balloon_geoms_[i];
     truth_.balloons_W[i] = Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
-    truth_.balloon_popped[i] = m->geom_contype[g] == 0;
+    truth_.balloon_popped[i] = balloon_popped_[i];
   }
 }
 
@@ -547,16 +625,33 @@ void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool a
   hold.stamp = d->time;
   hold.extend_arm = arm_extended;
   u.cmd = hold;
+  const Colliding colliding(*this);
   mj_forward(m, d);
   UpdateTruth();
 }
 
 void World::SetMassScale(const std::string& uav, double factor) {
-  mjModel* m = model_->m();
   const Uav& u = Find(uav);
-  if (nominal_mass_.count(uav) == 0) nominal_mass_[uav] = m->body_mass[u.body];
-  m->body_mass[u.body] = nominal_mass_[uav] * factor;
-  mj_setConst(m, model_->d());
+  const size_t i = static_cast<size_t>(std::find_if(uavs_.begin(), uavs_.end(), [&](const auto& p) { return p.get() == &u; }) -
+                                       uavs_.begin());
+  Load& load = loads_[static_cast<int>(i)];
+  load.mass_kg = (factor - 1) * model_->m()->body_mass[u.body];
+  load.v_prev_W = Vec3(model_->d()->qvel + u.qvel);
+}
+
+// Each carried load at its vehicle's centre of mass: its weight, and the force it takes to
+// accelerate it with the vehicle (the acceleration over the last step).
+void World::ApplyLoads() {
+  mjData* d = model_->d();
+  const double dt = model_->m()->opt.timestep;
+  for (auto& [i, load] : loads_) {
+    const Uav& u = *uavs_[static_cast<size_t>(i)];
+    const Vec3 v_W(d->qvel + u.qvel);
+    const Vec3 a_W = (v_W - load.v_prev_W) / dt;
+    load.v_prev_W = v_W;
+    const Vec3 f_W = -load.mass_kg * (a_W + Vec3(0, 0, kGravity));
+    for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * u.body + k] += f_W[k];
+  }
 }
 
 // ----- cameras -------------------------------------------------------------------------------
@@ -591,16 +686,25 @@ Pose World::CameraPose(const std::string& uav, CameraKind kind) const {
   return {};
 }
 
+// mj_ray's nearest hit, with the geoms that are gone left out: the same groups, the same
+// invisible-geom rule and the same per-geom intersections as MuJoCo 2.2's mj_ray.
 bool World::LineOfSightClear(const Vec3& from_W, const Vec3& to_W, const std::string& exclude_uav,
                              const std::string& target_body) const {
   const mjModel* m = model_->m();
   const mjData* d = model_->d();
   const Vec3 dir = to_W - from_W;
-  const mjtByte groups[mjNGROUP] = {1, 1, 0, 0, 1, 1};  // not the baskets/needles (2) nor the net and the thin tether (3)
   const int exclude = exclude_uav.empty() ? -1 : Find(exclude_uav).body;
+  double nearest = -1;
   int geom = -1;
-  const mjtNum x = mj_ray(m, d, from_W.data(), dir.data(), groups, 1, exclude, &geom);
-  if (x < 0 || x >= 1.0 - 1e-6) return true;
+  for (const int g : ray_geoms_) {
+    if (m->geom_bodyid[g] == exclude || GeomGone(g)) continue;
+    const double x = m->geom_type[g] == mjGEOM_MESH
+                         ? mj_rayMesh(m, d, g, from_W.data(), dir.data())
+                         : mju_rayGeom(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g, m->geom_size + 3 * g, from_W.data(),
+                                       dir.data(), m->geom_type[g]);
+    if (x >= 0 && (x < nearest || nearest < 0)) nearest = x, geom = g;
+  }
+  if (nearest < 0 || nearest >= 1.0 - 1e-6) return true;
   // Hitting the target itself (or its subtree) is a clear view of it.
   const int want = mj_name2id(m, mjOBJ_BODY, target_body.c_str());
   for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])

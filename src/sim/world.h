@@ -116,7 +116,8 @@ class World {
   void SetTargetFrozen(bool frozen) { target_frozen_ = frozen; }
   // Puts a UAV at p_W facing yaw, at rest, armed in the air, its manipulator out or in.
   void PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool arm_extended);
-  // Changes a vehicle's mass by a factor (a grabbed load): its autopilot still flies the nominal.
+  // Loads a vehicle with (factor - 1) times its mass at its centre of mass (a grabbed load): its
+  // weight and inertia act on the airframe as forces; the autopilot still flies the nominal mass.
   void SetMassScale(const std::string& uav, double factor);
   // A steady external force on the ball [N] in W (until changed), for link tests.
   void SetBallExternalForce(const Vec3& f_W) { ball_external_force_ = f_W; }
@@ -124,7 +125,14 @@ class World {
 
   const Scenario& scenario() const { return scenario_; }
   const std::string& mjcf() const { return mjcf_; }
+  // The compiled model is constant once built: what changes while the mission runs (balloons
+  // popped, basket gates closed, loads carried) lives in mjData or in the world. The magnet's
+  // equality is the exception: MuJoCo 2.2 keeps an equality's activation only in mjModel
+  // (eq_active; mjData has it from 3.0 on), so the release writes it there.
   MujocoModel& model() { return *model_; }
+  // A geom that is not there now: a popped balloon, or a basket's gate while it is open. It makes
+  // no contact (the world's contact filter), casts no ray and is not rendered.
+  bool GeomGone(int geom) const;
   const std::vector<std::string>& uav_ids() const { return uav_ids_; }
 
  private:
@@ -134,7 +142,16 @@ class World {
   void DriveTarget(double dt);
   void ApplyEnvironment();
   void ApplyAutopilots(double dt);
+  void BuildGeomTables();
   void ProcessContacts();
+  void OnContact(int i);
+  void OnBallTouch(int ball, int other, const double f6[6]);
+  void OnBalloonTouch(int balloon, int other);
+  void OnVehiclesTouch(int g1, int g2);
+  void OnWorldTouch(int own, int other);
+  void UpdateSwitches(size_t i);
+  bool Debounce(int kind, int a, int b);
+  void ApplyLoads();
   void UpdateTruth();
   void Emit(SimEvent e);
   Uav& Find(const std::string& id);
@@ -160,6 +177,18 @@ class World {
   std::vector<Vec3> balloon_sway_dir_;
   std::vector<double> balloon_sway_phase_;
   std::vector<int> net_geoms_;
+  // What each geom is, built once (ProcessContacts reads it at 500 Hz).
+  struct GeomInfo {
+    int owner = -1;    // the UAV (index) whose body subtree holds it; kTargetOwner; -1 none
+    int balloon = -1;  // balloon index
+    bool net = false, popper = false, skid = false, basket_bottom = false, gate = false;
+  };
+  static constexpr int kTargetOwner = -2;
+  std::vector<GeomInfo> geoms_;
+  std::vector<int> ray_geoms_;  // the geoms a line of sight can hit (mj_ray's rules for its groups)
+  std::vector<bool> balloon_popped_;
+  std::vector<double> step_switch_force_;  // per UAV, this physics step's contacts
+  std::vector<bool> step_on_ground_;
   double target_s_ = 0;
   bool target_frozen_ = false;
   double magnet_force_ = 0;
@@ -169,9 +198,13 @@ class World {
   std::string last_basket_touch_;
   double gust_phase_ = 0;
   Vec3 gust_dir_ = Vec3::UnitX();
-  std::map<std::string, double> last_pair_event_;  // debounce of contact events
+  std::map<std::tuple<int, int, int>, double> last_pair_event_;  // debounce of contact events: (kind, a, b)
   std::vector<bool> fault_started_, fault_ended_;
-  std::map<std::string, double> nominal_mass_;
+  struct Load {
+    double mass_kg = 0;
+    Vec3 v_prev_W = Vec3::Zero();
+  };
+  std::map<int, Load> loads_;  // per UAV index
 };
 
 }  // namespace interceptor::sim

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <mujoco/mujoco.h>
+
+#include "sim/mjcf.h"
 #include "core/scenario.h"
 #include "core/units.h"
 
@@ -143,10 +146,22 @@ TEST(World, MagneticLinkHoldsBelowAndReleasesAboveTheThreshold) {
   }
 }
 
+// The compiled model's bytes, the magnet's activation (which MuJoCo 2.2 keeps only in mjModel)
+// left out: what the world may change while it runs is in mjData or in the world.
+std::vector<unsigned char> ModelBytes(World& w) {
+  const mjModel* m = w.model().m();
+  std::vector<unsigned char> bytes(static_cast<const unsigned char*>(m->buffer),
+                                   static_cast<const unsigned char*>(m->buffer) + m->nbuffer);
+  const auto eq = reinterpret_cast<const unsigned char*>(m->eq_active) - static_cast<const unsigned char*>(m->buffer);
+  std::fill_n(bytes.begin() + eq, m->neq, 0);
+  return bytes;
+}
+
 TEST(World, BasketPassThroughTheBallGrabsItAndTripsTheSwitch) {
   Scenario s = Default();
   s.target.speed_schedule = {{900, 0.1}};
   World w(s);
+  const std::vector<unsigned char> model_before = ModelBytes(w);
   w.SetTargetFrozen(true);
   w.Advance(2.0);
   const Vec3 ball = w.Truth().ball.p_W;
@@ -170,15 +185,23 @@ TEST(World, BasketPassThroughTheBallGrabsItAndTripsTheSwitch) {
   EXPECT_TRUE(grabbed);
   EXPECT_TRUE(w.LimitSwitch("uav1"));
   EXPECT_TRUE(w.State("uav1").limit_switch);
+  // The gate closed behind the ball: it is there now, and the model is as it was built.
+  EXPECT_FALSE(w.GeomGone(mj_name2id(w.model().m(), mjOBJ_GEOM, names::BasketGate("uav1").c_str())));
+  EXPECT_EQ(ModelBytes(w), model_before);
 }
 
 TEST(World, NeedlesPopABalloon) {
   Scenario s = Default();
   World w(s);
+  EXPECT_TRUE(w.GeomGone(mj_name2id(w.model().m(), mjOBJ_GEOM, names::BasketGate("uav1").c_str())));  // open
+  const std::vector<unsigned char> model_before = ModelBytes(w);
   w.Advance(0.5);
   const Vec3 balloon = w.Truth().balloons_W[0];
   const double yaw = 0.3;
   const Vec3 dir(std::cos(yaw), std::sin(yaw), 0);
+  // A line of sight through the balloon to a point behind it: blocked while it is there.
+  const Vec3 eye = balloon + Vec3(0, -6, 0), behind = balloon + Vec3(0, 3, 0);
+  EXPECT_FALSE(w.LineOfSightClear(eye, behind, "", names::kTarget));
   w.PlaceUav("uav3", balloon - 4.0 * dir + Vec3(0, 0, 0.04), yaw, true);
   VehicleCommand c;
   c.mode = FlightMode::kVelocity;
@@ -193,6 +216,11 @@ TEST(World, NeedlesPopABalloon) {
   }
   EXPECT_TRUE(popped);
   EXPECT_TRUE(w.Truth().balloon_popped[0]);
+  EXPECT_TRUE(w.GeomGone(mj_name2id(w.model().m(), mjOBJ_GEOM, names::BalloonGeom(0).c_str())));
+  // Gone: the line of sight is clear, and the model is as it was built.
+  const Vec3 now = w.Truth().balloons_W[0];
+  EXPECT_TRUE(w.LineOfSightClear(now + Vec3(0, -6, 0), now + Vec3(0, 3, 0), "", names::kTarget));
+  EXPECT_EQ(ModelBytes(w), model_before);
 }
 
 TEST(World, TwoVehiclesFlownIntoEachOtherCollide) {
