@@ -147,4 +147,10 @@ double FigureEightPath::DistanceTo(const Vec3& p, double* s_nearest) const {
   return best;
 }
 
+double PathMotion::AheadTo(double s_point, double length) const {
+  double ahead = std::fmod(dir * (s_point - s), length);
+  if (ahead < 0) ahead += length;
+  return ahead;
+}
+
 }  // namespace interceptor

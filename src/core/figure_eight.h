@@ -66,4 +66,14 @@ class FigureEightPath {
 // Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.
 std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double width, int samples);
 
+// A motion round a path (the ball's round the fitted eight): arc length now, direction (+1 with
+// increasing arc length) and speed.
+struct PathMotion {
+  double s = 0, dir = 1, speed = 0.5;
+  // The arc length tau seconds on.
+  double ArcAfter(double tau) const { return s + dir * speed * tau; }
+  // How far ahead along its way arc length s_point is [m, 0 .. the path's length).
+  double AheadTo(double s_point, double length) const;
+};
+
 }  // namespace interceptor

@@ -61,4 +61,21 @@ std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path, double s_t
   return out;
 }
 
+bool StandoffSelector::Update(double t, const FigureEightPath& path, const PathMotion& ball, const Vec3& p_W,
+                              const StandoffParams& params) {
+  if (has_point_ && last_plan_ && t - *last_plan_ <= replan_every_s_) return false;
+  last_plan_ = t;
+  const std::vector<StandoffPoint> pts = PlanStandoffs(path, ball.s, ball.speed, p_W, params, ball.dir);
+  if (has_point_)
+    for (const StandoffPoint& p : pts)
+      if (std::abs(p.s - point_.s) < 1e-6) {
+        point_ = p;
+        return false;
+      }
+  if (pts.empty() || !pts.front().feasible) return false;
+  point_ = pts.front();
+  has_point_ = true;
+  return true;
+}
+
 }  // namespace interceptor

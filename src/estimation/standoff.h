@@ -9,6 +9,7 @@
 //           Only points on a straight run-in and clear of the path's other legs are candidates.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/figure_eight.h"
@@ -45,5 +46,26 @@ double PathCurvature(const FigureEightPath& path, double s, double ds = 1.0);
 std::vector<StandoffPoint> PlanStandoffs(const FigureEightPath& path_W, double s_target, double target_speed,
                                          const Vec3& p_interceptor_W, const StandoffParams& params = {},
                                          double direction = 1.0);
+
+// The stand-off point a grabber is headed for: replanned at most every replan_every_s, kept while
+// it stays among the candidates (switching costs the wait; once there, the chosen point is no
+// longer "feasible" by the planner's margin), else the first feasible candidate.
+class StandoffSelector {
+ public:
+  explicit StandoffSelector(double replan_every_s = 1.0) : replan_every_s_(replan_every_s) {}
+  // True when it chose a new point.
+  bool Update(double t, const FigureEightPath& path, const PathMotion& ball, const Vec3& p_W,
+              const StandoffParams& params);
+  void Drop() { has_point_ = false; }  // given up (not reached in time, or passed): choose again
+  void ReplanNow() { last_plan_.reset(); }
+  bool has_point() const { return has_point_; }
+  const StandoffPoint& point() const { return point_; }
+
+ private:
+  double replan_every_s_;
+  StandoffPoint point_;
+  bool has_point_ = false;
+  std::optional<double> last_plan_;  // [s]
+};
 
 }  // namespace interceptor

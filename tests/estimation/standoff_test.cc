@@ -46,5 +46,29 @@ TEST(Standoff, NoPointNearTheCrossingNorAtTheEndOfACurve) {
   }
 }
 
+// The selector keeps its point over replans while the planner still offers it, replans once a
+// second at most, and chooses again once the point is dropped.
+TEST(StandoffSelector, KeepsItsPointReplansOnceASecondAndChoosesAgainWhenDropped) {
+  const FigureEightPath path({PathShape::kRacetrack, Vec3(0, 0, 10), 60, 20, {}});
+  StandoffSelector sel(1.0);
+  EXPECT_FALSE(sel.has_point());
+  const Vec3 me(0, 0, 2);
+  ASSERT_TRUE(sel.Update(0.0, path, PathMotion{0, 1, 7}, me, {}));
+  const StandoffPoint first = sel.point();
+  EXPECT_TRUE(first.feasible);
+  // 0.5 s on: no replan.
+  EXPECT_FALSE(sel.Update(0.5, path, PathMotion{3.5, 1, 7}, me, {}));
+  EXPECT_EQ(sel.point().time_to_go, first.time_to_go);
+  // 1.5 s on: replanned, the same point, its time to go updated.
+  EXPECT_FALSE(sel.Update(1.5, path, PathMotion{10.5, 1, 7}, me, {}));
+  EXPECT_NEAR(sel.point().s, first.s, 1e-9);
+  EXPECT_NEAR(sel.point().time_to_go, first.time_to_go - 1.5, 1e-9);
+  // Dropped: chosen again at once.
+  sel.Drop();
+  EXPECT_FALSE(sel.has_point());
+  EXPECT_TRUE(sel.Update(1.6, path, PathMotion{11.2, 1, 7}, me, {}));
+  EXPECT_TRUE(sel.has_point());
+}
+
 }  // namespace
 }  // namespace interceptor

@@ -85,21 +85,5 @@ TEST(GrabTask, HeadOnGivesUpABallUnseenForALapAndAHalf) {
   EXPECT_EQ(o.event, MissionEvent::kBallLost);
 }
 
-TEST(TetheredAbove, TheDroneWithinTheTethersLengthAcrossTheLineOfSight) {
-  const Vec3 camera(0, 0, 5), ball(10, 0, 5);
-  EXPECT_TRUE(TetheredAbove(ball + Vec3(0, 0, 1.5), ball, camera, 1.5));
-  EXPECT_TRUE(TetheredAbove(ball + Vec3(0, 1.0, 1.0), ball, camera, 1.5));   // swung out sideways
-  EXPECT_FALSE(TetheredAbove(ball + Vec3(0, 2.5, 0.5), ball, camera, 1.5));  // too far across
-  EXPECT_FALSE(TetheredAbove(ball - Vec3(0, 0, 1.0), ball, camera, 1.5));    // below
-}
-
-TEST(LocalOffset, TheMedianOffsetOfTheMeasurementsNearAnArcLength) {
-  const FigureEightPath path{FigureEightParams{}};
-  std::vector<Vec3> track;
-  for (int i = 0; i < 9; ++i) track.push_back(path.Position(10 + 0.1 * i) + Vec3(0, 0, i == 4 ? 5.0 : 0.4));
-  EXPECT_NEAR(LocalOffset(path, track, 10.4).z(), 0.4, 1e-6);  // the outlier is not the median
-  EXPECT_TRUE(LocalOffset(path, track, 40).isZero());          // nothing measured there
-}
-
 }  // namespace
 }  // namespace interceptor

@@ -11,8 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "estimation/ball_pass.h"
 #include "estimation/standoff.h"
-#include "estimation/tethered_ball.h"
 #include "guidance/los_laws.h"
 #include "mission/tasks/task.h"
 
@@ -33,43 +33,24 @@ class GrabTask final : public Task {
 
  private:
   enum class Phase { kApproach, kEngage };
-  // Where the ball is on the fitted path now: arc length, direction and speed round it.
-  struct OnPath {
-    double s = 0, dir = 1, speed = 0.5;
-  };
 
   TaskOutput Pursuit(const TaskContext& c, TaskOutput& o);
   TaskOutput Standoff(const TaskContext& c, TaskOutput& o);
-  OnPath BallOnPath(const TaskContext& c) const;
-  void PlanPoint(const TaskContext& c, const OnPath& ball);
+  PathMotion BallOnPath(const TaskContext& c) const;
+  void PlanPoint(const TaskContext& c, const PathMotion& ball);
   void CollectFix(const TaskContext& c);
-  Vec3 AimPoint(const TaskContext& c, const OnPath& ball);
-  void Approach(const TaskContext& c, const OnPath& ball, const Vec3& goal, double ttg, TaskOutput& o);
+  Vec3 AimPoint(const TaskContext& c, const PathMotion& ball);
+  void Approach(const TaskContext& c, const PathMotion& ball, const Vec3& goal, double ttg, TaskOutput& o);
   void Engage(const TaskContext& c, const Vec3& goal, double ttg, TaskOutput& o);
-  std::optional<Vec3> PredictPass(const TaskContext& c, const OnPath& ball);
 
   PursuitLaw pursuit_;
   GuidanceCommand last_;
   Phase phase_ = Phase::kApproach;
-  StandoffPoint point_;
-  bool have_point_ = false;
-  std::optional<double> last_plan_;  // [s] when the stand-off point was last planned
+  StandoffSelector selector_;  // the stand-off point
   double engage_start_ = 0, activated_ = 0;
-  std::vector<TetherFix> fixes_;  // the ball (and the drone) on the straight before the point
-  TetheredBallFitter fitter_;                     // the swing's fit to them, its buffers kept
-  std::optional<TetheredBallEstimate> last_fit_;  // its latest fit
-  Vec3 pass_W_ = Vec3::Zero();    // where the ball will cross the point's plane, smoothed
-  std::optional<double> pass_t_;  // [s] when pass_W_ was last predicted
+  BallPassPredictor pass_;  // the ball's pass through the point, from the fixes before it
   Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path
   int attempts_ = 0;
 };
-
-// Where the ball passed near arc length s of the fitted eight, relative to it: the median offset
-// of the latest measurements there (zero without enough of them).
-Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, double s);
-// A UAV seen at drone_W can be the drone that the ball seen at ball_W hangs from: above it and,
-// across the line of sight, within the tether's length of it; along the line of sight within the
-// length and the two ranges' errors.
-bool TetheredAbove(const Vec3& drone_W, const Vec3& ball_W, const Vec3& camera_W, double length);
 
 }  // namespace interceptor
