@@ -372,7 +372,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   ClockLink clock(domain);
   Master master(s);
   bus.Publish("master", "", HeartbeatMsg{"master", 0}, 0);  // present (liveliness) before the first step
-  double last_step = -1e9;
+  std::optional<double> last_step;  // [s] simulated
   auto last_clock = Clock::now();
   bool started = false;
   size_t logged = 0;
@@ -386,7 +386,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     last_clock = Clock::now();
     started = true;
     if (c->done) return;
-    if (c->t - last_step < kMasterDt - 1e-9) continue;
+    if (last_step && c->t - *last_step < kMasterDt - 1e-9) continue;
     last_step = c->t;
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);
     for (; logged < master.log().size(); ++logged) {

@@ -129,7 +129,7 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
       const VehicleState a = world.State(i->first), b = world.State(j->first);
       if (a.airborne && b.airborne) min_sep_ = std::min(min_sep_, (a.p_W - b.p_W).norm());
     }
-  if (telemetry_.open() && t - last_tel_ >= kTelemetryDt - 1e-9) {
+  if (telemetry_.open() && (!last_tel_ || t - *last_tel_ >= kTelemetryDt - 1e-9)) {
     last_tel_ = t;
     char line[256];
     const sim::GroundTruth& gt = world.Truth();

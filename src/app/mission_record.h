@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,7 +91,8 @@ class MissionRecord {
   std::vector<double> pop_times_;
   nlohmann::json contacts_ = nlohmann::json::array();  // the hanging ball's contacts with the vehicles
   double min_sep_ = 1e9;
-  double last_tel_ = -1e9, last_progress_wall_ = -1;
+  std::optional<double> last_tel_;  // [s] simulated, the last telemetry row
+  double last_progress_wall_ = -1;
   std::chrono::steady_clock::time_point wall0_;
 };
 

@@ -75,7 +75,8 @@ class MissionRun {
   InProcessBus bus_;
   Master master_;
   std::vector<Vehicle> vehicles_;
-  double last_master_ = -1e9, last_checkpoint_ = 0;
+  std::optional<double> last_master_;  // [s] the master's last step
+  double last_checkpoint_ = 0;
   double perceive_s_ = 0;
 };
 
@@ -150,7 +151,7 @@ void MissionRun::StepAgent(double t, Vehicle& v) {
 
 // The master, off the bus, every kMasterDt.
 void MissionRun::StepMaster(double t) {
-  if (t - last_master_ < kMasterDt - 1e-9) return;
+  if (last_master_ && t - *last_master_ < kMasterDt - 1e-9) return;
   last_master_ = t;
   const size_t before = master_.log().size();
   for (auto& [to, msg] : master_.Step(t, bus_.Receive("master", t))) bus_.Publish("master", to, msg, t);

@@ -185,7 +185,7 @@ void Agent::Perceive(double t, const VehicleState& s, const Percepts& p, Outputs
       if (d) know_.intruder.Absorb(*d, team_W);
   }
   if (cfg_.role == UavRole::kGrabber && MaybeFitPath(know_, t)) out.events.push_back({MissionEvent::kPathFitGood, ""});
-  if (know_.last_fit == t) {
+  if (know_.last_fit == t) {  // fitted this tick
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s rms %.2f coverage %.2f points %d", ToString(know_.fit.params.shape), know_.fit.rms,
                   know_.fit.coverage, know_.fit.points);
@@ -236,7 +236,7 @@ std::vector<Neighbour> Agent::Obstacles(double t, const VehicleState& s) const {
     if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
   if (task() == TaskKind::kTrack || task() == TaskKind::kGrab) return nbrs;
   if (!grabbed_ && team_.grabbed_by.empty() && !s.limit_switch && know_.ball_ekf.initialised() &&
-      t - know_.last_ball_seen < kTargetObstacleFor && know_.ball_low_since < 0)
+      know_.last_ball_seen && t - *know_.last_ball_seen < kTargetObstacleFor && !know_.ball_low_since)
     nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
                     kTargetPriority});
   Vec3 drone_W, drone_v_W;

@@ -64,76 +64,83 @@ void StartBallEkf(Knowledge& k, const PositionMeasurement& z) {
   }
 }
 
-void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
-  bool ball = false;
-  for (const Detection& det : d.items) {
-    if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball) {
-      const PositionMeasurement z = PositionFromPixel(det.center_px, det.range, d.K, d.X_WC, kPixelSigma, kRangeSigma);
-      if (k.ball_ekf.initialised() && d.t_capture - k.last_ball_seen > kReacquireAfter) k.ball_ekf = TargetEkf();
-      // The cameras' frames arrive out of order (the gimbal's pipeline is slower than the hand
-      // camera's): an older measurement fused as if it were now pulls the state back along the
-      // path, and the speed estimate down (a 3.9 m/s ball was estimated at 2.2 m/s). It is not
-      // fused; the newer ones carry the information.
-      if (k.ball_ekf.initialised() && d.t_capture < k.ball_ekf_t) {
-        ++k.ball_out_of_sequence;
-        continue;
-      }
-      // Predict from where the state is, which a gated-out measurement also moved it to.
-      if (k.ball_ekf.initialised()) k.ball_ekf.Predict(d.t_capture - k.ball_ekf_t);
-      k.ball_ekf_t = d.t_capture;
-      // A filter that gates out the ball frame after frame has lost it (started from one fix
-      // with a poor range, it went the wrong way and refused the ball for good): it starts again.
-      bool fused = k.ball_ekf.initialised() && k.ball_ekf.Update(z);
-      if (!fused && (!k.ball_ekf.initialised() || k.ball_rejected_in_row + 1 >= kRestartAfterRejected)) {
-        StartBallEkf(k, z);
-        fused = true;
-      }
-      k.ball_rejected_in_row = fused ? 0 : k.ball_rejected_in_row + 1;
-      if (fused) {
-        ball = true;
-        k.last_ball_seen = d.t_capture;
-        if (k.path) {
-          const Vec3 v = k.ball_ekf.velocity();
-          k.ball_phase.Update(*k.path, z.p_W, v, k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v.norm(), d.t_capture);
-        }
-        if (z.p_W.z() >= kBallLow)
-          k.ball_low_since = -1;
-        else if (k.ball_low_since < 0)
-          k.ball_low_since = d.t_capture;
-        // The fit takes the measurements themselves (unbiased on the curves, unlike the filter's
-        // output), from near enough for the range to be good.
-        if (det.range < kFitMaxRange && d.t_capture - k.last_track_sample >= kTrackSampleEvery) {
-          k.ball_track_W.push_back(z.p_W);
-          k.last_track_sample = d.t_capture;
-        }
-      }
-    }
-    if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange) {
-      const Vec3 p = d.X_WC.apply(det.range * det.los_C);
-      if (p.z() < prior.z_min || p.z() > prior.z_max) continue;
-      BalloonRecord* match = nullptr;
-      for (BalloonRecord& b : k.balloons)
-        if ((b.p_W - p).norm() < kBalloonMerge + 0.05 * det.range) match = &b;
-      // The range error grows with the range: weight each sighting by its inverse variance.
-      const double w = 1.0 / std::max(1.0, det.range * det.range);
-      if (match) {
-        match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
-        match->weight += w;
-        match->nearest_range = std::min(match->nearest_range, det.range);
-        ++match->sightings;
-      } else {
-        BalloonRecord b;
-        b.id = k.next_balloon_id++;
-        b.p_W = p;
-        b.weight = w;
-        b.nearest_range = det.range;
-        b.registered_W = p_uav;
-        b.sightings = 1;
-        k.balloons.push_back(b);
-      }
-    }
+namespace {
+
+// One ball detection into the EKF (out-of-sequence frames left out, a filter that keeps gating
+// the ball out restarted), the phase round the fitted path, the low-ball watch and the fit's
+// track. True when it was fused.
+bool AbsorbBall(Knowledge& k, const Detections& d, const Detection& det) {
+  const PositionMeasurement z = PositionFromPixel(det.center_px, det.range, d.K, d.X_WC, kPixelSigma, kRangeSigma);
+  if (k.ball_ekf.initialised() && (!k.last_ball_seen || d.t_capture - *k.last_ball_seen > kReacquireAfter))
+    k.ball_ekf = TargetEkf();
+  // The cameras' frames arrive out of order (the gimbal's pipeline is slower than the hand
+  // camera's): an older measurement fused as if it were now pulls the state back along the
+  // path, and the speed estimate down (a 3.9 m/s ball was estimated at 2.2 m/s). It is not
+  // fused; the newer ones carry the information.
+  if (k.ball_ekf.initialised() && d.t_capture < k.ball_ekf_t) {
+    ++k.ball_out_of_sequence;
+    return false;
   }
-  // Records that converged onto the same balloon become one (keeping what either knew).
+  // Predict from where the state is, which a gated-out measurement also moved it to.
+  if (k.ball_ekf.initialised()) k.ball_ekf.Predict(d.t_capture - k.ball_ekf_t);
+  k.ball_ekf_t = d.t_capture;
+  // A filter that gates out the ball frame after frame has lost it (started from one fix
+  // with a poor range, it went the wrong way and refused the ball for good): it starts again.
+  bool fused = k.ball_ekf.initialised() && k.ball_ekf.Update(z);
+  if (!fused && (!k.ball_ekf.initialised() || k.ball_rejected_in_row + 1 >= kRestartAfterRejected)) {
+    StartBallEkf(k, z);
+    fused = true;
+  }
+  k.ball_rejected_in_row = fused ? 0 : k.ball_rejected_in_row + 1;
+  if (!fused) return false;
+  k.last_ball_seen = d.t_capture;
+  if (k.path) {
+    const Vec3 v = k.ball_ekf.velocity();
+    k.ball_phase.Update(*k.path, z.p_W, v, k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v.norm(), d.t_capture);
+  }
+  if (z.p_W.z() >= kBallLow)
+    k.ball_low_since.reset();
+  else if (!k.ball_low_since)
+    k.ball_low_since = d.t_capture;
+  // The fit takes the measurements themselves (unbiased on the curves, unlike the filter's
+  // output), from near enough for the range to be good.
+  if (det.range < kFitMaxRange && (!k.last_track_sample || d.t_capture - *k.last_track_sample >= kTrackSampleEvery)) {
+    k.ball_track_W.push_back(z.p_W);
+    k.last_track_sample = d.t_capture;
+  }
+  return true;
+}
+
+// One balloon detection into the registry: averaged into the record it falls near, weighted by
+// the inverse variance of its range, or a new record registered from p_uav_W.
+void AbsorbBalloon(Knowledge& k, const Detections& d, const Detection& det, const Vec3& p_uav_W,
+                   const BalloonPrior& prior) {
+  const Vec3 p = d.X_WC.apply(det.range * det.los_C);
+  if (p.z() < prior.z_min || p.z() > prior.z_max) return;
+  BalloonRecord* match = nullptr;
+  for (BalloonRecord& b : k.balloons)
+    if ((b.p_W - p).norm() < kBalloonMerge + 0.05 * det.range) match = &b;
+  // The range error grows with the range: weight each sighting by its inverse variance.
+  const double w = 1.0 / std::max(1.0, det.range * det.range);
+  if (match) {
+    match->p_W = (match->p_W * match->weight + p * w) / (match->weight + w);
+    match->weight += w;
+    match->nearest_range = std::min(match->nearest_range, det.range);
+    ++match->sightings;
+    return;
+  }
+  BalloonRecord b;
+  b.id = k.next_balloon_id++;
+  b.p_W = p;
+  b.weight = w;
+  b.nearest_range = det.range;
+  b.registered_W = p_uav_W;
+  b.sightings = 1;
+  k.balloons.push_back(b);
+}
+
+// Records that converged onto the same balloon become one (keeping what either knew).
+void MergeBalloonRecords(Knowledge& k) {
   for (size_t i = 0; i < k.balloons.size(); ++i)
     for (size_t j = k.balloons.size(); j-- > i + 1;) {
       BalloonRecord& a = k.balloons[i];
@@ -153,6 +160,18 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
       a.merged_ids.insert(a.merged_ids.end(), b.merged_ids.begin(), b.merged_ids.end());
       k.balloons.erase(k.balloons.begin() + static_cast<long>(j));
     }
+}
+
+}  // namespace
+
+void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
+  bool ball = false;  // the frame's first ball that was fused
+  for (const Detection& det : d.items) {
+    if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball) ball = AbsorbBall(k, d, det);
+    if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange)
+      AbsorbBalloon(k, d, det, p_uav, prior);
+  }
+  MergeBalloonRecords(k);
   if (counts_hits) k.ball_hits = ball ? k.ball_hits + 1 : 0;
   if (ball) k.ball_speed_estimate = 0.97 * k.ball_speed_estimate + 0.03 * std::abs(k.ball_ekf.state()(3));
 }
@@ -210,7 +229,7 @@ double BallDirectionOnPath(const Knowledge& k, double s) {
 }
 
 bool MaybeFitPath(Knowledge& k, double t) {
-  if (t - k.last_fit < kFitEvery || k.ball_track_W.size() < 60 || k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
+  if ((k.last_fit && t - *k.last_fit < kFitEvery) || k.ball_track_W.size() < 60 || k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
     return false;
   if (k.fit.good && k.path) return false;  // a good fit stays: the eight does not change
   k.last_fit = t;

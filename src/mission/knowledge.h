@@ -58,25 +58,25 @@ class IntruderTrack {
 
  private:
   Vec3 p_W_ = Vec3::Zero(), v_W_ = Vec3::Zero();
-  double stamp_ = -1e9;
+  double stamp_ = 0;  // [s] of the latest detection, while valid_
   bool valid_ = false;
 };
 
 struct Knowledge {
   IntruderTrack intruder;
   TargetEkf ball_ekf;
-  double ball_ekf_t = -1e9;         // [s] the time the EKF's state is at
+  double ball_ekf_t = 0;            // [s] the time the EKF's state is at (while it is initialised)
   long ball_out_of_sequence = 0;    // ball measurements older than the EKF's state, not fused
-  double last_ball_seen = -1e9;     // [s]
-  double ball_low_since = -1;       // [s] since when every ball measurement lies near the ground (-1: not)
+  std::optional<double> last_ball_seen;  // [s] the latest fused ball measurement
+  std::optional<double> ball_low_since;  // [s] since when every ball measurement lies near the ground
   int ball_hits = 0;                // consecutive frames with the ball
   int ball_rejected_in_row = 0;     // ball measurements in a row that the EKF gated out
   std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
-  double last_track_sample = -1e9;
+  std::optional<double> last_track_sample;  // [s]
   std::optional<FigureEightPath> path;   // the fitted path of the ball (where it can be caught)
   PathPhaseTracker ball_phase;           // where along `path` the ball is, and its speed round it
   PathFit fit;
-  double last_fit = -1e9;
+  std::optional<double> last_fit;  // [s]
   size_t fitted_points = 0;      // ball_track_W size at the last fit
   std::vector<BalloonRecord> balloons;
   int next_balloon_id = 0;

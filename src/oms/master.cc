@@ -14,7 +14,7 @@ Master::Master(const Scenario& s) : scenario_(s) {
 
 bool Master::Alive(const std::string& uav, double t) const {
   auto it = members_.find(uav);
-  return it != members_.end() && !it->second.failed && t - it->second.heard < kHeartbeatTimeout;
+  return it != members_.end() && !it->second.failed && it->second.heard && t - *it->second.heard < kHeartbeatTimeout;
 }
 
 TaskKind Master::TaskOf(const std::string& uav) const {
@@ -155,13 +155,36 @@ void Master::BalloonsDone(const std::string& reason, double t, std::vector<std::
 
 std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
   std::vector<std::pair<std::string, Message>> out;
-  if (started_at_ < -1e8) started_at_ = t;
-  // A status sent before this master started is history (a restarted master hears each agent's
-  // last one again): it rebuilds the view, what runs where and what is done, but is no event to
-  // react to.
-  const auto history = [&](const TaskStatusMsg& st) { return st.stamp < started_at_ - kHistorySlack; };
+  if (!started_at_) started_at_ = t;
   // Two passes: first what every agent is doing now (its own switches may have come after the
   // event that caused them), then the events.
+  ReadInbox(t, inbox);
+  for (const Envelope& e : inbox)
+    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
+        st && members_.count(e.from) && st->event != MissionEvent::kTaskStarted && !History(*st))
+      OnEvent(*st, t, out);
+  if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size())) BalloonsDone("all balloons popped", t, out);
+  WatchHeartbeats(t, out);
+  // Fail-safe: land everyone before the time runs out.
+  if (!landing_all_ && t > scenario_.duration - kLandReserve) {
+    landing_all_ = true;
+    for (auto& [id, m] : members_)
+      if (!m.done && m.task != TaskKind::kLand) Assign(id, TaskKind::kLand, "fail-safe: mission time", t, out);
+  }
+  if (!last_heartbeat_ || t - *last_heartbeat_ >= kHeartbeatEvery) {
+    last_heartbeat_ = t;
+    out.emplace_back("", HeartbeatMsg{"master", t});
+  }
+  return out;
+}
+
+// A status sent before this master started is history (a restarted master hears each agent's
+// last one again): it rebuilds the view, what runs where and what is done, but is no event to
+// react to.
+bool Master::History(const TaskStatusMsg& st) const { return st.stamp < *started_at_ - kHistorySlack; }
+
+// Who was heard, and what each is doing now; history rebuilds the view.
+void Master::ReadInbox(double t, const std::vector<Envelope>& inbox) {
   for (const Envelope& e : inbox) {
     if (!members_.count(e.from)) continue;
     Member& m = members_[e.from];
@@ -173,55 +196,46 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg)) m.state = *st;
     const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
     if (!st) continue;
-    if (st->event == MissionEvent::kTaskStarted || history(*st)) m.task = st->task;
+    if (st->event == MissionEvent::kTaskStarted || History(*st)) m.task = st->task;
     // Assignments continue the agent's numbering: it takes only a higher one.
     m.seq = std::max(m.seq, st->assignment_seq);
     if (st->event == MissionEvent::kPopped && st->point_W) popped_.Add(*st->point_W);
-    if (history(*st)) {
-      // What the events would have told a master that was there.
-      ball_grabbed_ |= st->grabbed;
-      path_known_ |= st->path_known;
-      balloons_done_ |= st->balloons_done;
-      ball_gone_ |= st->ball_gone;
-      if (st->event == MissionEvent::kLanded) m.done = true, m.task = TaskKind::kIdle;
-      log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + std::string(ToString(st->event)) + ")"});
-    }
+    if (!History(*st)) continue;
+    // What the events would have told a master that was there.
+    ball_grabbed_ |= st->grabbed;
+    path_known_ |= st->path_known;
+    balloons_done_ |= st->balloons_done;
+    ball_gone_ |= st->ball_gone;
+    if (st->event == MissionEvent::kLanded) m.done = true, m.task = TaskKind::kIdle;
+    log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + std::string(ToString(st->event)) + ")"});
   }
-  for (const Envelope& e : inbox)
-    if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
-        st && members_.count(e.from) && st->event != MissionEvent::kTaskStarted && !history(*st))
-      OnEvent(*st, t, out);
-  if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size())) BalloonsDone("all balloons popped", t, out);
-  // Monitoring: a silent vehicle has failed; its work goes to another.
+}
+
+// Monitoring: a vehicle once heard and silent for kHeartbeatTimeout has failed; its work goes to
+// another.
+void Master::WatchHeartbeats(double t, std::vector<std::pair<std::string, Message>>& out) {
   for (auto& [id, m] : members_) {
-    if (m.failed || m.done || m.heard < -1e8 || t - m.heard < kHeartbeatTimeout) continue;
+    if (m.failed || m.done || !m.heard || t - *m.heard < kHeartbeatTimeout) continue;
     m.failed = true;
-    Allocation failure{t, id, TaskKind::kIdle, "heartbeat lost: failed while on " + std::string(ToString(m.task))};
-    log_.push_back(failure);
-    const TaskKind lost = m.task;
-    const std::string other = OtherGrabber(id);
-    if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
-         lost == TaskKind::kGrabStandby) && !ball_grabbed_ && !other.empty())
-      Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, "reallocated from failed " + id, t, out);
-    if ((lost == TaskKind::kExplorePop || lost == TaskKind::kPop) && !balloons_done_) {
-      for (auto& [oid, om] : members_)
-        if (!om.failed && !om.done && oid != id && (ball_grabbed_ || om.task == TaskKind::kGrabStandby)) {
-          Assign(oid, TaskKind::kExplorePop, "reallocated from failed " + id, t, out);
-          break;
-        }
+    log_.push_back({t, id, TaskKind::kIdle, "heartbeat lost: failed while on " + std::string(ToString(m.task))});
+    Reallocate(id, m.task, t, out);
+  }
+}
+
+// A failed grabber's search or grab goes to the other grabber; a failed popper's balloons to
+// the first vehicle free for them (done with the ball, or standing by).
+void Master::Reallocate(const std::string& failed, TaskKind lost, double t,
+                        std::vector<std::pair<std::string, Message>>& out) {
+  const std::string other = OtherGrabber(failed);
+  if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
+       lost == TaskKind::kGrabStandby) && !ball_grabbed_ && !other.empty())
+    Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, "reallocated from failed " + failed, t, out);
+  if ((lost != TaskKind::kExplorePop && lost != TaskKind::kPop) || balloons_done_) return;
+  for (auto& [oid, om] : members_)
+    if (!om.failed && !om.done && oid != failed && (ball_grabbed_ || om.task == TaskKind::kGrabStandby)) {
+      Assign(oid, TaskKind::kExplorePop, "reallocated from failed " + failed, t, out);
+      break;
     }
-  }
-  // Fail-safe: land everyone before the time runs out.
-  if (!landing_all_ && t > scenario_.duration - kLandReserve) {
-    landing_all_ = true;
-    for (auto& [id, m] : members_)
-      if (!m.done && m.task != TaskKind::kLand) Assign(id, TaskKind::kLand, "fail-safe: mission time", t, out);
-  }
-  if (t - last_heartbeat_ >= kHeartbeatEvery) {
-    last_heartbeat_ = t;
-    out.emplace_back("", HeartbeatMsg{"master", t});
-  }
-  return out;
 }
 
 }  // namespace interceptor

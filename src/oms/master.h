@@ -14,6 +14,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,7 @@ class Master {
  private:
   struct Member {
     UavRole role = UavRole::kGrabber;
-    double heard = -1e9;
+    std::optional<double> heard;  // [s] last heard from
     TaskKind task = TaskKind::kIdle;
     int seq = 0;
     bool failed = false;
@@ -64,6 +65,11 @@ class Master {
   void Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
               std::vector<std::pair<std::string, Message>>& out);
   void OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out);
+  // The stages of Step, in order.
+  bool History(const TaskStatusMsg& st) const;
+  void ReadInbox(double t, const std::vector<Envelope>& inbox);
+  void WatchHeartbeats(double t, std::vector<std::pair<std::string, Message>>& out);
+  void Reallocate(const std::string& failed, TaskKind lost, double t, std::vector<std::pair<std::string, Message>>& out);
   std::string OtherGrabber(const std::string& uav) const;
   // Every balloon is popped: whoever is on balloons lands.
   void BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
@@ -75,9 +81,9 @@ class Master {
   bool ball_gone_ = false;  // it fell to the ground
   bool balloons_done_ = false;
   bool path_known_ = false;
-  double last_heartbeat_ = -1e9;
+  std::optional<double> last_heartbeat_;  // [s] last sent
   bool landing_all_ = false;
-  double started_at_ = -1e9;  // the time of the first step
+  std::optional<double> started_at_;  // [s] the time of the first step
   BalloonTally popped_;       // balloons confirmed gone, by anyone
 };
 

@@ -105,8 +105,8 @@ PathMotion GrabTask::BallOnPath(const TaskContext& c) const {
   // last seen (taken as standing, a grabber waited while the ball came round and hit it from behind).
   path.DistanceTo(c.know.ball_ekf.position(), &b.s);
   b.dir = BallDirectionOnPath(c.know, b.s);
-  if (c.know.ball_ekf.initialised() && c.know.last_ball_seen > -1e8) {
-    b.s = std::fmod(b.s + b.dir * b.speed * std::clamp(c.t - c.know.last_ball_seen, 0.0, kCarriedOnAtMost), path.length());
+  if (c.know.ball_ekf.initialised() && c.know.last_ball_seen) {
+    b.s = std::fmod(b.s + b.dir * b.speed * std::clamp(c.t - *c.know.last_ball_seen, 0.0, kCarriedOnAtMost), path.length());
     if (b.s < 0) b.s += path.length();
   }
   return b;
@@ -152,7 +152,7 @@ TaskOutput GrabTask::Standoff(const TaskContext& c, TaskOutput& o) {
   // Waiting on the path is waiting for the ball to come by: unseen for more than a lap and a
   // half (counted from the start of the task at the earliest), it is not coming.
   const double lap = path.length() / std::max(kMinSpeed, c.know.ball_speed_estimate);
-  const double unseen = c.t - std::max(c.know.last_ball_seen, activated_);
+  const double unseen = c.t - std::max(c.know.last_ball_seen.value_or(activated_), activated_);
   if (unseen > std::clamp(kStandoffLostLaps * lap, kStandoffLostMin, kStandoffLostMax)) {
     o.event = MissionEvent::kBallLost;
     o.failed = true;

@@ -45,14 +45,15 @@ void FollowLaw(const GuidanceCommand& last, const VehicleState& s, TaskOutput& o
 }
 
 bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o) {
-  if (c.t - c.know.last_ball_seen <= lost_after) return false;
+  if (c.know.last_ball_seen && c.t - *c.know.last_ball_seen <= lost_after) return false;
   o.event = MissionEvent::kBallLost;
   o.failed = true;
   return true;
 }
 
 bool BallOnGround(const TaskContext& c) {
-  return c.know.ball_low_since >= 0 && c.t - c.know.last_ball_seen < 0.5 && c.t - c.know.ball_low_since > kBallOnGroundFor;
+  return c.know.ball_low_since && c.know.last_ball_seen && c.t - *c.know.last_ball_seen < 0.5 &&
+         c.t - *c.know.ball_low_since > kBallOnGroundFor;
 }
 
 Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k) {
