@@ -18,7 +18,13 @@ constexpr int kMaxLegend = 16;
 constexpr PLINT kForeground = 15;
 }  // namespace
 
-bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string* error) {
+namespace {
+
+// The data's range, padded; a unit range where there is no data or none along an axis.
+struct PlotRange {
+  double x0, x1, y0, y1;
+};
+PlotRange RangeOf(const LinePlot& plot) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const auto& s : plot.series)
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
@@ -34,39 +40,32 @@ bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string
   if (x1 - x0 < 1e-9) x1 = x0 + 1;
   if (y1 - y0 < 1e-9) y1 = y0 + 1;
   const double px = (x1 - x0) * kMarginFraction, py = (y1 - y0) * kMarginFraction;
+  return {x0 - px, x1 + px, y0 - py, y1 + py};
+}
 
-  plsdev("pngcairo");
-  plsfnam(path.c_str());
-  plspage(0, 0, plot.width_px, plot.height_px, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(kForeground, 0, 0, 0);  // cmap0 15 is white by default: make the axes and text black
-  plinit();
-  plcol0(kForeground);
-  if (plot.legend_outside) {
-    // Axes on the left three quarters, the legend in the quarter beside them.
-    constexpr double kVx0 = 0.08, kVx1 = 0.74, kVy0 = 0.12, kVy1 = 0.9;
-    double wx0 = x0 - px, wx1 = x1 + px, wy0 = y0 - py, wy1 = y1 + py;
-    if (plot.equal_axes) {
-      // Grow the shorter range so that a metre is as long on both axes.
-      const double phys = ((kVy1 - kVy0) * plot.height_px) / ((kVx1 - kVx0) * plot.width_px);
-      const double data = (wy1 - wy0) / (wx1 - wx0);
-      if (data < phys) {
-        const double grow = ((wx1 - wx0) * phys - (wy1 - wy0)) / 2;
-        wy0 -= grow, wy1 += grow;
-      } else {
-        const double grow = ((wy1 - wy0) / phys - (wx1 - wx0)) / 2;
-        wx0 -= grow, wx1 += grow;
-      }
+// Axes on the left three quarters, the legend in the quarter beside them; with equal axes the
+// shorter range grows so that a metre is as long on both.
+void AxesBesideLegend(const LinePlot& plot, PlotRange w) {
+  constexpr double kVx0 = 0.08, kVx1 = 0.74, kVy0 = 0.12, kVy1 = 0.9;
+  if (plot.equal_axes) {
+    const double phys = ((kVy1 - kVy0) * plot.height_px) / ((kVx1 - kVx0) * plot.width_px);
+    const double data = (w.y1 - w.y0) / (w.x1 - w.x0);
+    if (data < phys) {
+      const double grow = ((w.x1 - w.x0) * phys - (w.y1 - w.y0)) / 2;
+      w.y0 -= grow, w.y1 += grow;
+    } else {
+      const double grow = ((w.y1 - w.y0) / phys - (w.x1 - w.x0)) / 2;
+      w.x0 -= grow, w.x1 += grow;
     }
-    pladv(0);
-    plvpor(kVx0, kVx1, kVy0, kVy1);
-    plwind(wx0, wx1, wy0, wy1);
-    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-  } else {
-    plenv(x0 - px, x1 + px, y0 - py, y1 + py, plot.equal_axes ? 1 : 0, 0);
   }
-  pllab(plot.x_label.c_str(), plot.y_label.c_str(), plot.title.c_str());
+  pladv(0);
+  plvpor(kVx0, kVx1, kVy0, kVy1);
+  plwind(w.x0, w.x1, w.y0, w.y1);
+  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+}
 
+// Each series as a line or points, and the legend of those with a label.
+void SeriesAndLegend(const LinePlot& plot) {
   std::vector<PLINT> opt, colors, lstyles, mcolors;
   std::vector<PLFLT> lwidths, mscales;
   std::vector<PLINT> msyms;
@@ -102,6 +101,25 @@ bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string
              texts.data(), box_colors.data(), box_patterns.data(), box_scales.data(), box_widths.data(), colors.data(),
              lstyles.data(), lwidths.data(), mcolors.data(), mscales.data(), msyms.data(), symbols.data());
   }
+}
+
+}  // namespace
+
+bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string* error) {
+  const PlotRange r = RangeOf(plot);
+  plsdev("pngcairo");
+  plsfnam(path.c_str());
+  plspage(0, 0, plot.width_px, plot.height_px, 0, 0);
+  plscolbg(255, 255, 255);
+  plscol0(kForeground, 0, 0, 0);  // cmap0 15 is white by default: make the axes and text black
+  plinit();
+  plcol0(kForeground);
+  if (plot.legend_outside)
+    AxesBesideLegend(plot, r);
+  else
+    plenv(r.x0, r.x1, r.y0, r.y1, plot.equal_axes ? 1 : 0, 0);
+  pllab(plot.x_label.c_str(), plot.y_label.c_str(), plot.title.c_str());
+  SeriesAndLegend(plot);
   plend();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) {

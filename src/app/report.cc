@@ -100,48 +100,77 @@ std::string Html(const std::string& s) {
   return o;
 }
 
-}  // namespace
 
-std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits) {
-  std::vector<std::string> written;
-  std::filesystem::create_directories(dir + "/plots");
-  const auto tel = ReadTelemetry(dir + "/telemetry.csv");
-  std::vector<nlohmann::json> events;
-  {
+// One run folder's report: the plots (plots/*.png) from its telemetry and events, then
+// report.html with the summary, the plots inline and the events.
+class RunReport {
+ public:
+  RunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits)
+      : dir_(dir), s_(s), fits_(fits), tel_(ReadTelemetry(dir + "/telemetry.csv")), X_WA_(s.arena.X_WA()),
+        h_(s.arena.size / 2), fence_{"arena", {}, {}, 15, false} {
     std::ifstream in(dir + "/events.jsonl");
     for (std::string line; std::getline(in, line);)
-      if (!line.empty()) events.push_back(nlohmann::json::parse(line, nullptr, false));
+      if (!line.empty()) events_.push_back(nlohmann::json::parse(line, nullptr, false));
+    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
+      const Vec3 p = X_WA_.apply(Vec3(c.x() * h_.x(), c.y() * h_.y(), 0));
+      fence_.x.push_back(p.x()), fence_.y.push_back(p.y());
+    }
+    for (const Vec2& b : s.balloons.positions) balloons_W_.push_back(X_WA_.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
   }
-  const auto save = [&](const LinePlot& p, const std::string& name) {
+
+  std::vector<std::string> Write() {
+    std::filesystem::create_directories(dir_ + "/plots");
+    Trajectories();
+    Timeline();
+    GrabEngagement();
+    PathFitPlot();
+    Pops();
+    HtmlPage();
+    written_.push_back(dir_ + "/report.html");
+    return written_;
+  }
+
+ private:
+  void save(const LinePlot& p, const std::string& name) {
     std::string error;
-    const std::string path = dir + "/plots/" + name;
+    const std::string path = dir_ + "/plots/" + name;
     if (WriteLinePlotPng(p, path, &error))
-      written.push_back(path);
+      written_.push_back(path);
     else
       Log().warn("report: {} not drawn: {}", name, error);
-  };
-  const Pose X_WA = s.arena.X_WA();
-  const Vec3 h = s.arena.size / 2;
-  PlotSeries fence{"arena", {}, {}, 15, false};
-  for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-    const Vec3 p = X_WA.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0));
-    fence.x.push_back(p.x()), fence.y.push_back(p.y());
   }
-  std::vector<Vec3> balloons_W;
-  for (const Vec2& b : s.balloons.positions) balloons_W.push_back(X_WA.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
+  void Trajectories();
+  void Timeline();
+  void GrabEngagement();
+  void PathFitPlot();
+  void Pops();
+  void HtmlPage();
 
-  // Trajectories, top and 3D, coloured by task.
-  LinePlot top{"Trajectories by task (top view, W)", "x east [m]", "y north [m]", {fence}, 1200, 750, true, true};
+  const std::string dir_;
+  const Scenario& s_;
+  const std::vector<FittedPath>& fits_;
+  const std::map<std::string, std::vector<Sample>> tel_;
+  std::vector<nlohmann::json> events_;
+  std::vector<std::string> written_;
+  const Pose X_WA_;
+  const Vec3 h_;
+  PlotSeries fence_;
+  std::vector<Vec3> balloons_W_;
+};
+
+// Trajectories, top and 3D, coloured by task.
+void RunReport::Trajectories() {
+  LinePlot top{"Trajectories by task (top view, W)", "x east [m]", "y north [m]", {fence_}, 1200, 750, true, true};
   LinePlot iso{"Trajectories by task (3D, oblique view from the south-east)", "", "", {}, 1200, 750, true, true};
   std::set<std::string> l1, l2;
-  for (const auto& [id, v] : tel) {
+  for (const auto& [id, v] : tel_) {
     if (id == "target" || id == "ball") continue;
     AddByTask(top, v, l1, [](const Sample& a) { return std::make_pair(a.x, a.y); });
     AddByTask(iso, v, l2, [](const Sample& a) { return Isometric(a.x, a.y, a.z); });
   }
-  if (tel.count("target")) {
+  if (tel_.count("target")) {
     PlotSeries tt{"target", {}, {}, 15, false}, ti{"target", {}, {}, 15, false};
-    for (const Sample& a : tel.at("target")) {
+    for (const Sample& a : tel_.at("target")) {
       tt.x.push_back(a.x), tt.y.push_back(a.y);
       const auto [u, w] = Isometric(a.x, a.y, a.z);
       ti.x.push_back(u), ti.y.push_back(w);
@@ -149,16 +178,16 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
     top.series.push_back(tt), iso.series.push_back(ti);
   }
   PlotSeries bt{"balloons", {}, {}, 3, true}, bi{"balloons", {}, {}, 3, true};
-  for (const Vec3& b : balloons_W) {
+  for (const Vec3& b : balloons_W_) {
     bt.x.push_back(b.x()), bt.y.push_back(b.y());
     const auto [u, w] = Isometric(b.x(), b.y(), b.z());
     bi.x.push_back(u), bi.y.push_back(w);
   }
   top.series.push_back(bt), iso.series.push_back(bi);
   PlotSeries box{"arena", {}, {}, 15, false};
-  for (double z : {0.0, s.arena.size.z()})
+  for (double z : {0.0, s_.arena.size.z()})
     for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-      const Vec3 p = X_WA.apply(Vec3(c.x() * h.x(), c.y() * h.y(), z));
+      const Vec3 p = X_WA_.apply(Vec3(c.x() * h_.x(), c.y() * h_.y(), z));
       const auto [u, w] = Isometric(p.x(), p.y(), p.z());
       box.x.push_back(u), box.y.push_back(w);
     }
@@ -166,12 +195,15 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
   save(top, "trajectories_top.png");
   save(iso, "trajectories_3d.png");
 
-  // The task timeline, one row per UAV.
+}
+
+// The task timeline, one row per UAV.
+void RunReport::Timeline() {
   LinePlot tl{"Task switching per UAV (as the paper's OMS figure)", "time [s]", "UAV (row)", {}, 1300, 450, false, true};
   std::set<std::string> l3;
   int row = 0;
   std::vector<std::string> rows;
-  for (const auto& [id, v] : tel) {
+  for (const auto& [id, v] : tel_) {
     if (id == "target" || id == "ball") continue;
     ++row;
     rows.push_back(id);
@@ -181,21 +213,24 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
   tl.title += ": rows " + [&] { std::string r; for (size_t i = 0; i < rows.size(); ++i) r += (i ? ", " : "") + std::to_string(i + 1) + " " + rows[i]; return r; }();
   save(tl, "timeline.png");
 
-  // The grab engagement of the capturing grabber (or the one that tried longest).
+}
+
+// The grab engagement of the capturing grabber (or the one that tried longest).
+void RunReport::GrabEngagement() {
   std::string grabber;
-  for (const auto& e : events)
+  for (const auto& e : events_)
     if (e.value("kind", "") == "grab") grabber = e.value("uav", "");
   if (grabber.empty())
-    for (const auto& [id, v] : tel)
+    for (const auto& [id, v] : tel_)
       for (const Sample& a : v)
         if (a.task == "grab") grabber = id;
-  if (!grabber.empty() && tel.count("ball")) {
+  if (!grabber.empty() && tel_.count("ball")) {
     LinePlot dist{"Grab engagement of " + grabber + ": line-of-sight distance to the ball", "time [s]", "distance [m]", {}, 1000, 500, false};
     LinePlot yaw{"Grab engagement of " + grabber + ": yaw offset from the line of sight", "time [s]", "yaw offset [deg]", {}, 1000, 500, false};
     PlotSeries d{"LOS distance", {}, {}, 1, false}, y{"yaw offset", {}, {}, 9, false};
-    const auto& ball = tel.at("ball");
+    const auto& ball = tel_.at("ball");
     size_t j = 0;
-    for (const Sample& a : tel.at(grabber)) {
+    for (const Sample& a : tel_.at(grabber)) {
       if (a.task != "grab" && a.task != "track") continue;
       while (j + 1 < ball.size() && ball[j].t < a.t - 1e-6) ++j;
       if (j >= ball.size()) break;
@@ -208,16 +243,19 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
     save(yaw, "grab_yaw_offset.png");
   }
 
-  // The path fits against the truth.
-  if (!fits.empty()) {
+}
+
+// The path fits against the truth.
+void RunReport::PathFitPlot() {
+  if (!fits_.empty()) {
     LinePlot pf{"Target path: the fitted figure-eight against the truth (top view)", "x east [m]", "y north [m]", {}, 1200, 700, true, true};
-    if (tel.count("ball")) {
+    if (tel_.count("ball")) {
       PlotSeries truth{"ball (truth)", {}, {}, 15, false};
-      for (const Sample& a : tel.at("ball")) truth.x.push_back(a.x), truth.y.push_back(a.y);
+      for (const Sample& a : tel_.at("ball")) truth.x.push_back(a.x), truth.y.push_back(a.y);
       pf.series.push_back(truth);
     }
     int color = 1;
-    for (const FittedPath& f : fits) {
+    for (const FittedPath& f : fits_) {
       PlotSeries m{f.uav + " measured", {}, {}, 3, true}, c{f.uav + " fit", {}, {}, color, false};
       for (const Vec3& p : f.measured_W) m.x.push_back(p.x()), m.y.push_back(p.y());
       for (const Vec3& p : f.points_W) c.x.push_back(p.x()), c.y.push_back(p.y());
@@ -230,16 +268,19 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
     save(pf, "path_fit.png");
   }
 
-  // Balloons and pops on the map.
-  LinePlot pops{"Balloons and pops", "x east [m]", "y north [m]", {fence}, 1200, 650, true, true};
+}
+
+// Balloons and pops on the map.
+void RunReport::Pops() {
+  LinePlot pops{"Balloons and pops", "x east [m]", "y north [m]", {fence_}, 1200, 650, true, true};
   PlotSeries standing{"standing", {}, {}, 3, true}, popped{"popped", {}, {}, 1, true};
   std::set<int> popped_ids;
-  for (const auto& e : events)
+  for (const auto& e : events_)
     if (e.value("kind", "") == "pop") popped_ids.insert(e.value("balloon", -1));
-  for (size_t i = 0; i < balloons_W.size(); ++i)
-    (popped_ids.count(static_cast<int>(i)) ? popped : standing).x.push_back(balloons_W[i].x()),
-        (popped_ids.count(static_cast<int>(i)) ? popped : standing).y.push_back(balloons_W[i].y());
-  for (const auto& [id, v] : tel) {
+  for (size_t i = 0; i < balloons_W_.size(); ++i)
+    (popped_ids.count(static_cast<int>(i)) ? popped : standing).x.push_back(balloons_W_[i].x()),
+        (popped_ids.count(static_cast<int>(i)) ? popped : standing).y.push_back(balloons_W_[i].y());
+  for (const auto& [id, v] : tel_) {
     if (id == "target" || id == "ball") continue;
     PlotSeries p{"", {}, {}, 7, false};
     for (const Sample& a : v)
@@ -249,18 +290,21 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
   pops.series.push_back(standing), pops.series.push_back(popped);
   save(pops, "pops.png");
 
-  // report.html
+}
+
+// report.html: the summary's table, the plots inline, the events.
+void RunReport::HtmlPage() {
   nlohmann::json summary;
   {
-    std::ifstream in(dir + "/summary.json");
+    std::ifstream in(dir_ + "/summary.json");
     if (in) summary = nlohmann::json::parse(in, nullptr, false);
   }
-  std::ofstream html(dir + "/report.html");
-  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>interceptor run: " << Html(s.name)
+  std::ofstream html(dir_ + "/report.html");
+  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>interceptor run: " << Html(s_.name)
        << "</title><style>body{font-family:sans-serif;max-width:1150px;margin:2em auto;color:#222}"
           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
           "img{max-width:100%;margin:1em 0}details{margin:1em 0}</style></head><body>\n";
-  html << "<h1>" << Html(s.name) << ", seed " << s.seed << "</h1>\n<table>\n";
+  html << "<h1>" << Html(s_.name) << ", seed " << s_.seed << "</h1>\n<table>\n";
   const auto row_of = [&](const std::string& k, const std::string& v) { html << "<tr><th>" << Html(k) << "</th><td>" << Html(v) << "</td></tr>\n"; };
   if (summary.is_object()) {
     row_of("mission complete", summary.value("mission_complete", false) ? "yes" : "no");
@@ -278,15 +322,15 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
     if (summary.contains("camera")) row_of("cameras", summary["camera"].dump());
   }
   html << "</table>\n";
-  for (const std::string& path : written) {
+  for (const std::string& path : written_) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream buf;
     buf << in.rdbuf();
     html << "<h2>" << Html(std::filesystem::path(path).stem().string()) << "</h2><img alt=\"" << Html(path) << "\" src=\"data:image/png;base64,"
          << Base64(buf.str()) << "\">\n";
   }
-  html << "<details open><summary>Events (" << events.size() << ")</summary><table><tr><th>t [s]</th><th>uav</th><th>kind</th><th>detail</th></tr>\n";
-  for (const auto& e : events) {
+  html << "<details open><summary>Events (" << events_.size() << ")</summary><table><tr><th>t [s]</th><th>uav</th><th>kind</th><th>detail</th></tr>\n";
+  for (const auto& e : events_) {
     nlohmann::json rest = e;
     for (const char* k : {"t", "uav", "kind"}) rest.erase(k);
     char t[32];
@@ -295,8 +339,12 @@ std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& 
          << Html(rest.dump()) << "</td></tr>\n";
   }
   html << "</table></details></body></html>\n";
-  written.push_back(dir + "/report.html");
-  return written;
+}
+
+}  // namespace
+
+std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits) {
+  return RunReport(dir, s, fits).Write();
 }
 
 }  // namespace interceptor

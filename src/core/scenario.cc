@@ -519,36 +519,29 @@ void DrawRandomBalloons(Scenario& s) {
   }
 }
 
-void CheckGeometry(Reader& r, Scenario& s) {
-  const ArenaConfig& a = s.arena;
-  // Take-off zone inside the arena.
-  const Vec2 tz_half = a.takeoff_zone.size / 2;
-  if (std::abs(a.takeoff_zone.center.x()) + tz_half.x() > a.size.x() / 2 ||
-      std::abs(a.takeoff_zone.center.y()) + tz_half.y() > a.size.y() / 2)
-    r.Error("arena.takeoff_zone", "the take-off zone does not fit inside the arena");
-
-  // The path, and the ball hanging below it, inside the arena.
+// The path, and the ball hanging below it, inside the arena.
+void CheckPath(Reader& r, const Scenario& s) {
   const std::string why = FigureEightInvalidReason(s.target.path);
   if (!why.empty()) {
     r.Error("target.path", why);
-  } else {
-    const FigureEightPath path(s.target.path, 512);
-    const double hang = s.target.ball.tether + s.target.ball.diameter;
-    for (const Vec3& p : path.points()) {
-      if (!a.Contains(p) || p.z() - hang <= 0) {
-        std::ostringstream os;
-        os.precision(3);
-        os << "the target path leaves the arena (at [" << p.x() << ", " << p.y() << ", " << p.z()
-           << "] m, with the ball " << hang << " m below it)";
-        r.Error("target.path", os.str());
-        break;
-      }
-    }
+    return;
   }
-  const double last_until = s.target.speed_schedule.empty() ? 0 : s.target.speed_schedule.back().until;
-  (void)last_until;
+  const FigureEightPath path(s.target.path, 512);
+  const double hang = s.target.ball.tether + s.target.ball.diameter;
+  for (const Vec3& p : path.points()) {
+    if (s.arena.Contains(p) && p.z() - hang > 0) continue;
+    std::ostringstream os;
+    os.precision(3);
+    os << "the target path leaves the arena (at [" << p.x() << ", " << p.y() << ", " << p.z() << "] m, with the ball "
+       << hang << " m below it)";
+    r.Error("target.path", os.str());
+    return;
+  }
+}
 
-  // Balloons: inside, out of the take-off zone, apart from each other.
+// Balloons: inside, out of the take-off zone, apart from each other (drawn first when random).
+void CheckBalloons(Reader& r, Scenario& s) {
+  const ArenaConfig& a = s.arena;
   const BalloonsConfig& b = s.balloons;
   if (b.pole_height + b.diameter > a.size.z()) r.Error("balloons.pole_height_m", "balloons on these poles would reach above the arena");
   if (b.random) {
@@ -567,8 +560,10 @@ void CheckGeometry(Reader& r, Scenario& s) {
       if ((q - b.positions[j]).norm() < b.diameter)
         r.Error(p, "the balloon overlaps balloon " + std::to_string(j) + " (closer than its diameter)");
   }
+}
 
-  // UAVs: unique ids, inside the take-off zone, not on top of each other.
+// UAVs: unique ids, inside the take-off zone, not on top of each other.
+void CheckUavs(Reader& r, const Scenario& s) {
   if (s.uavs.empty()) r.Error("uavs", "at least one UAV is needed");
   if (static_cast<int>(s.uavs.size()) > kMaxUavs) r.Error("uavs", "at most " + std::to_string(kMaxUavs) + " UAVs");
   for (size_t i = 0; i < s.uavs.size(); ++i) {
@@ -576,13 +571,15 @@ void CheckGeometry(Reader& r, Scenario& s) {
     if (u.id.empty()) continue;
     for (size_t j = 0; j < i; ++j)
       if (s.uavs[j].id == u.id) r.Error(Index("uavs", i) + ".id", "duplicate UAV id '" + u.id + "'");
-    if (!a.takeoff_zone.Contains(u.start, kUavFootprint / 2))
+    if (!s.arena.takeoff_zone.Contains(u.start, kUavFootprint / 2))
       r.Error(Index("uavs", i) + ".start_m", "the UAV must start inside the take-off zone");
     for (size_t j = 0; j < i; ++j)
       if ((u.start - s.uavs[j].start).norm() < kUavFootprint * std::numbers::sqrt2)
         r.Error(Index("uavs", i) + ".start_m", "starts too close to " + s.uavs[j].id);
   }
+}
 
+void CheckFaults(Reader& r, const Scenario& s) {
   for (size_t i = 0; i < s.faults.size(); ++i) {
     const FaultConfig& f = s.faults[i];
     const std::string p = Index("faults", i);
@@ -591,6 +588,19 @@ void CheckGeometry(Reader& r, Scenario& s) {
     if (f.until && *f.until <= f.at) r.Error(p + ".until_s", "must be after at_s");
     if (f.at > s.duration) r.Error(p + ".at_s", "is after the end of the mission (duration_s)");
   }
+}
+
+void CheckGeometry(Reader& r, Scenario& s) {
+  const ArenaConfig& a = s.arena;
+  // Take-off zone inside the arena.
+  const Vec2 tz_half = a.takeoff_zone.size / 2;
+  if (std::abs(a.takeoff_zone.center.x()) + tz_half.x() > a.size.x() / 2 ||
+      std::abs(a.takeoff_zone.center.y()) + tz_half.y() > a.size.y() / 2)
+    r.Error("arena.takeoff_zone", "the take-off zone does not fit inside the arena");
+  CheckPath(r, s);
+  CheckBalloons(r, s);
+  CheckUavs(r, s);
+  CheckFaults(r, s);
 }
 
 }  // namespace
@@ -675,19 +685,19 @@ YAML::Node VecNode(const Eigen::Matrix<double, N, 1>& v) {
   for (int i = 0; i < N; ++i) n.push_back(Num(v[i]));
   return Flow(n);
 }
-}  // namespace
 
-std::string ScenarioToYaml(const Scenario& s) {
-  YAML::Node root;
-  root["name"] = s.name;
-  root["seed"] = s.seed;
-  root["duration_s"] = Num(s.duration);
+// The arena and its take-off zone.
+void ArenaToYaml(YAML::Node& root, const Scenario& s) {
   YAML::Node arena;
   arena["size_m"] = VecNode<3>(s.arena.size);
   arena["yaw_from_north_deg"] = Num(RadToDeg(s.arena.yaw_from_north));
   arena["takeoff_zone"]["center_m"] = VecNode<2>(s.arena.takeoff_zone.center);
   arena["takeoff_zone"]["size_m"] = VecNode<2>(s.arena.takeoff_zone.size);
   root["arena"] = arena;
+}
+
+// The target: its path, speed schedule and ball.
+void TargetToYaml(YAML::Node& root, const Scenario& s) {
   YAML::Node path;
   path["shape"] = ToString(s.target.path.shape);
   path["center_m"] = VecNode<3>(s.target.path.center);
@@ -709,6 +719,10 @@ std::string ScenarioToYaml(const Scenario& s) {
   ball["tether_m"] = Num(s.target.ball.tether);
   ball["release_force_n"] = Num(s.target.ball.release_force);
   root["target"]["ball"] = ball;
+}
+
+// The balloons, at their resolved positions.
+void BalloonsToYaml(YAML::Node& root, const Scenario& s) {
   YAML::Node balloons;
   balloons["count"] = s.balloons.count;
   balloons["diameter_m"] = Num(s.balloons.diameter);
@@ -719,6 +733,10 @@ std::string ScenarioToYaml(const Scenario& s) {
   for (const Vec2& p : s.balloons.positions) positions.push_back(VecNode<2>(p));
   balloons["positions_m"] = positions;
   root["balloons"] = balloons;
+}
+
+// The wind, the vehicles and the faults.
+void WindUavsFaultsToYaml(YAML::Node& root, const Scenario& s) {
   root["wind"]["mean_mps"] = VecNode<3>(s.wind.mean);
   root["wind"]["gust_mps"] = Num(s.wind.gust);
   for (const UavConfig& u : s.uavs) {
@@ -737,6 +755,10 @@ std::string ScenarioToYaml(const Scenario& s) {
     n["kind"] = ToString(f.kind);
     root["faults"].push_back(Flow(n));
   }
+}
+
+// The cameras and their stress settings.
+void CamerasToYaml(YAML::Node& root, const Scenario& s) {
   auto camera = [](const CameraConfig& c) {
     YAML::Node n;
     n["width_px"] = c.width;
@@ -759,6 +781,10 @@ std::string ScenarioToYaml(const Scenario& s) {
     n["distractors"] = st.distractors;
     root["cameras"]["stress"] = Flow(n);
   }
+}
+
+// The airframe and its autopilot's limits.
+void VehicleToYaml(YAML::Node& root, const Scenario& s) {
   YAML::Node v;
   v["mass_kg"] = Num(s.vehicle.mass);
   v["max_speed_mps"] = Num(s.vehicle.max_speed);
@@ -772,6 +798,21 @@ std::string ScenarioToYaml(const Scenario& s) {
   v["arm_height_m"] = Num(s.vehicle.arm_height);
   v["command_timeout_s"] = Num(s.vehicle.command_timeout);
   root["vehicle"] = v;
+}
+
+}  // namespace
+
+std::string ScenarioToYaml(const Scenario& s) {
+  YAML::Node root;
+  root["name"] = s.name;
+  root["seed"] = s.seed;
+  root["duration_s"] = Num(s.duration);
+  ArenaToYaml(root, s);
+  TargetToYaml(root, s);
+  BalloonsToYaml(root, s);
+  WindUavsFaultsToYaml(root, s);
+  CamerasToYaml(root, s);
+  VehicleToYaml(root, s);
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";

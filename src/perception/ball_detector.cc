@@ -219,94 +219,115 @@ std::optional<Detection> BallDetector::TrackOrGrab(const cv::Mat& bgr, const std
   const BoxTrack& kf = ball_kf_.tracks().front();
   const Vec2 pred = kf.center();
   const double r_pred = std::max(1.0, kf.size().maxCoeff() / 2);
-  const UavBox* target = nullptr;
-  for (const UavBox& u : uavs)
-    if (u.id == target_uav_) target = &u;
-  // In the grab phase a UAV above the ball at the tether's distance is the target again.
-  if (!target && phase_ == BallPhase::kGrab) {
-    Blob probe;
-    probe.center_px = pred;
-    probe.radius_px = r_pred;
-    probe.circularity = 1;
-    for (const UavBox& u : uavs)
-      if (Score(probe, u.box) > 0) target = &u, target_uav_ = u.id;
-  }
+  const UavBox* target = TargetUav(uavs, pred, r_pred);
   // The grab phase is for a ball near enough for its UAV to have left the frame (above it):
   // a small ball whose UAV vanished elsewhere is lost, not grabbed.
-  if (!target && phase_ == BallPhase::kTrack) {
-    const bool uav_left_at_edge = last_uav_box_.y < kEdgeBand * last_uav_box_.height + 2 ||
-                                  last_uav_box_.x < 2 || last_uav_box_.x + last_uav_box_.width > bgr.cols - 2;
-    if (!uav_left_at_edge && r_pred < o_.grab_min_radius_px) {
-      if (++misses_ > o_.lost_after) Reset();
-      return std::nullopt;
-    }
+  if (!target && phase_ == BallPhase::kTrack && !UavLeftAtEdge(bgr) && r_pred < o_.grab_min_radius_px) {
+    if (++misses_ > o_.lost_after) Reset();
+    return std::nullopt;
   }
   phase_ = target ? BallPhase::kTrack : BallPhase::kGrab;
-  cv::Rect roi;
   wedge_mask_.release();
-  if (target) {
-    last_uav_box_ = target->box;
-    // The wedge: from the UAV's box down, opening by the swing angle, as long as the tether
-    // seen from the last range (or as the prediction needs).
-    const double L = o_.tether * K_.fx / std::max(last_range_, 0.3);
-    const double depth = std::max(1.5 * L, pred.y() - target->box.y + 4 * r_pred);
-    const double spread = depth * std::tan(o_.wedge_half_angle);
-    const cv::Point a(static_cast<int>(target->box.x), static_cast<int>(target->box.y + target->box.height / 2));
-    const cv::Point b(static_cast<int>(target->box.x + target->box.width), a.y);
-    const cv::Point c(static_cast<int>(b.x + spread), static_cast<int>(a.y + depth));
-    const cv::Point d(static_cast<int>(a.x - spread), c.y);
-    regions_.wedge = {a, b, c, d};
-    const int margin = static_cast<int>(kTrackGate * r_pred + kTrackGatePx);
-    const cv::Rect around(static_cast<int>(pred.x()) - margin, static_cast<int>(pred.y()) - margin, 2 * margin, 2 * margin);
-    roi = Clip(cv::boundingRect(regions_.wedge) | around, bgr);
-    if (roi.area() <= 0) return std::nullopt;
-    wedge_mask_ = cv::Mat::zeros(roi.size(), CV_8UC1);
-    std::vector<cv::Point> local;
-    for (const cv::Point& p : regions_.wedge) local.push_back(p - roi.tl());
-    cv::fillConvexPoly(wedge_mask_, local, cv::Scalar(255));
-    cv::rectangle(wedge_mask_, around - roi.tl(), cv::Scalar(255), cv::FILLED);
-  } else {
-    const double half = std::max(kGrabHalf * r_pred, kGrabHalfMin) + kf.velocity().norm() * dt;
-    roi = Clip(cv::Rect(static_cast<int>(pred.x() - half), static_cast<int>(pred.y() - half), static_cast<int>(2 * half),
-                        static_cast<int>(2 * half)),
-               bgr);
-    regions_.grab = roi;
-    if (roi.area() <= 0) {
-      Reset();
-      return std::nullopt;
-    }
+  const cv::Rect roi = target ? WedgeRoi(bgr, *target, pred, r_pred)
+                              : GrabRoi(bgr, pred, std::max(kGrabHalf * r_pred, kGrabHalfMin) + kf.velocity().norm() * dt);
+  if (roi.area() <= 0) {
+    if (!target) Reset();
+    return std::nullopt;
   }
   model_.Classify(bgr, roi, mask_);
   if (!wedge_mask_.empty()) cv::bitwise_and(mask_, wedge_mask_, mask_);
-  const Blob* chosen = nullptr;
-  double chosen_cost = 1e18;
   const std::vector<Blob> blobs = Blobs(mask_, roi.tl(), o_.min_pixels);
-  const double gate = kTrackGate * r_pred + kTrackGatePx + kf.velocity().norm() * dt;
-  for (const Blob& b : blobs) {
-    if (b.circularity < o_.min_circularity_track && b.pixels < 4 * kSmallBlob) continue;
-    const double dist = (b.center_px - pred).norm();
-    if (dist > gate + b.radius_px) continue;
-    // Nearest to the prediction, with a preference for the expected size.
-    const double cost = dist + 2 * std::abs(b.radius_px - r_pred);
-    if (cost < chosen_cost) chosen_cost = cost, chosen = &b;
-  }
+  const Blob* chosen = Nearest(blobs, pred, r_pred, kTrackGate * r_pred + kTrackGatePx + kf.velocity().norm() * dt);
   if (!chosen) {
     if (++misses_ > o_.lost_after) Reset();
     return std::nullopt;
   }
   misses_ = 0;
-  // The ball's UAV is the one above it at the tether's length (another may cross the wedge).
-  double best_ratio_error = target ? std::abs(TetherRatio(*chosen, target->box) - 1) : 1e9;
-  for (const UavBox& u : uavs)
-    if (Score(*chosen, u.box) > 0 && std::abs(TetherRatio(*chosen, u.box) - 1) + kSwitchMargin < best_ratio_error) {
-      best_ratio_error = std::abs(TetherRatio(*chosen, u.box) - 1);
-      target_uav_ = u.id;
-      phase_ = BallPhase::kTrack;
-    }
+  ReassignUav(*chosen, target, uavs);
   ball_kf_.Update({{chosen->center_px, Vec2::Constant(2 * chosen->radius_px), 1}}, 0);
   Detection d = Make(*chosen, phase_, 0.5 + 0.5 * chosen->circularity);
   last_range_ = d.range;
   return d;
+}
+
+// The ball's UAV among this frame's boxes; in the grab phase a UAV above the ball at the
+// tether's distance is the target again.
+const UavBox* BallDetector::TargetUav(const std::vector<UavBox>& uavs, const Vec2& pred, double r_pred) {
+  const UavBox* target = nullptr;
+  for (const UavBox& u : uavs)
+    if (u.id == target_uav_) target = &u;
+  if (target || phase_ != BallPhase::kGrab) return target;
+  Blob probe;
+  probe.center_px = pred;
+  probe.radius_px = r_pred;
+  probe.circularity = 1;
+  for (const UavBox& u : uavs)
+    if (Score(probe, u.box) > 0) target = &u, target_uav_ = u.id;
+  return target;
+}
+
+bool BallDetector::UavLeftAtEdge(const cv::Mat& bgr) const {
+  return last_uav_box_.y < kEdgeBand * last_uav_box_.height + 2 || last_uav_box_.x < 2 ||
+         last_uav_box_.x + last_uav_box_.width > bgr.cols - 2;
+}
+
+// The wedge: from the UAV's box down, opening by the swing angle, as long as the tether seen
+// from the last range (or as the prediction needs), with the gate round the prediction; its
+// mask in wedge_mask_.
+cv::Rect BallDetector::WedgeRoi(const cv::Mat& bgr, const UavBox& target, const Vec2& pred, double r_pred) {
+  last_uav_box_ = target.box;
+  const double L = o_.tether * K_.fx / std::max(last_range_, 0.3);
+  const double depth = std::max(1.5 * L, pred.y() - target.box.y + 4 * r_pred);
+  const double spread = depth * std::tan(o_.wedge_half_angle);
+  const cv::Point a(static_cast<int>(target.box.x), static_cast<int>(target.box.y + target.box.height / 2));
+  const cv::Point b(static_cast<int>(target.box.x + target.box.width), a.y);
+  const cv::Point c(static_cast<int>(b.x + spread), static_cast<int>(a.y + depth));
+  const cv::Point d(static_cast<int>(a.x - spread), c.y);
+  regions_.wedge = {a, b, c, d};
+  const int margin = static_cast<int>(kTrackGate * r_pred + kTrackGatePx);
+  const cv::Rect around(static_cast<int>(pred.x()) - margin, static_cast<int>(pred.y()) - margin, 2 * margin, 2 * margin);
+  const cv::Rect roi = Clip(cv::boundingRect(regions_.wedge) | around, bgr);
+  if (roi.area() <= 0) return roi;
+  wedge_mask_ = cv::Mat::zeros(roi.size(), CV_8UC1);
+  std::vector<cv::Point> local;
+  for (const cv::Point& p : regions_.wedge) local.push_back(p - roi.tl());
+  cv::fillConvexPoly(wedge_mask_, local, cv::Scalar(255));
+  cv::rectangle(wedge_mask_, around - roi.tl(), cv::Scalar(255), cv::FILLED);
+  return roi;
+}
+
+// The grab phase's square round the prediction, `half` wide each way.
+cv::Rect BallDetector::GrabRoi(const cv::Mat& bgr, const Vec2& pred, double half) {
+  const cv::Rect roi = Clip(cv::Rect(static_cast<int>(pred.x() - half), static_cast<int>(pred.y() - half),
+                                     static_cast<int>(2 * half), static_cast<int>(2 * half)),
+                            bgr);
+  regions_.grab = roi;
+  return roi;
+}
+
+// Nearest to the prediction within the gate, with a preference for the expected size.
+const BallDetector::Blob* BallDetector::Nearest(const std::vector<Blob>& blobs, const Vec2& pred, double r_pred, double gate) const {
+  const Blob* chosen = nullptr;
+  double chosen_cost = 1e18;
+  for (const Blob& b : blobs) {
+    if (b.circularity < o_.min_circularity_track && b.pixels < 4 * kSmallBlob) continue;
+    const double dist = (b.center_px - pred).norm();
+    if (dist > gate + b.radius_px) continue;
+    const double cost = dist + 2 * std::abs(b.radius_px - r_pred);
+    if (cost < chosen_cost) chosen_cost = cost, chosen = &b;
+  }
+  return chosen;
+}
+
+// The ball's UAV is the one above it at the tether's length (another may cross the wedge).
+void BallDetector::ReassignUav(const Blob& ball, const UavBox* target, const std::vector<UavBox>& uavs) {
+  double best_ratio_error = target ? std::abs(TetherRatio(ball, target->box) - 1) : 1e9;
+  for (const UavBox& u : uavs)
+    if (Score(ball, u.box) > 0 && std::abs(TetherRatio(ball, u.box) - 1) + kSwitchMargin < best_ratio_error) {
+      best_ratio_error = std::abs(TetherRatio(ball, u.box) - 1);
+      target_uav_ = u.id;
+      phase_ = BallPhase::kTrack;
+    }
 }
 
 std::optional<Detection> BallDetector::Update(const cv::Mat& bgr, const cv::Mat& gray, const std::vector<UavBox>& uavs,

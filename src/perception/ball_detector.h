@@ -92,6 +92,12 @@ class BallDetector {
  private:
   std::optional<Detection> Search(const cv::Mat& bgr, const cv::Mat& gray, const std::vector<UavBox>& uavs, double dt);
   std::optional<Detection> TrackOrGrab(const cv::Mat& bgr, const std::vector<UavBox>& uavs, double dt);
+  const UavBox* TargetUav(const std::vector<UavBox>& uavs, const Vec2& pred, double r_pred);
+  bool UavLeftAtEdge(const cv::Mat& bgr) const;
+  cv::Rect WedgeRoi(const cv::Mat& bgr, const UavBox& target, const Vec2& pred, double r_pred);
+  cv::Rect GrabRoi(const cv::Mat& bgr, const Vec2& pred, double half);
+  const Blob* Nearest(const std::vector<Blob>& blobs, const Vec2& pred, double r_pred, double gate) const;
+  void ReassignUav(const Blob& ball, const UavBox* target, const std::vector<UavBox>& uavs);
   bool MovesWithUav(const Blob& b, const UavBox& uav, const cv::Rect& region, const cv::Mat& gray, double dt);
   Detection Make(const Blob& b, BallPhase phase, double confidence) const;
 

@@ -18,11 +18,18 @@ void MotAccumulator::NewSequence() {
 
 void MotAccumulator::Frame(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps) {
   ++frames_;
+  const std::vector<int> t_to_h = Match(truth, hyps);
+  CountHypotheses(truth, hyps, t_to_h);
+  CountObjects(truth, hyps, t_to_h);
+}
+
+// Each truth object's hypothesis (-1: none): last frame's matches that are still inside the
+// gate, then the rest by the minimum total distance.
+std::vector<int> MotAccumulator::Match(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps) const {
   const size_t nt = truth.size(), nh = hyps.size();
   std::vector<int> t_to_h(nt, -1);
   std::vector<char> h_taken(nh, 0);
   const auto dist = [&](size_t i, size_t j) { return (truth[i].center_px - hyps[j].center_px).norm(); };
-  // Keep last frame's matches that are still inside the gate.
   for (size_t i = 0; i < nt; ++i) {
     const auto it = last_match_.find(truth[i].id);
     if (it == last_match_.end()) continue;
@@ -32,7 +39,6 @@ void MotAccumulator::Frame(const std::vector<MotObject>& truth, const std::vecto
         h_taken[j] = 1;
       }
   }
-  // The rest by the minimum total distance.
   std::vector<size_t> ti, hj;
   for (size_t i = 0; i < nt; ++i)
     if (t_to_h[i] < 0) ti.push_back(i);
@@ -49,21 +55,31 @@ void MotAccumulator::Frame(const std::vector<MotObject>& truth, const std::vecto
     const int b = m[a];
     if (b < 0 || cost[a * hj.size() + static_cast<size_t>(b)] >= kGatedCost) continue;
     t_to_h[ti[a]] = static_cast<int>(hj[static_cast<size_t>(b)]);
-    h_taken[hj[static_cast<size_t>(b)]] = 1;
   }
-  // Count.
+  return t_to_h;
+}
+
+// Predictions and false positives; a hypothesis on a don't-care object counts for nothing.
+void MotAccumulator::CountHypotheses(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps,
+                                     const std::vector<int>& t_to_h) {
   const long seq = static_cast<long>(sequence_) * kSequenceStride;
-  for (size_t j = 0; j < nh; ++j) {
-    bool on_dont_care = false;
-    for (size_t i = 0; i < nt; ++i)
-      if (t_to_h[i] == static_cast<int>(j) && truth[i].dont_care) on_dont_care = true;
+  for (size_t j = 0; j < hyps.size(); ++j) {
+    bool matched = false, on_dont_care = false;
+    for (size_t i = 0; i < truth.size(); ++i)
+      if (t_to_h[i] == static_cast<int>(j)) matched = true, on_dont_care = on_dont_care || truth[i].dont_care;
     if (on_dont_care) continue;
     ++predictions_;
     ++hyp_frames_[seq + hyps[j].id];
-    if (!h_taken[j]) ++fps_;
+    if (!matched) ++fps_;
   }
+}
+
+// Objects, misses, matches, identity switches and the shared frames of each truth/hypothesis pair.
+void MotAccumulator::CountObjects(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps,
+                                  const std::vector<int>& t_to_h) {
+  const long seq = static_cast<long>(sequence_) * kSequenceStride;
   std::map<int, int> now;
-  for (size_t i = 0; i < nt; ++i) {
+  for (size_t i = 0; i < truth.size(); ++i) {
     if (truth[i].dont_care) continue;
     ++objects_;
     ++truth_frames_[seq + truth[i].id];

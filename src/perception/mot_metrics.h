@@ -36,6 +36,9 @@ class MotAccumulator {
   MotSummary Summary() const;
 
  private:
+  std::vector<int> Match(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps) const;
+  void CountHypotheses(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps, const std::vector<int>& t_to_h);
+  void CountObjects(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps, const std::vector<int>& t_to_h);
   long objects_ = 0, predictions_ = 0, matches_ = 0, misses_ = 0, fps_ = 0, switches_ = 0, frames_ = 0;
   int sequence_ = 0;
   std::map<int, int> last_match_;          // truth id -> hypothesis id, this sequence

@@ -103,7 +103,12 @@ std::vector<BoxDetection> ClassicalUavDetector::Detect(const cv::Mat& bgr, const
     d.score = std::clamp(0.5 + 0.5 * fill, 0.0, 1.0);
     out.push_back(d);
   }
-  // A vehicle's parts (a painted frame, dark rotors and legs) can fall apart: join near boxes.
+  JoinFragments(out);
+  return out;
+}
+
+// A vehicle's parts (a painted frame, dark rotors and legs) can fall apart: near boxes join.
+void ClassicalUavDetector::JoinFragments(std::vector<BoxDetection>& out) const {
   for (bool merged = true; merged;) {
     merged = false;
     for (size_t i = 0; i < out.size() && !merged; ++i)
@@ -121,7 +126,6 @@ std::vector<BoxDetection> ClassicalUavDetector::Detect(const cv::Mat& bgr, const
         merged = true;
       }
   }
-  return out;
 }
 
 std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const cv::Size& frame, const DnnUavOptions& o) {

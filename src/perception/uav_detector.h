@@ -66,6 +66,7 @@ class ClassicalUavDetector final : public UavDetector {
 
  private:
   void TrimThinRows(int label, int left, int cols, int& top, int& rows, int& count) const;
+  void JoinFragments(std::vector<BoxDetection>& out) const;
 
   ClassicalUavOptions o_;
   BgrLut lut_, target_colours_;

@@ -44,7 +44,8 @@ const std::string kNoContact = Contact(0, 0);
 constexpr double kHookTimeConstant = 0.004;  // [s]
 constexpr double kNetTimeConstant = 0.005;  // [s] the basket's contacts (at least two 2 ms steps)
 
-void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
+// The airframe: its body and free joint, frame, rotors and skids.
+void Airframe(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
   using G = AirframeGeometry;
   const Vec3 p_W = X_WA.apply(Vec3(u.start.x(), u.start.y(), -G::kLegBottomZ + 0.001));
   const Mat3 R_WB = X_WA.R;  // start facing along the arena's length
@@ -71,8 +72,12 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
       << "      <geom type=\"capsule\" fromto=\"0 " << F(side * 0.22) << " -0.05 0 " << F(side * 0.25) << " "
       << F(G::kLegBottomZ + 0.02) << "\" size=\"0.012\" rgba=\"0.1 0.1 0.1 1\"" << kNoContact << "/>\n";
   }
-  // The manipulator: a boom on a slide; its end effector is 0.3 m out when retracted (inside the
-  // 1.2 m footprint) and arm_reach out when extended.
+}
+
+// The manipulator: a boom on a slide; its end effector is 0.3 m out when retracted (inside the
+// 1.2 m footprint) and arm_reach out when extended.
+void Arm(std::ostringstream& x, const Scenario& s, const std::string& id) {
+  using G = AirframeGeometry;
   const double ee_retracted = s.vehicle.arm_reach - G::kArmStroke;
   x << "      <body name=\"" << names::UavArm(id) << "\" pos=\"0 0 " << F(s.vehicle.arm_height) << "\">\n"
     << "        <inertial pos=\"" << F(ee_retracted) << " 0 0\" mass=\"0.3\" diaginertia=\"0.005 0.005 0.005\"/>\n"
@@ -80,6 +85,14 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
     << "\" damping=\"" << kArmDamping << "\"/>\n"
     << "        <geom type=\"capsule\" fromto=\"0 0 0 " << F(ee_retracted - s.vehicle.gripper_radius) << " 0 0\" size=\"0.015\" "
     << "rgba=\"0.6 0.6 0.6 1\" group=\"2\"" << kNoContact << "/>\n";
+}
+
+// The end effector: a grabber's basket with its gate, or a popper's needles.
+void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u) {
+  using G = AirframeGeometry;
+  const std::string id = u.id;
+  const bool grabber = u.role == UavRole::kGrabber;
+  const double ee_retracted = s.vehicle.arm_reach - G::kArmStroke;
   if (grabber) {
     // A basket open at the front (+x, where the ball comes from); its net closes the back part of
     // the top as a lid and leaves a slot at the front for the tether. The ball stops at the back
@@ -125,22 +138,18 @@ void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, c
         << kNoContact << "/>\n";
     }
   }
+}
+
+void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
+  Airframe(x, s, u, X_WA);
+  Arm(x, s, u.id);
+  EndEffector(x, s, u);
   x << "      </body>\n    </body>\n";
 }
 
-}  // namespace
-
-std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
-  // The grabber lands on its skids, not on its basket; and the retracted basket stays ahead of the
-  // frame, where the hand camera behind it sees out.
-  if (s.vehicle.arm_height - s.vehicle.gripper_radius < AirframeGeometry::kLegBottomZ + 0.01)
-    throw InputError("vehicle: the basket reaches below the skids (arm_height_m - gripper_radius_m < " +
-                     std::to_string(AirframeGeometry::kLegBottomZ + 0.01) + " m)");
-  if (s.vehicle.arm_reach - AirframeGeometry::kArmStroke - s.vehicle.gripper_radius < 0.05)
-    throw InputError("vehicle: arm_reach_m - 0.3 m of stroke leaves no room behind the basket (gripper_radius_m)");
-  const Pose X_WA = s.arena.X_WA();
+// The model's options, visuals and assets; the world body's light and ground.
+void Preamble(std::ostringstream& x, const Scenario& s, const MjcfOptions& o) {
   const Vec3& size = s.arena.size;
-  std::ostringstream x;
   x << "<mujoco model=\"" << s.name << "\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
     << "  <option timestep=\"" << F(o.timestep) << "\" gravity=\"0 0 " << F(-kGravity) << "\"/>\n"
@@ -170,6 +179,10 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     << "    <geom name=\"" << names::kGround << "\" type=\"plane\" size=\"" << F(size.x()) << " " << F(size.x())
     << " 5\" material=\"sand\"" << Contact(kStatic, kUavBit | kBallBit) << "/>\n";
 
+}
+
+void Arena(std::ostringstream& x, const Scenario& s, const MjcfOptions& o, const Pose& X_WA) {
+  const Vec3& size = s.arena.size;
   // The arena: net walls and ceiling (contact volumes), and the painted take-off zone.
   const std::string net_rgba = o.render_net ? "0.3 0.3 0.3 0.12" : "0 0 0 0";
   const std::string net = Contact(kStatic, kUavBit | kBallBit) + " group=\"3\"";
@@ -197,6 +210,9 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
   }
   x << "    </body>\n";
 
+}
+
+void Balloons(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
   // Balloons on poles: a ball joint at the pole's top lets each sway.
   for (size_t i = 0; i < s.balloons.positions.size(); ++i) {
     const Vec2& q = s.balloons.positions[i];
@@ -214,6 +230,11 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
       << "      </body>\n    </body>\n";
   }
 
+}
+
+void Distractors(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
+  const double hx = s.arena.size.x() / 2, hy = s.arena.size.y() / 2;
+  const Vec2 zc = s.arena.takeoff_zone.center, zh = s.arena.takeoff_zone.size / 2;
   // Distractors on request: yellow (ball-coloured) and green (balloon-coloured) objects lying on
   // the ground, outside the take-off zone, drawn from the seed. They do not collide.
   if (s.cameras.stress.distractors > 0) {
@@ -230,6 +251,9 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     }
   }
 
+}
+
+void Target(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
   // The target drone (kinematic: driven along its path), its tether and the ball.
   const FigureEightPath path(s.target.path);
   const Vec3 p0 = X_WA.apply(path.Position(0));
@@ -258,8 +282,9 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     << Contact(kBallBit, kStatic | kUavBit | kBasketBit) << "/>\n"
     << "    </body>\n";
 
-  for (const UavConfig& u : s.uavs) Interceptor(x, s, u, X_WA);
+}
 
+void Cameras(std::ostringstream& x, const Scenario& s) {
   // Camera placeholders: their poses are written each frame from the vehicle state and mounts.
   for (const UavConfig& u : s.uavs) {
     const auto cam = [&](const char* kind, const CameraConfig& c) {
@@ -271,8 +296,10 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     cam("gimbal", s.cameras.gimbal);
     cam("down", s.cameras.down);
   }
-  x << "  </worldbody>\n";
+}
 
+// The tether's hook and the magnetic link; each manipulator's slide servo.
+void EqualitiesAndActuators(std::ostringstream& x, const Scenario& s) {
   x << "  <equality>\n"
     << "    <connect name=\"" << names::kHook << "\" body1=\"" << names::kTether << "\" body2=\"" << names::kTarget
     << "\" anchor=\"0 0 0\" solref=\"" << F(kHookTimeConstant) << " 1\"/>\n"
@@ -283,6 +310,29 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
     x << "    <position name=\"" << names::UavArmActuator(u.id) << "\" joint=\"" << names::UavArmJoint(u.id) << "\" kp=\""
       << kArmKp << "\" ctrlrange=\"0 " << AirframeGeometry::kArmStroke << "\"/>\n";
   x << "  </actuator>\n</mujoco>\n";
+}
+
+}  // namespace
+
+std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
+  // The grabber lands on its skids, not on its basket; and the retracted basket stays ahead of the
+  // frame, where the hand camera behind it sees out.
+  if (s.vehicle.arm_height - s.vehicle.gripper_radius < AirframeGeometry::kLegBottomZ + 0.01)
+    throw InputError("vehicle: the basket reaches below the skids (arm_height_m - gripper_radius_m < " +
+                     std::to_string(AirframeGeometry::kLegBottomZ + 0.01) + " m)");
+  if (s.vehicle.arm_reach - AirframeGeometry::kArmStroke - s.vehicle.gripper_radius < 0.05)
+    throw InputError("vehicle: arm_reach_m - 0.3 m of stroke leaves no room behind the basket (gripper_radius_m)");
+  const Pose X_WA = s.arena.X_WA();
+  std::ostringstream x;
+  Preamble(x, s, o);
+  Arena(x, s, o, X_WA);
+  Balloons(x, s, X_WA);
+  Distractors(x, s, X_WA);
+  Target(x, s, X_WA);
+  for (const UavConfig& u : s.uavs) Interceptor(x, s, u, X_WA);
+  Cameras(x, s);
+  x << "  </worldbody>\n";
+  EqualitiesAndActuators(x, s);
   return x.str();
 }
 
