@@ -99,17 +99,77 @@ struct TrainOptions {
   long long seed = 1;
 };
 
+// The pixels a colour model is trained on: the target's, and the background's (the hard
+// negatives first: around the target, the other class, the vehicles; then random ones).
+struct TrainingPixels {
+  std::vector<cv::Vec3f> target, background;
+  static void Add(std::vector<cv::Vec3f>& to, const cv::Mat& hsv, int x, int y) {
+    const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+    to.emplace_back(p[0], p[1], p[2]);
+  }
+};
+
+bool NearAny(const std::vector<Circle>& circles, double x, double y, double grow) {
+  for (const Circle& c : circles)
+    if (std::hypot(x - c.c.x(), y - c.c.y()) < c.r * grow + 2) return true;
+  return false;
+}
+
+// Inside the target's inner disc: target; in the ring around it, clear of every target: background.
+void SampleAroundTarget(const cv::Mat& hsv, const Circle& c, const std::vector<Circle>& mine, TrainingPixels& px) {
+  const int r = static_cast<int>(std::ceil(c.r * 4 + 6));
+  for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
+    for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x) {
+      if (x < 0 || y < 0 || x >= hsv.cols || y >= hsv.rows) continue;
+      const double d = std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y());
+      if (d < kInnerFraction * c.r)
+        px.Add(px.target, hsv, x, y);
+      else if (d > 1.6 * c.r + 2 && !NearAny(mine, x + 0.5, y + 0.5, 1.6))
+        px.Add(px.background, hsv, x, y);  // the hard negatives around it
+    }
+}
+
+// The other class is the hardest background of all: its pixels are negatives.
+void SampleOtherClass(const cv::Mat& hsv, const Circle& c, const std::vector<Circle>& mine, TrainingPixels& px) {
+  const int r = static_cast<int>(std::ceil(c.r));
+  for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
+    for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x)
+      if (x >= 0 && y >= 0 && x < hsv.cols && y < hsv.rows &&
+          std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y()) < kInnerFraction * c.r && !NearAny(mine, x + 0.5, y + 0.5, 1.6))
+        px.Add(px.background, hsv, x, y);
+}
+
+// The vehicles' paint and shade are the next hardest: every pixel of their boxes.
+void SampleVehicles(const cv::Mat& hsv, const json& label, const std::vector<Circle>& mine, TrainingPixels& px) {
+  for (const json& u : label["uavs"]) {
+    const json& b = u["box_xywh_px"];
+    const cv::Rect box = cv::Rect(static_cast<int>(b[0].get<double>()), static_cast<int>(b[1].get<double>()),
+                                  static_cast<int>(b[2].get<double>()) + 1, static_cast<int>(b[3].get<double>()) + 1) &
+                         cv::Rect(0, 0, hsv.cols, hsv.rows);
+    for (int y = box.y; y < box.y + box.height; y += kVehicleStride)
+      for (int x = box.x; x < box.x + box.width; x += kVehicleStride)
+        if (!NearAny(mine, x + 0.5, y + 0.5, 1.6)) px.Add(px.background, hsv, x, y);
+  }
+}
+
+void SampleRandom(const cv::Mat& hsv, const std::vector<Circle>& mine, std::mt19937_64& rng, TrainingPixels& px) {
+  for (int i = 0; i < kRandomBackgroundPerFrame; ++i) {
+    const int x = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.cols)), y = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.rows));
+    if (!NearAny(mine, x + 0.5, y + 0.5, 1.6)) px.Add(px.background, hsv, x, y);
+  }
+}
+
 void TrainColor(const TrainOptions& o) {
   if (o.target != "ball" && o.target != "balloon") throw InputError("perception train-color: --target must be ball or balloon");
   const auto seqs = ReadDataset(o.dataset);
   std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed));
-  std::vector<cv::Vec3f> target, background;
+  TrainingPixels px;
+  std::vector<cv::Vec3f>& target = px.target;
+  std::vector<cv::Vec3f>& background = px.background;
   size_t frames_used = 0;
   for (const auto& [name, frames] : seqs)
     for (const Frame& f : frames) {
       const std::vector<Circle> mine = Circles(f.label, o.target);
-      const std::vector<Circle>& all = mine;
-      // The other class is the hardest background of all: its pixels are negatives.
       const std::vector<Circle> other = Circles(f.label, o.target == "ball" ? "balloon" : "ball");
       bool any = false;
       for (const Circle& c : mine) any |= c.r >= kMinTrainRadius;
@@ -117,54 +177,11 @@ void TrainColor(const TrainOptions& o) {
       cv::Mat bgr = ReadImage(f), hsv;
       cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
       ++frames_used;
-      const auto near_any = [&](double x, double y, double grow) {
-        for (const Circle& c : all)
-          if (std::hypot(x - c.c.x(), y - c.c.y()) < c.r * grow + 2) return true;
-        return false;
-      };
-      for (const Circle& c : mine) {
-        if (c.r < kMinTrainRadius) continue;
-        const int r = static_cast<int>(std::ceil(c.r * 4 + 6));
-        for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
-          for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x) {
-            if (x < 0 || y < 0 || x >= hsv.cols || y >= hsv.rows) continue;
-            const double d = std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y());
-            const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
-            if (d < kInnerFraction * c.r)
-              target.emplace_back(p[0], p[1], p[2]);
-            else if (d > 1.6 * c.r + 2 && !near_any(x + 0.5, y + 0.5, 1.6))
-              background.emplace_back(p[0], p[1], p[2]);  // the hard negatives around it
-          }
-      }
-      for (const Circle& c : other) {
-        const int r = static_cast<int>(std::ceil(c.r));
-        for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
-          for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x)
-            if (x >= 0 && y >= 0 && x < hsv.cols && y < hsv.rows && std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y()) < kInnerFraction * c.r &&
-                !near_any(x + 0.5, y + 0.5, 1.6)) {
-              const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
-              background.emplace_back(p[0], p[1], p[2]);
-            }
-      }
-      // The vehicles' paint and shade are the next hardest: every pixel of their boxes.
-      for (const json& u : f.label["uavs"]) {
-        const json& b = u["box_xywh_px"];
-        const cv::Rect box = cv::Rect(static_cast<int>(b[0].get<double>()), static_cast<int>(b[1].get<double>()),
-                                      static_cast<int>(b[2].get<double>()) + 1, static_cast<int>(b[3].get<double>()) + 1) &
-                             cv::Rect(0, 0, hsv.cols, hsv.rows);
-        for (int y = box.y; y < box.y + box.height; y += kVehicleStride)
-          for (int x = box.x; x < box.x + box.width; x += kVehicleStride) {
-            if (near_any(x + 0.5, y + 0.5, 1.6)) continue;
-            const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
-            background.emplace_back(p[0], p[1], p[2]);
-          }
-      }
-      for (int i = 0; i < kRandomBackgroundPerFrame; ++i) {
-        const int x = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.cols)), y = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.rows));
-        if (near_any(x + 0.5, y + 0.5, 1.6)) continue;
-        const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
-        background.emplace_back(p[0], p[1], p[2]);
-      }
+      for (const Circle& c : mine)
+        if (c.r >= kMinTrainRadius) SampleAroundTarget(hsv, c, mine, px);
+      for (const Circle& c : other) SampleOtherClass(hsv, c, mine, px);
+      SampleVehicles(hsv, f.label, mine, px);
+      SampleRandom(hsv, mine, rng, px);
     }
   std::shuffle(target.begin(), target.end(), rng);
   std::shuffle(background.begin(), background.end(), rng);
@@ -214,181 +231,219 @@ Pose PoseOf(const json& l) {
   return X;
 }
 
-void Eval(const EvalOptions& o) {
-  const auto seqs = ReadDataset(o.dataset);
-  const ColorModel ball_model = o.ball_model.empty() ? perception::DefaultBallColorModel() : ColorModel::Load(o.ball_model);
-  const ColorModel balloon_model =
-      o.balloon_model.empty() ? perception::DefaultBalloonColorModel() : ColorModel::Load(o.balloon_model);
-  if (o.uav_detector != "classical" && o.uav_detector != "dnn") throw InputError("perception eval: --uav-detector must be classical or dnn");
-  if (o.uav_detector == "dnn" && o.uav_model.empty()) throw InputError("perception eval: --uav-detector dnn needs --uav-model");
+// The metrics of the camera pipeline over a labelled dataset: the ball's recall by range,
+// precision and errors; the balloons' position errors; the UAV tracker's CLEAR MOT and IDF1; the
+// stages' times. Each sequence runs through a pipeline of its own.
+class PerceptionEval {
+ public:
+  explicit PerceptionEval(const EvalOptions& o)
+      : o_(o),
+        ball_model_(o.ball_model.empty() ? perception::DefaultBallColorModel() : ColorModel::Load(o.ball_model)),
+        balloon_model_(o.balloon_model.empty() ? perception::DefaultBalloonColorModel() : ColorModel::Load(o.balloon_model)) {
+    if (o.uav_detector != "classical" && o.uav_detector != "dnn") throw InputError("perception eval: --uav-detector must be classical or dnn");
+    if (o.uav_detector == "dnn" && o.uav_model.empty()) throw InputError("perception eval: --uav-detector dnn needs --uav-model");
+  }
+  void Sequence(const std::vector<Frame>& fs);
+  json Json() const;
+  void Print(const json& j) const;
 
-  const std::vector<double> ball_bins = {0, 5, 10, 15, 20, 30, 1e9};
-  std::vector<long> ball_truth(ball_bins.size() - 1), ball_found(ball_bins.size() - 1);
-  long ball_dets = 0, ball_true_dets = 0;
-  std::vector<double> centre_err, range_err_10, range_err_15;
-  const std::vector<double> balloon_bins = {0, 10, 20, 30, 45, 1e9};
-  std::vector<std::vector<double>> balloon_err(balloon_bins.size() - 1);
-  std::vector<double> balloon_err_30;
-  long balloon_truth = 0, balloon_matched = 0;
-  perception::MotAccumulator mot;
-  std::vector<double> t_search, t_track, t_uav, t_balloon;
-  long frames = 0, ms_errors = 0;
-  int overlays = 0;
-  const auto bin_of = [](const std::vector<double>& bins, double r) {
+ private:
+  static size_t BinOf(const std::vector<double>& bins, double r) {
     for (size_t i = 0; i + 1 < bins.size(); ++i)
       if (r < bins[i + 1]) return i;
     return bins.size() - 2;
-  };
+  }
+  void OneFrame(perception::CameraPipeline& pipe, const Frame& f);
+  bool ScoreBall(const Frame& f, const std::vector<Circle>& truth_ball, const Detection* ball, bool grabber);
+  void ScoreBalloons(const Frame& f, const Detections& d, const perception::FrameInfo& info);
+  std::vector<perception::MotObject> ScoreUavs(const Frame& f, const Detections& d);
+  void Overlay(const perception::CameraPipeline& pipe, const Frame& f, const cv::Mat& bgr, const Detections& d,
+               const std::vector<Circle>& truth_ball, const std::vector<perception::MotObject>& truth, bool ball_wrong);
 
-  for (const auto& [name, fs] : seqs) {
-    mot.NewSequence();
-    perception::PipelineOptions po;
-    std::unique_ptr<perception::UavDetector> detector;
-    if (o.uav_detector == "dnn") {
-      perception::DnnUavOptions d;
-      d.model = o.uav_model;
-      detector = std::make_unique<perception::DnnUavDetector>(d);
-    } else {
-      detector = std::make_unique<perception::ClassicalUavDetector>();
-    }
-    perception::CameraPipeline pipe(po, ball_model, balloon_model, std::move(detector));
-    for (const Frame& f : fs) {
-      const cv::Mat bgr = ReadImage(f);
-      perception::FrameInfo info;
-      info.uav = f.label["uav"];
-      info.camera = f.label.value("camera", "hand");
-      info.t_capture = f.label["t"];
-      info.K = IntrinsicsOf(f.label);
-      info.X_WC = PoseOf(f.label);
-      const Detections d = pipe.Process(bgr, info);
-      ++frames;
-      const perception::StageTimes& st = pipe.times();
-      (st.ball_phase == BallPhase::kSearch ? t_search : t_track).push_back(st.ball);
-      t_uav.push_back(st.uav);
-      t_balloon.push_back(st.balloon);
+  const EvalOptions& o_;
+  const ColorModel ball_model_, balloon_model_;
+  const std::vector<double> ball_bins_ = {0, 5, 10, 15, 20, 30, 1e9};
+  std::vector<long> ball_truth_ = std::vector<long>(ball_bins_.size() - 1), ball_found_ = std::vector<long>(ball_bins_.size() - 1);
+  long ball_dets_ = 0, ball_true_dets_ = 0;
+  std::vector<double> centre_err_, range_err_10_, range_err_15_;
+  const std::vector<double> balloon_bins_ = {0, 10, 20, 30, 45, 1e9};
+  std::vector<std::vector<double>> balloon_err_ = std::vector<std::vector<double>>(balloon_bins_.size() - 1);
+  std::vector<double> balloon_err_30_;
+  long balloon_truth_ = 0, balloon_matched_ = 0;
+  perception::MotAccumulator mot_;
+  std::vector<double> t_search_, t_track_, t_uav_, t_balloon_;
+  long frames_ = 0, ms_errors_ = 0;
+  int overlays_ = 0;
+};
 
-      // Ball.
-      // The ball pipeline runs on the grabbers' cameras only (the popper's looks through its needles).
-      const bool grabber = f.label.value("role", "grabber") == "grabber";
-      const std::vector<Circle> truth_ball = grabber ? Circles(f.label, "ball") : std::vector<Circle>{};
-      const Detection* ball = nullptr;
-      for (const Detection& x : d.items)
-        if (x.cls == DetectionClass::kBall) ball = &x;
-      bool matched = false;
-      if (!truth_ball.empty()) {
-        const Circle& tb = truth_ball.front();
-        const double range = f.label["ball"]["range_m"];
-        const size_t b = bin_of(ball_bins, range);
-        ++ball_truth[b];
-        if (ball && (ball->center_px - tb.c).norm() <= std::max(2 * tb.r, 4.0)) {
-          matched = true;
-          ++ball_found[b];
-          centre_err.push_back((ball->center_px - tb.c).norm());
-          const double rel = 100 * std::abs(ball->range - range) / range;
-          if (range <= 10) range_err_10.push_back(rel);
-          if (range <= 15) range_err_15.push_back(rel);
-        }
-      }
-      if (ball && grabber) ++ball_dets, ball_true_dets += matched;
+void PerceptionEval::Sequence(const std::vector<Frame>& fs) {
+  mot_.NewSequence();
+  perception::PipelineOptions po;
+  std::unique_ptr<perception::UavDetector> detector;
+  if (o_.uav_detector == "dnn") {
+    perception::DnnUavOptions d;
+    d.model = o_.uav_model;
+    detector = std::make_unique<perception::DnnUavDetector>(d);
+  } else {
+    detector = std::make_unique<perception::ClassicalUavDetector>();
+  }
+  perception::CameraPipeline pipe(po, ball_model_, balloon_model_, std::move(detector));
+  for (const Frame& f : fs) OneFrame(pipe, f);
+}
 
-      // Balloons: each truth balloon to the nearest detection inside its radius.
-      for (const json& tb : f.label["balloons"]) {
-        const Vec2 c(tb["center_px"][0].get<double>(), tb["center_px"][1].get<double>());
-        const double r = tb["radius_px"], range = tb["range_m"];
-        const Vec3 p_true(tb["p_C_m"][0].get<double>(), tb["p_C_m"][1].get<double>(), tb["p_C_m"][2].get<double>());
-        // Only whole balloons inside the frame are scored (a cut one has no diameter to see).
-        if (c.x() - r < 1 || c.y() - r < 1 || c.x() + r > info.K.width - 1 || c.y() + r > info.K.height - 1) continue;
-        ++balloon_truth;
-        const Detection* best = nullptr;
-        for (const Detection& x : d.items)
-          if (x.cls == DetectionClass::kBalloon && (x.center_px - c).norm() <= std::max(r, 4.0) &&
-              (!best || (x.center_px - c).norm() < (best->center_px - c).norm()))
-            best = &x;
-        if (!best) continue;
-        ++balloon_matched;
-        const double err = 100 * (best->p_C() - p_true).norm() / range;
-        balloon_err[bin_of(balloon_bins, range)].push_back(err);
-        if (range <= 30) balloon_err_30.push_back(err);
-      }
+void PerceptionEval::OneFrame(perception::CameraPipeline& pipe, const Frame& f) {
+  const cv::Mat bgr = ReadImage(f);
+  perception::FrameInfo info;
+  info.uav = f.label["uav"];
+  info.camera = f.label.value("camera", "hand");
+  info.t_capture = f.label["t"];
+  info.K = IntrinsicsOf(f.label);
+  info.X_WC = PoseOf(f.label);
+  const Detections d = pipe.Process(bgr, info);
+  ++frames_;
+  const perception::StageTimes& st = pipe.times();
+  (st.ball_phase == BallPhase::kSearch ? t_search_ : t_track_).push_back(st.ball);
+  t_uav_.push_back(st.uav);
+  t_balloon_.push_back(st.balloon);
+  // The ball pipeline runs on the grabbers' cameras only (the popper's looks through its needles).
+  const bool grabber = f.label.value("role", "grabber") == "grabber";
+  const std::vector<Circle> truth_ball = grabber ? Circles(f.label, "ball") : std::vector<Circle>{};
+  const Detection* ball = nullptr;
+  for (const Detection& x : d.items)
+    if (x.cls == DetectionClass::kBall) ball = &x;
+  const bool matched = ScoreBall(f, truth_ball, ball, grabber);
+  ScoreBalloons(f, d, info);
+  const std::vector<perception::MotObject> truth = ScoreUavs(f, d);
+  const long before = ms_errors_;
+  ms_errors_ = mot_.Summary().misses + mot_.Summary().false_positives;
+  const bool ball_wrong =
+      (!truth_ball.empty() && !matched && f.label["ball"]["range_m"].get<double>() <= 15) || (ball && !matched);
+  if (!o_.overlay.empty() && (ball_wrong || ms_errors_ != before) && overlays_ < kMaxOverlays)
+    Overlay(pipe, f, bgr, d, truth_ball, truth, ball_wrong);
+}
 
-      // UAVs.
-      std::vector<perception::MotObject> truth, hyps;
-      for (const json& u : f.label["uavs"]) {
-        const json& b = u["box_xywh_px"];
-        const double w = b[2], h = b[3];
-        perception::MotObject t;
-        t.id = u["id"];
-        t.center_px = Vec2(b[0].get<double>() + w / 2, b[1].get<double>() + h / 2);
-        t.gate_px = std::max(0.5 * std::hypot(w, h), 4.0);
-        t.dont_care = std::max(w, h) < kUavDontCarePx;
-        truth.push_back(t);
-      }
-      for (const Detection& x : d.items)
-        if (x.cls == DetectionClass::kUav) hyps.push_back({x.track_id, x.center_px, 0, false});
-      mot.Frame(truth, hyps);
-
-      // Frames with a mistake, drawn: truth green, detections red, the ball's regions blue.
-      const long before = ms_errors;
-      ms_errors = mot.Summary().misses + mot.Summary().false_positives;
-      const bool ball_wrong = (!truth_ball.empty() && !matched && f.label["ball"]["range_m"].get<double>() <= 15) || (ball && !matched);
-      if (!o.overlay.empty() && (ball_wrong || ms_errors != before) && overlays < kMaxOverlays) {
-        ++overlays;
-        cv::Mat img = bgr.clone();
-        const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
-        for (const auto& t : truth) cv::circle(img, pt(t.center_px), static_cast<int>(t.gate_px), {0, 255, 0}, 1);
-        for (const Circle& c : truth_ball) cv::circle(img, pt(c.c), static_cast<int>(c.r + 3), {0, 255, 0}, 1);
-        for (const Detection& x : d.items) {
-          cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
-          cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id), pt(x.center_px - x.box_px / 2) - cv::Point(0, 3),
-                      cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
-        }
-        const perception::BallRegions& rg = pipe.ball().regions();
-        for (const cv::Rect& r : rg.search) cv::rectangle(img, r, {255, 0, 0}, 1);
-        if (!rg.wedge.empty()) cv::polylines(img, rg.wedge, true, {255, 0, 0}, 1);
-        if (rg.grab.area() > 0) cv::rectangle(img, rg.grab, {255, 128, 0}, 1);
-        std::filesystem::create_directories(o.overlay);
-        cv::imwrite(o.overlay + "/" + std::filesystem::path(f.image).stem().string() + (ball_wrong ? "_ball" : "_uav") + ".png", img);
-      }
+// The ball: recall by range, and for a detection on the truth the centre and range errors.
+bool PerceptionEval::ScoreBall(const Frame& f, const std::vector<Circle>& truth_ball, const Detection* ball, bool grabber) {
+  bool matched = false;
+  if (!truth_ball.empty()) {
+    const Circle& tb = truth_ball.front();
+    const double range = f.label["ball"]["range_m"];
+    const size_t b = BinOf(ball_bins_, range);
+    ++ball_truth_[b];
+    if (ball && (ball->center_px - tb.c).norm() <= std::max(2 * tb.r, 4.0)) {
+      matched = true;
+      ++ball_found_[b];
+      centre_err_.push_back((ball->center_px - tb.c).norm());
+      const double rel = 100 * std::abs(ball->range - range) / range;
+      if (range <= 10) range_err_10_.push_back(rel);
+      if (range <= 15) range_err_15_.push_back(rel);
     }
   }
+  if (ball && grabber) ++ball_dets_, ball_true_dets_ += matched;
+  return matched;
+}
 
-  const perception::MotSummary ms = mot.Summary();
+// Balloons: each truth balloon to the nearest detection inside its radius.
+void PerceptionEval::ScoreBalloons(const Frame& f, const Detections& d, const perception::FrameInfo& info) {
+  for (const json& tb : f.label["balloons"]) {
+    const Vec2 c(tb["center_px"][0].get<double>(), tb["center_px"][1].get<double>());
+    const double r = tb["radius_px"], range = tb["range_m"];
+    const Vec3 p_true(tb["p_C_m"][0].get<double>(), tb["p_C_m"][1].get<double>(), tb["p_C_m"][2].get<double>());
+    // Only whole balloons inside the frame are scored (a cut one has no diameter to see).
+    if (c.x() - r < 1 || c.y() - r < 1 || c.x() + r > info.K.width - 1 || c.y() + r > info.K.height - 1) continue;
+    ++balloon_truth_;
+    const Detection* best = nullptr;
+    for (const Detection& x : d.items)
+      if (x.cls == DetectionClass::kBalloon && (x.center_px - c).norm() <= std::max(r, 4.0) &&
+          (!best || (x.center_px - c).norm() < (best->center_px - c).norm()))
+        best = &x;
+    if (!best) continue;
+    ++balloon_matched_;
+    const double err = 100 * (best->p_C() - p_true).norm() / range;
+    balloon_err_[BinOf(balloon_bins_, range)].push_back(err);
+    if (range <= 30) balloon_err_30_.push_back(err);
+  }
+}
+
+// UAVs: the frame's truth and hypotheses into the MOT accumulator; the truth for the overlay.
+std::vector<perception::MotObject> PerceptionEval::ScoreUavs(const Frame& f, const Detections& d) {
+  std::vector<perception::MotObject> truth, hyps;
+  for (const json& u : f.label["uavs"]) {
+    const json& b = u["box_xywh_px"];
+    const double w = b[2], h = b[3];
+    perception::MotObject t;
+    t.id = u["id"];
+    t.center_px = Vec2(b[0].get<double>() + w / 2, b[1].get<double>() + h / 2);
+    t.gate_px = std::max(0.5 * std::hypot(w, h), 4.0);
+    t.dont_care = std::max(w, h) < kUavDontCarePx;
+    truth.push_back(t);
+  }
+  for (const Detection& x : d.items)
+    if (x.cls == DetectionClass::kUav) hyps.push_back({x.track_id, x.center_px, 0, false});
+  mot_.Frame(truth, hyps);
+  return truth;
+}
+
+// A frame with a mistake, drawn: truth green, detections red, the ball's regions blue.
+void PerceptionEval::Overlay(const perception::CameraPipeline& pipe, const Frame& f, const cv::Mat& bgr, const Detections& d,
+                             const std::vector<Circle>& truth_ball, const std::vector<perception::MotObject>& truth,
+                             bool ball_wrong) {
+  ++overlays_;
+  cv::Mat img = bgr.clone();
+  const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
+  for (const auto& t : truth) cv::circle(img, pt(t.center_px), static_cast<int>(t.gate_px), {0, 255, 0}, 1);
+  for (const Circle& c : truth_ball) cv::circle(img, pt(c.c), static_cast<int>(c.r + 3), {0, 255, 0}, 1);
+  for (const Detection& x : d.items) {
+    cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
+    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id), pt(x.center_px - x.box_px / 2) - cv::Point(0, 3),
+                cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
+  }
+  const perception::BallRegions& rg = pipe.ball().regions();
+  for (const cv::Rect& r : rg.search) cv::rectangle(img, r, {255, 0, 0}, 1);
+  if (!rg.wedge.empty()) cv::polylines(img, rg.wedge, true, {255, 0, 0}, 1);
+  if (rg.grab.area() > 0) cv::rectangle(img, rg.grab, {255, 128, 0}, 1);
+  std::filesystem::create_directories(o_.overlay);
+  cv::imwrite(o_.overlay + "/" + std::filesystem::path(f.image).stem().string() + (ball_wrong ? "_ball" : "_uav") + ".png", img);
+}
+
+json PerceptionEval::Json() const {
+  const perception::MotSummary ms = mot_.Summary();
   long truth15 = 0, found15 = 0;
   json by_range = json::array();
-  for (size_t i = 0; i + 1 < ball_bins.size(); ++i) {
-    if (ball_bins[i + 1] <= 15) truth15 += ball_truth[i], found15 += ball_found[i];
-    by_range.push_back({{"from_m", ball_bins[i]}, {"to_m", Num(ball_bins[i + 1] < 1e8 ? ball_bins[i + 1] : std::nan(""))},
-                        {"frames", ball_truth[i]},
-                        {"recall", Num(ball_truth[i] ? static_cast<double>(ball_found[i]) / static_cast<double>(ball_truth[i]) : std::nan(""))}});
+  for (size_t i = 0; i + 1 < ball_bins_.size(); ++i) {
+    if (ball_bins_[i + 1] <= 15) truth15 += ball_truth_[i], found15 += ball_found_[i];
+    by_range.push_back({{"from_m", ball_bins_[i]}, {"to_m", Num(ball_bins_[i + 1] < 1e8 ? ball_bins_[i + 1] : std::nan(""))},
+                        {"frames", ball_truth_[i]},
+                        {"recall", Num(ball_truth_[i] ? static_cast<double>(ball_found_[i]) / static_cast<double>(ball_truth_[i]) : std::nan(""))}});
   }
   json balloon_by_range = json::array();
-  for (size_t i = 0; i + 1 < balloon_bins.size(); ++i)
-    balloon_by_range.push_back({{"from_m", balloon_bins[i]},
-                                {"to_m", Num(balloon_bins[i + 1] < 1e8 ? balloon_bins[i + 1] : std::nan(""))},
-                                {"detections", balloon_err[i].size()},
-                                {"position_error_median_pct", Num(Percentile(balloon_err[i], 0.5))},
-                                {"position_error_p95_pct", Num(Percentile(balloon_err[i], 0.95))}});
+  for (size_t i = 0; i + 1 < balloon_bins_.size(); ++i)
+    balloon_by_range.push_back({{"from_m", balloon_bins_[i]},
+                                {"to_m", Num(balloon_bins_[i + 1] < 1e8 ? balloon_bins_[i + 1] : std::nan(""))},
+                                {"detections", balloon_err_[i].size()},
+                                {"position_error_median_pct", Num(Percentile(balloon_err_[i], 0.5))},
+                                {"position_error_p95_pct", Num(Percentile(balloon_err_[i], 0.95))}});
   const auto ratio = [](long a, long b) { return b ? json(static_cast<double>(a) / static_cast<double>(b)) : json(nullptr); };
-  json j = {
-      {"dataset", o.dataset},
-      {"frames", frames},
-      {"uav_detector", o.uav_detector},
+  return {
+      {"dataset", o_.dataset},
+      {"frames", frames_},
+      {"uav_detector", o_.uav_detector},
       {"ball",
        {{"recall_15m", ratio(found15, truth15)},
-        {"precision", ratio(ball_true_dets, ball_dets)},
-        {"center_error_median_px", Num(Percentile(centre_err, 0.5))},
-        {"center_error_p95_px", Num(Percentile(centre_err, 0.95))},
-        {"range_error_10m_pct", Num(Percentile(range_err_10, 0.5))},
-        {"range_error_10m_p90_pct", Num(Percentile(range_err_10, 0.9))},
-        {"range_error_15m_pct", Num(Percentile(range_err_15, 0.5))},
+        {"precision", ratio(ball_true_dets_, ball_dets_)},
+        {"center_error_median_px", Num(Percentile(centre_err_, 0.5))},
+        {"center_error_p95_px", Num(Percentile(centre_err_, 0.95))},
+        {"range_error_10m_pct", Num(Percentile(range_err_10_, 0.5))},
+        {"range_error_10m_p90_pct", Num(Percentile(range_err_10_, 0.9))},
+        {"range_error_15m_pct", Num(Percentile(range_err_15_, 0.5))},
         {"truth_frames_15m", truth15},
-        {"detections", ball_dets},
-        {"false_detections", ball_dets - ball_true_dets},
+        {"detections", ball_dets_},
+        {"false_detections", ball_dets_ - ball_true_dets_},
         {"by_range", by_range}}},
       {"balloon",
-       {{"position_error_30m_pct", Num(Percentile(balloon_err_30, 0.5))},
-        {"position_error_30m_p90_pct", Num(Percentile(balloon_err_30, 0.9))},
-        {"recall", ratio(balloon_matched, balloon_truth)},
+       {{"position_error_30m_pct", Num(Percentile(balloon_err_30_, 0.5))},
+        {"position_error_30m_p90_pct", Num(Percentile(balloon_err_30_, 0.9))},
+        {"recall", ratio(balloon_matched_, balloon_truth_)},
         {"by_range", balloon_by_range}}},
       {"uav",
        {{"mota", ms.mota},
@@ -399,30 +454,42 @@ void Eval(const EvalOptions& o) {
         {"misses", ms.misses},
         {"false_positives", ms.false_positives}}},
       {"timing_ms",
-       {{"ball_search", Num(Percentile(t_search, 0.5))},
-        {"ball_track", Num(Percentile(t_track, 0.5))},
-        {"uav", Num(Percentile(t_uav, 0.5))},
-        {"balloon", Num(Percentile(t_balloon, 0.5))},
-        {"ball_search_p95", Num(Percentile(t_search, 0.95))},
-        {"ball_track_p95", Num(Percentile(t_track, 0.95))}}},
+       {{"ball_search", Num(Percentile(t_search_, 0.5))},
+        {"ball_track", Num(Percentile(t_track_, 0.5))},
+        {"uav", Num(Percentile(t_uav_, 0.5))},
+        {"balloon", Num(Percentile(t_balloon_, 0.5))},
+        {"ball_search_p95", Num(Percentile(t_search_, 0.95))},
+        {"ball_track_p95", Num(Percentile(t_track_, 0.95))}}},
   };
-  if (o.json_out) {
-    std::cout << j.dump(2) << "\n";
-    return;
-  }
-  std::printf("%ld frames from %s\n", frames, o.dataset.c_str());
+}
+
+void PerceptionEval::Print(const json& j) const {
+  std::printf("%ld frames from %s\n", frames_, o_.dataset.c_str());
   std::printf("ball: recall to 15 m %s, precision %s, centre error median %.2f px (p95 %.2f), range error to 10 m median %.1f %% (p90 %.1f %%)\n",
-              j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err, 0.5),
-              Percentile(centre_err, 0.95), Percentile(range_err_10, 0.5), Percentile(range_err_10, 0.9));
-  for (const json& b : by_range)
+              j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err_, 0.5),
+              Percentile(centre_err_, 0.95), Percentile(range_err_10_, 0.5), Percentile(range_err_10_, 0.9));
+  for (const json& b : j["ball"]["by_range"])
     std::printf("  %5.0f-%-5s m: %5ld frames, recall %s\n", b["from_m"].get<double>(), b["to_m"].is_null() ? "" : b["to_m"].dump().c_str(),
                 b["frames"].get<long>(), b["recall"].dump().c_str());
-  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n", Percentile(balloon_err_30, 0.5),
-              Percentile(balloon_err_30, 0.9), j["balloon"]["recall"].dump().c_str());
+  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n", Percentile(balloon_err_30_, 0.5),
+              Percentile(balloon_err_30_, 0.9), j["balloon"]["recall"].dump().c_str());
   std::printf("uav: MOTA %.3f, IDF1 %.3f, %ld id switches (%.2f per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
-              ms.mota, ms.idf1, ms.switches, ms.switches_per_1000_frames, ms.misses, ms.false_positives, ms.objects);
-  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n", Percentile(t_search, 0.5),
-              Percentile(t_track, 0.5), Percentile(t_uav, 0.5), Percentile(t_balloon, 0.5));
+              j["uav"]["mota"].get<double>(), j["uav"]["idf1"].get<double>(), j["uav"]["id_switches"].get<long>(),
+              j["uav"]["id_switches_per_1000_frames"].get<double>(), j["uav"]["misses"].get<long>(),
+              j["uav"]["false_positives"].get<long>(), j["uav"]["objects"].get<long>());
+  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n", Percentile(t_search_, 0.5),
+              Percentile(t_track_, 0.5), Percentile(t_uav_, 0.5), Percentile(t_balloon_, 0.5));
+}
+
+void Eval(const EvalOptions& o) {
+  const auto seqs = ReadDataset(o.dataset);
+  PerceptionEval eval(o);
+  for (const auto& [name, fs] : seqs) eval.Sequence(fs);
+  const json j = eval.Json();
+  if (o.json_out)
+    std::cout << j.dump(2) << "\n";
+  else
+    eval.Print(j);
 }
 
 }  // namespace

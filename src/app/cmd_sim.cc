@@ -110,100 +110,136 @@ nlohmann::json LabelJson(const Detections& truth, const sim::World& w) {
   return j;
 }
 
+// --serve: the distributed simulator, serving the agents and the master over DDS.
+void Serve(Scenario scenario, const SimCliOptions& o) {
+  if (o.duration_set) scenario.duration = o.duration;
+  ServeOptions so;
+  so.dds = o.dds;
+  so.out_dir = o.out.empty() ? "runs/distributed" : o.out;
+  so.perception = ParsePerceptionMode(o.perception, "sim --serve");
+  so.speed = o.realtime ? 1.0 : o.speed;
+  so.wait_s = o.wait_s;
+  so.progress = !o.json;
+  const nlohmann::json summary = ServeSim(scenario, so);
+  if (o.json)
+    std::cout << summary.dump(2) << "\n";
+  else
+    PrintRunSummary(scenario, summary, so.out_dir);
+}
+
+// The scripted flight with its snapshots and labelled dataset.
+class ScriptedFlight {
+ public:
+  ScriptedFlight(const Scenario& scenario, const SimCliOptions& o) : o_(o), world_(scenario) {}
+  void Run();
+
+ private:
+  bool ExportMjcf();  // false: nothing more to do
+  void MakeRenderer();
+  void Snapshots();
+  void DatasetFrames();
+  void Summary(double wall_s) const;
+
+  const SimCliOptions& o_;
+  sim::World world_;
+  std::unique_ptr<sim::Renderer> renderer_;
+  std::string snap_dir_;
+  std::ofstream index_;
+  std::int64_t last_snap_ = -1, last_data_ = -1;
+  SimClock clock_;
+  int frames_ = 0;
+  std::vector<sim::SimEvent> events_;
+  sim::RenderedFrame frame_;
+};
+
+void ScriptedFlight::Run() {
+  if (!ExportMjcf()) return;
+  MakeRenderer();
+  snap_dir_ = o_.out.empty() ? "sim-snapshots" : o_.out;
+  if (o_.snapshot_every > 0) std::filesystem::create_directories(snap_dir_);
+  if (!o_.dataset.empty()) std::filesystem::create_directories(o_.dataset + "/frames");
+  if (!o_.dataset.empty()) index_.open(o_.dataset + "/index.jsonl");
+  const auto wall0 = std::chrono::steady_clock::now();
+  while (world_.time() < o_.duration - 1e-9) {
+    for (size_t i = 0; i < world_.uav_ids().size(); ++i) {
+      const std::string& id = world_.uav_ids()[i];
+      world_.SetCommand(id, ScriptedCommand(o_.script, world_, id, static_cast<int>(i)));
+    }
+    world_.Advance(kControlDt);
+    clock_.Reset(SecondsToMicros(world_.time()));
+    for (auto& e : world_.TakeEvents()) events_.push_back(e);
+    if (o_.snapshot_every > 0 && clock_.Due(o_.snapshot_every, last_snap_)) Snapshots();
+    if (!o_.dataset.empty() && world_.time() > 4.0 && clock_.Due(o_.dataset_every, last_data_)) DatasetFrames();
+  }
+  Summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+}
+
+bool ScriptedFlight::ExportMjcf() {
+  if (o_.export_mjcf.empty()) return true;
+  std::ofstream f(o_.export_mjcf);
+  if (!f) throw InputError(o_.export_mjcf + ": cannot write");
+  f << world_.mjcf();
+  std::cout << "wrote " << o_.export_mjcf << "\n";
+  return o_.duration > 0;
+}
+
+void ScriptedFlight::MakeRenderer() {
+  if (o_.snapshot_every <= 0 && o_.dataset.empty()) return;
+  sim::GlBackend backend = sim::GlBackend::kAuto;
+  if (!sim::ParseGlBackend(o_.gl, backend)) throw InputError("sim: --gl must be auto, egl or osmesa");
+  std::string error;
+  renderer_ = sim::Renderer::Create(world_, backend, &error);
+  if (!renderer_) throw std::runtime_error("no headless OpenGL: " + error);
+}
+
+// Every camera of every vehicle, as PNG.
+void ScriptedFlight::Snapshots() {
+  for (const std::string& id : world_.uav_ids())
+    for (sim::CameraKind k : sim::kCameraKinds) {
+      renderer_->Render(id, k, frame_);
+      char name[128];
+      std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir_.c_str(), world_.time(), id.c_str(), sim::ToString(k));
+      cv::imwrite(name, ToBgr(frame_.image));
+      ++frames_;
+    }
+}
+
+// Each vehicle's hand camera frame with its labels (the oracle's truth).
+void ScriptedFlight::DatasetFrames() {
+  for (const std::string& id : world_.uav_ids()) {
+    renderer_->Render(id, sim::CameraKind::kHand, frame_);
+    const Detections truth = sim::OraclePerception::Truth(world_, id, sim::CameraKind::kHand);
+    char stem[128];
+    std::snprintf(stem, sizeof stem, "%06d_%s_hand", frames_, id.c_str());
+    cv::imwrite(o_.dataset + "/frames/" + stem + ".png", ToBgr(frame_.image));
+    nlohmann::json label = LabelJson(truth, world_);
+    label["image"] = std::string("frames/") + stem + ".png";
+    std::ofstream(o_.dataset + "/frames/" + stem + ".json") << label.dump(1) << "\n";
+    index_ << label.dump() << "\n";
+    ++frames_;
+  }
+}
+
+void ScriptedFlight::Summary(double wall) const {
+  const nlohmann::json summary = {{"sim_time_s", OnTheClock(world_.time())}, {"wall_time_s", wall},
+                                  {"real_time_factor", world_.time() / std::max(wall, 1e-9)}, {"frames_written", frames_},
+                                  {"events", events_.size()}};
+  if (o_.json) {
+    std::cout << summary.dump(2) << "\n";
+    return;
+  }
+  for (const auto& e : events_) std::cout << e.t << " s  " << e.kind << " " << e.uav << " " << e.other << "\n";
+  std::cout << "simulated " << world_.time() << " s in " << wall << " s (" << world_.time() / std::max(wall, 1e-9)
+            << "x real time), " << frames_ << " frames written\n";
+}
+
 void RunSim(const SimCliOptions& o) {
   Scenario scenario = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
   if (o.randomize) scenario = RandomizeScenario(scenario, scenario.seed);
-  if (o.serve) {
-    if (o.duration_set) scenario.duration = o.duration;
-    ServeOptions so;
-    so.dds = o.dds;
-    so.out_dir = o.out.empty() ? "runs/distributed" : o.out;
-    so.perception = ParsePerceptionMode(o.perception, "sim --serve");
-    so.speed = o.realtime ? 1.0 : o.speed;
-    so.wait_s = o.wait_s;
-    so.progress = !o.json;
-    const nlohmann::json summary = ServeSim(scenario, so);
-    if (o.json)
-      std::cout << summary.dump(2) << "\n";
-    else
-      PrintRunSummary(scenario, summary, so.out_dir);
-    return;
-  }
+  if (o.serve) return Serve(scenario, o);
   if (o.script != "watch" && o.script != "hover") throw InputError("sim: --script must be watch or hover");
-  sim::World world(scenario);
-  if (!o.export_mjcf.empty()) {
-    std::ofstream f(o.export_mjcf);
-    if (!f) throw InputError(o.export_mjcf + ": cannot write");
-    f << world.mjcf();
-    std::cout << "wrote " << o.export_mjcf << "\n";
-    if (o.duration <= 0) return;
-  }
-  const bool need_render = o.snapshot_every > 0 || !o.dataset.empty();
-  std::unique_ptr<sim::Renderer> renderer;
-  if (need_render) {
-    sim::GlBackend backend = sim::GlBackend::kAuto;
-    if (!sim::ParseGlBackend(o.gl, backend)) throw InputError("sim: --gl must be auto, egl or osmesa");
-    std::string error;
-    renderer = sim::Renderer::Create(world, backend, &error);
-    if (!renderer) throw std::runtime_error("no headless OpenGL: " + error);
-  }
-  const std::string snap_dir = o.out.empty() ? "sim-snapshots" : o.out;
-  if (o.snapshot_every > 0) std::filesystem::create_directories(snap_dir);
-  if (!o.dataset.empty()) std::filesystem::create_directories(o.dataset + "/frames");
-  std::ofstream index;
-  if (!o.dataset.empty()) index.open(o.dataset + "/index.jsonl");
-
-  std::int64_t last_snap = -1, last_data = -1;
-  SimClock clock;
-  int frames = 0;
-  const auto wall0 = std::chrono::steady_clock::now();
-  std::vector<sim::SimEvent> events;
-  sim::RenderedFrame frame;
-  while (world.time() < o.duration - 1e-9) {
-    for (size_t i = 0; i < world.uav_ids().size(); ++i) {
-      const std::string& id = world.uav_ids()[i];
-      world.SetCommand(id, ScriptedCommand(o.script, world, id, static_cast<int>(i)));
-    }
-    world.Advance(kControlDt);
-    clock.Reset(SecondsToMicros(world.time()));
-    for (auto& e : world.TakeEvents()) events.push_back(e);
-    if (o.snapshot_every > 0 && clock.Due(o.snapshot_every, last_snap)) {
-      for (const std::string& id : world.uav_ids())
-        for (sim::CameraKind k : {sim::CameraKind::kHand, sim::CameraKind::kGimbal, sim::CameraKind::kDown}) {
-          renderer->Render(id, k, frame);
-          char name[128];
-          std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir.c_str(), world.time(), id.c_str(), sim::ToString(k));
-          cv::imwrite(name, ToBgr(frame.image));
-          ++frames;
-        }
-    }
-    if (!o.dataset.empty() && world.time() > 4.0 && clock.Due(o.dataset_every, last_data)) {
-      for (const std::string& id : world.uav_ids()) {
-        renderer->Render(id, sim::CameraKind::kHand, frame);
-        const Detections truth = sim::OraclePerception::Truth(world, id, sim::CameraKind::kHand);
-        char stem[128];
-        std::snprintf(stem, sizeof stem, "%06d_%s_hand", frames, id.c_str());
-        cv::imwrite(o.dataset + "/frames/" + stem + ".png", ToBgr(frame.image));
-        nlohmann::json label = LabelJson(truth, world);
-        label["image"] = std::string("frames/") + stem + ".png";
-        std::ofstream(o.dataset + "/frames/" + stem + ".json") << label.dump(1) << "\n";
-        index << label.dump() << "\n";
-        ++frames;
-      }
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::json summary = {{"sim_time_s", OnTheClock(world.time())}, {"wall_time_s", wall},
-                            {"real_time_factor", world.time() / std::max(wall, 1e-9)}, {"frames_written", frames},
-                            {"events", events.size()}};
-  if (o.json) {
-    std::cout << summary.dump(2) << "\n";
-  } else {
-    for (const auto& e : events) std::cout << e.t << " s  " << e.kind << " " << e.uav << " " << e.other << "\n";
-    std::cout << "simulated " << world.time() << " s in " << wall << " s (" << world.time() / std::max(wall, 1e-9)
-              << "x real time), " << frames << " frames written\n";
-  }
+  ScriptedFlight(scenario, o).Run();
 }
 
 }  // namespace
