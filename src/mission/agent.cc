@@ -63,7 +63,7 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
   task_ = MakeTask(to);
   Percepts none;
   const TaskContext ctx{t, 0.0, s, none, cfg_, know_, task_point_W_, std::nullopt};
-  task_->Activate(ctx);
+  task_->Activate(ctx, last_cmd_);
   out.switches.push_back({t, cfg_.uav, from, to, reason});
   Report(MissionEvent::kTaskStarted, t, out, reason);
 }
@@ -135,6 +135,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   const TaskContext ctx{t, dt, s, p, cfg_, know_, task_point_W_, basket_since};
   const TaskOutput o = RunTask(ctx, out);
   out.cmd = Command(t, dt, s, o, Obstacles(t, s));
+  last_cmd_ = out.cmd;
   Share(t, s, out);
   return out;
 }

@@ -124,6 +124,7 @@ class Agent {
   bool balloons_done_ = false, ball_gone_ = false;  // reported to the master with every status
   bool started_ = false;
   int fenced_ = 0;
+  VehicleCommand last_cmd_;  // the command of the last tick, which the next task starts from
   int priority_ = 0;
 };
 

@@ -166,7 +166,7 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
   auto task = MakeTask(TaskKind::kGrab);
   Percepts none;
   VehicleState st = w.State("uav1");
-  task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know, std::nullopt, std::nullopt});
+  task->Activate(TaskContext{w.time(), kDt, st, none, cfg, know, std::nullopt, std::nullopt}, VehicleCommand{});
   DebouncedSwitch switches(kBasketSwitchDropout);  // as the agent reads them
   double first_contact = -1, prev_fwd = -1;
   Vec3 closest = Vec3::Constant(1e3), closest_v = Vec3::Zero();

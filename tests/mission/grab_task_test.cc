@@ -30,6 +30,22 @@ TEST(GrabTask, PursuesASlowBallAlongTheLineOfSight) {
   EXPECT_FALSE(o.done || o.failed);
 }
 
+// From the track's last command (closing at 2 m/s, turning at -0.1 rad/s), before the pursuit's
+// first frame: that command goes on.
+TEST(GrabTask, PursuitStartsFromTheLastSetPoint) {
+  GrabBench b;
+  VehicleCommand chase;
+  chase.stamp = 0;
+  chase.mode = FlightMode::kVelocity;
+  chase.v_W = Vec3(2, 0, 0.1);
+  chase.yaw_rate = -0.1;
+  b.Activate(0, chase);
+  b.know.last_ball_seen = 0.02;
+  const TaskOutput o = b.Update(0.02);
+  EXPECT_NEAR((o.v_W - chase.v_W).norm(), 0, 1e-12);
+  EXPECT_NEAR(o.yaw_rate, -0.1, 1e-12);
+}
+
 TEST(GrabTask, PursuitFailsWithBallLostOneAndAHalfSecondsUnseen) {
   GrabBench b;
   b.Activate(0);

@@ -39,7 +39,7 @@ struct TaskBench {
   TaskContext Ctx(double t, double dt = 0.02) const {
     return TaskContext{t, dt, state, percepts, cfg, know, point_W, basket_since};
   }
-  void Activate(double t) { task->Activate(Ctx(t)); }
+  void Activate(double t, const VehicleCommand& last_setpoint = {}) { task->Activate(Ctx(t), last_setpoint); }
   TaskOutput Update(double t) { return task->Update(Ctx(t)); }
 };
 

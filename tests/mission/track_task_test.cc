@@ -32,6 +32,31 @@ TEST(TrackTask, FollowsTheBallByAlgorithmOne) {
   EXPECT_FALSE(o.done || o.failed);
 }
 
+// Activated from the explore task's cruise (3 m/s along +y, turning at 0.2 rad/s) and no frame of
+// the ball yet: the set-point goes on rather than a stop; from a hold, nothing is commanded.
+TEST(TrackTask, StartsFromTheLastSetPointUntilTheLawHasACommand) {
+  TrackBench b;
+  VehicleCommand cruise;
+  cruise.stamp = 0;
+  cruise.mode = FlightMode::kVelocity;
+  cruise.v_W = Vec3(0, 3, 0);
+  cruise.yaw_rate = 0.2;
+  b.Activate(0, cruise);
+  b.know.last_ball_seen = 0.02;
+  TaskOutput o = b.Update(0.02);
+  EXPECT_NEAR((o.v_W - cruise.v_W).norm(), 0, 1e-12);
+  EXPECT_NEAR(o.yaw_rate, 0.2, 1e-12);
+  VehicleCommand hold;
+  hold.stamp = 0;
+  hold.mode = FlightMode::kHold;
+  TrackBench h;
+  h.Activate(0, hold);
+  h.know.last_ball_seen = 0.02;
+  o = h.Update(0.02);
+  EXPECT_TRUE(o.v_W.isZero());
+  EXPECT_EQ(o.yaw_rate, 0);
+}
+
 // Between frames the last command holds; under 2 m above the skids it climbs at 0.5 m/s at least.
 TEST(TrackTask, HoldsTheLastCommandBetweenFramesAndKeepsOffTheGround) {
   TrackBench b;

@@ -6,7 +6,7 @@ namespace interceptor {
 
 using namespace tasks;
 
-void ExploreGrabTask::Activate(const TaskContext& c) {
+void ExploreGrabTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
   next_ = (c.state.p_W - c.cfg.scan_W[0]).norm() < (c.state.p_W - c.cfg.scan_W[1]).norm() ? 0 : 1;
 }
 

@@ -12,7 +12,7 @@ class ExploreGrabTask final : public Task {
 
   TaskKind kind() const override { return TaskKind::kExploreGrab; }
   // Starts toward the nearer end.
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:

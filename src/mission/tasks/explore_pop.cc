@@ -6,7 +6,7 @@ namespace interceptor {
 
 using namespace tasks;
 
-void ExplorePopTask::Activate(const TaskContext& c) {
+void ExplorePopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
   double best = 1e18;
   for (size_t i = 0; i < c.cfg.lawnmower_W.size(); ++i) {
     const double d = (c.cfg.lawnmower_W[i] - c.state.p_W).norm();

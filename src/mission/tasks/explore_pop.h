@@ -15,7 +15,7 @@ class ExplorePopTask final : public Task {
   static constexpr int kEmptyRounds = 2;        // rounds without anything new end the popping
 
   TaskKind kind() const override { return TaskKind::kExplorePop; }
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:

@@ -37,8 +37,9 @@ bool PhaseUsable(const Knowledge& k, double t) {
 
 GrabTask::GrabTask() : selector_(kReplanEvery), pass_(0) {}
 
-void GrabTask::Activate(const TaskContext& c) {
+void GrabTask::Activate(const TaskContext& c, const VehicleCommand& last_setpoint) {
   pursuit_.Reset();
+  last_ = ContinueSetpoint(last_setpoint);  // pursuit: until the law's first command
   phase_ = Phase::kApproach;
   attempts_ = 0;
   selector_.ReplanNow();

@@ -28,7 +28,7 @@ class GrabTask final : public Task {
 
   GrabTask();
   TaskKind kind() const override { return TaskKind::kGrab; }
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:

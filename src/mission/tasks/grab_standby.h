@@ -14,7 +14,7 @@ class GrabStandbyTask final : public Task {
   static constexpr double kLookAhead = 4.0;    // [m] farther from its point, a vehicle faces where it flies
 
   TaskKind kind() const override { return TaskKind::kGrabStandby; }
-  void Activate(const TaskContext&) override { planned_.reset(); }
+  void Activate(const TaskContext&, const VehicleCommand&) override { planned_.reset(); }
   TaskOutput Update(const TaskContext& c) override;
 
  private:

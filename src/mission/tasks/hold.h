@@ -10,7 +10,7 @@ class HoldTask final : public Task {
  public:
   explicit HoldTask(TaskKind kind) : kind_(kind) {}
   TaskKind kind() const override { return kind_; }
-  void Activate(const TaskContext&) override {}
+  void Activate(const TaskContext&, const VehicleCommand&) override {}
   TaskOutput Update(const TaskContext&) override {
     TaskOutput o;
     o.mode = FlightMode::kHold;

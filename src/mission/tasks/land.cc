@@ -9,7 +9,7 @@ namespace interceptor {
 
 using namespace tasks;
 
-void LandTask::Activate(const TaskContext& c) {
+void LandTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
   descending_ = false;
   last_cmd_ = c.state.v_W;
   spot_ = c.point_W.value_or(c.cfg.landing_spot_W);

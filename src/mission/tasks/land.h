@@ -16,7 +16,7 @@ class LandTask final : public Task {
   static constexpr double kCarrySpeed = 3.0;      // [m/s]
 
   TaskKind kind() const override { return TaskKind::kLand; }
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:

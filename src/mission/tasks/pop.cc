@@ -30,7 +30,7 @@ bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W) {
          (d.los_C.dot(expected_C) > std::cos(PopTask::kConfirmAngle) && d.range < PopTask::kConfirmRange);
 }
 
-void PopTask::Activate(const TaskContext& c) {
+void PopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
   std::vector<Vec3> ps;
   std::vector<bool> done;
   for (const BalloonRecord& b : c.know.balloons) {

@@ -31,7 +31,7 @@ class PopTask final : public Task {
   PopTask();
   TaskKind kind() const override { return TaskKind::kPop; }
   // Picks the nearest believed balloon that is neither popped nor given up.
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:

@@ -10,7 +10,7 @@ class TakeoffTask final : public Task {
   static constexpr double kAltitudeTolerance = 0.3;  // [m] below the take-off altitude counts as there
 
   TaskKind kind() const override { return TaskKind::kTakeoff; }
-  void Activate(const TaskContext&) override {}
+  void Activate(const TaskContext&, const VehicleCommand&) override {}
   TaskOutput Update(const TaskContext& c) override;
 };
 

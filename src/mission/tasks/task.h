@@ -1,5 +1,6 @@
 // Mission tasks (the paper's Section 5), one to a file as PX4 lays out its FlightTasks, each with
-// a lifecycle: Activate() when it starts (from wherever the last task left the vehicle), Update()
+// a lifecycle: Activate() when it starts (from wherever the last task left the vehicle, and the
+// set-point it was flying), Update()
 // every control tick, Deactivate() when it ends. Update returns a set-point and, when it has one,
 // the event it concluded and whether the task is done or failed. Tasks read the agent's knowledge
 // and never write it: what they conclude about a balloon comes back as a verdict, which the agent
@@ -59,7 +60,8 @@ class Task {
  public:
   virtual ~Task() = default;
   virtual TaskKind kind() const = 0;
-  virtual void Activate(const TaskContext& ctx) = 0;
+  // last_setpoint: the command the vehicle was sent on the tick before (stamp < 0: none yet).
+  virtual void Activate(const TaskContext& ctx, const VehicleCommand& last_setpoint) = 0;
   virtual TaskOutput Update(const TaskContext& ctx) = 0;
   virtual void Deactivate() {}
 };

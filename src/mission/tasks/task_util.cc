@@ -44,6 +44,13 @@ void FollowLaw(const GuidanceCommand& last, const VehicleState& s, TaskOutput& o
   if (Altitude(s) < kKeepAbove) o.v_W.z() = std::max(o.v_W.z(), kKeepAboveClimb);
 }
 
+GuidanceCommand ContinueSetpoint(const VehicleCommand& sp) {
+  GuidanceCommand g;
+  g.valid = sp.stamp >= 0 && sp.mode == FlightMode::kVelocity;
+  if (g.valid) g.v_W = sp.v_W, g.yaw_rate = sp.yaw_rate;
+  return g;
+}
+
 bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o) {
   if (c.know.last_ball_seen && c.t - *c.know.last_ball_seen <= lost_after) return false;
   o.event = MissionEvent::kBallLost;

@@ -33,6 +33,9 @@ const Detection* Find(const Detections* d, DetectionClass cls, const Vec3* near_
 // Chasing the ball by a line-of-sight law: its last command, held between frames, climbing at
 // kKeepAboveClimb at least below kKeepAbove (out of the ground and the net's top).
 void FollowLaw(const GuidanceCommand& last, const VehicleState& s, TaskOutput& o);
+// The velocity set-point the vehicle was flying, as a law's command to hold until the law has one
+// of its own (invalid when it was not flying one).
+GuidanceCommand ContinueSetpoint(const VehicleCommand& sp);
 // Failed with ball_lost when the ball has been unseen for longer than `lost_after` [s].
 bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o);
 // The ball, seen just now, lies on the ground: the link broke or it fell out of a basket. There

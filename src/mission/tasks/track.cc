@@ -8,11 +8,12 @@ namespace interceptor {
 
 using namespace tasks;
 
-void TrackTask::Activate(const TaskContext& c) {
+void TrackTask::Activate(const TaskContext& c, const VehicleCommand& last_setpoint) {
   TrackingParams p;
   p.camera_tilt_down = c.cfg.hand_tilt_down;  // for the view keeper
   law_ = TrackingLaw(p);
   law_.Reset(c.state.v_W);  // the keeper's limit starts from the vehicle's velocity
+  last_ = ContinueSetpoint(last_setpoint);  // until the law's first command
 }
 
 TaskOutput TrackTask::Update(const TaskContext& c) {

@@ -13,7 +13,7 @@ class TrackTask final : public Task {
   static constexpr double kLostAfter = 3.0;  // [s]
 
   TaskKind kind() const override { return TaskKind::kTrack; }
-  void Activate(const TaskContext& c) override;
+  void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
 
  private:
