@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
-# `make lint`: clang-tidy with the checks of .clang-tidy over every source file of src/, in a
-# build tree of its own (file by file, no unity batches, for the compile commands). Exit 1 on any
+# `make lint`: clang-format's check (.clang-format) over every C++ file, then clang-tidy with the
+# checks of .clang-tidy over every source file of src/, in a build tree of its own (file by file,
+# no unity batches, for the compile commands). Exit 1 on a file clang-format would change, or on any
 # finding, except a function over the size or complexity caps that scripts/lint-known-large.txt
 # lists; a listed function that is back under the caps is a finding too, so the list only shrinks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${LINT_BUILD:-build-lint}
 JOBS=${JOBS:-$(nproc)}
+if ! git ls-files '*.cc' '*.h' | xargs clang-format --dry-run --Werror 2> /tmp/lint-format.$$; then
+  echo "lint: not formatted (run: git ls-files '*.cc' '*.h' | xargs clang-format -i):"
+  grep -E "^[^ ].*: error:" /tmp/lint-format.$$ | sed -E 's/:[0-9]+:[0-9]+: error.*//' | sort -u | head -20
+  rm -f /tmp/lint-format.$$
+  exit 1
+fi
+rm -f /tmp/lint-format.$$
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=OFF -DINTERCEPTOR_BUILD_TESTS=OFF \
   -DINTERCEPTOR_BUILD_BENCH=OFF -DINTERCEPTOR_BUILD_FUZZ=OFF > /dev/null
 cmake --build "$BUILD" --target interceptor_msgs_idl_generate > /dev/null  # the IDL's generated header
