@@ -47,7 +47,8 @@ BENCHMARK(BM_ColorTable_FullFrame)->Unit(benchmark::kMillisecond);
 
 std::vector<UavBox> Uavs(double dx) {
   const double w = kK.fx * 0.5 / 10;
-  return {{1, cv::Rect2d(500 + dx - w / 2, 200 - w / 8, w, w / 4), Vec2(180, 0)}, {2, cv::Rect2d(960, 240, 80, 20), Vec2::Zero()}};
+  return {{1, cv::Rect2d(500 + dx - w / 2, 200 - w / 8, w, w / 4), Vec2(180, 0)},
+          {2, cv::Rect2d(960, 240, 80, 20), Vec2::Zero()}};
 }
 
 // The search phase as the pipeline runs it: the grey frame for the flow, the regions under each

@@ -35,7 +35,8 @@ void BM_PhysicsStep(benchmark::State& state) {
     Hover(w);
     w.Advance(0.002);
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PhysicsStep);
 

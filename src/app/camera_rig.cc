@@ -23,10 +23,8 @@ CameraSchedule CameraFor(TaskKind task, sim::CameraKind k, const Scenario& s) {
       if (task == TaskKind::kPop) return {s.cameras.hand.rate, kBalloonBinning};
       if (task == TaskKind::kExplorePop) return {std::min(kSurveyRate, s.cameras.hand.rate), kBalloonBinning};
       return {};
-    case sim::CameraKind::kDown:
-      return {task == TaskKind::kLand ? s.cameras.down.rate : 0, 1};
-    case sim::CameraKind::kGimbal:
-      return {};
+    case sim::CameraKind::kDown: return {task == TaskKind::kLand ? s.cameras.down.rate : 0, 1};
+    case sim::CameraKind::kGimbal: return {};
   }
   return {};
 }

@@ -24,7 +24,9 @@ namespace interceptor {
 namespace {
 
 // JSON has no NaN: an empty campaign reports 0.
-double PercentileOr0(const std::vector<double>& values, double q) { return values.empty() ? 0.0 : Percentile(values, q); }
+double PercentileOr0(const std::vector<double>& values, double q) {
+  return values.empty() ? 0.0 : Percentile(values, q);
+}
 
 struct CampaignOptions {
   int runs = 10;
@@ -83,7 +85,8 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
     breach += r["safety"]["geofence_breaches"].get<int>();
     net += r["safety"]["net_contacts"].get<int>();
     crash += r["safety"]["crashes"].get<int>();
-    if (r["safety"]["min_separation_m"].get<double>() > 0) min_sep = std::min(min_sep, r["safety"]["min_separation_m"].get<double>());
+    if (r["safety"]["min_separation_m"].get<double>() > 0)
+      min_sep = std::min(min_sep, r["safety"]["min_separation_m"].get<double>());
     // Capture by speed phase: a phase counts the runs whose ball was still free when it began.
     double phase_start = 0;
     for (const auto& seg : r["speed_schedule"]) {
@@ -131,8 +134,8 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
          "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m\n";
   for (const auto& r : runs) {
     const bool cap = r["ball"]["captured"].get<bool>();
-    csv << r["index"].get<int>() << "," << r["seed"].get<std::uint64_t>() << "," << r["guidance"].get<std::string>() << ","
-        << cap << "," << (cap ? r["ball"]["capture_time_s"].get<double>() : -1) << ","
+    csv << r["index"].get<int>() << "," << r["seed"].get<std::uint64_t>() << "," << r["guidance"].get<std::string>()
+        << "," << cap << "," << (cap ? r["ball"]["capture_time_s"].get<double>() : -1) << ","
         << r["ball"]["target_speed_at_capture_mps"].get<double>() << "," << r["balloons"]["popped"].get<int>() << ","
         << r["balloons"]["total"].get<int>() << "," << r["landed_in_zone"].get<int>() << ","
         << r["mission_complete"].get<bool>() << "," << r["sim_time_s"].get<double>() << ","
@@ -192,8 +195,13 @@ void RunCampaign(const CampaignOptions& o) {
   if (!ok) throw std::runtime_error("a campaign job failed");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   WriteOutputs(o.out, runs,
-               {{"guidance", o.guidance}, {"perception", o.perception}, {"randomize", o.randomize}, {"seed", o.seed},
-                {"shard", o.shard}, {"scenario", base.name}, {"duration_s", o.duration > 0 ? o.duration : base.duration}});
+               {{"guidance", o.guidance},
+                {"perception", o.perception},
+                {"randomize", o.randomize},
+                {"seed", o.seed},
+                {"shard", o.shard},
+                {"scenario", base.name},
+                {"duration_s", o.duration > 0 ? o.duration : base.duration}});
 }
 
 void Merge(const std::vector<std::string>& dirs, const std::string& out) {
@@ -226,7 +234,8 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->add_flag("--randomize", o->randomize, "draw each mission's scenario around the base one from its seed");
   c->add_option("--seed", o->seed, "seed of mission 0 (mission i uses seed + i)")->capture_default_str();
   c->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
-  c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
+      ->capture_default_str();
   c->add_option("--duration", o->duration, "override each mission's duration [s] (the landing reserve stays)");
   c->add_option("--jobs", o->jobs, "parallel processes")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--shard", o->shard, "run only shard K of N (K/N), for job arrays")->capture_default_str();

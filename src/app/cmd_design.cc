@@ -36,8 +36,7 @@ std::string PaperRadiusNote(const GripperDesignInput& in, const GripperDesign& d
                 "Section 4.2 of the paper takes the %s's radius as %.0f mm; Table 1's %s of %.0f cm has a radius "
                 "of %.0f mm, used here. With the paper's %.0f mm the gripper radius would be %.1f mm.",
                 d.balloon ? "balloon" : "ball", paper_r * kMetresToMm, d.balloon ? "balloon" : "ball",
-                2 * d.target_radius * 100, d.target_radius * kMetresToMm, paper_r * kMetresToMm,
-                paper_g * kMetresToMm);
+                2 * d.target_radius * 100, d.target_radius * kMetresToMm, paper_r * kMetresToMm, paper_g * kMetresToMm);
   return buf;
 }
 
@@ -52,7 +51,8 @@ void Sweep(const DesignOptions& o) {
       tail{"tail chase, interceptor = target + " + std::to_string(o.excess_speed).substr(0, 4) + " m/s", {}, {}, 9};
   for (int i = 0; i <= kSweepSteps; ++i) {
     const double vt = kSweepMinSpeed + (kSweepMaxSpeed - kSweepMinSpeed) * i / kSweepSteps;
-    GripperDesignInput in{vt, o.interceptor_speed, DegToRad(o.misalignment_deg), o.range, Engagement::kHeadOn, o.target_radius};
+    GripperDesignInput in{vt,      o.interceptor_speed, DegToRad(o.misalignment_deg),
+                          o.range, Engagement::kHeadOn, o.target_radius};
     const GripperDesign h = DesignGripper(in);
     in.engagement = Engagement::kTailChase;
     in.interceptor_speed = vt + o.excess_speed;
@@ -66,8 +66,10 @@ void Sweep(const DesignOptions& o) {
       tail.y.push_back(t.gripper_radius * kMetresToMm);
     }
   }
-  const PlotSeries paper{"the paper's chosen grabber: 200 mm", {kSweepMinSpeed, kSweepMaxSpeed},
-                         {kPaperGrabberRadius * kMetresToMm, kPaperGrabberRadius * kMetresToMm}, 3};
+  const PlotSeries paper{"the paper's chosen grabber: 200 mm",
+                         {kSweepMinSpeed, kSweepMaxSpeed},
+                         {kPaperGrabberRadius * kMetresToMm, kPaperGrabberRadius * kMetresToMm},
+                         3};
   plot.series = {head, tail, paper};
   std::string err;
   if (!WriteLinePlotPng(plot, o.sweep, &err)) throw std::runtime_error(err);

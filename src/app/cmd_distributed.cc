@@ -24,17 +24,20 @@ Scenario LoadFor(const ProcessCliOptions& o) {
 }
 
 void AddCommon(CLI::App* c, ProcessCliOptions& o) {
-  c->add_option("--scenario", o.scenario, "scenario YAML (default: the embedded challenge1); the same for every process");
+  c->add_option("--scenario", o.scenario,
+                "scenario YAML (default: the embedded challenge1); the same for every process");
   c->add_option("--seed", o.seed, "override the scenario's seed");
   c->add_option("--duration", o.duration, "override the scenario's duration [s]");
   c->add_option("--domain", o.dds.domain, "DDS domain id (default: the configuration's, else 0)");
-  c->add_option("--dds-config", o.dds.config, "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");
+  c->add_option("--dds-config", o.dds.config,
+                "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");
 }
 }  // namespace
 
 void RegisterDistributedCommands(CLI::App& app) {
   auto m = std::make_shared<ProcessCliOptions>();
-  CLI::App* master = app.add_subcommand("master", "Distributed mode: the master of the Operation Management System, over DDS");
+  CLI::App* master =
+      app.add_subcommand("master", "Distributed mode: the master of the Operation Management System, over DDS");
   AddCommon(master, *m);
   master->callback([m] { RunMasterProcess(LoadFor(*m), {m->dds}); });
 
@@ -42,9 +45,12 @@ void RegisterDistributedCommands(CLI::App& app) {
   CLI::App* agent = app.add_subcommand("agent", "Distributed mode: one UAV's onboard loop, over DDS");
   AddCommon(agent, *a);
   agent->add_option("--uav", a->uav, "the UAV id in the scenario")->required();
-  agent->add_option("--perception", a->perception, "oracle (the simulator's detections) or camera (its frames, perceived here)")
+  agent
+      ->add_option("--perception", a->perception,
+                   "oracle (the simulator's detections) or camera (its frames, perceived here)")
       ->capture_default_str();
-  agent->add_option("--guidance", a->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  agent->add_option("--guidance", a->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
+      ->capture_default_str();
   agent->add_option("--uav-model", a->uav_model, "camera mode: a YOLO model for the UAV detector");
   agent->add_flag("--no-sac", a->no_sac, "fly without the adaptive add-on (Algorithm 4)");
   agent->callback([a] {

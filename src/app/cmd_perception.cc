@@ -31,10 +31,10 @@ using perception::ColorModel;
 constexpr size_t kMaxTargetSamples = 30000;
 constexpr size_t kMaxBackgroundSamples = 150000;
 constexpr int kRandomBackgroundPerFrame = 1500;
-constexpr int kVehicleStride = 2;         // every other pixel of a vehicle's box, both ways
-constexpr double kInnerFraction = 0.8;    // target pixels: inside this fraction of the radius
-constexpr double kMinTrainRadius = 2.5;   // [px]
-constexpr double kUavDontCarePx = 6;      // truth UAV boxes narrower than this are don't-care
+constexpr int kVehicleStride = 2;        // every other pixel of a vehicle's box, both ways
+constexpr double kInnerFraction = 0.8;   // target pixels: inside this fraction of the radius
+constexpr double kMinTrainRadius = 2.5;  // [px]
+constexpr double kUavDontCarePx = 6;     // truth UAV boxes narrower than this are don't-care
 constexpr int kMaxOverlays = 300;
 
 struct Frame {
@@ -58,11 +58,15 @@ std::map<std::string, std::vector<Frame>> ReadDataset(const std::string& dir) {
     } catch (const json::exception& e) {
       throw InputError(dir + "/index.jsonl:" + std::to_string(n) + ": " + e.what());
     }
-    if (!j.contains("image") || !j.contains("uav")) throw InputError(dir + "/index.jsonl:" + std::to_string(n) + ": no image or uav");
-    seqs[j["uav"].get<std::string>() + "/" + j.value("camera", "hand")].push_back({j, dir + "/" + j["image"].get<std::string>()});
+    if (!j.contains("image") || !j.contains("uav"))
+      throw InputError(dir + "/index.jsonl:" + std::to_string(n) + ": no image or uav");
+    seqs[j["uav"].get<std::string>() + "/" + j.value("camera", "hand")].push_back(
+        {j, dir + "/" + j["image"].get<std::string>()});
   }
   for (auto& [k, v] : seqs)
-    std::stable_sort(v.begin(), v.end(), [](const Frame& a, const Frame& b) { return a.label["t"].get<double>() < b.label["t"].get<double>(); });
+    std::stable_sort(v.begin(), v.end(), [](const Frame& a, const Frame& b) {
+      return a.label["t"].get<double>() < b.label["t"].get<double>();
+    });
   if (seqs.empty()) throw InputError(dir + "/index.jsonl: empty dataset");
   return seqs;
 }
@@ -81,7 +85,8 @@ struct Circle {
 std::vector<Circle> Circles(const json& label, const std::string& what) {
   std::vector<Circle> out;
   const auto add = [&](const json& j) {
-    out.push_back({Vec2(j["center_px"][0].get<double>(), j["center_px"][1].get<double>()), j["radius_px"].get<double>()});
+    out.push_back(
+        {Vec2(j["center_px"][0].get<double>(), j["center_px"][1].get<double>()), j["radius_px"].get<double>()});
   };
   if (what == "ball" && label.contains("ball") && !label["ball"].is_null()) add(label["ball"]);
   if (what == "balloon" && label.contains("balloons"))
@@ -135,7 +140,8 @@ void SampleOtherClass(const cv::Mat& hsv, const Circle& c, const std::vector<Cir
   for (int y = static_cast<int>(c.c.y()) - r; y <= static_cast<int>(c.c.y()) + r; ++y)
     for (int x = static_cast<int>(c.c.x()) - r; x <= static_cast<int>(c.c.x()) + r; ++x)
       if (x >= 0 && y >= 0 && x < hsv.cols && y < hsv.rows &&
-          std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y()) < kInnerFraction * c.r && !NearAny(mine, x + 0.5, y + 0.5, 1.6))
+          std::hypot(x + 0.5 - c.c.x(), y + 0.5 - c.c.y()) < kInnerFraction * c.r &&
+          !NearAny(mine, x + 0.5, y + 0.5, 1.6))
         px.Add(px.background, hsv, x, y);
 }
 
@@ -154,13 +160,15 @@ void SampleVehicles(const cv::Mat& hsv, const json& label, const std::vector<Cir
 
 void SampleRandom(const cv::Mat& hsv, const std::vector<Circle>& mine, std::mt19937_64& rng, TrainingPixels& px) {
   for (int i = 0; i < kRandomBackgroundPerFrame; ++i) {
-    const int x = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.cols)), y = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.rows));
+    const int x = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.cols)),
+              y = static_cast<int>(rng() % static_cast<std::uint64_t>(hsv.rows));
     if (!NearAny(mine, x + 0.5, y + 0.5, 1.6)) px.Add(px.background, hsv, x, y);
   }
 }
 
 void TrainColor(const TrainOptions& o) {
-  if (o.target != "ball" && o.target != "balloon") throw InputError("perception train-color: --target must be ball or balloon");
+  if (o.target != "ball" && o.target != "balloon")
+    throw InputError("perception train-color: --target must be ball or balloon");
   const auto seqs = ReadDataset(o.dataset);
   std::mt19937_64 rng(static_cast<std::uint64_t>(o.seed));
   TrainingPixels px;
@@ -187,7 +195,9 @@ void TrainColor(const TrainOptions& o) {
   std::shuffle(background.begin(), background.end(), rng);
   if (target.size() > kMaxTargetSamples) target.resize(kMaxTargetSamples);
   if (background.size() > kMaxBackgroundSamples) background.resize(kMaxBackgroundSamples);
-  if (target.size() < 50) throw InputError(o.dataset + ": only " + std::to_string(target.size()) + " " + o.target + " pixels; a dataset with the " + o.target + " in view is needed");
+  if (target.size() < 50)
+    throw InputError(o.dataset + ": only " + std::to_string(target.size()) + " " + o.target +
+                     " pixels; a dataset with the " + o.target + " in view is needed");
   const cv::Mat T = cv::Mat(target).reshape(1), B = cv::Mat(background).reshape(1);
   perception::ColorModelOptions co;
   co.target_components = o.target_components;
@@ -202,7 +212,8 @@ void TrainColor(const TrainOptions& o) {
   std::cout << "trained the " << o.target << " colour model on " << frames_used << " frames: " << target.size()
             << " target and " << background.size() << " background pixels; on them, target recall "
             << 100.0 * static_cast<double>(tp) / static_cast<double>(target.size()) << " %, background accepted "
-            << 100.0 * static_cast<double>(fp) / static_cast<double>(background.size()) << " %\nwrote " << o.out << "\n";
+            << 100.0 * static_cast<double>(fp) / static_cast<double>(background.size()) << " %\nwrote " << o.out
+            << "\n";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -226,7 +237,8 @@ Pose PoseOf(const json& l) {
   Pose X;
   const json& p = l["X_WC"];
   X.p = Vec3(p["p"][0], p["p"][1], p["p"][2]);
-  X.R = Quat(p["q_wxyz"][0].get<double>(), p["q_wxyz"][1].get<double>(), p["q_wxyz"][2].get<double>(), p["q_wxyz"][3].get<double>())
+  X.R = Quat(p["q_wxyz"][0].get<double>(), p["q_wxyz"][1].get<double>(), p["q_wxyz"][2].get<double>(),
+             p["q_wxyz"][3].get<double>())
             .toRotationMatrix();
   return X;
 }
@@ -239,9 +251,12 @@ class PerceptionEval {
   explicit PerceptionEval(const EvalOptions& o)
       : o_(o),
         ball_model_(o.ball_model.empty() ? perception::DefaultBallColorModel() : ColorModel::Load(o.ball_model)),
-        balloon_model_(o.balloon_model.empty() ? perception::DefaultBalloonColorModel() : ColorModel::Load(o.balloon_model)) {
-    if (o.uav_detector != "classical" && o.uav_detector != "dnn") throw InputError("perception eval: --uav-detector must be classical or dnn");
-    if (o.uav_detector == "dnn" && o.uav_model.empty()) throw InputError("perception eval: --uav-detector dnn needs --uav-model");
+        balloon_model_(o.balloon_model.empty() ? perception::DefaultBalloonColorModel()
+                                               : ColorModel::Load(o.balloon_model)) {
+    if (o.uav_detector != "classical" && o.uav_detector != "dnn")
+      throw InputError("perception eval: --uav-detector must be classical or dnn");
+    if (o.uav_detector == "dnn" && o.uav_model.empty())
+      throw InputError("perception eval: --uav-detector dnn needs --uav-model");
   }
   void Sequence(const std::vector<Frame>& fs);
   json Json() const;
@@ -263,7 +278,8 @@ class PerceptionEval {
   const EvalOptions& o_;
   const ColorModel ball_model_, balloon_model_;
   const std::vector<double> ball_bins_ = {0, 5, 10, 15, 20, 30, 1e9};
-  std::vector<long> ball_truth_ = std::vector<long>(ball_bins_.size() - 1), ball_found_ = std::vector<long>(ball_bins_.size() - 1);
+  std::vector<long> ball_truth_ = std::vector<long>(ball_bins_.size() - 1),
+                    ball_found_ = std::vector<long>(ball_bins_.size() - 1);
   long ball_dets_ = 0, ball_true_dets_ = 0;
   std::vector<double> centre_err_, range_err_10_, range_err_15_;
   const std::vector<double> balloon_bins_ = {0, 10, 20, 30, 45, 1e9};
@@ -323,7 +339,8 @@ void PerceptionEval::OneFrame(perception::CameraPipeline& pipe, const Frame& f) 
 }
 
 // The ball: recall by range, and for a detection on the truth the centre and range errors.
-bool PerceptionEval::ScoreBall(const Frame& f, const std::vector<Circle>& truth_ball, const Detection* ball, bool grabber) {
+bool PerceptionEval::ScoreBall(const Frame& f, const std::vector<Circle>& truth_ball, const Detection* ball,
+                               bool grabber) {
   bool matched = false;
   if (!truth_ball.empty()) {
     const Circle& tb = truth_ball.front();
@@ -385,9 +402,9 @@ std::vector<perception::MotObject> PerceptionEval::ScoreUavs(const Frame& f, con
 }
 
 // A frame with a mistake, drawn: truth green, detections red, the ball's regions blue.
-void PerceptionEval::Overlay(const perception::CameraPipeline& pipe, const Frame& f, const cv::Mat& bgr, const Detections& d,
-                             const std::vector<Circle>& truth_ball, const std::vector<perception::MotObject>& truth,
-                             bool ball_wrong) {
+void PerceptionEval::Overlay(const perception::CameraPipeline& pipe, const Frame& f, const cv::Mat& bgr,
+                             const Detections& d, const std::vector<Circle>& truth_ball,
+                             const std::vector<perception::MotObject>& truth, bool ball_wrong) {
   ++overlays_;
   cv::Mat img = bgr.clone();
   const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
@@ -395,15 +412,17 @@ void PerceptionEval::Overlay(const perception::CameraPipeline& pipe, const Frame
   for (const Circle& c : truth_ball) cv::circle(img, pt(c.c), static_cast<int>(c.r + 3), {0, 255, 0}, 1);
   for (const Detection& x : d.items) {
     cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
-    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id), pt(x.center_px - x.box_px / 2) - cv::Point(0, 3),
-                cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
+    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id),
+                pt(x.center_px - x.box_px / 2) - cv::Point(0, 3), cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
   }
   const perception::BallRegions& rg = pipe.ball().regions();
   for (const cv::Rect& r : rg.search) cv::rectangle(img, r, {255, 0, 0}, 1);
   if (!rg.wedge.empty()) cv::polylines(img, rg.wedge, true, {255, 0, 0}, 1);
   if (rg.grab.area() > 0) cv::rectangle(img, rg.grab, {255, 128, 0}, 1);
   std::filesystem::create_directories(o_.overlay);
-  cv::imwrite(o_.overlay + "/" + std::filesystem::path(f.image).stem().string() + (ball_wrong ? "_ball" : "_uav") + ".png", img);
+  cv::imwrite(
+      o_.overlay + "/" + std::filesystem::path(f.image).stem().string() + (ball_wrong ? "_ball" : "_uav") + ".png",
+      img);
 }
 
 json PerceptionEval::Json() const {
@@ -412,9 +431,12 @@ json PerceptionEval::Json() const {
   json by_range = json::array();
   for (size_t i = 0; i + 1 < ball_bins_.size(); ++i) {
     if (ball_bins_[i + 1] <= 15) truth15 += ball_truth_[i], found15 += ball_found_[i];
-    by_range.push_back({{"from_m", ball_bins_[i]}, {"to_m", Num(ball_bins_[i + 1] < 1e8 ? ball_bins_[i + 1] : std::nan(""))},
-                        {"frames", ball_truth_[i]},
-                        {"recall", Num(ball_truth_[i] ? static_cast<double>(ball_found_[i]) / static_cast<double>(ball_truth_[i]) : std::nan(""))}});
+    by_range.push_back(
+        {{"from_m", ball_bins_[i]},
+         {"to_m", Num(ball_bins_[i + 1] < 1e8 ? ball_bins_[i + 1] : std::nan(""))},
+         {"frames", ball_truth_[i]},
+         {"recall", Num(ball_truth_[i] ? static_cast<double>(ball_found_[i]) / static_cast<double>(ball_truth_[i])
+                                       : std::nan(""))}});
   }
   json balloon_by_range = json::array();
   for (size_t i = 0; i + 1 < balloon_bins_.size(); ++i)
@@ -423,7 +445,9 @@ json PerceptionEval::Json() const {
                                 {"detections", balloon_err_[i].size()},
                                 {"position_error_median_pct", Num(Percentile(balloon_err_[i], 0.5))},
                                 {"position_error_p95_pct", Num(Percentile(balloon_err_[i], 0.95))}});
-  const auto ratio = [](long a, long b) { return b ? json(static_cast<double>(a) / static_cast<double>(b)) : json(nullptr); };
+  const auto ratio = [](long a, long b) {
+    return b ? json(static_cast<double>(a) / static_cast<double>(b)) : json(nullptr);
+  };
   return {
       {"dataset", o_.dataset},
       {"frames", frames_},
@@ -465,20 +489,25 @@ json PerceptionEval::Json() const {
 
 void PerceptionEval::Print(const json& j) const {
   std::printf("%ld frames from %s\n", frames_, o_.dataset.c_str());
-  std::printf("ball: recall to 15 m %s, precision %s, centre error median %.2f px (p95 %.2f), range error to 10 m median %.1f %% (p90 %.1f %%)\n",
-              j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err_, 0.5),
-              Percentile(centre_err_, 0.95), Percentile(range_err_10_, 0.5), Percentile(range_err_10_, 0.9));
+  std::printf(
+      "ball: recall to 15 m %s, precision %s, centre error median %.2f px (p95 %.2f), range error to 10 m median %.1f %% (p90 %.1f %%)\n",
+      j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err_, 0.5),
+      Percentile(centre_err_, 0.95), Percentile(range_err_10_, 0.5), Percentile(range_err_10_, 0.9));
   for (const json& b : j["ball"]["by_range"])
-    std::printf("  %5.0f-%-5s m: %5ld frames, recall %s\n", b["from_m"].get<double>(), b["to_m"].is_null() ? "" : b["to_m"].dump().c_str(),
-                b["frames"].get<long>(), b["recall"].dump().c_str());
-  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n", Percentile(balloon_err_30_, 0.5),
-              Percentile(balloon_err_30_, 0.9), j["balloon"]["recall"].dump().c_str());
-  std::printf("uav: MOTA %.3f, IDF1 %.3f, %ld id switches (%.2f per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
-              j["uav"]["mota"].get<double>(), j["uav"]["idf1"].get<double>(), j["uav"]["id_switches"].get<long>(),
-              j["uav"]["id_switches_per_1000_frames"].get<double>(), j["uav"]["misses"].get<long>(),
-              j["uav"]["false_positives"].get<long>(), j["uav"]["objects"].get<long>());
-  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n", Percentile(t_search_, 0.5),
-              Percentile(t_track_, 0.5), Percentile(t_uav_, 0.5), Percentile(t_balloon_, 0.5));
+    std::printf("  %5.0f-%-5s m: %5ld frames, recall %s\n", b["from_m"].get<double>(),
+                b["to_m"].is_null() ? "" : b["to_m"].dump().c_str(), b["frames"].get<long>(),
+                b["recall"].dump().c_str());
+  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n",
+              Percentile(balloon_err_30_, 0.5), Percentile(balloon_err_30_, 0.9),
+              j["balloon"]["recall"].dump().c_str());
+  std::printf(
+      "uav: MOTA %.3f, IDF1 %.3f, %ld id switches (%.2f per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
+      j["uav"]["mota"].get<double>(), j["uav"]["idf1"].get<double>(), j["uav"]["id_switches"].get<long>(),
+      j["uav"]["id_switches_per_1000_frames"].get<double>(), j["uav"]["misses"].get<long>(),
+      j["uav"]["false_positives"].get<long>(), j["uav"]["objects"].get<long>());
+  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n",
+              Percentile(t_search_, 0.5), Percentile(t_track_, 0.5), Percentile(t_uav_, 0.5),
+              Percentile(t_balloon_, 0.5));
 }
 
 void Eval(const EvalOptions& o) {
@@ -495,18 +524,22 @@ void Eval(const EvalOptions& o) {
 }  // namespace
 
 void RegisterPerceptionCommands(CLI::App& app) {
-  CLI::App* p = app.add_subcommand("perception", "Train the colour models and evaluate the camera pipeline on labelled datasets");
+  CLI::App* p =
+      app.add_subcommand("perception", "Train the colour models and evaluate the camera pipeline on labelled datasets");
   p->require_subcommand(1);
   auto t = std::make_shared<TrainOptions>();
   CLI::App* tc = p->add_subcommand("train-color", "Fit the HSV Gaussian mixtures (EM) of a target and its background");
   tc->add_option("--dataset", t->dataset, "a dataset folder written by `interceptor sim --dataset`")->required();
   tc->add_option("--target", t->target, "ball or balloon")->capture_default_str();
   tc->add_option("--out", t->out, "the model file to write (YAML)")->required();
-  tc->add_option("--components", t->target_components, "Gaussians for the target")->capture_default_str()->check(CLI::Range(1, 12));
+  tc->add_option("--components", t->target_components, "Gaussians for the target")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 12));
   tc->add_option("--background-components", t->background_components, "Gaussians for the background")
       ->capture_default_str()
       ->check(CLI::Range(1, 24));
-  tc->add_option("--log-prior", t->log_prior, "added to the target's log likelihood (> 0 favours recall)")->capture_default_str();
+  tc->add_option("--log-prior", t->log_prior, "added to the target's log likelihood (> 0 favours recall)")
+      ->capture_default_str();
   tc->add_option("--seed", t->seed, "pixel sampling seed")->capture_default_str();
   tc->callback([t] { TrainColor(*t); });
 
@@ -518,7 +551,8 @@ void RegisterPerceptionCommands(CLI::App& app) {
   ev->add_option("--uav-detector", e->uav_detector, "classical or dnn")->capture_default_str();
   ev->add_option("--uav-model", e->uav_model, "for dnn: a darknet .cfg (weights beside it) or an .onnx");
   ev->add_flag("--json", e->json_out, "print the metrics as JSON");
-  ev->add_option("--overlay", e->overlay, "write the frames with a mistake, truth and detections drawn, to this folder");
+  ev->add_option("--overlay", e->overlay,
+                 "write the frames with a mistake, truth and detections drawn, to this folder");
   ev->callback([e] { Eval(*e); });
 }
 

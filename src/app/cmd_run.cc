@@ -22,7 +22,8 @@ struct RunCliOptions {
 
 void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std::string& out) {
   std::printf("%s seed %llu: %s in %.0f s simulated (%.1fx real time)\n", s.name.c_str(),
-              static_cast<unsigned long long>(s.seed), summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
+              static_cast<unsigned long long>(s.seed),
+              summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
               summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
   std::printf("  ball: %s", summary["ball"]["captured"].get<bool>() ? "captured" : "not captured");
   if (summary["ball"]["captured"].get<bool>())
@@ -43,11 +44,13 @@ void RegisterRunCommands(CLI::App& app) {
   r->add_option("--scenario", o->scenario, "scenario YAML (default: the embedded challenge1)");
   r->add_option("--out", o->out, "run folder")->capture_default_str();
   r->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
-  r->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")->capture_default_str();
+  r->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
+      ->capture_default_str();
   r->add_option("--seed", o->seed, "override the scenario's seed");
   r->add_option("--duration", o->duration, "override the scenario's duration [s]");
-  r->add_option("--uav-model", o->uav_model,
-                "camera mode: detect UAVs with this YOLO model through OpenCV DNN (darknet .cfg with its .weights beside it, or .onnx)");
+  r->add_option(
+      "--uav-model", o->uav_model,
+      "camera mode: detect UAVs with this YOLO model through OpenCV DNN (darknet .cfg with its .weights beside it, or .onnx)");
   r->add_flag("--no-sac", o->no_sac, "fly without the adaptive add-on (Algorithm 4)");
   r->add_flag("--json", o->json, "print summary.json on stdout");
   r->add_option("--resume", o->resume, "continue the killed run in this folder from its checkpoint.json");
@@ -87,7 +90,8 @@ void RegisterRunCommands(CLI::App& app) {
     ro.progress = !o->json;
     const nlohmann::json summary = RunMission(s, ro);
     if (summary.is_null()) {
-      std::printf("stopped at %.1f s as asked (--abort-at); continue with: interceptor run --resume %s\n", o->abort_at, o->out.c_str());
+      std::printf("stopped at %.1f s as asked (--abort-at); continue with: interceptor run --resume %s\n", o->abort_at,
+                  o->out.c_str());
       return;
     }
     if (o->json) {

@@ -198,7 +198,8 @@ void ScriptedFlight::Snapshots() {
     for (sim::CameraKind k : sim::kCameraKinds) {
       renderer_->Render(id, k, frame_);
       char name[128];
-      std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir_.c_str(), world_.time(), id.c_str(), sim::ToString(k));
+      std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir_.c_str(), world_.time(), id.c_str(),
+                    sim::ToString(k));
       cv::imwrite(name, ToBgr(frame_.image));
       ++frames_;
     }
@@ -221,8 +222,10 @@ void ScriptedFlight::DatasetFrames() {
 }
 
 void ScriptedFlight::Summary(double wall) const {
-  const nlohmann::json summary = {{"sim_time_s", OnTheClock(world_.time())}, {"wall_time_s", wall},
-                                  {"real_time_factor", world_.time() / std::max(wall, 1e-9)}, {"frames_written", frames_},
+  const nlohmann::json summary = {{"sim_time_s", OnTheClock(world_.time())},
+                                  {"wall_time_s", wall},
+                                  {"real_time_factor", world_.time() / std::max(wall, 1e-9)},
+                                  {"frames_written", frames_},
                                   {"events", events_.size()}};
   if (o_.json) {
     std::cout << summary.dump(2) << "\n";
@@ -246,10 +249,12 @@ void RunSim(const SimCliOptions& o) {
 
 void RegisterSimCommands(CLI::App& app) {
   auto o = std::make_shared<SimCliOptions>();
-  CLI::App* s = app.add_subcommand("sim", "The simulator alone: scripted flights, camera snapshots, labelled datasets, MJCF");
+  CLI::App* s =
+      app.add_subcommand("sim", "The simulator alone: scripted flights, camera snapshots, labelled datasets, MJCF");
   s->add_option("--scenario", o->scenario, "scenario YAML (default: the embedded challenge1)");
   s->add_option("--duration", o->duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 86400.0));
-  s->add_option("--script", o->script, "watch (fly around the ball at sweeping ranges) or hover")->capture_default_str();
+  s->add_option("--script", o->script, "watch (fly around the ball at sweeping ranges) or hover")
+      ->capture_default_str();
   s->add_option("--snapshot-every", o->snapshot_every, "write every camera's frame each S simulated seconds")
       ->check(CLI::Range(0.0, 3600.0));
   s->add_option("--out", o->out, "folder for snapshots (default sim-snapshots)");
@@ -262,7 +267,8 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
   s->add_flag("--serve", o->serve,
               "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");
-  s->add_option("--perception", o->perception, "--serve: oracle (send detections) or camera (send frames)")->capture_default_str();
+  s->add_option("--perception", o->perception, "--serve: oracle (send detections) or camera (send frames)")
+      ->capture_default_str();
   s->add_flag("--realtime", o->realtime, "--serve: pace simulated time to the wall clock");
   s->add_option("--speed", o->speed, "--serve: pace simulated time to this many times the wall clock (0: unpaced)")
       ->check(CLI::Range(0.0, 1000.0))

@@ -58,7 +58,9 @@ nlohmann::json TrafficJson(const std::map<std::string, std::map<std::string, Tra
     for (const auto& [topic, c] : topics) {
       messages += c.messages;
       bytes += c.bytes;
-      per_topic[topic] = {{"messages", c.messages}, {"bytes", c.bytes}, {"rate_hz", static_cast<double>(c.messages) / std::max(sim_s, 1e-9)}};
+      per_topic[topic] = {{"messages", c.messages},
+                          {"bytes", c.bytes},
+                          {"rate_hz", static_cast<double>(c.messages) / std::max(sim_s, 1e-9)}};
     }
     out[node] = {{"messages", messages},
                  {"bytes", bytes},
@@ -228,14 +230,18 @@ void SimServer::RecordBus(double t) {
   }
   for (const std::string& node : bus_.TakeLostPeers())
     if (node == "master")
-      record_.Write({{"t", OnTheClock(t)}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
+      record_.Write(
+          {{"t", OnTheClock(t)}, {"uav", "master"}, {"kind", "master_lost"}, {"wall_epoch_s", EpochSeconds()}});
 }
 
 void SimServer::Lose(const std::string& id, const std::string& why) {
   if (!alive_.erase(id)) return;
   // The vehicle's own fail-safe without its companion computer: it lands and takes nothing more.
   lockstep_.world().KillVehicle(id);
-  const nlohmann::json e = {{"t", OnTheClock(lockstep_.world().time())}, {"uav", id}, {"kind", "agent_lost"}, {"why", why},
+  const nlohmann::json e = {{"t", OnTheClock(lockstep_.world().time())},
+                            {"uav", id},
+                            {"kind", "agent_lost"},
+                            {"why", why},
                             {"wall_epoch_s", EpochSeconds()}};
   record_.Write(e);
   losses_.push_back(e);
@@ -254,8 +260,9 @@ nlohmann::json SimServer::Summary(double wall_s) {
                             {"agents_lost", losses_},
                             {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
   if (o_.perception == PerceptionMode::kCamera)
-    summary["camera"] = {{"frames", images_},
-                         {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0}};
+    summary["camera"] = {
+        {"frames", images_},
+        {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0}};
   if (!o_.out_dir.empty()) {
     record_.Flush();
     std::ofstream(o_.out_dir + "/summary.json") << summary.dump(2) << "\n";
@@ -351,8 +358,12 @@ void AgentProcess::OnFeed(VehicleFeedMsg& feed) {
   sp.task = agent_->task();
   link_.PublishSetpoint(sp);
   for (const TaskSwitch& sw : out.switches)
-    PrintJsonLine({{"t", OnTheClock(sw.t)}, {"uav", sw.uav}, {"kind", "task_switch"}, {"from", ToString(sw.from)},
-                   {"to", ToString(sw.to)}, {"reason", sw.reason}});
+    PrintJsonLine({{"t", OnTheClock(sw.t)},
+                   {"uav", sw.uav},
+                   {"kind", "task_switch"},
+                   {"from", ToString(sw.from)},
+                   {"to", ToString(sw.to)},
+                   {"reason", sw.reason}});
 }
 
 }  // namespace
@@ -372,7 +383,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   ClockLink clock(domain);
   Master master(s);
   bus.Publish("master", "", HeartbeatMsg{"master", 0}, 0);  // present (liveliness) before the first step
-  std::optional<double> last_step;  // [s] simulated
+  std::optional<double> last_step;                          // [s] simulated
   auto last_clock = Clock::now();
   bool started = false;
   size_t logged = 0;
@@ -391,7 +402,11 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);
     for (; logged < master.log().size(); ++logged) {
       const Allocation& a = master.log()[logged];
-      PrintJsonLine({{"t", OnTheClock(a.t)}, {"uav", a.uav}, {"kind", "allocation"}, {"task", ToString(a.task)}, {"reason", a.reason}});
+      PrintJsonLine({{"t", OnTheClock(a.t)},
+                     {"uav", a.uav},
+                     {"kind", "allocation"},
+                     {"task", ToString(a.task)},
+                     {"reason", a.reason}});
     }
   }
 }

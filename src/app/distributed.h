@@ -17,18 +17,18 @@
 namespace interceptor {
 
 struct DdsOptions {
-  int domain = -1;           // -1: the configuration's (0 without one)
-  std::string config;        // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
+  int domain = -1;     // -1: the configuration's (0 without one)
+  std::string config;  // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
 };
 
 struct ServeOptions {
   DdsOptions dds;
   std::string out_dir;
   PerceptionMode perception = PerceptionMode::kOracle;  // oracle: the simulator sends detections; camera: frames
-  double speed = 0;                   // simulated seconds per wall second at most; 0: as fast as the lockstep goes
+  double speed = 0;  // simulated seconds per wall second at most; 0: as fast as the lockstep goes
   bool progress = false;
-  double wait_s = 60;                 // [s] wall: how long to wait for the agents to appear
-  double step_timeout_s = 10;         // [s] wall: a live agent that has not answered by then is lost
+  double wait_s = 60;          // [s] wall: how long to wait for the agents to appear
+  double step_timeout_s = 10;  // [s] wall: a live agent that has not answered by then is lost
 };
 
 struct AgentProcessOptions {
@@ -38,12 +38,12 @@ struct AgentProcessOptions {
   std::string uav_model;
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;
-  double sim_timeout_s = 30;          // [s] wall without a feed after the start: the simulator is gone
+  double sim_timeout_s = 30;  // [s] wall without a feed after the start: the simulator is gone
 };
 
 struct MasterProcessOptions {
   DdsOptions dds;
-  double sim_timeout_s = 30;          // [s] wall without a clock after the start: the simulator is gone
+  double sim_timeout_s = 30;  // [s] wall without a clock after the start: the simulator is gone
 };
 
 // Each returns when the simulator says the mission is over. ServeSim returns summary.json.

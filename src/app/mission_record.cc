@@ -61,14 +61,16 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     }
     if (e.kind == "landing") {
       j["in_zone"] = e.in_zone;
-      if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.landed = true, it->second.landed_in_zone = e.in_zone;
+      if (auto it = uavs_.find(e.uav); it != uavs_.end())
+        it->second.landed = true, it->second.landed_in_zone = e.in_zone;
     }
     if (e.kind == "takeoff")
       if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.took_off = true, it->second.landed = false;
     if (e.kind == "grab" && !captured_) captured_ = true, capture_t_ = e.t, captured_by_ = e.uav;
     // A ball that bounces out of the basket onto the ground was not caught after all.
     // (The ground under a landed basket touches the ball through it: that is no drop.)
-    if (e.kind == "ball_dropped" && captured_ && !world.Truth().ball_in_basket) captured_ = false, dropped_after_grab_ = true;
+    if (e.kind == "ball_dropped" && captured_ && !world.Truth().ball_in_basket)
+      captured_ = false, dropped_after_grab_ = true;
     if (e.kind == "uav_collision") ++collisions_;
     if (e.kind == "net_contact") ++net_contacts_;
     if (e.kind == "crash") ++crashes_;
@@ -90,9 +92,14 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
   }
 }
 
-void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason) {
+void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to,
+                                 const std::string& reason) {
   ++switches_;
-  events_.Write({{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "task_switch"}, {"from", ToString(from)}, {"to", ToString(to)},
+  events_.Write({{"t", OnTheClock(t)},
+                 {"uav", uav},
+                 {"kind", "task_switch"},
+                 {"from", ToString(from)},
+                 {"to", ToString(to)},
                  {"reason", reason}});
   if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = ToString(to);
 }
@@ -106,7 +113,8 @@ void MissionRecord::OnAgentEvent(double t, const std::string& uav, MissionEvent 
 }
 
 void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason) {
-  events_.Write({{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
+  events_.Write(
+      {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
 }
 
 void MissionRecord::OnStep(const sim::World& world, bool progress) {
@@ -156,8 +164,10 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
       bar.resize(width, '-');
       std::string tasks;
       for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + uavs_.at(c.id).task;
-      std::fprintf(stderr, tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s",
-                   bar.c_str(), t, s_.duration, t / std::max(wall, 1e-6), captured_ ? "yes" : "no", popped_, tasks.c_str());
+      std::fprintf(
+          stderr,
+          tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s",
+          bar.c_str(), t, s_.duration, t / std::max(wall, 1e-6), captured_ ? "yes" : "no", popped_, tasks.c_str());
       if (!tty) std::fprintf(stderr, "\n");
     }
   }
@@ -178,7 +188,8 @@ bool MissionRecord::AllDown(const sim::World& world, const std::map<std::string,
   return all_down;
 }
 
-nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string& perception, const std::string& guidance) const {
+nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string& perception,
+                                      const std::string& guidance) const {
   nlohmann::json summary;
   summary["scenario"] = s_.name;
   summary["seed"] = s_.seed;
@@ -203,8 +214,11 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
                      {"contacts", contacts_}};
   summary["balloons"] = {{"total", total_balloons}, {"popped", popped_}, {"pop_times_s", pop_times_}};
   summary["landed_in_zone"] = landed_in_zone;
-  summary["safety"] = {{"uav_collisions", collisions_}, {"geofence_breaches", breaches_}, {"net_contacts", net_contacts_},
-                       {"crashes", crashes_}, {"min_separation_m", min_sep_ < 1e8 ? min_sep_ : 0.0}};
+  summary["safety"] = {{"uav_collisions", collisions_},
+                       {"geofence_breaches", breaches_},
+                       {"net_contacts", net_contacts_},
+                       {"crashes", crashes_},
+                       {"min_separation_m", min_sep_ < 1e8 ? min_sep_ : 0.0}};
   summary["task_switches"] = switches_;
   summary["mission_complete"] = captured_ && popped_ >= total_balloons && everyone_home && collisions_ == 0 &&
                                 crashes_ == 0 && net_contacts_ == 0 && world.time() <= s_.duration + 1e-6;

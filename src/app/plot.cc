@@ -74,8 +74,10 @@ void SeriesAndLegend(const LinePlot& plot) {
     const PLINT n = static_cast<PLINT>(std::min(s.x.size(), s.y.size()));
     plcol0(s.color);
     if (n > 0) {
-      if (s.points) plstring(n, s.x.data(), s.y.data(), "#(728)");
-      else plline(n, s.x.data(), s.y.data());
+      if (s.points)
+        plstring(n, s.x.data(), s.y.data(), "#(728)");
+      else
+        plline(n, s.x.data(), s.y.data());
     }
     if (!s.label.empty() && static_cast<int>(texts.size()) < kMaxLegend) {
       opt.push_back(s.points ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE);
@@ -92,12 +94,14 @@ void SeriesAndLegend(const LinePlot& plot) {
   if (!texts.empty()) {
     PLFLT lw = 0, lh = 0;
     const PLINT n = static_cast<PLINT>(texts.size());
-    std::vector<PLINT> text_colors(texts.size(), kForeground), box_colors(texts.size(), 0), box_patterns(texts.size(), 0);
+    std::vector<PLINT> text_colors(texts.size(), kForeground), box_colors(texts.size(), 0),
+        box_patterns(texts.size(), 0);
     std::vector<PLFLT> box_scales(texts.size(), 1.0), box_widths(texts.size(), 1.0);
     const PLINT where = plot.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
                                             : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE;
     if (plot.legend_outside) plschr(0, 0.8);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where, 0.02, 0.02, 0.1, kBackgroundWhite, kForeground, 1, 0, 0, n, opt.data(), 1.0, 1.0, 2.0, plot.legend_outside ? 0.0 : 1.0, text_colors.data(),
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where, 0.02, 0.02, 0.1, kBackgroundWhite,
+             kForeground, 1, 0, 0, n, opt.data(), 1.0, 1.0, 2.0, plot.legend_outside ? 0.0 : 1.0, text_colors.data(),
              texts.data(), box_colors.data(), box_patterns.data(), box_scales.data(), box_widths.data(), colors.data(),
              lstyles.data(), lwidths.data(), mcolors.data(), mscales.data(), msyms.data(), symbols.data());
   }

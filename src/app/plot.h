@@ -18,7 +18,7 @@ struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
   int width_px = 900, height_px = 600;
-  bool equal_axes = false;  // same scale on x and y (maps)
+  bool equal_axes = false;      // same scale on x and y (maps)
   bool legend_outside = false;  // the legend to the right of the axes (maps, with room beside them)
 };
 

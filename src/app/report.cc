@@ -26,9 +26,9 @@ struct Sample {
 
 // PLplot colour map 0 indices, one per task.
 int TaskColor(const std::string& task) {
-  static const std::map<std::string, int> c = {{"takeoff", 8},  {"explore_grab", 9}, {"track", 3}, {"grab_standby", 7},
-                                               {"grab", 1},     {"explore_pop", 11}, {"pop", 13},  {"land", 10},
-                                               {"hold", 14},    {"idle", 15}};
+  static const std::map<std::string, int> c = {{"takeoff", 8}, {"explore_grab", 9}, {"track", 3}, {"grab_standby", 7},
+                                               {"grab", 1},    {"explore_pop", 11}, {"pop", 13},  {"land", 10},
+                                               {"hold", 14},   {"idle", 15}};
   const auto it = c.find(task);
   return it == c.end() ? 15 : it->second;
 }
@@ -81,7 +81,8 @@ std::string Base64(const std::string& in) {
   std::string out;
   size_t i = 0;
   for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) | static_cast<unsigned char>(in[i + 2]);
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
     out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += k[v & 63];
   }
   if (i + 1 == in.size()) {
@@ -100,14 +101,18 @@ std::string Html(const std::string& s) {
   return o;
 }
 
-
 // One run folder's report: the plots (plots/*.png) from its telemetry and events, then
 // report.html with the summary, the plots inline and the events.
 class RunReport {
  public:
   RunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits)
-      : dir_(dir), s_(s), fits_(fits), tel_(ReadTelemetry(dir + "/telemetry.csv")), X_WA_(s.arena.X_WA()),
-        h_(s.arena.size / 2), fence_{"arena", {}, {}, 15, false} {
+      : dir_(dir),
+        s_(s),
+        fits_(fits),
+        tel_(ReadTelemetry(dir + "/telemetry.csv")),
+        X_WA_(s.arena.X_WA()),
+        h_(s.arena.size / 2),
+        fence_{"arena", {}, {}, 15, false} {
     std::ifstream in(dir + "/events.jsonl");
     for (std::string line; std::getline(in, line);)
       if (!line.empty()) events_.push_back(nlohmann::json::parse(line, nullptr, false));
@@ -115,7 +120,8 @@ class RunReport {
       const Vec3 p = X_WA_.apply(Vec3(c.x() * h_.x(), c.y() * h_.y(), 0));
       fence_.x.push_back(p.x()), fence_.y.push_back(p.y());
     }
-    for (const Vec2& b : s.balloons.positions) balloons_W_.push_back(X_WA_.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
+    for (const Vec2& b : s.balloons.positions)
+      balloons_W_.push_back(X_WA_.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
   }
 
   std::vector<std::string> Write() {
@@ -194,12 +200,12 @@ void RunReport::Trajectories() {
   iso.series.insert(iso.series.begin(), box);
   save(top, "trajectories_top.png");
   save(iso, "trajectories_3d.png");
-
 }
 
 // The task timeline, one row per UAV.
 void RunReport::Timeline() {
-  LinePlot tl{"Task switching per UAV (as the paper's OMS figure)", "time [s]", "UAV (row)", {}, 1300, 450, false, true};
+  LinePlot tl{
+      "Task switching per UAV (as the paper's OMS figure)", "time [s]", "UAV (row)", {}, 1300, 450, false, true};
   std::set<std::string> l3;
   int row = 0;
   std::vector<std::string> rows;
@@ -210,9 +216,12 @@ void RunReport::Timeline() {
     AddByTask(tl, v, l3, [row](const Sample& a) { return std::make_pair(a.t, static_cast<double>(row)); });
   }
   for (auto& sr : tl.series) sr.points = true;
-  tl.title += ": rows " + [&] { std::string r; for (size_t i = 0; i < rows.size(); ++i) r += (i ? ", " : "") + std::to_string(i + 1) + " " + rows[i]; return r; }();
+  tl.title += ": rows " + [&] {
+    std::string r;
+    for (size_t i = 0; i < rows.size(); ++i) r += (i ? ", " : "") + std::to_string(i + 1) + " " + rows[i];
+    return r;
+  }();
   save(tl, "timeline.png");
-
 }
 
 // The grab engagement of the capturing grabber (or the one that tried longest).
@@ -225,8 +234,20 @@ void RunReport::GrabEngagement() {
       for (const Sample& a : v)
         if (a.task == "grab") grabber = id;
   if (!grabber.empty() && tel_.count("ball")) {
-    LinePlot dist{"Grab engagement of " + grabber + ": line-of-sight distance to the ball", "time [s]", "distance [m]", {}, 1000, 500, false};
-    LinePlot yaw{"Grab engagement of " + grabber + ": yaw offset from the line of sight", "time [s]", "yaw offset [deg]", {}, 1000, 500, false};
+    LinePlot dist{"Grab engagement of " + grabber + ": line-of-sight distance to the ball",
+                  "time [s]",
+                  "distance [m]",
+                  {},
+                  1000,
+                  500,
+                  false};
+    LinePlot yaw{"Grab engagement of " + grabber + ": yaw offset from the line of sight",
+                 "time [s]",
+                 "yaw offset [deg]",
+                 {},
+                 1000,
+                 500,
+                 false};
     PlotSeries d{"LOS distance", {}, {}, 1, false}, y{"yaw offset", {}, {}, 9, false};
     const auto& ball = tel_.at("ball");
     size_t j = 0;
@@ -242,13 +263,19 @@ void RunReport::GrabEngagement() {
     save(dist, "grab_los_distance.png");
     save(yaw, "grab_yaw_offset.png");
   }
-
 }
 
 // The path fits against the truth.
 void RunReport::PathFitPlot() {
   if (!fits_.empty()) {
-    LinePlot pf{"Target path: the fitted figure-eight against the truth (top view)", "x east [m]", "y north [m]", {}, 1200, 700, true, true};
+    LinePlot pf{"Target path: the fitted figure-eight against the truth (top view)",
+                "x east [m]",
+                "y north [m]",
+                {},
+                1200,
+                700,
+                true,
+                true};
     if (tel_.count("ball")) {
       PlotSeries truth{"ball (truth)", {}, {}, 15, false};
       for (const Sample& a : tel_.at("ball")) truth.x.push_back(a.x), truth.y.push_back(a.y);
@@ -267,7 +294,6 @@ void RunReport::PathFitPlot() {
     }
     save(pf, "path_fit.png");
   }
-
 }
 
 // Balloons and pops on the map.
@@ -289,7 +315,6 @@ void RunReport::Pops() {
   }
   pops.series.push_back(standing), pops.series.push_back(popped);
   save(pops, "pops.png");
-
 }
 
 // report.html: the summary's table, the plots inline, the events.
@@ -305,7 +330,9 @@ void RunReport::HtmlPage() {
           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
           "img{max-width:100%;margin:1em 0}details{margin:1em 0}</style></head><body>\n";
   html << "<h1>" << Html(s_.name) << ", seed " << s_.seed << "</h1>\n<table>\n";
-  const auto row_of = [&](const std::string& k, const std::string& v) { html << "<tr><th>" << Html(k) << "</th><td>" << Html(v) << "</td></tr>\n"; };
+  const auto row_of = [&](const std::string& k, const std::string& v) {
+    html << "<tr><th>" << Html(k) << "</th><td>" << Html(v) << "</td></tr>\n";
+  };
   if (summary.is_object()) {
     row_of("mission complete", summary.value("mission_complete", false) ? "yes" : "no");
     row_of("perception", summary.value("perception", ""));
@@ -326,24 +353,26 @@ void RunReport::HtmlPage() {
     std::ifstream in(path, std::ios::binary);
     std::stringstream buf;
     buf << in.rdbuf();
-    html << "<h2>" << Html(std::filesystem::path(path).stem().string()) << "</h2><img alt=\"" << Html(path) << "\" src=\"data:image/png;base64,"
-         << Base64(buf.str()) << "\">\n";
+    html << "<h2>" << Html(std::filesystem::path(path).stem().string()) << "</h2><img alt=\"" << Html(path)
+         << "\" src=\"data:image/png;base64," << Base64(buf.str()) << "\">\n";
   }
-  html << "<details open><summary>Events (" << events_.size() << ")</summary><table><tr><th>t [s]</th><th>uav</th><th>kind</th><th>detail</th></tr>\n";
+  html << "<details open><summary>Events (" << events_.size()
+       << ")</summary><table><tr><th>t [s]</th><th>uav</th><th>kind</th><th>detail</th></tr>\n";
   for (const auto& e : events_) {
     nlohmann::json rest = e;
     for (const char* k : {"t", "uav", "kind"}) rest.erase(k);
     char t[32];
     std::snprintf(t, sizeof t, "%.2f", e.value("t", 0.0));
-    html << "<tr><td>" << t << "</td><td>" << Html(e.value("uav", "")) << "</td><td>" << Html(e.value("kind", "")) << "</td><td>"
-         << Html(rest.dump()) << "</td></tr>\n";
+    html << "<tr><td>" << t << "</td><td>" << Html(e.value("uav", "")) << "</td><td>" << Html(e.value("kind", ""))
+         << "</td><td>" << Html(rest.dump()) << "</td></tr>\n";
   }
   html << "</table></details></body></html>\n";
 }
 
 }  // namespace
 
-std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits) {
+std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s,
+                                        const std::vector<FittedPath>& fits) {
   return RunReport(dir, s, fits).Write();
 }
 

@@ -18,13 +18,14 @@ namespace interceptor {
 
 struct FittedPath {
   std::string uav;
-  std::vector<Vec3> points_W;      // the fitted curve, sampled
-  std::vector<Vec3> measured_W;    // the ball positions it was fitted to
-  double rms = 0;                  // [m]
+  std::vector<Vec3> points_W;    // the fitted curve, sampled
+  std::vector<Vec3> measured_W;  // the ball positions it was fitted to
+  double rms = 0;                // [m]
 };
 
 // Writes the plots and the report into `run_dir`. Returns the files written; a plot that fails
 // is skipped with a warning (a report without one plot is better than none).
-std::vector<std::string> WriteRunReport(const std::string& run_dir, const Scenario& s, const std::vector<FittedPath>& fits);
+std::vector<std::string> WriteRunReport(const std::string& run_dir, const Scenario& s,
+                                        const std::vector<FittedPath>& fits);
 
 }  // namespace interceptor

@@ -29,14 +29,14 @@ namespace interceptor {
 
 namespace {
 
-constexpr int kPathSamples = 400;     // points drawn of a fitted path
+constexpr int kPathSamples = 400;  // points drawn of a fitted path
 
 nlohmann::json SnapshotJson(const AgentSnapshot& a) {
   nlohmann::json balloons = nlohmann::json::array();
   for (const BalloonRecord& b : a.balloons)
     balloons.push_back({{"p_W", {b.p_W.x(), b.p_W.y(), b.p_W.z()}}, {"popped", b.popped}, {"attempts", b.attempts}});
-  return {{"task", ToString(a.task)}, {"popped", a.popped}, {"grabbed", a.grabbed}, {"assignment_seq", a.assignment_seq},
-          {"balloons", balloons}, {"ball_track_points", a.ball_track_W.size()}};
+  return {{"task", ToString(a.task)},           {"popped", a.popped},   {"grabbed", a.grabbed},
+          {"assignment_seq", a.assignment_seq}, {"balloons", balloons}, {"ball_track_points", a.ball_track_W.size()}};
 }
 
 // One mission in process: the lockstep's world, the agents and the master on the in-process bus,
@@ -119,7 +119,8 @@ nlohmann::json MissionRun::Fly() {
     StepMaster(t);
     CheckReplay(t);
     Checkpoint(t);
-    if (o_.abort_at > 0 && t >= o_.abort_at - 1e-9) return nlohmann::json();  // a simulated crash: nothing more is written
+    if (o_.abort_at > 0 && t >= o_.abort_at - 1e-9)
+      return nlohmann::json();  // a simulated crash: nothing more is written
     if (Done(t)) break;
   }
   record_.EndProgress(o_.progress);
@@ -177,15 +178,21 @@ void MissionRun::Checkpoint(double t) {
     return;
   last_checkpoint_ = t;
   record_.Flush();
-  nlohmann::json c = {{"t", t},
-                      {"events_lines", record_.event_lines()},
-                      {"telemetry_lines", record_.telemetry_lines()},
-                      {"scenario_yaml", ScenarioToYaml(s_)},
-                      {"options", {{"perception", ToString(o_.perception)}, {"guidance", ToString(o_.strategy)},
-                                   {"adaptive_control", o_.adaptive_control}, {"uav_model", o_.uav_model}}},
-                      {"counts", {{"popped", record_.popped()}, {"captured", record_.captured()}, {"task_switches", record_.task_switches()}}}};
+  nlohmann::json c = {
+      {"t", t},
+      {"events_lines", record_.event_lines()},
+      {"telemetry_lines", record_.telemetry_lines()},
+      {"scenario_yaml", ScenarioToYaml(s_)},
+      {"options",
+       {{"perception", ToString(o_.perception)},
+        {"guidance", ToString(o_.strategy)},
+        {"adaptive_control", o_.adaptive_control},
+        {"uav_model", o_.uav_model}}},
+      {"counts",
+       {{"popped", record_.popped()}, {"captured", record_.captured()}, {"task_switches", record_.task_switches()}}}};
   c["agents"] = nlohmann::json::array();
-  for (const Vehicle& v : vehicles_) c["agents"].push_back({{"uav", v.id}, {"state", SnapshotJson(v.agent->Snapshot())}});
+  for (const Vehicle& v : vehicles_)
+    c["agents"].push_back({{"uav", v.id}, {"state", SnapshotJson(v.agent->Snapshot())}});
   const std::string tmp = PathOf("checkpoint.json.tmp");
   std::ofstream(tmp) << c.dump(1) << "\n";
   std::filesystem::rename(tmp, PathOf("checkpoint.json"));

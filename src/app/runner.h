@@ -21,23 +21,23 @@
 namespace interceptor {
 
 struct RunOptions {
-  std::string out_dir;                  // empty: write nothing
+  std::string out_dir;  // empty: write nothing
   PerceptionMode perception = PerceptionMode::kOracle;
-  std::string uav_model;                // camera mode: a YOLO model for the UAV detector (empty: classical)
+  std::string uav_model;  // camera mode: a YOLO model for the UAV detector (empty: classical)
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;
-  bool progress = false;                // a progress bar on stderr
-  double bus_latency = 0.02;            // [s]
+  bool progress = false;      // a progress bar on stderr
+  double bus_latency = 0.02;  // [s]
   double bus_loss = 0.0;
-  bool stop_when_done = true;           // end once everyone is down after the work
-  bool report = true;                   // plots/*.png and report.html (campaigns turn it off)
+  bool stop_when_done = true;  // end once everyone is down after the work
+  bool report = true;          // plots/*.png and report.html (campaigns turn it off)
   // Restart after a kill: the run folder's checkpoint.json (written every checkpoint_every
   // simulated seconds). The run is deterministic, so the runner replays it to the checkpoint
   // without writing, checks each agent's mission state against the saved one, and appends to
   // events.jsonl and telemetry.csv from there: nothing lost, nothing repeated.
   std::optional<nlohmann::json> resume;
-  double checkpoint_every = 10;         // [s] simulated
-  double abort_at = -1;                 // [s] stop dead here, as a kill would (tests); returns null
+  double checkpoint_every = 10;  // [s] simulated
+  double abort_at = -1;          // [s] stop dead here, as a kill would (tests); returns null
 };
 
 // Runs the scenario; throws InputError for options it cannot honour.

@@ -30,8 +30,8 @@ struct Partition {
 };
 
 struct InProcessBusOptions {
-  double latency = 0.02;     // [s]
-  double loss = 0.0;         // probability a message is dropped
+  double latency = 0.02;  // [s]
+  double loss = 0.0;      // probability a message is dropped
   std::vector<Partition> partitions;
 };
 

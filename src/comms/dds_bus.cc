@@ -13,7 +13,7 @@ namespace {
 constexpr double kLivelinessLease = 0.5;  // [s]
 constexpr int kStatusDepth = 8;           // a writer's statuses kept for a late joiner (a restarted master)
 constexpr int kAssignmentDepth = 16;
-constexpr int kReaderDepth = 64;          // keyless topics: every writer's samples share the reader's history
+constexpr int kReaderDepth = 64;  // keyless topics: every writer's samples share the reader's history
 
 const char* kUavStateTopic = "rt/interceptor/uav_state";
 const char* kHeartbeatTopic = "rt/interceptor/heartbeat";
@@ -54,7 +54,15 @@ long CdrSize(const Message& msg) {
         if constexpr (std::is_same_v<T, TaskAssignmentMsg>)
           c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(1);
         if constexpr (std::is_same_v<T, TaskStatusMsg>)
-          c.String(m.uav).Bytes(1).Int32(1).String(ToString(m.event)).Int32(1).Doubles(1).String(m.detail).Doubles(3).Bytes(4);
+          c.String(m.uav)
+              .Bytes(1)
+              .Int32(1)
+              .String(ToString(m.event))
+              .Int32(1)
+              .Doubles(1)
+              .String(m.detail)
+              .Doubles(3)
+              .Bytes(4);
         if constexpr (std::is_same_v<T, TargetEstimateMsg>)
           c.String(m.sender).Doubles(7).Bytes(1).Int32(1).Doubles(3 + 6);
       },
@@ -80,7 +88,8 @@ struct DdsBus::Impl {
     Channel c;
     c.topic = dds::Entity(dds::Check(dds_create_topic(participant, desc, name, nullptr, nullptr), name));
     writer_q.node = node;
-    c.writer = dds::Entity(dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
+    c.writer = dds::Entity(
+        dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
     c.reader = dds::Entity(
         dds::Check(dds_create_reader(participant, c.topic.get(), dds::MakeQos(reader_q).get(), reader_listener), name));
     return c;
@@ -118,8 +127,10 @@ DdsBus::DdsBus(const DdsBusOptions& options) : impl_(std::make_unique<Impl>()) {
   dds_listener_t* listener = dds_create_listener(nullptr);
   i.liveliness.Attach(listener);
   i.state = i.Make(&interceptor_msgs_msg_dds__UavState__desc, kUavStateTopic, best_effort, best_effort_reader);
-  i.heartbeat = i.Make(&interceptor_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, alive, best_effort_reader, listener);
-  i.assignment = i.Make(&interceptor_msgs_msg_dds__TaskAssignment__desc, kAssignmentTopic, latched_assignment, latched_reader);
+  i.heartbeat =
+      i.Make(&interceptor_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, alive, best_effort_reader, listener);
+  i.assignment =
+      i.Make(&interceptor_msgs_msg_dds__TaskAssignment__desc, kAssignmentTopic, latched_assignment, latched_reader);
   i.status = i.Make(&interceptor_msgs_msg_dds__TaskStatus__desc, kStatusTopic, latched_status, latched_reader);
   i.estimate = i.Make(&interceptor_msgs_msg_dds__TargetEstimate__desc, kEstimateTopic, reliable, reliable_reader);
   dds_delete_listener(listener);

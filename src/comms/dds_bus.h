@@ -34,7 +34,7 @@ struct DdsBusOptions {
 // What went over the bus, per sending node and topic: for the report (rates and bandwidth).
 struct TrafficCount {
   long messages = 0;
-  long bytes = 0;            // CDR payload bytes (RTPS headers not counted)
+  long bytes = 0;  // CDR payload bytes (RTPS headers not counted)
 };
 
 class DdsBus final : public Bus {

@@ -92,9 +92,12 @@ inline TaskAssignmentMsg FromDds(const interceptor_msgs_msg_dds__TaskAssignment_
 }
 
 inline interceptor_msgs_msg_dds__TaskStatus_ ToDds(const TaskStatusMsg& m, Holder&) {
-  return {Str(m.uav), static_cast<uint8_t>(m.task), m.assignment_seq, const_cast<char*>(ToString(m.event)), m.count, m.stamp,
-          Str(m.detail),
-          ToDds(m.point_W), m.grabbed, m.path_known, m.balloons_done, m.ball_gone};
+  return {Str(m.uav),       static_cast<uint8_t>(m.task),
+          m.assignment_seq, const_cast<char*>(ToString(m.event)),
+          m.count,          m.stamp,
+          Str(m.detail),    ToDds(m.point_W),
+          m.grabbed,        m.path_known,
+          m.balloons_done,  m.ball_gone};
 }
 // A status whose event has no name in our vocabulary is no status of ours: nullopt.
 inline std::optional<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
@@ -117,8 +120,8 @@ inline std::optional<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__Task
 }
 
 inline interceptor_msgs_msg_dds__TargetEstimate_ ToDds(const TargetEstimateMsg& m, Holder&) {
-  return {Str(m.sender), m.stamp,  ToDds(m.p_W), ToDds(m.v_W), m.path_valid, m.shape, ToDds(m.center_W),
-          m.length,      m.width,  m.yaw,        m.pitch,      m.roll,       m.path_s};
+  return {Str(m.sender), m.stamp, ToDds(m.p_W), ToDds(m.v_W), m.path_valid, m.shape, ToDds(m.center_W),
+          m.length,      m.width, m.yaw,        m.pitch,      m.roll,       m.path_s};
 }
 inline TargetEstimateMsg FromDds(const interceptor_msgs_msg_dds__TargetEstimate_& s) {
   TargetEstimateMsg m;
@@ -181,8 +184,8 @@ inline DetectionsT ToDds(const Detections& d, Holder& h) {
   CameraToDds(d.K, d.X_WC, s);
   std::vector<DetectionT>& items = h.detections.emplace_back();
   for (const Detection& x : d.items)
-    items.push_back({static_cast<uint8_t>(x.cls), x.track_id, x.center_px.x(), x.center_px.y(), x.box_px.x(), x.box_px.y(),
-                     x.radius_px, x.range, ToDds(x.los_C), x.confidence, static_cast<uint8_t>(x.phase)});
+    items.push_back({static_cast<uint8_t>(x.cls), x.track_id, x.center_px.x(), x.center_px.y(), x.box_px.x(),
+                     x.box_px.y(), x.radius_px, x.range, ToDds(x.los_C), x.confidence, static_cast<uint8_t>(x.phase)});
   s.items._maximum = s.items._length = static_cast<uint32_t>(items.size());
   s.items._buffer = items.data();
   s.items._release = false;

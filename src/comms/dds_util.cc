@@ -18,8 +18,8 @@ QosPtr MakeQos(const QosSpec& q) {
   // Cyclone keeps a transient-local writer's history for late joiners by the durability
   // service's depth, not the history's.
   if (q.transient_local && q.depth > 0)
-    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, q.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
-                                DDS_LENGTH_UNLIMITED);
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, q.depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   if (q.depth > 0)
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, q.depth);
   else
@@ -47,9 +47,9 @@ DdsDomain::DdsDomain(int domain, const std::string& node) : node_(node) {
   dds::QosPtr qos(dds_create_qos(), &dds_delete_qos);
   dds_qset_userdata(qos.get(), node.data(), node.size());
   dds_qset_entity_name(qos.get(), node.c_str());
-  participant_ = dds::Check(dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain),
-                                                   qos.get(), nullptr),
-                            "create participant (check CYCLONEDDS_URI)");
+  participant_ = dds::Check(
+      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), qos.get(), nullptr),
+      "create participant (check CYCLONEDDS_URI)");
 }
 
 DdsDomain::~DdsDomain() {
@@ -71,7 +71,9 @@ void DataWait::Wait(double timeout_s) {
   dds_waitset_wait(ws_.get(), &x, 1, static_cast<dds_duration_t>(timeout_s * 1e9));
 }
 
-void PeerLiveliness::Attach(dds_listener_t* listener) { dds_lset_liveliness_changed_arg(listener, &OnChanged, this, true); }
+void PeerLiveliness::Attach(dds_listener_t* listener) {
+  dds_lset_liveliness_changed_arg(listener, &OnChanged, this, true);
+}
 
 void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg) {
   auto* self = static_cast<PeerLiveliness*>(arg);

@@ -45,9 +45,9 @@ class Entity {
 struct QosSpec {
   bool reliable = false;
   bool transient_local = false;
-  int depth = 1;            // keep last depth; 0: keep all
-  double lease_s = 0;       // automatic liveliness with this lease (0: infinite)
-  std::string node;         // put in the user data: who writes
+  int depth = 1;       // keep last depth; 0: keep all
+  double lease_s = 0;  // automatic liveliness with this lease (0: infinite)
+  std::string node;    // put in the user data: who writes
 };
 using QosPtr = std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)>;
 QosPtr MakeQos(const QosSpec& q);
@@ -102,6 +102,5 @@ class DataWait {
 
 // The node name a participant or endpoint carries in its user data ("" when none).
 std::string UserDataName(const dds_qos_t* qos);
-
 
 }  // namespace interceptor::dds

@@ -164,9 +164,10 @@ std::vector<std::string> SimServerLink::TakeLostAgents() {
 struct AgentLink::Impl {
   std::shared_ptr<DdsDomain> domain;
   std::string uav;
-  dds::Entity clock_topic, clock_reader, feed_topic, feed_reader, image_topic, image_reader, setpoint_topic, setpoint_writer;
+  dds::Entity clock_topic, clock_reader, feed_topic, feed_reader, image_topic, image_reader, setpoint_topic,
+      setpoint_writer;
   std::unique_ptr<dds::DataWait> feed_wait, image_wait;
-  std::vector<VehicleFeedMsg> feeds;   // received, not yet returned
+  std::vector<VehicleFeedMsg> feeds;  // received, not yet returned
   std::vector<ImageMsg> images;
 };
 
@@ -209,7 +210,8 @@ std::optional<VehicleFeedMsg> AgentLink::WaitFeed(double timeout_s) {
       f.state.limit_switch = s.limit_switch;
       f.state.dead = s.dead;
       f.images = s.images;
-      for (uint32_t k = 0; k < s.percepts._length; ++k) f.percepts.push_back(dds::FromDds(s.percepts._buffer[k], f.uav));
+      for (uint32_t k = 0; k < s.percepts._length; ++k)
+        f.percepts.push_back(dds::FromDds(s.percepts._buffer[k], f.uav));
       i.feeds.push_back(std::move(f));
     });
   };
@@ -249,8 +251,10 @@ std::vector<ImageMsg> AgentLink::TakeImages(std::uint64_t step, int count, doubl
   }
   std::vector<ImageMsg> out, later;
   for (ImageMsg& m : i.images) {
-    if (m.step == step) out.push_back(std::move(m));
-    else if (m.step > step) later.push_back(std::move(m));  // older ones are stale: dropped
+    if (m.step == step)
+      out.push_back(std::move(m));
+    else if (m.step > step)
+      later.push_back(std::move(m));  // older ones are stale: dropped
   }
   i.images = std::move(later);
   return out;
@@ -272,7 +276,8 @@ void AgentLink::PublishSetpoint(const SetpointMsg& m) {
 
 std::optional<SimClockMsg> AgentLink::LatestClock() {
   std::optional<SimClockMsg> out;
-  dds::TakeEach<ClockT>(impl_->clock_reader.get(), [&](const ClockT& c, const dds_sample_info_t&) { out = FromDds(c); });
+  dds::TakeEach<ClockT>(impl_->clock_reader.get(),
+                        [&](const ClockT& c, const dds_sample_info_t&) { out = FromDds(c); });
   return out;
 }
 

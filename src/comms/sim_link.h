@@ -26,8 +26,8 @@ namespace interceptor {
 
 struct SimClockMsg {
   std::uint64_t step = 0;
-  double t = 0;          // [s] simulated
-  bool done = false;     // the mission is over: everyone stops
+  double t = 0;       // [s] simulated
+  bool done = false;  // the mission is over: everyone stops
 };
 
 struct VehicleFeedMsg {
@@ -45,14 +45,14 @@ struct ImageMsg {
   double t_capture = 0;
   CameraIntrinsics K;
   Pose X_WC;
-  std::vector<std::uint8_t> bgr;     // K.height rows of K.width BGR pixels, top row first
+  std::vector<std::uint8_t> bgr;  // K.height rows of K.width BGR pixels, top row first
 };
 
 struct SetpointMsg {
   std::string uav;
-  std::uint64_t step = 0;            // 0: hello, before the first step
+  std::uint64_t step = 0;  // 0: hello, before the first step
   VehicleCommand cmd;
-  TaskKind task = TaskKind::kIdle;   // what the agent runs (which cameras the simulator renders)
+  TaskKind task = TaskKind::kIdle;  // what the agent runs (which cameras the simulator renders)
 };
 
 // The simulator's end.

@@ -12,12 +12,12 @@
 namespace interceptor {
 
 struct CameraIntrinsics {
-  int width = 640;    // [px]
-  int height = 480;   // [px]
-  double fx = 500;    // [px]
-  double fy = 500;    // [px]
-  double cx = 320;    // [px]
-  double cy = 240;    // [px]
+  int width = 640;   // [px]
+  int height = 480;  // [px]
+  double fx = 500;   // [px]
+  double fy = 500;   // [px]
+  double cx = 320;   // [px]
+  double cy = 240;   // [px]
 
   // Square pixels, principal point at the image centre, from the horizontal field of view [rad].
   static CameraIntrinsics FromHorizontalFov(int width, int height, double hfov);

@@ -18,7 +18,7 @@ class InputError : public std::runtime_error {
 }  // namespace interceptor
 
 // An always-on assertion: a failed check is a bug, so it aborts with the location.
-#define INTERCEPTOR_CHECK(cond, msg)                                      \
-  do {                                                                    \
+#define INTERCEPTOR_CHECK(cond, msg)                                         \
+  do {                                                                       \
     if (!(cond)) ::interceptor::CheckFailed(#cond, __FILE__, __LINE__, msg); \
   } while (false)

@@ -66,7 +66,7 @@ constexpr double kMaxDuration = 24 * 3600;  // [s]
 constexpr double kMaxSpeed = 50;            // [m/s] target and wind speeds
 constexpr int kMaxBalloons = 50;
 constexpr int kMaxUavs = 16;
-constexpr double kUavFootprint = 1.2;       // [m] the challenge's size limit on the ground
+constexpr double kUavFootprint = 1.2;             // [m] the challenge's size limit on the ground
 constexpr double kRandomBalloonSeparation = 4.0;  // [m] between randomly placed balloons
 constexpr double kRandomBalloonWallMargin = 3.0;  // [m] from the net
 constexpr int kRandomPlacementTries = 10000;
@@ -199,8 +199,9 @@ class MapReader {
       return false;
     }
     if (v < lo || v > hi) {
-      r_.Error(LocationOf(n), p, "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
-                                     std::to_string(hi) + "]");
+      r_.Error(
+          LocationOf(n), p,
+          "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return false;
     }
     out = v;
@@ -227,7 +228,8 @@ class MapReader {
     out = n.Scalar();
     return true;
   }
-  bool Choice(const std::string& key, std::string& out, const std::vector<std::string>& choices, bool required = false) {
+  bool Choice(const std::string& key, std::string& out, const std::vector<std::string>& choices,
+              bool required = false) {
     std::string v;
     if (!String(key, v, required)) return false;
     if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
@@ -406,7 +408,8 @@ void ReadBalloons(Reader& r, MapReader m, BalloonsConfig& b) {
       b.positions.clear();
       for (size_t i = 0; i < pos.size(); ++i) {
         Vec2 v;
-        if (MapReader::ReadVector<2>(r, pos[i], Index(ppath, i), v, -kMaxDistance, kMaxDistance)) b.positions.push_back(v);
+        if (MapReader::ReadVector<2>(r, pos[i], Index(ppath, i), v, -kMaxDistance, kMaxDistance))
+          b.positions.push_back(v);
         r.Remember(Index(ppath, i), LocationOf(pos[i]));
       }
       if (!has_count) b.count = static_cast<int>(pos.size());
@@ -414,8 +417,7 @@ void ReadBalloons(Reader& r, MapReader m, BalloonsConfig& b) {
         r.Error(LocationOf(pos), ppath,
                 "lists " + std::to_string(pos.size()) + " positions but count is " + std::to_string(b.count));
     }
-  } else if (m.valid() && !b.random && has_count && b.count > 0 &&
-             static_cast<size_t>(b.count) != b.positions.size()) {
+  } else if (m.valid() && !b.random && has_count && b.count > 0 && static_cast<size_t>(b.count) != b.positions.size()) {
     r.Error(Join(m.path(), "count"), "needs positions_m with that many positions, or random: true");
   }
   m.Finish();
@@ -477,7 +479,8 @@ void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
     UavConfig c;
     u.String("id", c.id, true);
     std::string role;
-    if (u.Choice("role", role, {"grabber", "popper"}, true)) c.role = role == "grabber" ? UavRole::kGrabber : UavRole::kPopper;
+    if (u.Choice("role", role, {"grabber", "popper"}, true))
+      c.role = role == "grabber" ? UavRole::kGrabber : UavRole::kPopper;
     u.Vector<2>("start_m", c.start, -kMaxDistance, kMaxDistance, true);
     uavs.push_back(c);
   });
@@ -494,14 +497,18 @@ void ReadFaults(MapReader& top, std::vector<FaultConfig>& faults) {
     f.String("uav", c.uav);
     std::string kind;
     if (f.Choice("kind", kind, {"dead", "comm_loss", "camera_blackout"}, true))
-      c.kind = kind == "dead" ? FaultKind::kDead : kind == "comm_loss" ? FaultKind::kCommLoss : FaultKind::kCameraBlackout;
+      c.kind = kind == "dead"        ? FaultKind::kDead
+               : kind == "comm_loss" ? FaultKind::kCommLoss
+                                     : FaultKind::kCameraBlackout;
     faults.push_back(c);
   });
 }
 
 // ----- consistency and geometry --------------------------------------------------------------
 
-Vec3 BalloonTopCentre(const BalloonsConfig& b, const Vec2& p) { return Vec3(p.x(), p.y(), b.pole_height + b.diameter / 2); }
+Vec3 BalloonTopCentre(const BalloonsConfig& b, const Vec2& p) {
+  return Vec3(p.x(), p.y(), b.pole_height + b.diameter / 2);
+}
 
 void DrawRandomBalloons(Scenario& s) {
   Rng rng = Rng(s.seed).Fork("balloons");
@@ -543,7 +550,8 @@ void CheckPath(Reader& r, const Scenario& s) {
 void CheckBalloons(Reader& r, Scenario& s) {
   const ArenaConfig& a = s.arena;
   const BalloonsConfig& b = s.balloons;
-  if (b.pole_height + b.diameter > a.size.z()) r.Error("balloons.pole_height_m", "balloons on these poles would reach above the arena");
+  if (b.pole_height + b.diameter > a.size.z())
+    r.Error("balloons.pole_height_m", "balloons on these poles would reach above the arena");
   if (b.random) {
     DrawRandomBalloons(s);
     if (static_cast<int>(b.positions.size()) < b.count)

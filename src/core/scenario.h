@@ -25,8 +25,8 @@ struct TakeoffZone {
 };
 
 struct ArenaConfig {
-  Vec3 size = {100, 60, 20};   // [m] length (A x), width (A y), height
-  double yaw_from_north = 0;   // [rad] heading of A x, clockwise from north
+  Vec3 size = {100, 60, 20};  // [m] length (A x), width (A y), height
+  double yaw_from_north = 0;  // [rad] heading of A x, clockwise from north
   TakeoffZone takeoff_zone;
   // Pose of A in W: rotation about z so that A x points along yaw_from_north.
   Pose X_WA() const;
@@ -55,9 +55,9 @@ struct TargetConfig {
 
 struct BalloonsConfig {
   int count = 5;
-  double diameter = 0.6;     // [m]
-  double pole_height = 1.5;  // [m]
-  bool random = false;       // positions drawn from the scenario seed at load time
+  double diameter = 0.6;        // [m]
+  double pole_height = 1.5;     // [m]
+  bool random = false;          // positions drawn from the scenario seed at load time
   std::vector<Vec2> positions;  // [m] in A; resolved when random
 };
 
@@ -79,27 +79,27 @@ enum class FaultKind { kDead, kCommLoss, kCameraBlackout };
 const char* ToString(FaultKind kind);
 
 struct FaultConfig {
-  double at = 0;                 // [s]
-  std::optional<double> until;   // [s]; none = to the end
-  std::string uav;               // empty = every UAV (comm_loss of the master, for one)
+  double at = 0;                // [s]
+  std::optional<double> until;  // [s]; none = to the end
+  std::string uav;              // empty = every UAV (comm_loss of the master, for one)
   FaultKind kind = FaultKind::kDead;
 };
 
 struct CameraConfig {
-  int width = 640;        // [px]
-  int height = 480;       // [px]
-  double hfov = 1.745;    // [rad] horizontal field of view
-  double rate = 10;       // [Hz]
-  double tilt_down = 0;   // [rad] below the horizon (gimbal) or below body x (fixed mounts)
+  int width = 640;       // [px]
+  int height = 480;      // [px]
+  double hfov = 1.745;   // [rad] horizontal field of view
+  double rate = 10;      // [Hz]
+  double tilt_down = 0;  // [rad] below the horizon (gimbal) or below body x (fixed mounts)
 };
 
 // What the simulator does to the pictures on request, so that perception is tested under it.
 struct StressConfig {
-  double noise_sigma = 0;     // [8-bit levels] Gaussian sensor noise per pixel and channel
-  bool motion_blur = false;   // blur along the image motion of the camera's rotation ...
-  double exposure = 0.01;     // [s] ... during this exposure
-  bool glare = false;         // a low sun in the scene: glare and lens-flare ghosts when in view
-  int distractors = 0;        // yellow and green objects on the ground (half each)
+  double noise_sigma = 0;    // [8-bit levels] Gaussian sensor noise per pixel and channel
+  bool motion_blur = false;  // blur along the image motion of the camera's rotation ...
+  double exposure = 0.01;    // [s] ... during this exposure
+  bool glare = false;        // a low sun in the scene: glare and lens-flare ghosts when in view
+  int distractors = 0;       // yellow and green objects on the ground (half each)
 };
 
 struct CamerasConfig {
@@ -114,14 +114,14 @@ struct CamerasConfig {
 
 // The interceptor airframe and its autopilot's limits (M600-class by default).
 struct VehicleConfig {
-  double mass = 10;              // [kg]
-  double max_speed = 30 / 3.6;   // [m/s] horizontal: the challenge's 30 km/h cap
-  double max_climb = 3;          // [m/s]
-  double max_descent = 2;        // [m/s]
-  double max_tilt = 0.6108652381980153;  // [rad] 35 deg
+  double mass = 10;                          // [kg]
+  double max_speed = 30 / 3.6;               // [m/s] horizontal: the challenge's 30 km/h cap
+  double max_climb = 3;                      // [m/s]
+  double max_descent = 2;                    // [m/s]
+  double max_tilt = 0.6108652381980153;      // [rad] 35 deg
   double max_yaw_rate = 1.5707963267948966;  // [rad/s] 90 deg/s
-  double velocity_rise = 1.0;    // [s] time for a velocity step to reach 90 %
-  double arm_reach = 0.7;        // [m] end effector from the centre of mass, extended
+  double velocity_rise = 1.0;                // [s] time for a velocity step to reach 90 %
+  double arm_reach = 0.7;                    // [m] end effector from the centre of mass, extended
   // The grabber's basket: its effective radius (half its mouth), and the height of the
   // manipulator's axis above the centre of mass, which carries the basket's centre; the basket's
   // bottom (arm_height - gripper_radius) must stay above the skids. The paper sized its gripper

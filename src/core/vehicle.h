@@ -14,21 +14,21 @@ enum class FlightMode { kVelocity, kTakeoff, kLand, kHold };
 const char* ToString(FlightMode m);
 
 struct VehicleCommand {
-  double stamp = -1;          // [s] when it was sent; commands older than 0.5 s make the vehicle hold
+  double stamp = -1;  // [s] when it was sent; commands older than 0.5 s make the vehicle hold
   FlightMode mode = FlightMode::kHold;
-  Vec3 v_W = Vec3::Zero();    // [m/s] desired velocity in W (kVelocity)
-  double yaw_rate = 0;        // [rad/s] desired yaw rate about W z
+  Vec3 v_W = Vec3::Zero();      // [m/s] desired velocity in W (kVelocity)
+  double yaw_rate = 0;          // [rad/s] desired yaw rate about W z
   double takeoff_altitude = 3;  // [m] above ground (kTakeoff)
-  bool extend_arm = false;    // manipulator out (only honoured in the air)
+  bool extend_arm = false;      // manipulator out (only honoured in the air)
 };
 
 struct VehicleState {
-  double stamp = 0;           // [s]
-  Vec3 p_W = Vec3::Zero();    // [m] centre of mass in W
-  Vec3 v_W = Vec3::Zero();    // [m/s]
+  double stamp = 0;         // [s]
+  Vec3 p_W = Vec3::Zero();  // [m] centre of mass in W
+  Vec3 v_W = Vec3::Zero();  // [m/s]
   Mat3 R_WB = Mat3::Identity();
-  Vec3 w_B = Vec3::Zero();    // [rad/s] body rates
-  double yaw = 0;             // [rad] ENU heading of body x
+  Vec3 w_B = Vec3::Zero();  // [rad/s] body rates
+  double yaw = 0;           // [rad] ENU heading of body x
   bool armed = false;
   bool airborne = false;
   bool arm_extended = false;

@@ -8,9 +8,11 @@ namespace interceptor {
 
 namespace {
 constexpr double kDroneAcrossSlack = 0.3;  // [m] a UAV seen within the tether's length and this of the ball ...
-constexpr double kDroneRangeError = 0.15;  // ... and along the line of sight this fraction of the range more is its drone
-constexpr double kLocalFitWindow = 1.5;    // [m] of arc: measurements that tell where the ball passes a point
-constexpr size_t kLocalFitSamples = 600;   // the latest measurements only (a minute at 10 Hz): the swing changes with the speed
+// ... and along the line of sight this fraction of the range more is its drone
+constexpr double kDroneRangeError = 0.15;
+constexpr double kLocalFitWindow = 1.5;  // [m] of arc: measurements that tell where the ball passes a point
+// the latest measurements only (a minute at 10 Hz): the swing changes with the speed
+constexpr size_t kLocalFitSamples = 600;
 constexpr size_t kLocalFitMinPoints = 5;
 }  // namespace
 

@@ -30,13 +30,13 @@ Vec3 LocalOffset(const FigureEightPath& path, const std::vector<Vec3>& track_W, 
 bool TetheredAbove(const Vec3& drone_W, const Vec3& ball_W, const Vec3& camera_W, double length);
 
 struct BallPassOptions {
-  double fit_window_s = 0.6;     // [s] of the latest fixes that the tethered ball's model is fitted to
-  double fixes_from_m = 14.0;    // [m] fixes closer than this along the straight before the point
-  double fix_off_line_m = 3.0;   // [m] farther from the point's line, a fix is not the ball
-  double fresh_s = 0.5;          // [s] the latest fix at most this old for a prediction
-  double horizon_s = 3.0;        // [s] the farthest a pass is predicted
-  double step_s = 0.02;          // [s]
-  double smoothing_s = 0.2;      // [s] time constant of the predicted pass's smoothing
+  double fit_window_s = 0.6;    // [s] of the latest fixes that the tethered ball's model is fitted to
+  double fixes_from_m = 14.0;   // [m] fixes closer than this along the straight before the point
+  double fix_off_line_m = 3.0;  // [m] farther from the point's line, a fix is not the ball
+  double fresh_s = 0.5;         // [s] the latest fix at most this old for a prediction
+  double horizon_s = 3.0;       // [s] the farthest a pass is predicted
+  double step_s = 0.02;         // [s]
+  double smoothing_s = 0.2;     // [s] time constant of the predicted pass's smoothing
 };
 
 class BallPassPredictor {
@@ -55,7 +55,8 @@ class BallPassPredictor {
   const std::vector<TetherFix>& fixes() const { return fixes_; }
 
  private:
-  std::optional<Vec3> Predict(double t, const FigureEightPath& path, const PathMotion& ball, const StandoffPoint& point);
+  std::optional<Vec3> Predict(double t, const FigureEightPath& path, const PathMotion& ball,
+                              const StandoffPoint& point);
 
   BallPassOptions options_;
   TetheredBallParams model_;

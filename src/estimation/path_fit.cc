@@ -9,8 +9,8 @@
 namespace interceptor {
 
 namespace {
-constexpr int kCurveSamples = 720;        // curve resolution while fitting
-constexpr double kCoverageRadius = 1.5;   // [m] a curve sample counts as covered this close to data
+constexpr int kCurveSamples = 720;       // curve resolution while fitting
+constexpr double kCoverageRadius = 1.5;  // [m] a curve sample counts as covered this close to data
 constexpr double kFiniteStep = 1e-4;
 constexpr size_t kMaxFitPoints = 400;
 
@@ -79,7 +79,8 @@ PlaneFit FitPlane(const std::vector<Vec3>& pts) {
 std::string PathFitParams::Validate() const {
   if (min_points < 6) return "min_points must be at least 6 (the curve has 5 unknowns)";
   if (max_iterations < 1 || max_damping_raises < 1) return "max_iterations and max_damping_raises must be at least 1";
-  if (!(good_rms > 0) || !(good_coverage >= 0 && good_coverage <= 1)) return "good_rms must be positive, good_coverage in [0, 1]";
+  if (!(good_rms > 0) || !(good_coverage >= 0 && good_coverage <= 1))
+    return "good_rms must be positive, good_coverage in [0, 1]";
   if (!(cost_tolerance >= 0) || !(step_tolerance >= 0)) return "the tolerances must not be negative";
   return "";
 }

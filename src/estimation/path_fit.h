@@ -18,9 +18,9 @@ namespace interceptor {
 
 struct PlaneFit {
   Vec3 centroid = Vec3::Zero();
-  Vec3 normal = Vec3::UnitZ();  // unit, pointing up (z >= 0)
-  Mat3 R_WP = Mat3::Identity(); // plane frame: x along the major axis, z the normal
-  double rms = 0;               // [m] out-of-plane residual
+  Vec3 normal = Vec3::UnitZ();   // unit, pointing up (z >= 0)
+  Mat3 R_WP = Mat3::Identity();  // plane frame: x along the major axis, z the normal
+  double rms = 0;                // [m] out-of-plane residual
   bool ok = false;
 };
 
@@ -28,24 +28,24 @@ PlaneFit FitPlane(const std::vector<Vec3>& points_W);
 
 // The fit's options; Validate() says what is wrong, empty when nothing is.
 struct PathFitParams {
-  double good_rms = 1.2;        // [m] residual below which the fit is usable (it includes the
-                                //     measurement noise; the curve itself is far better)
-  double good_coverage = 0.8;   // share of the curve that has data near it
+  double good_rms = 1.2;       // [m] residual below which the fit is usable (it includes the
+                               //     measurement noise; the curve itself is far better)
+  double good_coverage = 0.8;  // share of the curve that has data near it
   int min_points = 60;
   int max_iterations = 60;
-  int max_damping_raises = 8;   // raisings of the damping within one iteration
-  double cost_tolerance = 1e-9; // converged: a relative decrease of the cost below this ...
-  double step_tolerance = 1e-7; // ... or a step shorter than this
+  int max_damping_raises = 8;    // raisings of the damping within one iteration
+  double cost_tolerance = 1e-9;  // converged: a relative decrease of the cost below this ...
+  double step_tolerance = 1e-7;  // ... or a step shorter than this
   std::string Validate() const;
 };
 
 struct PathFit {
-  SolverSummary summary;        // why the solver stopped; usable() when params hold a fit
-  FigureEightParams params;     // in W: centre, size and the plane's orientation
-  double rms = 0;               // [m] distance of the points to the fitted curve
-  double coverage = 0;          // [0, 1]
+  SolverSummary summary;     // why the solver stopped; usable() when params hold a fit
+  FigureEightParams params;  // in W: centre, size and the plane's orientation
+  double rms = 0;            // [m] distance of the points to the fitted curve
+  double coverage = 0;       // [0, 1]
   int points = 0;
-  bool good = false;            // rms and coverage good enough to use
+  bool good = false;  // rms and coverage good enough to use
 };
 
 PathFit FitFigureEight(const std::vector<Vec3>& points_W, const PathFitParams& params = {});

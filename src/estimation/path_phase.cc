@@ -7,7 +7,7 @@ namespace interceptor {
 namespace {
 
 constexpr int kDisagreementsToRestart = 3;
-constexpr double kHintMinSpeed = 0.5;  // [m/s] a slower velocity estimate does not tell the way
+constexpr double kHintMinSpeed = 0.5;      // [m/s] a slower velocity estimate does not tell the way
 constexpr double kDirectionMaxStep = 5.0;  // [m] of arc between successive positions, at most, to count
 constexpr double kDirectionMargin = 2.0;   // so many more steps one way than the other tell the way
 
@@ -91,7 +91,7 @@ void PathPhaseTracker::Refit(double speed_hint) {
   const double info_prior = 1.0 / (p_.rate_prior_sigma * p_.rate_prior_sigma);
   const double b_data = stt > 1e-12 ? sts / stt : 0.0;
   // Its sign from the velocity estimate until the fixes span enough time to tell it themselves.
-  const int sign = direction_ != 0                              ? direction_
+  const int sign = direction_ != 0                             ? direction_
                    : hint_sign_ != 0 && info_data < info_prior ? hint_sign_
                                                                : (b_data >= 0 ? 1 : -1);
   const double prior = sign * std::abs(speed_hint);

@@ -20,17 +20,17 @@
 namespace interceptor {
 
 struct PathPhaseParams {
-  double window = 20.0;        // [s] fixes this recent make the fit
+  double window = 20.0;  // [s] fixes this recent make the fit
   size_t max_fixes = 300;
-  double fix_sigma = 0.7;      // [m] of arc, one fix
+  double fix_sigma = 0.7;  // [m] of arc, one fix
   // [m/s] of the speed estimate that starts a track: a third of a second of fixes from 25 m
   // (1 m of range error each) said 4.6 m/s of a 7 m/s target.
   double rate_prior_sigma = 0.5;
-  double search = 8.0;         // [m] of arc searched around the prediction ...
-  double search_growth = 0.1;  // ... widened by this fraction of the arc flown since the last fix
-  double gate = 3.0;           // [m] a measurement farther than this from the path there is not on it
-  double restart_after = 30.0; // [s] unseen this long, the track starts afresh
-  double sample = 0.25;        // [m] step of the search along the path
+  double search = 8.0;          // [m] of arc searched around the prediction ...
+  double search_growth = 0.1;   // ... widened by this fraction of the arc flown since the last fix
+  double gate = 3.0;            // [m] a measurement farther than this from the path there is not on it
+  double restart_after = 30.0;  // [s] unseen this long, the track starts afresh
+  double sample = 0.25;         // [m] step of the search along the path
 };
 
 // The way the target goes round the path, from its positions in the order they were measured:
@@ -53,9 +53,7 @@ class PathPhaseTracker {
   // start the rate of a new track.
   bool Update(const FigureEightPath& path, const Vec3& p_W, const Vec3& v_hint_W, double speed_hint, double t);
   // A few fixes, the latest within `restart_after`.
-  bool valid(double t) const {
-    return fixes_.size() >= kMinFixes && t - fixes_.back().t < p_.restart_after;
-  }
+  bool valid(double t) const { return fixes_.size() >= kMinFixes && t - fixes_.back().t < p_.restart_after; }
   // Arc length at time t, in [0, length).
   double ArcAt(const FigureEightPath& path, double t) const;
   double rate() const { return b_; }  // [m/s] signed

@@ -20,10 +20,10 @@ const char* ToString(SolverTermination t);
 
 struct SolverSummary {
   SolverTermination termination = SolverTermination::kTooFewPoints;
-  int iterations = 0;        // accepted steps, over all starts
-  double initial_cost = 0;   // the best start's cost before the first step
-  double final_cost = 0;     // the cost of the kept solution
-  std::string message;       // a person's account of the above
+  int iterations = 0;       // accepted steps, over all starts
+  double initial_cost = 0;  // the best start's cost before the first step
+  double final_cost = 0;    // the cost of the kept solution
+  std::string message;      // a person's account of the above
   // A solution exists (the termination says how good it is).
   bool usable() const {
     return termination == SolverTermination::kConverged || termination == SolverTermination::kNoDecrease ||

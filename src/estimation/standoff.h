@@ -17,25 +17,25 @@
 namespace interceptor {
 
 struct StandoffParams {
-  double interceptor_speed = 5.0;   // [m/s] transit speed to the point
-  double settle_time = 4.0;         // [s] to arrive, stop and face the target before it comes
-  double max_curvature = 0.05;      // [1/m] only points on nearly straight stretches ...
-  double run_in = 10.0;             // [m] ... that the target has flown straight for this long
+  double interceptor_speed = 5.0;  // [m/s] transit speed to the point
+  double settle_time = 4.0;        // [s] to arrive, stop and face the target before it comes
+  double max_curvature = 0.05;     // [1/m] only points on nearly straight stretches ...
+  double run_in = 10.0;            // [m] ... that the target has flown straight for this long
   // The eight crosses itself: a grabber waiting near the crossing, facing one leg, is in the
   // way of the other (the ball and the drone come at it from the side or from behind). Points
   // are kept this far from every part of the path more than `clearance_arc` of arc away.
-  double clearance = 5.0;           // [m]
-  double clearance_arc = 15.0;      // [m]
-  double ball_drop = 1.5;           // [m] the ball below the target (tether + radius)
-  int samples = 96;                 // candidates along one lap
+  double clearance = 5.0;       // [m]
+  double clearance_arc = 15.0;  // [m]
+  double ball_drop = 1.5;       // [m] the ball below the target (tether + radius)
+  int samples = 96;             // candidates along one lap
 };
 
 struct StandoffPoint {
-  Vec3 p_W = Vec3::Zero();       // where the basket should be when the ball arrives
-  Vec3 facing_W = Vec3::UnitX(); // unit, horizontal: toward the oncoming target
-  double s = 0;                  // [m] arc length on the target's path
-  double time_to_go = 0;         // [s] until the target gets there
-  double curvature = 0;          // [1/m]
+  Vec3 p_W = Vec3::Zero();        // where the basket should be when the ball arrives
+  Vec3 facing_W = Vec3::UnitX();  // unit, horizontal: toward the oncoming target
+  double s = 0;                   // [m] arc length on the target's path
+  double time_to_go = 0;          // [s] until the target gets there
+  double curvature = 0;           // [1/m]
   bool feasible = false;
 };
 

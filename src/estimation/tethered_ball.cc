@@ -242,8 +242,8 @@ std::optional<TetheredBallEstimate> TetheredBallFitter::Fit(const std::vector<Te
   summary_.termination = best->termination;
   summary_.initial_cost = best->initial_cost;
   summary_.final_cost = best->cost;
-  summary_.message = std::string(ToString(best->termination)) + ": cost " + std::to_string(best->initial_cost) + " -> " +
-                     std::to_string(best->cost) + " over " + std::to_string(p.n) + " fixes";
+  summary_.message = std::string(ToString(best->termination)) + ": cost " + std::to_string(best->initial_cost) +
+                     " -> " + std::to_string(best->cost) + " over " + std::to_string(p.n) + " fixes";
   TetheredBallEstimate e;
   e.t = t_k;
   e.t_start = p.t_a;

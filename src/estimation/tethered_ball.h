@@ -23,9 +23,9 @@
 namespace interceptor {
 
 struct TetheredBallParams {
-  double length = 1.5;       // [m] anchor to the ball's centre
-  double drag_rate = 0.07;   // [1/s] linear drag over mass
-  double step = 0.005;       // [s]
+  double length = 1.5;      // [m] anchor to the ball's centre
+  double drag_rate = 0.07;  // [1/s] linear drag over mass
+  double step = 0.005;      // [s]
 };
 
 struct BallState {
@@ -48,25 +48,25 @@ struct TetherFix {
 };
 
 struct TetheredBallEstimate {
-  double t = 0;        // [s] the time of the state
-  BallState ball;      // W
+  double t = 0;    // [s] the time of the state
+  BallState ball;  // W
   Vec3 anchor_W = Vec3::Zero();
   double t_start = 0;  // [s] the fitted window's start, and the state there (a next fit starts from it)
   BallState start;
-  double cost = 0;     // the weighted residuals' sum of squares, per fix
+  double cost = 0;  // the weighted residuals' sum of squares, per fix
 };
 
 // How the tethered ball is fitted; Validate() says what is wrong, empty when nothing is.
 struct TetheredBallFitOptions {
-  double window_s = 0.6;          // [s] of the latest fixes fitted
-  size_t min_fixes = 8;           // in the window, or no fit
-  int max_iterations = 12;        // Levenberg-Marquardt iterations per start
-  int max_damping_raises = 6;     // raisings of the damping within one iteration
-  double sigma_across_m = 0.03;   // a fix's error across its ray and up
-  double sigma_along_m = 0.5;     // ... along the line of approach, when its ray is unknown
-  double range_error = 0.05;      // ... along its ray, over its range, when the ray is known
-  double step_tolerance = 1e-5;   // converged: a step shorter than this (radians, rad/s) ...
-  double cost_tolerance = 1e-6;   // ... or a relative decrease of the cost below this
+  double window_s = 0.6;         // [s] of the latest fixes fitted
+  size_t min_fixes = 8;          // in the window, or no fit
+  int max_iterations = 12;       // Levenberg-Marquardt iterations per start
+  int max_damping_raises = 6;    // raisings of the damping within one iteration
+  double sigma_across_m = 0.03;  // a fix's error across its ray and up
+  double sigma_along_m = 0.5;    // ... along the line of approach, when its ray is unknown
+  double range_error = 0.05;     // ... along its ray, over its range, when the ray is known
+  double step_tolerance = 1e-5;  // converged: a step shorter than this (radians, rad/s) ...
+  double cost_tolerance = 1e-6;  // ... or a relative decrease of the cost below this
   std::string Validate() const;
 };
 

@@ -24,12 +24,12 @@ struct Neighbour {
 };
 
 struct AvoidanceParams {
-  double safe_radius = 3.0;   // [m] R of the collision cone
-  double horizon = 30.0;      // [m] conflicts farther than this are ignored
-  double brake_accel = 1.2;   // [m/s^2] deceleration assumed for the own share
-  double response_lag = 0.8; // [s] autopilot velocity time constant
-  double min_separation = 1.5;// [m] hard repulsion inside this (in or out of the cone)
-  double repulsion_gain = 1.5;// [1/s]
+  double safe_radius = 3.0;     // [m] R of the collision cone
+  double horizon = 30.0;        // [m] conflicts farther than this are ignored
+  double brake_accel = 1.2;     // [m/s^2] deceleration assumed for the own share
+  double response_lag = 0.8;    // [s] autopilot velocity time constant
+  double min_separation = 1.5;  // [m] hard repulsion inside this (in or out of the cone)
+  double repulsion_gain = 1.5;  // [1/s]
 };
 
 struct AvoidanceResult {

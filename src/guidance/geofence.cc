@@ -14,7 +14,7 @@ namespace interceptor {
 namespace {
 constexpr double kCoplanarCos = 0.999999;  // faces whose normals agree this well are merged
 constexpr double kFloorNormal = 0.9;       // a face whose outward normal points this far down is the floor
-}
+}  // namespace
 
 Geofence::Geofence(const std::vector<Vec3>& points, const GeofenceParams& params) : params_(params) {
   if (points.size() < 4) {
@@ -56,8 +56,8 @@ Geofence::Geofence(const std::vector<Vec3>& points, const GeofenceParams& params
 Geofence Geofence::ForArena(const Vec3& size, const Pose& X_WA, const GeofenceParams& params) {
   std::vector<Vec3> corners;
   for (int i = 0; i < 8; ++i)
-    corners.push_back(X_WA.apply(Vec3((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
-                                      (i & 4 ? 1.0 : 0.0) * size.z())));
+    corners.push_back(X_WA.apply(
+        Vec3((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 1.0 : 0.0) * size.z())));
   return Geofence(corners, params);
 }
 

@@ -27,7 +27,7 @@ struct GeofenceParams {
   double keep_out = 1.5;        // [m] the vehicle's centre stays at least this far inside
   double repulsion_gain = 0.8;  // [1/s] repulsive speed per metre inside the margin
   double brake_accel = 2.0;     // [m/s^2] deceleration the limit assumes (below the autopilot's)
-  double response_lag = 0.8;   // [s] autopilot velocity time constant
+  double response_lag = 0.8;    // [s] autopilot velocity time constant
   // The floor is where the balloons are and where the vehicles land: a thinner layer there.
   double floor_margin = 0.8;    // [m]
   double floor_keep_out = 0.9;  // [m] centre above the ground (the skids are 0.26 m below it)

@@ -15,10 +15,14 @@ const char* ToString(Engagement e) {
 }
 
 bool ParseEngagement(const std::string& text, Engagement& e) {
-  if (text == "head-on") e = Engagement::kHeadOn;
-  else if (text == "tail-chase") e = Engagement::kTailChase;
-  else if (text == "stationary") e = Engagement::kStationary;
-  else return false;
+  if (text == "head-on")
+    e = Engagement::kHeadOn;
+  else if (text == "tail-chase")
+    e = Engagement::kTailChase;
+  else if (text == "stationary")
+    e = Engagement::kStationary;
+  else
+    return false;
   return true;
 }
 
@@ -32,7 +36,8 @@ GripperDesign DesignGripper(const GripperDesignInput& in) {
     return out;
   }
   out.balloon = in.engagement == Engagement::kStationary;
-  out.target_radius = in.target_radius >= 0 ? in.target_radius : (out.balloon ? kBalloonRadiusTable1 : kBallRadiusTable1);
+  out.target_radius =
+      in.target_radius >= 0 ? in.target_radius : (out.balloon ? kBalloonRadiusTable1 : kBallRadiusTable1);
 
   const double c = std::cos(in.misalignment), s = std::sin(in.misalignment);
   const Vec3 p_rel(in.range, 0, 0);  // target ahead along the LOS

@@ -35,18 +35,18 @@ struct GripperDesignInput {
   double misalignment = 0;       // [rad]
   double range = 0.5;            // [m] r0
   Engagement engagement = Engagement::kHeadOn;
-  double target_radius = -1;     // [m]; negative = Table 1's physical radius for the engagement
+  double target_radius = -1;  // [m]; negative = Table 1's physical radius for the engagement
 };
 
 struct GripperDesign {
   enum class Status { kOk, kNotClosing, kInvalidInput };
   Status status = Status::kOk;
-  std::string reason;          // why, when status is not kOk
-  LosVelocity los;             // relative-velocity components at r0
-  double r_eq = 0;             // [m] least virtual-sphere radius (eq. virtualrad)
-  double target_radius = 0;    // [m] used
-  double gripper_radius = 0;   // [m] least effective gripper radius (eqrad / eqballoon), >= 0
-  bool balloon = false;        // eqballoon was used
+  std::string reason;         // why, when status is not kOk
+  LosVelocity los;            // relative-velocity components at r0
+  double r_eq = 0;            // [m] least virtual-sphere radius (eq. virtualrad)
+  double target_radius = 0;   // [m] used
+  double gripper_radius = 0;  // [m] least effective gripper radius (eqrad / eqballoon), >= 0
+  bool balloon = false;       // eqballoon was used
 };
 
 GripperDesign DesignGripper(const GripperDesignInput& in);

@@ -25,7 +25,7 @@ struct BallWayClearance {
   double horizon_s = 3.0;    // the ball's way is kept clear this far ahead ...
   double clearance_m = 3.0;  // ... by this much, horizontally
   double step_s = 0.1;
-  double speed = 3.0;        // [m/s] of the step aside
+  double speed = 3.0;  // [m/s] of the step aside
 };
 
 // Out of the ball's way in transit: when the vehicle at p_W flying v_cmd_W would come within the

@@ -44,13 +44,13 @@ class YawRateLaw {
 };
 
 struct TrackingParams {
-  double tracking_distance = 8.0;  // [m] D_track, the potential's equilibrium
-  double attract_gain = 0.6;       // [1/s] speed per metre beyond D_track
-  double repulse_gain = 1.0;       // [1/s] speed per metre inside D_track
-  double max_speed = 30 / 3.6;     // [m/s]
+  double tracking_distance = 8.0;      // [m] D_track, the potential's equilibrium
+  double attract_gain = 0.6;           // [1/s] speed per metre beyond D_track
+  double repulse_gain = 1.0;           // [1/s] speed per metre inside D_track
+  double max_speed = 30 / 3.6;         // [m/s]
   double kp_yaw = 1.8, kd_yaw = 0.15;  // yaw PD
-  double max_yaw_rate = 1.5;       // [rad/s]
-  bool horizontal_yaw_only = true; // the yaw follows the horizontal projection of the LOS
+  double max_yaw_rate = 1.5;           // [rad/s]
+  bool horizontal_yaw_only = true;     // the yaw follows the horizontal projection of the LOS
   // Keeping the target in view (ours). The camera is fixed to the body, so the vehicle's pitch
   // moves the target up or down the image: a multirotor pitches nose-down atan(a/g) to speed up
   // along its heading at a. The command's forward part changes at most as fast as the pitch that
@@ -58,9 +58,9 @@ struct TrackingParams {
   // view, given the target's elevation. From the hover, the step to a 4 m/s target's speed had
   // pitched the vehicle 29 degrees and lost the target off the top of a 43-degree view for 0.7 s.
   bool keep_in_view = true;
-  double view_margin = 0.06;       // [rad] inside the image's top and bottom edges
-  double camera_tilt_down = 0;     // [rad] the camera's mounting below body x
-  double min_view_accel = 1.0;     // [m/s^2] the forward change allowed however high the target
+  double view_margin = 0.06;    // [rad] inside the image's top and bottom edges
+  double camera_tilt_down = 0;  // [rad] the camera's mounting below body x
+  double min_view_accel = 1.0;  // [m/s^2] the forward change allowed however high the target
 };
 
 class TrackingLaw {
@@ -100,12 +100,12 @@ class TrackingLaw {
 };
 
 struct PursuitParams {
-  double v_excess = 1.5;           // [m/s] above the target's speed
-  double max_speed = 30 / 3.6;     // [m/s]
-  double push_speed = 1.0;         // [m/s] extra forward speed in the terminal push
-  double fill_fraction = 0.35;     // push when the target's radius exceeds this share of the half-height
+  double v_excess = 1.5;        // [m/s] above the target's speed
+  double max_speed = 30 / 3.6;  // [m/s]
+  double push_speed = 1.0;      // [m/s] extra forward speed in the terminal push
+  double fill_fraction = 0.35;  // push when the target's radius exceeds this share of the half-height
   double kp_yaw = 2.0, kd_yaw = 0.1;
-  double max_yaw_rate = 1.5;       // [rad/s]
+  double max_yaw_rate = 1.5;  // [rad/s]
 };
 
 class PursuitLaw {

@@ -23,9 +23,9 @@ struct MixerLimits {
 struct MixedCommand {
   Vec3 v_W = Vec3::Zero();
   double yaw_rate = 0;
-  bool held = false;       // an input was rejected: hold
-  int avoiding = 0;        // neighbours this vehicle is yielding to
-  bool fenced = false;     // the fence changed the command
+  bool held = false;    // an input was rejected: hold
+  int avoiding = 0;     // neighbours this vehicle is yielding to
+  bool fenced = false;  // the fence changed the command
 };
 
 class CommandMixer {

@@ -20,8 +20,8 @@
 namespace interceptor {
 
 struct SacChannelParams {
-  double tau = 0.1;       // [s] reference-model time constant
-  double gamma_e = 0.8;   // adaptation rates
+  double tau = 0.1;      // [s] reference-model time constant
+  double gamma_e = 0.8;  // adaptation rates
   double gamma_x = 0.3;
   double gamma_u = 0.3;
   double sigma = 0.05;    // [1/s] leakage toward the nominal gains

@@ -7,13 +7,13 @@
 namespace interceptor {
 
 namespace {
-constexpr double kStateEvery = 0.1;      // [s] 10 Hz state to the others
-constexpr double kHeartbeatEvery = 0.5;  // [s]
-constexpr double kNeighbourStale = 1.0;  // [s]
-constexpr double kTargetObstacleFor = 2.0;  // [s] after the ball was last seen
-constexpr int kTargetPriority = 100;        // the target never yields
-constexpr double kDroneAfterGrabFor = 40.0; // [s] the drone, predicted along its path, stays an obstacle
-constexpr double kBasketConfirm = 1.0;      // [s] switches on this long outside the grab: the ball is aboard
+constexpr double kStateEvery = 0.1;          // [s] 10 Hz state to the others
+constexpr double kHeartbeatEvery = 0.5;      // [s]
+constexpr double kNeighbourStale = 1.0;      // [s]
+constexpr double kTargetObstacleFor = 2.0;   // [s] after the ball was last seen
+constexpr int kTargetPriority = 100;         // the target never yields
+constexpr double kDroneAfterGrabFor = 40.0;  // [s] the drone, predicted along its path, stays an obstacle
+constexpr double kBasketConfirm = 1.0;       // [s] switches on this long outside the grab: the ball is aboard
 const char* kMaster = "master";
 
 // Due every `every` seconds since `last` (never sent: due now); marks it sent.
@@ -32,7 +32,8 @@ Agent::Agent(const MissionConfig& cfg, Geofence fence)
 TaskKind Agent::NextOnEvent(TaskKind k, MissionEvent e) const {
   // The role's own plan, used whenever the master does not say otherwise.
   switch (e) {
-    case MissionEvent::kTakeoffDone: return cfg_.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop;
+    case MissionEvent::kTakeoffDone:
+      return cfg_.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop;
     case MissionEvent::kBallDetected:
       return know_.fit.good || cfg_.strategy == GrabStrategy::kPursuit ? TaskKind::kGrab : TaskKind::kTrack;
     case MissionEvent::kPathEstimated: return TaskKind::kGrab;
@@ -188,8 +189,8 @@ void Agent::Perceive(double t, const VehicleState& s, const Percepts& p, Outputs
   if (cfg_.role == UavRole::kGrabber && MaybeFitPath(know_, t)) out.events.push_back({MissionEvent::kPathFitGood, ""});
   if (know_.last_fit == t) {  // fitted this tick
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s rms %.2f coverage %.2f points %d", ToString(know_.fit.params.shape), know_.fit.rms,
-                  know_.fit.coverage, know_.fit.points);
+    std::snprintf(buf, sizeof buf, "%s rms %.2f coverage %.2f points %d", ToString(know_.fit.params.shape),
+                  know_.fit.rms, know_.fit.coverage, know_.fit.points);
     out.events.push_back({MissionEvent::kPathFit, buf});
   }
 }

@@ -108,18 +108,18 @@ class Agent {
   std::unique_ptr<Task> task_;
   std::optional<Vec3> task_point_W_;
   int assignment_seq_ = 0;
-  std::optional<double> master_heard_;                 // [s] the master's last word
+  std::optional<double> master_heard_;  // [s] the master's last word
   std::optional<double> last_state_sent_, last_heartbeat_;
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
-  std::optional<double> grabbed_at_;  // [s] when this vehicle grabbed the ball
+  std::optional<double> grabbed_at_;              // [s] when this vehicle grabbed the ball
   DebouncedSwitch basket_{kBasketSwitchDropout};  // the basket's limit switches
   bool master_alive_ = false, master_lost_ = false;
   struct Team {
-    std::string grabbed_by;      // a peer holds the ball
-    std::string lost_ball_by;    // a peer lost the ball (and nobody has it since)
+    std::string grabbed_by;    // a peer holds the ball
+    std::string lost_ball_by;  // a peer lost the ball (and nobody has it since)
     bool ball_gone = false;
-    BalloonTally popped;         // where the peers saw their balloons gone
+    BalloonTally popped;  // where the peers saw their balloons gone
   } team_;
   bool balloons_done_ = false, ball_gone_ = false;  // reported to the master with every status
   bool started_ = false;

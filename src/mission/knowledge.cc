@@ -6,25 +6,25 @@
 namespace interceptor {
 
 namespace {
-constexpr double kPixelSigma = 1.0;        // [px]
-constexpr double kRangeSigma = 0.08;       // relative
-constexpr double kBalloonMerge = 2.5;      // [m] detections this close are the same balloon
-constexpr double kBalloonSame = 1.5;       // [m] records this close are merged (balloons stand farther apart)
-constexpr double kBalloonSameGrowth = 0.1; // per metre of the nearest sighting's range
-constexpr double kBalloonSameMax = 3.5;    // [m] balloons are drawn at least 4 m apart
-constexpr double kTrackSampleEvery = 0.1;  // [s]
-constexpr double kFitEvery = 4.0;          // [s]
+constexpr double kPixelSigma = 1.0;         // [px]
+constexpr double kRangeSigma = 0.08;        // relative
+constexpr double kBalloonMerge = 2.5;       // [m] detections this close are the same balloon
+constexpr double kBalloonSame = 1.5;        // [m] records this close are merged (balloons stand farther apart)
+constexpr double kBalloonSameGrowth = 0.1;  // per metre of the nearest sighting's range
+constexpr double kBalloonSameMax = 3.5;     // [m] balloons are drawn at least 4 m apart
+constexpr double kTrackSampleEvery = 0.1;   // [s]
+constexpr double kFitEvery = 4.0;           // [s]
 constexpr size_t kNewPointsToRefit = 20;
-constexpr size_t kFitWindow = 1200;        // 120 s of estimates at 10 Hz
-constexpr double kMaxBallRange = 35.0;     // [m] farther detections are too uncertain to use
-constexpr double kMaxBalloonRange = 40.0;  // [m]
-constexpr double kFitMaxRange = 20.0;      // [m]
-constexpr double kReacquireAfter = 2.0;    // [s] unseen this long: start the EKF afresh
-constexpr double kBallLow = 0.4;           // [m] a ball this low is off its tether
-constexpr int kRestartAfterRejected = 3;   // ball measurements in a row gated out: the EKF starts again
-constexpr double kDefaultSpeedGuess = 3.0; // [m/s] a new filter's speed, with no estimate
-constexpr double kOnPath = 3.0;            // [m] a ball this near the fitted path is on it ...
-constexpr double kPathHeadingSigma = 0.5;  // [rad] ... heading the path's way (the nearest leg may be the other)
+constexpr size_t kFitWindow = 1200;         // 120 s of estimates at 10 Hz
+constexpr double kMaxBallRange = 35.0;      // [m] farther detections are too uncertain to use
+constexpr double kMaxBalloonRange = 40.0;   // [m]
+constexpr double kFitMaxRange = 20.0;       // [m]
+constexpr double kReacquireAfter = 2.0;     // [s] unseen this long: start the EKF afresh
+constexpr double kBallLow = 0.4;            // [m] a ball this low is off its tether
+constexpr int kRestartAfterRejected = 3;    // ball measurements in a row gated out: the EKF starts again
+constexpr double kDefaultSpeedGuess = 3.0;  // [m/s] a new filter's speed, with no estimate
+constexpr double kOnPath = 3.0;             // [m] a ball this near the fitted path is on it ...
+constexpr double kPathHeadingSigma = 0.5;   // [rad] ... heading the path's way (the nearest leg may be the other)
 }  // namespace
 
 void IntruderTrack::Absorb(const Detections& d, const std::vector<Vec3>& teammates_W) {
@@ -164,10 +164,12 @@ void MergeBalloonRecords(Knowledge& k) {
 
 }  // namespace
 
-void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits, const BalloonPrior& prior) {
+void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool counts_hits,
+                      const BalloonPrior& prior) {
   bool ball = false;  // the frame's first ball that was fused
   for (const Detection& det : d.items) {
-    if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball) ball = AbsorbBall(k, d, det);
+    if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball)
+      ball = AbsorbBall(k, d, det);
     if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange)
       AbsorbBalloon(k, d, det, p_uav, prior);
   }
@@ -229,7 +231,8 @@ double BallDirectionOnPath(const Knowledge& k, double s) {
 }
 
 bool MaybeFitPath(Knowledge& k, double t) {
-  if ((k.last_fit && t - *k.last_fit < kFitEvery) || k.ball_track_W.size() < 60 || k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
+  if ((k.last_fit && t - *k.last_fit < kFitEvery) || k.ball_track_W.size() < 60 ||
+      k.ball_track_W.size() < k.fitted_points + kNewPointsToRefit)
     return false;
   if (k.fit.good && k.path) return false;  // a good fit stays: the eight does not change
   k.last_fit = t;

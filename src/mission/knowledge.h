@@ -18,11 +18,11 @@ struct BalloonRecord {
   // merged and the later one erased, its id (and those it had taken in) kept in merged_ids.
   int id = -1;
   std::vector<int> merged_ids;
-  Vec3 p_W = Vec3::Zero();      // estimated centre
+  Vec3 p_W = Vec3::Zero();           // estimated centre
   Vec3 registered_W = Vec3::Zero();  // where the UAV was when it first saw it
   int sightings = 0;
-  double weight = 0;             // sum of the sightings' inverse variances (1 / range^2)
-  double nearest_range = 1e9;    // [m] the closest it was seen from
+  double weight = 0;           // sum of the sightings' inverse variances (1 / range^2)
+  double nearest_range = 1e9;  // [m] the closest it was seen from
   int attempts = 0;
   bool popped = false;
   bool abandoned = false;
@@ -65,23 +65,23 @@ class IntruderTrack {
 struct Knowledge {
   IntruderTrack intruder;
   TargetEkf ball_ekf;
-  double ball_ekf_t = 0;            // [s] the time the EKF's state is at (while it is initialised)
-  long ball_out_of_sequence = 0;    // ball measurements older than the EKF's state, not fused
-  std::optional<double> last_ball_seen;  // [s] the latest fused ball measurement
-  std::optional<double> ball_low_since;  // [s] since when every ball measurement lies near the ground
-  int ball_hits = 0;                // consecutive frames with the ball
-  int ball_rejected_in_row = 0;     // ball measurements in a row that the EKF gated out
-  std::vector<Vec3> ball_track_W;   // EKF estimates for the fit, 10 Hz
+  double ball_ekf_t = 0;                    // [s] the time the EKF's state is at (while it is initialised)
+  long ball_out_of_sequence = 0;            // ball measurements older than the EKF's state, not fused
+  std::optional<double> last_ball_seen;     // [s] the latest fused ball measurement
+  std::optional<double> ball_low_since;     // [s] since when every ball measurement lies near the ground
+  int ball_hits = 0;                        // consecutive frames with the ball
+  int ball_rejected_in_row = 0;             // ball measurements in a row that the EKF gated out
+  std::vector<Vec3> ball_track_W;           // EKF estimates for the fit, 10 Hz
   std::optional<double> last_track_sample;  // [s]
-  std::optional<FigureEightPath> path;   // the fitted path of the ball (where it can be caught)
-  PathPhaseTracker ball_phase;           // where along `path` the ball is, and its speed round it
+  std::optional<FigureEightPath> path;      // the fitted path of the ball (where it can be caught)
+  PathPhaseTracker ball_phase;              // where along `path` the ball is, and its speed round it
   PathFit fit;
   std::optional<double> last_fit;  // [s]
-  size_t fitted_points = 0;      // ball_track_W size at the last fit
+  size_t fitted_points = 0;        // ball_track_W size at the last fit
   std::vector<BalloonRecord> balloons;
   int next_balloon_id = 0;
   int popped = 0;
-  double ball_speed_estimate = 0;   // [m/s]
+  double ball_speed_estimate = 0;  // [m/s]
 };
 
 // Updates the ball EKF and the balloon registry from one camera's detections.

@@ -5,8 +5,8 @@
 namespace interceptor {
 
 namespace {
-constexpr double kScanInset = 6.0;        // [m] scan lines this far inside the long walls
-constexpr double kScanHalfLength = 30.0;  // [m]
+constexpr double kScanInset = 6.0;          // [m] scan lines this far inside the long walls
+constexpr double kScanHalfLength = 30.0;    // [m]
 constexpr double kLawnmowerAltitude = 3.5;  // [m]
 constexpr double kLawnmowerSpacing = 14.0;  // [m] between rows (the gimbal sees far to each side)
 constexpr double kLawnmowerInset = 6.0;     // [m]
@@ -14,9 +14,12 @@ constexpr double kLawnmowerInset = 6.0;     // [m]
 
 const char* ToString(GrabStrategy s) { return s == GrabStrategy::kPursuit ? "pursuit" : "standoff"; }
 bool ParseGrabStrategy(const std::string& t, GrabStrategy& s) {
-  if (t == "pursuit") s = GrabStrategy::kPursuit;
-  else if (t == "standoff") s = GrabStrategy::kStandoff;
-  else return false;
+  if (t == "pursuit")
+    s = GrabStrategy::kPursuit;
+  else if (t == "standoff")
+    s = GrabStrategy::kStandoff;
+  else
+    return false;
   return true;
 }
 

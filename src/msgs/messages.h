@@ -16,11 +16,11 @@ namespace interceptor {
 
 struct UavStateMsg {
   std::string uav;
-  double stamp = 0;            // [s]
-  Vec3 p_W = Vec3::Zero();     // [m]
-  Vec3 v_W = Vec3::Zero();     // [m/s]
-  double yaw = 0;              // [rad]
-  int priority = 0;            // for collision avoidance: higher is more important
+  double stamp = 0;         // [s]
+  Vec3 p_W = Vec3::Zero();  // [m]
+  Vec3 v_W = Vec3::Zero();  // [m/s]
+  double yaw = 0;           // [rad]
+  int priority = 0;         // for collision avoidance: higher is more important
   bool airborne = false;
 };
 
@@ -46,9 +46,9 @@ struct TaskStatusMsg {
   TaskKind task = TaskKind::kIdle;
   int assignment_seq = 0;
   MissionEvent event = MissionEvent::kTaskStarted;
-  int count = 0;               // popped balloons so far
+  int count = 0;  // popped balloons so far
   double stamp = 0;
-  std::string detail;          // task_started: why the task changed
+  std::string detail;           // task_started: why the task changed
   std::optional<Vec3> point_W;  // popped: where the balloon was
   // What this agent knows of the mission, so that a restarted master rebuilds its view from the
   // agents' last reports.
@@ -65,18 +65,18 @@ struct TargetEstimateMsg {
   Vec3 p_W = Vec3::Zero();
   Vec3 v_W = Vec3::Zero();
   bool path_valid = false;
-  int shape = 0;               // PathShape
+  int shape = 0;  // PathShape
   Vec3 center_W = Vec3::Zero();
   double length = 0, width = 0, yaw = 0, pitch = 0, roll = 0;
-  double path_s = 0;           // [m] arc length of the target now
+  double path_s = 0;  // [m] arc length of the target now
 };
 
 using Message = std::variant<UavStateMsg, HeartbeatMsg, TaskAssignmentMsg, TaskStatusMsg, TargetEstimateMsg>;
 
 struct Envelope {
   std::string from;
-  std::string to;     // empty: everyone
-  double sent = 0;    // [s]
+  std::string to;   // empty: everyone
+  double sent = 0;  // [s]
   Message msg;
 };
 

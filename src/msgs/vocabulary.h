@@ -10,21 +10,19 @@
 
 namespace interceptor {
 
-enum class TaskKind {
-  kIdle, kTakeoff, kExploreGrab, kTrack, kGrabStandby, kGrab, kExplorePop, kPop, kLand, kHold
-};
+enum class TaskKind { kIdle, kTakeoff, kExploreGrab, kTrack, kGrabStandby, kGrab, kExplorePop, kPop, kLand, kHold };
 inline constexpr TaskKind kLastTaskKind = TaskKind::kHold;
 
 // What an agent concluded: the tasks' verdicts, the agent's own observations, and the status
 // reports that carry them to the master and the other agents.
 enum class MissionEvent {
-  kTaskStarted,      // status: the agent switched task (the status's detail says why)
+  kTaskStarted,  // status: the agent switched task (the status's detail says why)
   kTakeoffDone,
   kBallDetected,
-  kPathEstimated,    // the track task's fit of the ball's path is good
+  kPathEstimated,  // the track task's fit of the ball's path is good
   kBallLost,
-  kPassMissed,       // a head-on pass went by without the ball in the basket (the grab goes on)
-  kGrabMissed,       // the grab gave up after its attempts
+  kPassMissed,  // a head-on pass went by without the ball in the basket (the grab goes on)
+  kGrabMissed,  // the grab gave up after its attempts
   kGrabbed,
   kBallOnGround,
   kBalloonDetected,
@@ -35,8 +33,8 @@ enum class MissionEvent {
   kLanded,
   kMasterLost,
   kMasterBack,
-  kPathFitGood,      // the agent's path fit turned good (the record only)
-  kPathFit,          // the agent refitted the ball's path (the record only, with the fit's figures)
+  kPathFitGood,  // the agent's path fit turned good (the record only)
+  kPathFit,      // the agent refitted the ball's path (the record only, with the fit's figures)
 };
 inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kPathFit;
 

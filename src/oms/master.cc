@@ -53,8 +53,8 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kTakeoffDone:
       // Only if the agent has not moved on by itself already.
       if (m.task == TaskKind::kTakeoff || m.task == TaskKind::kIdle)
-        Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop, "static allocation", t,
-               out);
+        Assign(st.uav, m.role == UavRole::kGrabber ? TaskKind::kExploreGrab : TaskKind::kExplorePop,
+               "static allocation", t, out);
       return;
     case MissionEvent::kBallDetected:
       if (!ball_grabbed_ && !ball_gone_) OnBallDetected(st.uav, other, t, out);
@@ -70,9 +70,7 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kBallOnGround:
       if (!ball_grabbed_) OnBallOnGround(t, out);
       return;
-    case MissionEvent::kGrabbed:
-      OnGrabbed(st.uav, other, t, out);
-      return;
+    case MissionEvent::kGrabbed: OnGrabbed(st.uav, other, t, out); return;
     case MissionEvent::kBalloonsDone:
       m.balloons_said_done = true;
       OnBalloonsSaidDone(t, out);
@@ -89,8 +87,7 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:
-    case MissionEvent::kPathFit:
-      return;  // the agent's own business (pops count through their points, in Step)
+    case MissionEvent::kPathFit: return;  // the agent's own business (pops count through their points, in Step)
   }
 }
 
@@ -132,8 +129,10 @@ void Master::OnGrabbed(const std::string& uav, const std::string& other, double 
   ball_grabbed_ = true;
   Assign(uav, TaskKind::kLand, "ball grabbed", t, out);
   // Redundancy: the other grabber is free for the balloons.
-  if (!other.empty() && !balloons_done_) Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
-  else if (!other.empty()) Assign(other, TaskKind::kLand, "ball grabbed", t, out);
+  if (!other.empty() && !balloons_done_)
+    Assign(other, TaskKind::kExplorePop, "redundant after the grab: balloons", t, out);
+  else if (!other.empty())
+    Assign(other, TaskKind::kLand, "ball grabbed", t, out);
 }
 
 void Master::OnBalloonsSaidDone(double t, std::vector<std::pair<std::string, Message>>& out) {
@@ -142,7 +141,8 @@ void Master::OnBalloonsSaidDone(double t, std::vector<std::pair<std::string, Mes
   // everyone on balloons has said so, are the balloons done for all.
   bool all_said = true;
   for (const auto& [id, mm] : members_)
-    if (!mm.failed && !mm.done && (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop)) all_said &= mm.balloons_said_done;
+    if (!mm.failed && !mm.done && (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop))
+      all_said &= mm.balloons_said_done;
   if (all_said) BalloonsDone("balloons done", t, out);
 }
 
@@ -163,7 +163,8 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
         st && members_.count(e.from) && st->event != MissionEvent::kTaskStarted && !History(*st))
       OnEvent(*st, t, out);
-  if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size())) BalloonsDone("all balloons popped", t, out);
+  if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size()))
+    BalloonsDone("all balloons popped", t, out);
   WatchHeartbeats(t, out);
   // Fail-safe: land everyone before the time runs out.
   if (!landing_all_ && t > scenario_.duration - kLandReserve) {
@@ -228,7 +229,8 @@ void Master::Reallocate(const std::string& failed, TaskKind lost, double t,
                         std::vector<std::pair<std::string, Message>>& out) {
   const std::string other = OtherGrabber(failed);
   if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
-       lost == TaskKind::kGrabStandby) && !ball_grabbed_ && !other.empty())
+       lost == TaskKind::kGrabStandby) &&
+      !ball_grabbed_ && !other.empty())
     Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, "reallocated from failed " + failed, t, out);
   if ((lost != TaskKind::kExplorePop && lost != TaskKind::kPop) || balloons_done_) return;
   for (auto& [oid, om] : members_)

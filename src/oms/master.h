@@ -50,7 +50,7 @@ class Master {
     TaskKind task = TaskKind::kIdle;
     int seq = 0;
     bool failed = false;
-    bool done = false;        // landed after its work
+    bool done = false;  // landed after its work
     bool balloons_said_done = false;
     UavStateMsg state;
   };
@@ -69,7 +69,8 @@ class Master {
   bool History(const TaskStatusMsg& st) const;
   void ReadInbox(double t, const std::vector<Envelope>& inbox);
   void WatchHeartbeats(double t, std::vector<std::pair<std::string, Message>>& out);
-  void Reallocate(const std::string& failed, TaskKind lost, double t, std::vector<std::pair<std::string, Message>>& out);
+  void Reallocate(const std::string& failed, TaskKind lost, double t,
+                  std::vector<std::pair<std::string, Message>>& out);
   std::string OtherGrabber(const std::string& uav) const;
   // Every balloon is popped: whoever is on balloons lands.
   void BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
@@ -84,7 +85,7 @@ class Master {
   std::optional<double> last_heartbeat_;  // [s] last sent
   bool landing_all_ = false;
   std::optional<double> started_at_;  // [s] the time of the first step
-  BalloonTally popped_;       // balloons confirmed gone, by anyone
+  BalloonTally popped_;               // balloons confirmed gone, by anyone
 };
 
 }  // namespace interceptor

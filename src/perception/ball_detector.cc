@@ -13,20 +13,20 @@ namespace interceptor::perception {
 
 namespace {
 
-constexpr int kSmallBlob = 20;            // [px] below this, circularity comes from the blob's box
-constexpr double kSearchWidth = 0.9;      // search region half width, in tether lengths (the ball swings)
-constexpr double kSearchDepth = 1.5;      // search region depth below the UAV, in tether lengths
-constexpr double kTrackGate = 3.0;        // [radii] ... plus kTrackGatePx: association gate of the ball
+constexpr int kSmallBlob = 20;        // [px] below this, circularity comes from the blob's box
+constexpr double kSearchWidth = 0.9;  // search region half width, in tether lengths (the ball swings)
+constexpr double kSearchDepth = 1.5;  // search region depth below the UAV, in tether lengths
+constexpr double kTrackGate = 3.0;    // [radii] ... plus kTrackGatePx: association gate of the ball
 constexpr double kTrackGatePx = 15;
-constexpr double kGrabHalf = 4.0;         // [radii] half side of the grab region ...
-constexpr double kGrabHalfMin = 30;       // [px] ... at least
-constexpr int kFlowWindow = 11;           // [px] Lucas-Kanade window
+constexpr double kGrabHalf = 4.0;    // [radii] half side of the grab region ...
+constexpr double kGrabHalfMin = 30;  // [px] ... at least
+constexpr int kFlowWindow = 11;      // [px] Lucas-Kanade window
 constexpr int kFlowLevels = 2;
 constexpr int kBackgroundPoints = 12;
-constexpr double kEdgeBand = 2.0;         // [box heights] a UAV this near the top left the frame there
-constexpr double kElongated = 1.5;        // second-moment ratio above which a blob is smeared
+constexpr double kEdgeBand = 2.0;   // [box heights] a UAV this near the top left the frame there
+constexpr double kElongated = 1.5;  // second-moment ratio above which a blob is smeared
 constexpr double kTieBreak = 0.05;
-constexpr double kSwitchMargin = 0.25;    // tether-ratio error by which another UAV must do better        // score per unit of tether-ratio error, between UAVs
+constexpr double kSwitchMargin = 0.25;  // tether-ratio error by which another UAV must do better
 
 TrackerOptions BallFilterOptions() {
   TrackerOptions o;
@@ -65,8 +65,8 @@ std::vector<BallDetector::Blob> BallDetector::Blobs(const cv::Mat& mask, const c
     if (area < min_pixels) continue;
     Blob b;
     b.pixels = area;
-    b.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP), stats.at<int>(i, cv::CC_STAT_WIDTH),
-                     stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    b.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                     stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
     // Pixel (i, j) covers [i, i+1): its centre is at i + 0.5.
     b.center_px = Vec2(centroids.at<double>(i, 0) + 0.5 + origin.x, centroids.at<double>(i, 1) + 0.5 + origin.y);
     b.radius_px = std::sqrt(area / std::numbers::pi);
@@ -128,21 +128,25 @@ Detection BallDetector::Make(const Blob& b, BallPhase phase, double confidence) 
   return d;
 }
 
-bool BallDetector::MovesWithUav(const Blob& b, const UavBox& uav, const cv::Rect& region, const cv::Mat& gray, double dt) {
+bool BallDetector::MovesWithUav(const Blob& b, const UavBox& uav, const cv::Rect& region, const cv::Mat& gray,
+                                double dt) {
   if (prev_gray_.empty() || prev_gray_.size() != gray.size() || dt <= 0) return true;
   // The UAV's motion from its track; the flow runs from this frame back to the previous one.
-  const cv::Point2f with_uav(static_cast<float>(-uav.velocity_px.x() * dt), static_cast<float>(-uav.velocity_px.y() * dt));
+  const cv::Point2f with_uav(static_cast<float>(-uav.velocity_px.x() * dt),
+                             static_cast<float>(-uav.velocity_px.y() * dt));
   // Everything happens in a window around the region, grown by the motion: the flow's pyramids
   // and the features cost what the window costs, not the frame.
   const int grow = static_cast<int>(cv::norm(with_uav)) + kFlowWindow * (1 << kFlowLevels);
-  const cv::Rect win = Clip(cv::Rect(region.x - grow, region.y - grow, region.width + 2 * grow, region.height + 2 * grow), gray);
+  const cv::Rect win =
+      Clip(cv::Rect(region.x - grow, region.y - grow, region.width + 2 * grow, region.height + 2 * grow), gray);
   const cv::Mat cur = gray(win), prv = prev_gray_(win);
   const cv::Point2f o(static_cast<float>(win.x), static_cast<float>(win.y));
   // The background's motion: features in the region away from the blob and the UAV.
   cv::Mat feature_mask(win.size(), CV_8UC1, cv::Scalar(0));
   feature_mask(region - win.tl()).setTo(255);
   cv::rectangle(feature_mask, b.box - win.tl() - cv::Point(3, 3) + cv::Size(6, 6), cv::Scalar(0), cv::FILLED);
-  cv::rectangle(feature_mask, cv::Rect(uav.box) - win.tl() - cv::Point(3, 3) + cv::Size(6, 6), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(feature_mask, cv::Rect(uav.box) - win.tl() - cv::Point(3, 3) + cv::Size(6, 6), cv::Scalar(0),
+                cv::FILLED);
   std::vector<cv::Point2f> pts, prev;
   cv::goodFeaturesToTrack(cur, pts, kBackgroundPoints, 0.01, 5, feature_mask);
   if (pts.size() < 3) return true;  // a featureless background (sky): no static distractor there
@@ -171,7 +175,8 @@ bool BallDetector::MovesWithUav(const Blob& b, const UavBox& uav, const cv::Rect
   return true;
 }
 
-std::optional<Detection> BallDetector::Search(const cv::Mat& bgr, const cv::Mat& gray, const std::vector<UavBox>& uavs, double dt) {
+std::optional<Detection> BallDetector::Search(const cv::Mat& bgr, const cv::Mat& gray, const std::vector<UavBox>& uavs,
+                                              double dt) {
   std::optional<Detection> best;
   double best_score = o_.min_score;
   int best_uav = -1;
@@ -180,8 +185,8 @@ std::optional<Detection> BallDetector::Search(const cv::Mat& bgr, const cv::Mat&
     const double px_per_m = u.box.width / o_.uav_span;
     const double L = o_.tether * px_per_m;
     const Vec2 c = Centre(u.box);
-    const cv::Rect region = Clip(cv::Rect(static_cast<int>(c.x() - kSearchWidth * L - u.box.width / 2), static_cast<int>(c.y()),
-                                          static_cast<int>(2 * kSearchWidth * L + u.box.width),
+    const cv::Rect region = Clip(cv::Rect(static_cast<int>(c.x() - kSearchWidth * L - u.box.width / 2),
+                                          static_cast<int>(c.y()), static_cast<int>(2 * kSearchWidth * L + u.box.width),
                                           static_cast<int>(kSearchDepth * L + u.box.height + 8)),
                                  bgr);
     if (region.area() <= 0) continue;
@@ -228,8 +233,9 @@ std::optional<Detection> BallDetector::TrackOrGrab(const cv::Mat& bgr, const std
   }
   phase_ = target ? BallPhase::kTrack : BallPhase::kGrab;
   wedge_mask_.release();
-  const cv::Rect roi = target ? WedgeRoi(bgr, *target, pred, r_pred)
-                              : GrabRoi(bgr, pred, std::max(kGrabHalf * r_pred, kGrabHalfMin) + kf.velocity().norm() * dt);
+  const cv::Rect roi = target
+                           ? WedgeRoi(bgr, *target, pred, r_pred)
+                           : GrabRoi(bgr, pred, std::max(kGrabHalf * r_pred, kGrabHalfMin) + kf.velocity().norm() * dt);
   if (roi.area() <= 0) {
     if (!target) Reset();
     return std::nullopt;
@@ -285,7 +291,8 @@ cv::Rect BallDetector::WedgeRoi(const cv::Mat& bgr, const UavBox& target, const 
   const cv::Point d(static_cast<int>(a.x - spread), c.y);
   regions_.wedge = {a, b, c, d};
   const int margin = static_cast<int>(kTrackGate * r_pred + kTrackGatePx);
-  const cv::Rect around(static_cast<int>(pred.x()) - margin, static_cast<int>(pred.y()) - margin, 2 * margin, 2 * margin);
+  const cv::Rect around(static_cast<int>(pred.x()) - margin, static_cast<int>(pred.y()) - margin, 2 * margin,
+                        2 * margin);
   const cv::Rect roi = Clip(cv::boundingRect(regions_.wedge) | around, bgr);
   if (roi.area() <= 0) return roi;
   wedge_mask_ = cv::Mat::zeros(roi.size(), CV_8UC1);
@@ -306,7 +313,8 @@ cv::Rect BallDetector::GrabRoi(const cv::Mat& bgr, const Vec2& pred, double half
 }
 
 // Nearest to the prediction within the gate, with a preference for the expected size.
-const BallDetector::Blob* BallDetector::Nearest(const std::vector<Blob>& blobs, const Vec2& pred, double r_pred, double gate) const {
+const BallDetector::Blob* BallDetector::Nearest(const std::vector<Blob>& blobs, const Vec2& pred, double r_pred,
+                                                double gate) const {
   const Blob* chosen = nullptr;
   double chosen_cost = 1e18;
   for (const Blob& b : blobs) {

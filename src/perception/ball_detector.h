@@ -36,13 +36,13 @@ struct BallDetectorOptions {
   double tether_ratio_lo = 0.45;  // accepted distance / expected tether length in pixels
   double tether_ratio_hi = 1.35;
   double min_circularity_track = 0.3;
-  double wedge_half_angle = 0.7;  // [rad]
-  int lost_after = 6;             // frames without the ball: back to search
-  double grab_min_radius_px = 10; // the grab phase starts only for a ball this large, unless its
-                                  // UAV left the frame at an edge
+  double wedge_half_angle = 0.7;   // [rad]
+  int lost_after = 6;              // frames without the ball: back to search
+  double grab_min_radius_px = 10;  // the grab phase starts only for a ball this large, unless its
+                                   // UAV left the frame at an edge
   int min_pixels = 3;
-  double static_flow_px = 0.6;    // [px] flow convergence tolerance (x3) of the motion hypotheses
-  double moving_uav_px = 2.0;     // [px] the UAV must move this much against the background for the test
+  double static_flow_px = 0.6;  // [px] flow convergence tolerance (x3) of the motion hypotheses
+  double moving_uav_px = 2.0;   // [px] the UAV must move this much against the background for the test
 };
 
 // A UAV as the ball pipeline sees it: a tracked box.

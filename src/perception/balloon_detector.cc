@@ -11,14 +11,14 @@
 namespace interceptor::perception {
 
 namespace {
-constexpr double kMarchStep = 0.05;   // [px] along the major axis
-constexpr double kEdgeBias = 0.25;    // [px]
-constexpr double kMaxAspect = 2.0;    // of a detection's box (a balloon cut by the border or a pole)
+constexpr double kMarchStep = 0.05;  // [px] along the major axis
+constexpr double kEdgeBias = 0.25;   // [px]
+constexpr double kMaxAspect = 2.0;   // of a detection's box (a balloon cut by the border or a pole)
 constexpr double kMinFill = 0.35;
 constexpr int kWhiteMaxSaturation = 40;
 constexpr int kWhiteMinValue = 215;
 constexpr int kPadMinPixels = 30;
-constexpr int kPadBorder = 2;         // [px]
+constexpr int kPadBorder = 2;  // [px]
 }  // namespace
 
 BalloonDetector::BalloonDetector(const BalloonDetectorOptions& options, const ColorModel& model)
@@ -66,7 +66,9 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
     // A balloon is round: its box is about square and well filled.
     const double fill = stats_.at<int>(i, cv::CC_STAT_AREA) * k * k / (w * h);
     if (w > kMaxAspect * h || h > kMaxAspect * w || fill < kMinFill) continue;
-    boxes.push_back({Vec2(stats_.at<int>(i, cv::CC_STAT_LEFT) * k + w / 2, stats_.at<int>(i, cv::CC_STAT_TOP) * k + h / 2), Vec2(w, h), 1});
+    boxes.push_back(
+        {Vec2(stats_.at<int>(i, cv::CC_STAT_LEFT) * k + w / 2, stats_.at<int>(i, cv::CC_STAT_TOP) * k + h / 2),
+         Vec2(w, h), 1});
   }
   tracker_.Update(boxes, dt);
   std::vector<Detection> out;
@@ -74,9 +76,10 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
     if (!t.confirmed || !t.updated) continue;
     // Segment again inside the (grown) box: the largest blob there is the balloon.
     const Vec2 half = t.size() * (0.5 + o_.box_margin) + Vec2::Constant(2);
-    const cv::Rect box = cv::Rect(static_cast<int>(t.center().x() - half.x()), static_cast<int>(t.center().y() - half.y()),
-                                  static_cast<int>(2 * half.x()) + 1, static_cast<int>(2 * half.y()) + 1) &
-                         cv::Rect(0, 0, bgr.cols, bgr.rows);
+    const cv::Rect box =
+        cv::Rect(static_cast<int>(t.center().x() - half.x()), static_cast<int>(t.center().y() - half.y()),
+                 static_cast<int>(2 * half.x()) + 1, static_cast<int>(2 * half.y()) + 1) &
+        cv::Rect(0, 0, bgr.cols, bgr.rows);
     if (box.area() <= 0) continue;
     model_.Classify(bgr, box, box_mask_);
     const std::vector<BallDetector::Blob> blobs = BallDetector::Blobs(box_mask_, box.tl(), o_.min_pixels);
@@ -87,7 +90,8 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
     cv::Mat one;
     cv::Mat labels;
     cv::connectedComponents(box_mask_, labels, 8, CV_32S);
-    const cv::Point seed(static_cast<int>(best->center_px.x() - 0.5) - box.x, static_cast<int>(best->center_px.y() - 0.5) - box.y);
+    const cv::Point seed(static_cast<int>(best->center_px.x() - 0.5) - box.x,
+                         static_cast<int>(best->center_px.y() - 0.5) - box.y);
     if (seed.x < 0 || seed.y < 0 || seed.x >= box.width || seed.y >= box.height) continue;
     const int label = labels.at<int>(seed);
     if (label == 0) continue;
@@ -95,7 +99,8 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
     Circle c;
     if (!CircleFromMajorAxis(one, c)) continue;
     c.center_px += Vec2(box.x, box.y);
-    const Vec3 ray0 = PixelRay(K, c.ends_px[0] + Vec2(box.x, box.y)), ray1 = PixelRay(K, c.ends_px[1] + Vec2(box.x, box.y));
+    const Vec3 ray0 = PixelRay(K, c.ends_px[0] + Vec2(box.x, box.y)),
+               ray1 = PixelRay(K, c.ends_px[1] + Vec2(box.x, box.y));
     const double half_angle = 0.5 * std::acos(std::clamp(ray0.dot(ray1), -1.0, 1.0));
     if (!(half_angle > 0)) continue;
     // A blob cut by the image border is not a whole balloon: its range would be wrong.
@@ -116,8 +121,9 @@ std::vector<Detection> BalloonDetector::Update(const cv::Mat& bgr, const CameraI
 }
 
 LandingPadDetector::LandingPadDetector(const LandingPadOptions& options)
-    : o_(options),
-      white_(BgrLut::FromHsvRule([](const cv::Vec3b& h) { return h[1] < kWhiteMaxSaturation && h[2] > kWhiteMinValue; })) {}
+    : o_(options), white_(BgrLut::FromHsvRule([](const cv::Vec3b& h) {
+        return h[1] < kWhiteMaxSaturation && h[2] > kWhiteMinValue;
+      })) {}
 
 bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, const Pose& X_WC, Detection& out) {
   white_.Classify(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), mask_);
@@ -127,7 +133,8 @@ bool LandingPadDetector::Detect(const cv::Mat& bgr, const CameraIntrinsics& K, c
   // The marking is a square outline: its box's centre is the zone's centre, when all of it is
   // in view (a cut outline's box is pulled toward the image's centre).
   const cv::Rect r = cv::boundingRect(pts);
-  if (r.x <= kPadBorder || r.y <= kPadBorder || r.x + r.width >= bgr.cols - kPadBorder || r.y + r.height >= bgr.rows - kPadBorder)
+  if (r.x <= kPadBorder || r.y <= kPadBorder || r.x + r.width >= bgr.cols - kPadBorder ||
+      r.y + r.height >= bgr.rows - kPadBorder)
     return false;
   // Where a pixel's (unit) ray meets the ground, if it does.
   const auto ground = [&](const Vec2& uv, Vec3& p_W) {

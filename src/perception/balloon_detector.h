@@ -24,11 +24,11 @@
 namespace interceptor::perception {
 
 struct BalloonDetectorOptions {
-  double diameter = 0.6;        // [m]
+  double diameter = 0.6;  // [m]
   double min_circularity = 0.6;
-  int min_pixels = 12;          // [px] at full resolution
-  int detect_step = 2;          // the detection stage looks at every step-th pixel
-  double box_margin = 0.25;     // the box grows by this fraction before the per-box segmentation
+  int min_pixels = 12;       // [px] at full resolution
+  int detect_step = 2;       // the detection stage looks at every step-th pixel
+  double box_margin = 0.25;  // the box grows by this fraction before the per-box segmentation
   TrackerOptions tracker = [] {
     TrackerOptions t;
     t.min_hits = 2;

@@ -26,7 +26,8 @@ BgrLut BgrLut::FromHsvRule(const std::function<bool(const cv::Vec3b& hsv)>& rule
 }
 
 void BgrLut::Classify(const cv::Mat& bgr, const cv::Rect& roi_in, cv::Mat& mask) const {
-  INTERCEPTOR_CHECK(bgr.type() == CV_8UC3 && !table_.empty(), "lookup table: a BGR image and a built table are expected");
+  INTERCEPTOR_CHECK(bgr.type() == CV_8UC3 && !table_.empty(),
+                    "lookup table: a BGR image and a built table are expected");
   const cv::Rect roi = roi_in & cv::Rect(0, 0, bgr.cols, bgr.rows);
   mask.create(roi.height, roi.width, CV_8UC1);
   const std::uint8_t* table = table_.data();
@@ -38,7 +39,8 @@ void BgrLut::Classify(const cv::Mat& bgr, const cv::Rect& roi_in, cv::Mat& mask)
 }
 
 void BgrLut::ClassifyDecimated(const cv::Mat& bgr, int step, cv::Mat& mask) const {
-  INTERCEPTOR_CHECK(bgr.type() == CV_8UC3 && !table_.empty() && step >= 1, "lookup table: a BGR image and a built table are expected");
+  INTERCEPTOR_CHECK(bgr.type() == CV_8UC3 && !table_.empty() && step >= 1,
+                    "lookup table: a BGR image and a built table are expected");
   mask.create((bgr.rows + step - 1) / step, (bgr.cols + step - 1) / step, CV_8UC1);
   const std::uint8_t* table = table_.data();
   for (int y = 0; y < mask.rows; ++y) {

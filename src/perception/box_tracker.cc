@@ -80,7 +80,8 @@ const std::vector<BoxTrack>& BoxTracker::Update(const std::vector<BoxMeasurement
     if (std::popcount(t.history & window_mask) >= o_.min_hits) t.confirmed = true;
   }
   // Deaths, then births from the unassigned detections.
-  std::erase_if(tracks_, [&](const BoxTrack& t) { return t.misses > o_.max_misses || (!t.confirmed && t.misses >= o_.window); });
+  std::erase_if(tracks_,
+                [&](const BoxTrack& t) { return t.misses > o_.max_misses || (!t.confirmed && t.misses >= o_.window); });
   for (int j = 0; j < nd; ++j) {
     if (taken_[static_cast<size_t>(j)]) continue;
     const BoxMeasurement& m = dets[static_cast<size_t>(j)];

@@ -24,23 +24,23 @@ struct BoxMeasurement {
 };
 
 struct TrackerOptions {
-  int min_hits = 3;            // M: hits ...
-  int window = 5;              // N: ... within the last N frames to be confirmed
-  int max_misses = 5;          // K: consecutive misses before a track dies
-  double gate_px = 25;         // [px] the association gate, at least this ...
+  int min_hits = 3;               // M: hits ...
+  int window = 5;                 // N: ... within the last N frames to be confirmed
+  int max_misses = 5;             // K: consecutive misses before a track dies
+  double gate_px = 25;            // [px] the association gate, at least this ...
   double gate_size_factor = 1.0;  // ... or this many times the track's larger side
-  double accel_sigma = 400;    // [px/s^2] process noise of the centre
-  double size_rate_sigma = 100;  // [px/s^2] process noise of the size
-  double meas_sigma = 2;       // [px] measurement noise of centre and size
+  double accel_sigma = 400;       // [px/s^2] process noise of the centre
+  double size_rate_sigma = 100;   // [px/s^2] process noise of the size
+  double meas_sigma = 2;          // [px] measurement noise of centre and size
 };
 
 struct BoxTrack {
   int id = -1;
   bool confirmed = false;
-  bool updated = false;        // a detection was assigned in the latest frame
-  int misses = 0;              // consecutive
-  int hits = 0;                // in all
-  std::uint32_t history = 0;   // bit i: a hit i frames ago
+  bool updated = false;       // a detection was assigned in the latest frame
+  int misses = 0;             // consecutive
+  int hits = 0;               // in all
+  std::uint32_t history = 0;  // bit i: a hit i frames ago
   double score = 0;
   Eigen::Matrix<double, 8, 1> x;  // [cx, cy, w, h, vcx, vcy, vw, vh]
   Eigen::Matrix<double, 8, 8> P;

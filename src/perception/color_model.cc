@@ -13,9 +13,9 @@ namespace interceptor::perception {
 
 namespace {
 
-constexpr double kHueRange = 180.0;        // OpenCV 8-bit hue
-constexpr double kHueCentre = 90.0;        // where the rotation puts a mixture's mean hue
-constexpr double kMinVariance = 4.0;       // [units^2] floor on each covariance's diagonal
+constexpr double kHueRange = 180.0;   // OpenCV 8-bit hue
+constexpr double kHueCentre = 90.0;   // where the rotation puts a mixture's mean hue
+constexpr double kMinVariance = 4.0;  // [units^2] floor on each covariance's diagonal
 constexpr double kLog2Pi = 1.8378770664093453;
 
 double WrapHue(double h) {
@@ -116,11 +116,14 @@ void WriteMixture(cv::FileStorage& fs, const std::string& key, const HsvMixture&
   fs << key << "{";
   fs << "hue_shift" << m.hue_shift;
   fs << "weights" << m.weights;
-  fs << "components" << "[";
+  fs << "components"
+     << "[";
   for (size_t j = 0; j < m.means.size(); ++j) {
-    fs << "{" << "mean" << cv::Mat(m.means[j]) << "cov" << cv::Mat(m.inv_covs[j].inv()) << "}";
+    fs << "{"
+       << "mean" << cv::Mat(m.means[j]) << "cov" << cv::Mat(m.inv_covs[j].inv()) << "}";
   }
-  fs << "]" << "}";
+  fs << "]"
+     << "}";
 }
 
 HsvMixture ReadMixture(const cv::FileNode& n, const std::string& path) {

@@ -18,7 +18,7 @@ namespace interceptor::perception {
 struct MotObject {
   int id = -1;
   Vec2 center_px = Vec2::Zero();
-  double gate_px = 0;    // truth only: the match gate around it
+  double gate_px = 0;  // truth only: the match gate around it
   bool dont_care = false;
 };
 
@@ -37,12 +37,14 @@ class MotAccumulator {
 
  private:
   std::vector<int> Match(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps) const;
-  void CountHypotheses(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps, const std::vector<int>& t_to_h);
-  void CountObjects(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps, const std::vector<int>& t_to_h);
+  void CountHypotheses(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps,
+                       const std::vector<int>& t_to_h);
+  void CountObjects(const std::vector<MotObject>& truth, const std::vector<MotObject>& hyps,
+                    const std::vector<int>& t_to_h);
   long objects_ = 0, predictions_ = 0, matches_ = 0, misses_ = 0, fps_ = 0, switches_ = 0, frames_ = 0;
   int sequence_ = 0;
-  std::map<int, int> last_match_;          // truth id -> hypothesis id, this sequence
-  std::map<int, int> ever_matched_;        // truth id -> last hypothesis id it was matched to
+  std::map<int, int> last_match_;                 // truth id -> hypothesis id, this sequence
+  std::map<int, int> ever_matched_;               // truth id -> last hypothesis id it was matched to
   std::map<std::pair<long, long>, long> shared_;  // (truth key, hyp key) -> frames matched
   std::map<long, long> truth_frames_, hyp_frames_;
 };

@@ -15,8 +15,8 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-CameraPipeline::CameraPipeline(const PipelineOptions& options, const ColorModel& ball_model, const ColorModel& balloon_model,
-                               std::unique_ptr<UavDetector> uav_detector)
+CameraPipeline::CameraPipeline(const PipelineOptions& options, const ColorModel& ball_model,
+                               const ColorModel& balloon_model, std::unique_ptr<UavDetector> uav_detector)
     : o_(options),
       uav_detector_(std::move(uav_detector)),
       uav_tracker_(options.uav_tracker),
@@ -82,7 +82,8 @@ Detections CameraPipeline::Process(const cv::Mat& bgr, const FrameInfo& f) {
     if (auto d = ball_.Update(bgr, gray_, uav_tracks_, f.K, dt)) {
       // The ball's shaded side can pass for a dark blob: no UAV where the ball is.
       std::erase_if(out.items, [&](const Detection& u) {
-        const bool on_ball = u.cls == DetectionClass::kUav && (u.center_px - d->center_px).norm() < 2 * d->radius_px + 2 &&
+        const bool on_ball = u.cls == DetectionClass::kUav &&
+                             (u.center_px - d->center_px).norm() < 2 * d->radius_px + 2 &&
                              u.box_px.maxCoeff() < 4 * d->radius_px + 4;
         if (on_ball) uav_tracker_.Drop(u.track_id);
         return on_ball;
@@ -108,7 +109,9 @@ Detections CameraPipeline::Process(const cv::Mat& bgr, const FrameInfo& f) {
 namespace {
 void RequireModel(const char* text, const char* what) {
   if (std::string(text).empty())
-    throw InputError(std::string("no built-in ") + what + " colour model: train one with `interceptor perception train-color` into config/models/ and rebuild");
+    throw InputError(
+        std::string("no built-in ") + what +
+        " colour model: train one with `interceptor perception train-color` into config/models/ and rebuild");
 }
 }  // namespace
 

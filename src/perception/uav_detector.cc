@@ -19,7 +19,8 @@ ClassicalUavDetector::ClassicalUavDetector(const ClassicalUavOptions& options) :
   lut_ = BgrLut::FromHsvRule([o](const cv::Vec3b& p) {
     const int h = p[0], s = p[1], v = p[2];
     const bool dark = v < o.dark_value;
-    const bool coloured = s > o.vivid_saturation && v > o.vivid_min_value && !(h >= o.ball_hue_lo && h <= o.ball_hue_hi) &&
+    const bool coloured = s > o.vivid_saturation && v > o.vivid_min_value &&
+                          !(h >= o.ball_hue_lo && h <= o.ball_hue_hi) &&
                           !(h >= o.balloon_hue_lo && h <= o.balloon_hue_hi);
     return dark || coloured;
   });
@@ -76,7 +77,8 @@ std::vector<BoxDetection> ClassicalUavDetector::Detect(const cv::Mat& bgr, const
   cv::blur(gray_, local_, cv::Size(window, window));
   cv::subtract(local_, gray_, darker_);
   cv::threshold(darker_, darker_, o_.contrast, 255, cv::THRESH_BINARY);
-  if (k == 1) cv::morphologyEx(darker_, darker_, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2, 2)));
+  if (k == 1)
+    cv::morphologyEx(darker_, darker_, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2, 2)));
   cv::bitwise_or(mask_, darker_, mask_);
   target_colours_.Classify(*img, r, excluded_);
   cv::bitwise_and(mask_, ~excluded_, mask_);
@@ -95,8 +97,8 @@ std::vector<BoxDetection> ClassicalUavDetector::Detect(const cv::Mat& bgr, const
     if (w * h < o_.min_area_px || h > o_.max_height_px) continue;
     const double aspect = static_cast<double>(w) / h, fill = static_cast<double>(area) / (w * h);
     if (aspect < o_.min_aspect || aspect > o_.max_aspect || fill < o_.min_fill) continue;
-    if (o_.reject_border &&
-        (x <= o_.border_px || y <= o_.border_px || x + w >= bgr.cols - o_.border_px || y + h >= bgr.rows - o_.border_px))
+    if (o_.reject_border && (x <= o_.border_px || y <= o_.border_px || x + w >= bgr.cols - o_.border_px ||
+                             y + h >= bgr.rows - o_.border_px))
       continue;
     BoxDetection d;
     d.box = cv::Rect2d(x, y, w, h);
@@ -128,7 +130,8 @@ void ClassicalUavDetector::JoinFragments(std::vector<BoxDetection>& out) const {
   }
 }
 
-std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const cv::Size& frame, const DnnUavOptions& o) {
+std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const cv::Size& frame,
+                                     const DnnUavOptions& o) {
   std::vector<cv::Rect> boxes;
   std::vector<cv::Rect2d> boxes_d;
   std::vector<float> scores;
@@ -152,7 +155,8 @@ std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const 
       const double sy = v5 ? static_cast<double>(frame.height) / o.input_height : frame.height;
       const double cx = row[0] * sx, cy = row[1] * sy, w = row[2] * sx, h = row[3] * sy;
       boxes_d.emplace_back(cx - w / 2, cy - h / 2, w, h);
-      boxes.emplace_back(static_cast<int>(cx - w / 2), static_cast<int>(cy - h / 2), static_cast<int>(w), static_cast<int>(h));
+      boxes.emplace_back(static_cast<int>(cx - w / 2), static_cast<int>(cy - h / 2), static_cast<int>(w),
+                         static_cast<int>(h));
       scores.push_back(static_cast<float>(score));
       classes.push_back(best);
     }
@@ -160,7 +164,9 @@ std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const 
   std::vector<int> keep;
   cv::dnn::NMSBoxes(boxes, scores, static_cast<float>(o.confidence), static_cast<float>(o.nms_iou), keep);
   std::vector<BoxDetection> result;
-  for (int i : keep) result.push_back({boxes_d[static_cast<size_t>(i)], scores[static_cast<size_t>(i)], classes[static_cast<size_t>(i)]});
+  for (int i : keep)
+    result.push_back(
+        {boxes_d[static_cast<size_t>(i)], scores[static_cast<size_t>(i)], classes[static_cast<size_t>(i)]});
   return result;
 }
 

@@ -20,7 +20,7 @@
 namespace interceptor::perception {
 
 struct BoxDetection {
-  cv::Rect2d box;   // [px]
+  cv::Rect2d box;  // [px]
   double score = 0;
   int class_id = 0;
   BoxMeasurement AsMeasurement() const {
@@ -37,25 +37,25 @@ class UavDetector {
 };
 
 struct ClassicalUavOptions {
-  int dark_value = 75;          // HSV value below this is dark (rotors, the target's frame)
-  int vivid_saturation = 150;   // ... or saturation above this (painted airframes) ...
+  int dark_value = 75;         // HSV value below this is dark (rotors, the target's frame)
+  int vivid_saturation = 150;  // ... or saturation above this (painted airframes) ...
   int vivid_min_value = 60;
-  int target_min_saturation = 60;  // yellow or green this saturated is a ball or balloon, never a UAV
-  int ball_hue_lo = 20, ball_hue_hi = 40;       // ... except yellow (the ball, its distractors)
-  int balloon_hue_lo = 45, balloon_hue_hi = 85; // ... and green (balloons, their distractors)
+  int target_min_saturation = 60;                // yellow or green this saturated is a ball or balloon, never a UAV
+  int ball_hue_lo = 20, ball_hue_hi = 40;        // ... except yellow (the ball, its distractors)
+  int balloon_hue_lo = 45, balloon_hue_hi = 85;  // ... and green (balloons, their distractors)
   int contrast = 45;            // ... or darker than the local mean (grey) by this much (behind the net)
   int contrast_window_px = 41;  // the local mean's window
   int close_px = 5;             // closing kernel that joins a vehicle's parts
   int min_area_px = 10;         // [px^2] of the grouped blob's box
   double min_aspect = 0.9;      // width / height: airframes are wide and flat ...
   double max_aspect = 12;
-  double min_fill = 0.08;       // blob pixels / box area
-  bool reject_border = false;   // drop blobs touching the border (where the own airframe shows)
+  double min_fill = 0.08;      // blob pixels / box area
+  bool reject_border = false;  // drop blobs touching the border (where the own airframe shows)
   int border_px = 2;
   double merge_gap = 0.5;       // a fragment closer than this fraction of a body's size (+2 px) ...
   double fragment_area = 0.35;  // ... and smaller than this fraction of its box area joins it
   int max_height_px = 400;
-  int detect_step = 2;          // run at 1/step of the resolution (area-averaged)
+  int detect_step = 2;  // run at 1/step of the resolution (area-averaged)
 };
 
 class ClassicalUavDetector final : public UavDetector {
@@ -82,13 +82,13 @@ enum class YoloOutput {
 };
 
 struct DnnUavOptions {
-  std::string model;            // .cfg (darknet; weights beside it) or .onnx
-  std::string weights;          // darknet .weights (empty: model with .weights)
+  std::string model;    // .cfg (darknet; weights beside it) or .onnx
+  std::string weights;  // darknet .weights (empty: model with .weights)
   int input_width = 416, input_height = 416;
-  double confidence = 0.5;      // objectness x class score
+  double confidence = 0.5;  // objectness x class score
   double nms_iou = 0.4;
-  int class_id = -1;            // keep only this class (-1: all)
-  bool swap_rb = true;          // darknet models are trained on RGB
+  int class_id = -1;                         // keep only this class (-1: all)
+  bool swap_rb = true;                       // darknet models are trained on RGB
   YoloOutput output = YoloOutput::kDarknet;  // chosen from the file's extension by the detector
 };
 
@@ -107,6 +107,7 @@ class DnnUavDetector final : public UavDetector {
 
 // Decodes YOLO output rows [cx, cy, w, h, objectness, class scores...] (see YoloOutput) into boxes
 // in a frame of the given size, then applies NMS. Exposed for tests.
-std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const cv::Size& frame, const DnnUavOptions& o);
+std::vector<BoxDetection> DecodeYolo(const std::vector<cv::Mat>& outputs, const cv::Size& frame,
+                                     const DnnUavOptions& o);
 
 }  // namespace interceptor::perception

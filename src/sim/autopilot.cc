@@ -10,22 +10,22 @@ namespace interceptor::sim {
 
 namespace {
 constexpr double kRiseToTimeConstant = 2.302585;  // ln(10): a first-order step reaches 90 % in 2.3 tau
-constexpr double kVelocityIntegralGain = 0.3;      // [1/s] on the velocity error (drag, load)
-constexpr double kIntegralLimit = 2.0;             // [m/s^2]
-constexpr double kIntegrationBand = 0.5;           // [m/s] integrate the error only inside this band
-constexpr double kCapLookahead = 0.4;              // [s] how far ahead the speed cap is enforced
-constexpr double kMaxHorizontalAccel = 5.0;        // [m/s^2]
-constexpr double kMaxVerticalAccel = 4.0;          // [m/s^2]
-constexpr double kHoldPositionGain = 1.0;          // [1/s] position -> velocity in hold
-constexpr double kAttitudeNaturalFreq = 14.0;      // [rad/s] inner loop
+constexpr double kVelocityIntegralGain = 0.3;     // [1/s] on the velocity error (drag, load)
+constexpr double kIntegralLimit = 2.0;            // [m/s^2]
+constexpr double kIntegrationBand = 0.5;          // [m/s] integrate the error only inside this band
+constexpr double kCapLookahead = 0.4;             // [s] how far ahead the speed cap is enforced
+constexpr double kMaxHorizontalAccel = 5.0;       // [m/s^2]
+constexpr double kMaxVerticalAccel = 4.0;         // [m/s^2]
+constexpr double kHoldPositionGain = 1.0;         // [1/s] position -> velocity in hold
+constexpr double kAttitudeNaturalFreq = 14.0;     // [rad/s] inner loop
 constexpr double kAttitudeDamping = 0.9;
-constexpr double kYawNaturalFreq = 5.0;            // [rad/s]
-constexpr double kTakeoffSpeed = 1.5;              // [m/s]
-constexpr double kLandingSpeed = 0.8;              // [m/s]
-constexpr double kLandingSlowAltitude = 1.5;       // [m] slow down for touchdown below this
-constexpr double kTouchdownSpeed = 0.4;            // [m/s]
-constexpr double kDisarmDelay = 0.5;               // [s] on the ground before the motors stop
-constexpr double kAltitudeTolerance = 0.15;        // [m]
+constexpr double kYawNaturalFreq = 5.0;                         // [rad/s]
+constexpr double kTakeoffSpeed = 1.5;                           // [m/s]
+constexpr double kLandingSpeed = 0.8;                           // [m/s]
+constexpr double kLandingSlowAltitude = 1.5;                    // [m] slow down for touchdown below this
+constexpr double kTouchdownSpeed = 0.4;                         // [m/s]
+constexpr double kDisarmDelay = 0.5;                            // [s] on the ground before the motors stop
+constexpr double kAltitudeTolerance = 0.15;                     // [m]
 constexpr double kSkidHeight = -AirframeGeometry::kLegBottomZ;  // [m] CoM above ground when resting
 }  // namespace
 
@@ -148,9 +148,7 @@ AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCo
       v_sp = cmd.v_W;
       yaw_rate_sp = cmd.yaw_rate;
       break;
-    case FlightMode::kLand:
-      v_sp.z() = altitude > kLandingSlowAltitude ? -kLandingSpeed : -kTouchdownSpeed;
-      break;
+    case FlightMode::kLand: v_sp.z() = altitude > kLandingSlowAltitude ? -kLandingSpeed : -kTouchdownSpeed; break;
     case FlightMode::kHold:
       if (!holding_) {
         hold_p_W_ = s.p_W;

@@ -55,7 +55,7 @@ class AutopilotEmulator {
   Vec3 v_integral_ = Vec3::Zero();  // [m/s^2] integral of the velocity error
   Vec3 hold_p_W_ = Vec3::Zero();    // [m] position held in kHold
   bool holding_ = false;
-  double yaw_sp_ = 0;               // [rad]
+  double yaw_sp_ = 0;  // [rad]
   bool yaw_initialised_ = false;
   bool armed_ = false;
   bool dead_ = false;

@@ -11,11 +11,11 @@
 namespace interceptor::sim {
 
 namespace {
-constexpr double kMinBlurPx = 1.0;          // shorter blur is not applied
+constexpr double kMinBlurPx = 1.0;  // shorter blur is not applied
 constexpr double kMaxBlurPx = 40.0;
-constexpr double kGlareOutside = 0.35;      // [rad] the glow reaches this far outside the view
-constexpr double kSunDiscFraction = 0.03;   // the disc's radius, of the image width
-constexpr double kGlowFraction = 0.35;      // the veiling glow's radius, of the image width
+constexpr double kGlareOutside = 0.35;     // [rad] the glow reaches this far outside the view
+constexpr double kSunDiscFraction = 0.03;  // the disc's radius, of the image width
+constexpr double kGlowFraction = 0.35;     // the veiling glow's radius, of the image width
 constexpr int kGhosts = 4;
 }  // namespace
 
@@ -36,8 +36,11 @@ void CameraEffects::Apply(Image& image, const CameraIntrinsics& K, const Pose& X
       cv::Mat kernel = cv::Mat::zeros(n, n, CV_32F);
       const Vec2 d = b.normalized();
       const cv::Point2d c((n - 1) / 2.0, (n - 1) / 2.0);
-      cv::line(kernel, cv::Point(static_cast<int>(std::lround(c.x - d.x() * len / 2)), static_cast<int>(std::lround(c.y - d.y() * len / 2))),
-               cv::Point(static_cast<int>(std::lround(c.x + d.x() * len / 2)), static_cast<int>(std::lround(c.y + d.y() * len / 2))),
+      cv::line(kernel,
+               cv::Point(static_cast<int>(std::lround(c.x - d.x() * len / 2)),
+                         static_cast<int>(std::lround(c.y - d.y() * len / 2))),
+               cv::Point(static_cast<int>(std::lround(c.x + d.x() * len / 2)),
+                         static_cast<int>(std::lround(c.y + d.y() * len / 2))),
                cv::Scalar(1.0), 1, cv::LINE_AA);
       kernel /= cv::sum(kernel)[0];
       cv::filter2D(img, img, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
@@ -66,8 +69,8 @@ void CameraEffects::Apply(Image& image, const CameraIntrinsics& K, const Pose& X
       const cv::Scalar tint[kGhosts] = {{60, 90, 40}, {40, 40, 90}, {90, 60, 20}, {30, 80, 80}};
       for (int i = 0; i < kGhosts; ++i) {
         const Vec2 p = sun + ghost_at[i] * (centre - sun);
-        cv::circle(glow, cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())), static_cast<int>(disc * (1 + i * 0.7)),
-                   tint[i] * strength, cv::FILLED, cv::LINE_AA);
+        cv::circle(glow, cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y())),
+                   static_cast<int>(disc * (1 + i * 0.7)), tint[i] * strength, cv::FILLED, cv::LINE_AA);
       }
       cv::Mat f;
       img.convertTo(f, CV_32FC3);

@@ -18,8 +18,8 @@ namespace interceptor::sim {
 struct Image;
 
 struct SunGlare {
-  double elevation = 0.2;   // [rad] a low sun: into the cameras that look along the arena
-  double azimuth = 0.4;     // [rad] from W's x, counter-clockwise
+  double elevation = 0.2;    // [rad] a low sun: into the cameras that look along the arena
+  double azimuth = 0.4;      // [rad] from W's x, counter-clockwise
   Vec3 direction_W() const;  // unit vector toward the sun
 };
 

@@ -19,10 +19,14 @@ const char* ToString(GlBackend b) {
 }
 
 bool ParseGlBackend(const std::string& text, GlBackend& b) {
-  if (text == "auto") b = GlBackend::kAuto;
-  else if (text == "egl") b = GlBackend::kEgl;
-  else if (text == "osmesa") b = GlBackend::kOsMesa;
-  else return false;
+  if (text == "auto")
+    b = GlBackend::kAuto;
+  else if (text == "egl")
+    b = GlBackend::kEgl;
+  else if (text == "osmesa")
+    b = GlBackend::kOsMesa;
+  else
+    return false;
   return true;
 }
 
@@ -65,9 +69,23 @@ class EglContext final : public GlContext {
       *error = "eglInitialize failed";
       return nullptr;
     }
-    const EGLint attribs[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                              EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                              EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint attribs[] = {EGL_RED_SIZE,
+                              8,
+                              EGL_GREEN_SIZE,
+                              8,
+                              EGL_BLUE_SIZE,
+                              8,
+                              EGL_ALPHA_SIZE,
+                              8,
+                              EGL_DEPTH_SIZE,
+                              24,
+                              EGL_STENCIL_SIZE,
+                              8,
+                              EGL_SURFACE_TYPE,
+                              EGL_PBUFFER_BIT,
+                              EGL_RENDERABLE_TYPE,
+                              EGL_OPENGL_BIT,
+                              EGL_NONE};
     EGLConfig config = nullptr;
     EGLint n = 0;
     if (!chooseConfig(ctx->display_, attribs, &config, 1, &n) || n < 1) {
@@ -89,7 +107,8 @@ class EglContext final : public GlContext {
     return ctx;
   }
   ~EglContext() override {
-    if (context_ != EGL_NO_CONTEXT && make_current_) make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_ != EGL_NO_CONTEXT && make_current_)
+      make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_ != EGL_NO_CONTEXT && destroy_) destroy_(display_, context_);
     if (display_ != EGL_NO_DISPLAY && terminate_) terminate_(display_);
     // The library stays loaded: MuJoCo holds function pointers into it.

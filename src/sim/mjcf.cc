@@ -14,14 +14,14 @@ namespace interceptor::sim {
 namespace {
 
 constexpr int kStatic = 1, kUavBit = 2, kBallBit = 4, kBasketBit = 8, kBalloonBit = 16, kNeedleBit = 32;
-constexpr double kNetThickness = 0.05;     // [m] half thickness of the net's contact volume
-constexpr double kTetherRadius = 0.004;    // [m] drawn radius of the steel wire
-constexpr double kTetherMass = 0.005;      // [kg]
-constexpr double kPoleRadius = 0.03;       // [m]
-constexpr double kBalloonMass = 0.02;      // [kg] skin and gas; buoyancy is applied as a force
-constexpr double kZoneLine = 0.15;         // [m] width of the take-off zone's painted outline
-constexpr double kArmDamping = 40;         // [N s/m] on the slide
-constexpr double kArmKp = 400;             // [N/m] position servo of the slide
+constexpr double kNetThickness = 0.05;   // [m] half thickness of the net's contact volume
+constexpr double kTetherRadius = 0.004;  // [m] drawn radius of the steel wire
+constexpr double kTetherMass = 0.005;    // [kg]
+constexpr double kPoleRadius = 0.03;     // [m]
+constexpr double kBalloonMass = 0.02;    // [kg] skin and gas; buoyancy is applied as a force
+constexpr double kZoneLine = 0.15;       // [m] width of the take-off zone's painted outline
+constexpr double kArmDamping = 40;       // [N s/m] on the slide
+constexpr double kArmKp = 400;           // [N/m] position servo of the slide
 
 std::string F(double v) {
   char buf[32];
@@ -42,7 +42,7 @@ const std::string kNoContact = Contact(0, 0);
 // 7 m/s with the default 0.02 s), and the ball swung as if on a spring-loaded, braked hook. Two
 // physics steps' time constant keeps the lag to 6 cm.
 constexpr double kHookTimeConstant = 0.004;  // [s]
-constexpr double kNetTimeConstant = 0.005;  // [s] the basket's contacts (at least two 2 ms steps)
+constexpr double kNetTimeConstant = 0.005;   // [s] the basket's contacts (at least two 2 ms steps)
 
 // The airframe: its body and free joint, frame, rotors and skids.
 void Airframe(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
@@ -67,8 +67,9 @@ void Airframe(std::ostringstream& x, const Scenario& s, const UavConfig& u, cons
       << " 0.06\" size=\"0.02\" rgba=\"0.1 0.1 0.1 1\"" << kNoContact << "/>\n";
   }
   for (int side = -1; side <= 1; side += 2) {
-    x << "      <geom name=\"uav/" << id << "/skid" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"0.3 0.02 0.01\" pos=\"0 "
-      << F(side * 0.25) << " " << F(G::kLegBottomZ + 0.01) << "\" rgba=\"0.1 0.1 0.1 1\"" << uav << "/>\n"
+    x << "      <geom name=\"uav/" << id << "/skid" << (side < 0 ? 0 : 1)
+      << "\" type=\"box\" size=\"0.3 0.02 0.01\" pos=\"0 " << F(side * 0.25) << " " << F(G::kLegBottomZ + 0.01)
+      << "\" rgba=\"0.1 0.1 0.1 1\"" << uav << "/>\n"
       << "      <geom type=\"capsule\" fromto=\"0 " << F(side * 0.22) << " -0.05 0 " << F(side * 0.25) << " "
       << F(G::kLegBottomZ + 0.02) << "\" size=\"0.012\" rgba=\"0.1 0.1 0.1 1\"" << kNoContact << "/>\n";
   }
@@ -81,9 +82,10 @@ void Arm(std::ostringstream& x, const Scenario& s, const std::string& id) {
   const double ee_retracted = s.vehicle.arm_reach - G::kArmStroke;
   x << "      <body name=\"" << names::UavArm(id) << "\" pos=\"0 0 " << F(s.vehicle.arm_height) << "\">\n"
     << "        <inertial pos=\"" << F(ee_retracted) << " 0 0\" mass=\"0.3\" diaginertia=\"0.005 0.005 0.005\"/>\n"
-    << "        <joint name=\"" << names::UavArmJoint(id) << "\" type=\"slide\" axis=\"1 0 0\" range=\"0 " << G::kArmStroke
-    << "\" damping=\"" << kArmDamping << "\"/>\n"
-    << "        <geom type=\"capsule\" fromto=\"0 0 0 " << F(ee_retracted - s.vehicle.gripper_radius) << " 0 0\" size=\"0.015\" "
+    << "        <joint name=\"" << names::UavArmJoint(id) << "\" type=\"slide\" axis=\"1 0 0\" range=\"0 "
+    << G::kArmStroke << "\" damping=\"" << kArmDamping << "\"/>\n"
+    << "        <geom type=\"capsule\" fromto=\"0 0 0 " << F(ee_retracted - s.vehicle.gripper_radius)
+    << " 0 0\" size=\"0.015\" "
     << "rgba=\"0.6 0.6 0.6 1\" group=\"2\"" << kNoContact << "/>\n";
 }
 
@@ -111,26 +113,31 @@ void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u) {
       << "        <geom name=\"" << names::BasketBottom(id) << "\" type=\"box\" size=\"" << r << " " << r << " " << t
       << "\" pos=\"" << F(c) << " 0 " << F(-r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
       << "        <geom name=\"uav/" << id << "/basket_lid\" type=\"box\" size=\"" << F(0.6 * r) << " " << r << " " << t
-      << "\" pos=\"" << F(c - 0.4 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
+      << "\" pos=\"" << F(c - 0.4 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b
+      << "/>\n"
       // A low lip at the front keeps a caught ball from rolling out when the vehicle brakes.
       << "        <geom name=\"uav/" << id << "/basket_lip\" type=\"box\" size=\"" << t << " " << r << " " << F(0.2 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(-0.8 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
+      << "\" pos=\"" << F(c + r) << " 0 " << F(-0.8 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b
+      << "/>\n"
       // The gate: a flap over the front above the lip that a servo closes once the bottom's limit
       // switches hold the ball, so that the ball stays in whatever the vehicle does on the way
       // home. Until then it is gone (World::GeomGone): no contacts, not rendered.
-      << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " " << F(0.8 * r)
-      << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
+      << "        <geom name=\"" << names::BasketGate(id) << "\" type=\"box\" size=\"" << t << " " << r << " "
+      << F(0.8 * r) << "\" pos=\"" << F(c + r) << " 0 " << F(0.2 * r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b
+      << "/>\n"
       // ... and with it a flap over the tether's slot in the lid, out of which a ball bouncing in
       // the wide basket could leave when the vehicle turns for home.
-      << "        <geom name=\"" << names::BasketSlotGate(id) << "\" type=\"box\" size=\"" << F(0.4 * r) << " " << r << " " << t
-      << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
+      << "        <geom name=\"" << names::BasketSlotGate(id) << "\" type=\"box\" size=\"" << F(0.4 * r) << " " << r
+      << " " << t << "\" pos=\"" << F(c + 0.6 * r) << " 0 " << F(r) << "\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
     for (int side = -1; side <= 1; side += 2)
-      x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r << " "
-        << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n";
+      x << "        <geom name=\"uav/" << id << "/basket_side" << (side < 0 ? 0 : 1) << "\" type=\"box\" size=\"" << r
+        << " " << t << " " << r << "\" pos=\"" << F(c) << " " << F(side * r) << " 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b
+        << "/>\n";
   } else {
     const double c = ee_retracted;
-    x << "        <geom name=\"" << names::Needles(id) << "\" type=\"sphere\" size=\"" << G::kNeedleRadius << "\" pos=\""
-      << F(c) << " 0 0\" rgba=\"0.8 0.8 0.8 0.08\" group=\"2\"" << Contact(kNeedleBit, kBalloonBit) << "/>\n";
+    x << "        <geom name=\"" << names::Needles(id) << "\" type=\"sphere\" size=\"" << G::kNeedleRadius
+      << "\" pos=\"" << F(c) << " 0 0\" rgba=\"0.8 0.8 0.8 0.08\" group=\"2\"" << Contact(kNeedleBit, kBalloonBit)
+      << "/>\n";
     for (int i = 0; i < 6; ++i) {
       const double a = i * std::numbers::pi / 3;
       x << "        <geom type=\"capsule\" fromto=\"" << F(c - 0.08) << " 0 0 " << F(c + 0.1) << " "
@@ -155,7 +162,8 @@ void Preamble(std::ostringstream& x, const Scenario& s, const MjcfOptions& o) {
     << "  <option timestep=\"" << F(o.timestep) << "\" gravity=\"0 0 " << F(-kGravity) << "\"/>\n"
     << "  <size njmax=\"400\" nconmax=\"100\"/>\n"
     << "  <visual>\n"
-    << "    <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height << "\"/>\n"
+    << "    <global offwidth=\"" << o.offscreen_width << "\" offheight=\"" << o.offscreen_height
+    << "\"/>\n"
     // Coarser built-in meshes than MuJoCo's 28 x 16 (a 16-gon ball is round to the detector's
     // circularity): on a software renderer the vertices are the CPU's work, a fifth of a frame.
     << "    <quality shadowsize=\"0\" offsamples=\"0\" numslices=\"16\" numstacks=\"8\" numquads=\"1\"/>\n"
@@ -178,7 +186,6 @@ void Preamble(std::ostringstream& x, const Scenario& s, const MjcfOptions& o) {
     // a directional sun without specular light the grid changes no pixel.
     << "    <geom name=\"" << names::kGround << "\" type=\"plane\" size=\"" << F(size.x()) << " " << F(size.x())
     << " 5\" material=\"sand\"" << Contact(kStatic, kUavBit | kBallBit) << "/>\n";
-
 }
 
 void Arena(std::ostringstream& x, const Scenario& s, const MjcfOptions& o, const Pose& X_WA) {
@@ -209,7 +216,6 @@ void Arena(std::ostringstream& x, const Scenario& s, const MjcfOptions& o, const
       << kNoContact << "/>\n";
   }
   x << "    </body>\n";
-
 }
 
 void Balloons(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
@@ -229,7 +235,6 @@ void Balloons(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
       << Contact(kBalloonBit, kNeedleBit | kBasketBit) << "/>\n"
       << "      </body>\n    </body>\n";
   }
-
 }
 
 void Distractors(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
@@ -250,7 +255,6 @@ void Distractors(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
         << kNoContact << "/>\n";
     }
   }
-
 }
 
 void Target(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
@@ -266,8 +270,8 @@ void Target(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
     const double a = std::numbers::pi / 4 + i * std::numbers::pi / 2, d = 0.17;
     x << "      <geom type=\"capsule\" fromto=\"0 0 0 " << F(d * std::cos(a)) << " " << F(d * std::sin(a))
       << " 0.02\" size=\"0.015\" rgba=\"" << dark << "\"" << kNoContact << "/>\n"
-      << "      <geom name=\"target/rotor" << i << "\" type=\"cylinder\" size=\"0.08 0.01\" pos=\"" << F(d * std::cos(a))
-      << " " << F(d * std::sin(a)) << " 0.03\" rgba=\"0.15 0.15 0.15 1\"" << tgt << "/>\n";
+      << "      <geom name=\"target/rotor" << i << "\" type=\"cylinder\" size=\"0.08 0.01\" pos=\""
+      << F(d * std::cos(a)) << " " << F(d * std::sin(a)) << " 0.03\" rgba=\"0.15 0.15 0.15 1\"" << tgt << "/>\n";
   }
   x << "    </body>\n";
   x << "    <body name=\"" << names::kTether << "\" pos=\"" << V(p0) << "\">\n"
@@ -281,7 +285,6 @@ void Target(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
     << F(s.target.ball.mass) << "\" rgba=\"1 0.85 0 1\" friction=\"1 0.05 0.01\""
     << Contact(kBallBit, kStatic | kUavBit | kBasketBit) << "/>\n"
     << "    </body>\n";
-
 }
 
 void Cameras(std::ostringstream& x, const Scenario& s) {
@@ -289,8 +292,8 @@ void Cameras(std::ostringstream& x, const Scenario& s) {
   for (const UavConfig& u : s.uavs) {
     const auto cam = [&](const char* kind, const CameraConfig& c) {
       const CameraIntrinsics K = CameraIntrinsics::FromHorizontalFov(c.width, c.height, c.hfov);
-      x << "    <camera name=\"" << names::Camera(u.id, kind) << "\" mode=\"fixed\" fovy=\"" << F(RadToDeg(K.VerticalFov()))
-        << "\"/>\n";
+      x << "    <camera name=\"" << names::Camera(u.id, kind) << "\" mode=\"fixed\" fovy=\""
+        << F(RadToDeg(K.VerticalFov())) << "\"/>\n";
     };
     cam("hand", s.cameras.hand);
     cam("gimbal", s.cameras.gimbal);
@@ -303,12 +306,13 @@ void EqualitiesAndActuators(std::ostringstream& x, const Scenario& s) {
   x << "  <equality>\n"
     << "    <connect name=\"" << names::kHook << "\" body1=\"" << names::kTether << "\" body2=\"" << names::kTarget
     << "\" anchor=\"0 0 0\" solref=\"" << F(kHookTimeConstant) << " 1\"/>\n"
-    << "    <weld name=\"" << names::kMagnet << "\" body1=\"" << names::kBall << "\" body2=\"" << names::kTether << "\"/>\n"
+    << "    <weld name=\"" << names::kMagnet << "\" body1=\"" << names::kBall << "\" body2=\"" << names::kTether
+    << "\"/>\n"
     << "  </equality>\n";
   x << "  <actuator>\n";
   for (const UavConfig& u : s.uavs)
-    x << "    <position name=\"" << names::UavArmActuator(u.id) << "\" joint=\"" << names::UavArmJoint(u.id) << "\" kp=\""
-      << kArmKp << "\" ctrlrange=\"0 " << AirframeGeometry::kArmStroke << "\"/>\n";
+    x << "    <position name=\"" << names::UavArmActuator(u.id) << "\" joint=\"" << names::UavArmJoint(u.id)
+      << "\" kp=\"" << kArmKp << "\" ctrlrange=\"0 " << AirframeGeometry::kArmStroke << "\"/>\n";
   x << "  </actuator>\n</mujoco>\n";
 }
 

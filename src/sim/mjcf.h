@@ -41,18 +41,18 @@ inline const char* kGround = "ground";
 
 // Geometry of the interceptor airframe that the world and the tests need [m], in B.
 struct AirframeGeometry {
-  static constexpr double kArmStroke = 0.3;        // slide travel of the manipulator
-  static constexpr double kNeedleRadius = 0.1;     // effective radius of the popper's needles
-  static constexpr double kLegBottomZ = -0.26;     // skids below the CoM
-  static constexpr double kFrameHalf = 0.25;       // half side of the central frame box
-  static constexpr double kRotorOffset = 0.38;     // rotor centres at (+-, +-)
+  static constexpr double kArmStroke = 0.3;     // slide travel of the manipulator
+  static constexpr double kNeedleRadius = 0.1;  // effective radius of the popper's needles
+  static constexpr double kLegBottomZ = -0.26;  // skids below the CoM
+  static constexpr double kFrameHalf = 0.25;    // half side of the central frame box
+  static constexpr double kRotorOffset = 0.38;  // rotor centres at (+-, +-)
   static constexpr double kRotorRadius = 0.19;
 };
 
 struct MjcfOptions {
-  double timestep = 0.002;       // [s] physics step (500 Hz)
-  bool render_net = true;        // draw the net walls (they always collide)
-  int offscreen_width = 1280;    // [px] largest camera image
+  double timestep = 0.002;     // [s] physics step (500 Hz)
+  bool render_net = true;      // draw the net walls (they always collide)
+  int offscreen_width = 1280;  // [px] largest camera image
   int offscreen_height = 720;
 };
 

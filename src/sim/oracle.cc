@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kTargetHalfSize = 0.25;  // [m] the target drone's half span
 constexpr double kTargetHalfHeight = 0.06;
-constexpr double kUavHalfSize = 0.6;      // [m] an interceptor's half span
+constexpr double kUavHalfSize = 0.6;  // [m] an interceptor's half span
 constexpr double kUavHalfHeight = 0.2;
 
 // Projects a box (centre, half extents, rotation) and returns its image bounding box.
@@ -64,12 +64,14 @@ Detections OraclePerception::Truth(const World& world, const std::string& uav, C
   };
   Detection d;
   // The ball (attached or free; not once it lies in a basket).
-  if (!gt.ball_in_basket && SphereDetection(out.K, X_CW, gt.ball.p_W, s.target.ball.diameter / 2, DetectionClass::kBall, d) &&
+  if (!gt.ball_in_basket &&
+      SphereDetection(out.K, X_CW, gt.ball.p_W, s.target.ball.diameter / 2, DetectionClass::kBall, d) &&
       visible(gt.ball.p_W, names::kBall))
     out.items.push_back(d);
   // The target drone and the other interceptors.
   Vec2 lo, hi;
-  if (ProjectBox(out.K, X_CW, gt.target.p_W, gt.target.R_WB, Vec3(kTargetHalfSize, kTargetHalfSize, kTargetHalfHeight), lo, hi) &&
+  if (ProjectBox(out.K, X_CW, gt.target.p_W, gt.target.R_WB, Vec3(kTargetHalfSize, kTargetHalfSize, kTargetHalfHeight),
+                 lo, hi) &&
       visible(gt.target.p_W, names::kTarget)) {
     Detection u;
     u.cls = DetectionClass::kUav;

@@ -16,23 +16,24 @@
 namespace interceptor::sim {
 
 struct OracleOptions {
-  double ball_full_range = 15;      // [m] detection probability p_near out to here,
-  double ball_max_range = 40;       // [m] ... falling linearly to zero here
-  double uav_full_range = 40;       // [m]
-  double uav_max_range = 80;        // [m]
-  double balloon_full_range = 30;   // [m]
-  double balloon_max_range = 60;    // [m]
-  double p_near = 0.98;             // detection probability at short range
-  double pixel_noise = 0.7;         // [px] standard deviation of the centre
-  double range_noise = 0.05;        // relative standard deviation of the range
+  double ball_full_range = 15;         // [m] detection probability p_near out to here,
+  double ball_max_range = 40;          // [m] ... falling linearly to zero here
+  double uav_full_range = 40;          // [m]
+  double uav_max_range = 80;           // [m]
+  double balloon_full_range = 30;      // [m]
+  double balloon_max_range = 60;       // [m]
+  double p_near = 0.98;                // detection probability at short range
+  double pixel_noise = 0.7;            // [px] standard deviation of the centre
+  double range_noise = 0.05;           // relative standard deviation of the range
   double false_positive_rate = 0.002;  // per frame, per class
   int latency_frames = 1;
-  double min_radius_px = 1.0;       // smaller than this is not seen
+  double min_radius_px = 1.0;  // smaller than this is not seen
 };
 
 class OraclePerception {
  public:
-  OraclePerception(const OracleOptions& options, std::uint64_t seed) : options_(options), rng_(Rng(seed).Fork("oracle")) {}
+  OraclePerception(const OracleOptions& options, std::uint64_t seed)
+      : options_(options), rng_(Rng(seed).Fork("oracle")) {}
 
   // What `uav`'s camera of `kind` reports now (delayed by the latency).
   Detections Observe(const World& world, const std::string& uav, CameraKind kind);

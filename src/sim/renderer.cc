@@ -17,7 +17,7 @@ namespace {
 constexpr int kMaxSceneGeoms = 4000;
 constexpr double kNearClip = 0.03;  // [m]
 constexpr double kFarClip = 300.0;  // [m]
-}
+}  // namespace
 
 struct Renderer::Impl {
   mjvScene scene;

@@ -13,20 +13,20 @@
 namespace interceptor::sim {
 
 namespace {
-constexpr double kUavDrag = 0.6;            // [N s/m] linear drag of an interceptor
-constexpr double kBallDrag = 0.004;         // [N s/m]
-constexpr double kBalloonLift = 0.15;       // [N] net lift of the gas above the skin's weight
-constexpr double kBalloonSwayForce = 0.06;  // [N] amplitude of the sinusoidal sway
-constexpr double kBalloonSwayHz = 0.25;     // [Hz]
-constexpr double kGustHz = 0.1;             // [Hz] gust cycle
-constexpr int kMagnetOverSteps = 2;         // steps over the release force before the link breaks
+constexpr double kUavDrag = 0.6;                       // [N s/m] linear drag of an interceptor
+constexpr double kBallDrag = 0.004;                    // [N s/m]
+constexpr double kBalloonLift = 0.15;                  // [N] net lift of the gas above the skin's weight
+constexpr double kBalloonSwayForce = 0.06;             // [N] amplitude of the sinusoidal sway
+constexpr double kBalloonSwayHz = 0.25;                // [Hz]
+constexpr double kGustHz = 0.1;                        // [Hz] gust cycle
+constexpr int kMagnetOverSteps = 2;                    // steps over the release force before the link breaks
 constexpr double kLimitSwitchLoad = 0.050 * kGravity;  // [N] 50 g on the switches
-constexpr double kLimitSwitchFilter = 0.05;             // [s] low-pass on the switch force
-constexpr double kGrabConfirm = 0.2;                    // [s] ball released and resting this long
-constexpr double kHardLandingSpeed = 1.5;               // [m/s] skid touchdown faster than this is a crash
-constexpr double kCrashTilt = 0.8;                      // [rad] lying on the ground at this tilt
-constexpr double kContactDebounce = 1.0;                // [s] one event per pair per second
-constexpr double kTakeoffAltitude = 0.5;                // [m] above which the vehicle is airborne
+constexpr double kLimitSwitchFilter = 0.05;            // [s] low-pass on the switch force
+constexpr double kGrabConfirm = 0.2;                   // [s] ball released and resting this long
+constexpr double kHardLandingSpeed = 1.5;              // [m/s] skid touchdown faster than this is a crash
+constexpr double kCrashTilt = 0.8;                     // [rad] lying on the ground at this tilt
+constexpr double kContactDebounce = 1.0;               // [s] one event per pair per second
+constexpr double kTakeoffAltitude = 0.5;               // [m] above which the vehicle is airborne
 
 // Debounce kinds of contact events.
 enum PairEvent : int { kBallTouchEvent, kCollisionEvent, kNetEvent };
@@ -46,8 +46,7 @@ struct Colliding {
 // MuJoCo 2.2's own filter (mj_contactFilter, which it does not export): the contype/conaffinity
 // bitmasks, one welded body, and parent and child unless the model disables that.
 bool BuiltinFilter(const mjModel* m, int g1, int g2) {
-  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) && !(m->geom_contype[g2] & m->geom_conaffinity[g1]))
-    return true;
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) && !(m->geom_contype[g2] & m->geom_conaffinity[g1])) return true;
   const int weld1 = m->body_weldid[m->geom_bodyid[g1]], weld2 = m->body_weldid[m->geom_bodyid[g2]];
   if (weld1 == weld2) return true;
   const int parent1 = m->body_weldid[m->body_parentid[weld1]], parent2 = m->body_weldid[m->body_parentid[weld2]];
@@ -177,7 +176,8 @@ World::World(const Scenario& scenario, const SimOptions& options)
       u->basket_bottom = id(mjOBJ_GEOM, names::BasketBottom(c.id));
       u->basket_gate = id(mjOBJ_GEOM, names::BasketGate(c.id));
       u->basket_slot_gate = id(mjOBJ_GEOM, names::BasketSlotGate(c.id));
-      for (const char* part : {"basket_back", "basket_bottom", "basket_lid", "basket_lip", "basket_side0", "basket_side1"})
+      for (const char* part :
+           {"basket_back", "basket_bottom", "basket_lid", "basket_lip", "basket_side0", "basket_side1"})
         u->poppers.push_back(id(mjOBJ_GEOM, "uav/" + c.id + "/" + part));
     } else {
       u->needles = id(mjOBJ_GEOM, names::Needles(c.id));
@@ -211,7 +211,8 @@ void World::BuildGeomTables() {
     }
   }
   for (const int g : net_geoms_) geoms_[static_cast<size_t>(g)].net = true;
-  for (size_t i = 0; i < balloon_geoms_.size(); ++i) geoms_[static_cast<size_t>(balloon_geoms_[i])].balloon = static_cast<int>(i);
+  for (size_t i = 0; i < balloon_geoms_.size(); ++i)
+    geoms_[static_cast<size_t>(balloon_geoms_[i])].balloon = static_cast<int>(i);
   for (const auto& u : uavs_) {
     for (const int g : u->poppers) geoms_[static_cast<size_t>(g)].popper = true;
     for (const int g : u->skids) geoms_[static_cast<size_t>(g)].skid = true;
@@ -320,8 +321,10 @@ void World::ApplyScenarioFaults() {
     const FaultConfig& f = scenario_.faults[i];
     if (!fault_started_[i] && t >= f.at) {
       fault_started_[i] = true;
-      if (f.kind == FaultKind::kDead) KillVehicle(f.uav);
-      else if (f.kind == FaultKind::kCameraBlackout) Emit({t, "fault", f.uav, "camera_blackout"});
+      if (f.kind == FaultKind::kDead)
+        KillVehicle(f.uav);
+      else if (f.kind == FaultKind::kCameraBlackout)
+        Emit({t, "fault", f.uav, "camera_blackout"});
     }
     if (fault_started_[i] && !fault_ended_[i] && f.until && t >= *f.until) {
       fault_ended_[i] = true;
@@ -359,8 +362,8 @@ void World::ApplyEnvironment() {
   mjData* d = model_->d();
   std::fill(d->xfrc_applied, d->xfrc_applied + 6 * model_->m()->nbody, 0.0);
   const double t = d->time;
-  const Vec3 wind = scenario_.wind.mean + scenario_.wind.gust * std::sin(2 * std::numbers::pi * kGustHz * t + gust_phase_) *
-                                              gust_dir_;
+  const Vec3 wind = scenario_.wind.mean +
+                    scenario_.wind.gust * std::sin(2 * std::numbers::pi * kGustHz * t + gust_phase_) * gust_dir_;
   const auto push = [d](int body, const Vec3& f) {
     for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * body + k] += f[k];
   };
@@ -373,7 +376,8 @@ void World::ApplyEnvironment() {
   const mjModel* m = model_->m();
   for (size_t i = 0; i < balloon_bodies_.size(); ++i) {
     if (balloon_popped_[i]) continue;
-    const double sway = kBalloonSwayForce * std::sin(2 * std::numbers::pi * kBalloonSwayHz * t + balloon_sway_phase_[i]);
+    const double sway =
+        kBalloonSwayForce * std::sin(2 * std::numbers::pi * kBalloonSwayHz * t + balloon_sway_phase_[i]);
     const double weight = m->body_mass[balloon_bodies_[i]] * kGravity;
     // Lift acts at the balloon's centre (the geom), sway and wind too: it floats above its pole.
     const int b = balloon_bodies_[i];
@@ -522,7 +526,9 @@ void World::OnVehiclesTouch(int g1, int g2) {
   const int o1 = geoms_[static_cast<size_t>(g1)].owner, o2 = geoms_[static_cast<size_t>(g2)].owner;
   if (o1 == -1 || o2 == -1 || o1 == o2 || g1 == ball_geom_ || g2 == ball_geom_) return;
   if (!Debounce(kCollisionEvent, std::min(o1, o2), std::max(o1, o2))) return;
-  const auto name = [&](int o) { return o == kTargetOwner ? std::string("target") : uavs_[static_cast<size_t>(o)]->cfg.id; };
+  const auto name = [&](int o) {
+    return o == kTargetOwner ? std::string("target") : uavs_[static_cast<size_t>(o)]->cfg.id;
+  };
   Emit({time(), "uav_collision", name(o1 == kTargetOwner ? o2 : o1), name(o1 == kTargetOwner ? o1 : o2)});
 }
 
@@ -559,7 +565,8 @@ void World::UpdateSwitches(size_t i) {
   // The switches close the basket's gate at the ball's first touch after the link let go, not
   // once it rests: a ball that bounces on the bottom while the vehicle brakes would otherwise
   // leave over the lip before it settles (ball in, bounce, out, on the ground).
-  if (released && !u.gate_closed && step_switch_force_[i] >= kLimitSwitchLoad && u.basket_gate >= 0) u.gate_closed = true;
+  if (released && !u.gate_closed && step_switch_force_[i] >= kLimitSwitchLoad && u.basket_gate >= 0)
+    u.gate_closed = true;
   if (released && u.switch_force >= kLimitSwitchLoad) {
     if (u.grab_since < 0) u.grab_since = t;
     if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
@@ -632,8 +639,8 @@ void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool a
 
 void World::SetMassScale(const std::string& uav, double factor) {
   const Uav& u = Find(uav);
-  const size_t i = static_cast<size_t>(std::find_if(uavs_.begin(), uavs_.end(), [&](const auto& p) { return p.get() == &u; }) -
-                                       uavs_.begin());
+  const size_t i = static_cast<size_t>(
+      std::find_if(uavs_.begin(), uavs_.end(), [&](const auto& p) { return p.get() == &u; }) - uavs_.begin());
   Load& load = loads_[static_cast<int>(i)];
   load.mass_kg = (factor - 1) * model_->m()->body_mass[u.body];
   load.v_prev_W = Vec3(model_->d()->qvel + u.qvel);

@@ -34,14 +34,14 @@ struct SimEvent {
   SimEvent() = default;
   SimEvent(double t_, std::string kind_, std::string uav_ = "", std::string other_ = "")
       : t(t_), kind(std::move(kind_)), uav(std::move(uav_)), other(std::move(other_)) {}
-  double t = 0;           // [s]
-  std::string kind;       // grab, pop, ball_contact, ball_released, ball_dropped, uav_collision,
-                          // net_contact, crash, landing, takeoff, geofence_breach, fault
-  std::string uav;        // the vehicle concerned ("" for none)
-  std::string other;      // the other party (a UAV id, "target", a net wall, a fault kind)
-  int index = -1;         // balloon index for pop
-  bool in_zone = false;   // landing inside the take-off zone
-  double value = 0;       // a number that goes with it (contact speed, force)
+  double t = 0;          // [s]
+  std::string kind;      // grab, pop, ball_contact, ball_released, ball_dropped, uav_collision,
+                         // net_contact, crash, landing, takeoff, geofence_breach, fault
+  std::string uav;       // the vehicle concerned ("" for none)
+  std::string other;     // the other party (a UAV id, "target", a net wall, a fault kind)
+  int index = -1;        // balloon index for pop
+  bool in_zone = false;  // landing inside the take-off zone
+  double value = 0;      // a number that goes with it (contact speed, force)
 };
 
 struct BodyTruth {
@@ -56,11 +56,11 @@ struct GroundTruth {
   BodyTruth ball;
   bool ball_attached = true;  // the magnetic link holds
   bool ball_in_basket = false;
-  std::string ball_holder;    // UAV whose basket holds the ball
+  std::string ball_holder;  // UAV whose basket holds the ball
   std::map<std::string, BodyTruth> uavs;
   std::vector<Vec3> balloons_W;  // balloon centres
   std::vector<bool> balloon_popped;
-  double target_path_s = 0;   // [m] arc length travelled along the path
+  double target_path_s = 0;  // [m] arc length travelled along the path
 };
 
 enum class CameraKind { kHand, kGimbal, kDown };

@@ -77,7 +77,8 @@ TEST(Scenario, RandomBalloonsAreDrawnFromTheSeedAndValid) {
   const Scenario b = LoadScenarioFromString(yaml, "s.yaml");
   ASSERT_EQ(a.balloons.positions.size(), 5u);
   EXPECT_EQ(a.balloons.positions, b.balloons.positions);
-  const Scenario c = LoadScenarioFromString("seed: 10\nballoons: {count: 5, random: true}\n" + std::string(kMinimal), "s.yaml");
+  const Scenario c =
+      LoadScenarioFromString("seed: 10\nballoons: {count: 5, random: true}\n" + std::string(kMinimal), "s.yaml");
   EXPECT_NE(a.balloons.positions, c.balloons.positions);
   for (const Vec2& p : a.balloons.positions) EXPECT_FALSE(a.arena.takeoff_zone.Contains(p, -0.3));
   // And the resolved file reloads to the same balloons.
@@ -111,28 +112,48 @@ INSTANTIATE_TEST_SUITE_P(
     Validation, ScenarioErrors,
     ::testing::Values(
         BadCase{"syntax", "arena: {size_m: [1, 2\n", R"(s\.yaml:\d+:\d+: \(yaml\): syntax error)"},
-        BadCase{"unknown key with suggestion", "duraton_s: 10\n" + M, R"(s\.yaml:1:1: duraton_s: unknown key 'duraton_s'; did you mean 'duration_s'\?)"},
-        BadCase{"unknown nested key", "arena: {sise_m: [1, 2, 3]}\n" + M, R"(s\.yaml:1:\d+: arena\.sise_m: unknown key.*did you mean 'size_m')"},
+        BadCase{"unknown key with suggestion", "duraton_s: 10\n" + M,
+                R"(s\.yaml:1:1: duraton_s: unknown key 'duraton_s'; did you mean 'duration_s'\?)"},
+        BadCase{"unknown nested key", "arena: {sise_m: [1, 2, 3]}\n" + M,
+                R"(s\.yaml:1:\d+: arena\.sise_m: unknown key.*did you mean 'size_m')"},
         BadCase{"wrong type", "duration_s: long\n" + M, R"(s\.yaml:1:13: duration_s: expected a number)"},
-        BadCase{"wrong vector length", "arena: {size_m: [100, 60]}\n" + M, R"(arena\.size_m: expected a list of 3 numbers)"},
-        BadCase{"missing required key", "uavs:\n  - {id: a, start_m: [0, 0]}\n", R"(s\.yaml:2:5: uavs\[0\]: missing required key 'role')"},
+        BadCase{"wrong vector length", "arena: {size_m: [100, 60]}\n" + M,
+                R"(arena\.size_m: expected a list of 3 numbers)"},
+        BadCase{"missing required key", "uavs:\n  - {id: a, start_m: [0, 0]}\n",
+                R"(s\.yaml:2:5: uavs\[0\]: missing required key 'role')"},
         BadCase{"missing uavs", "name: x\n", R"(missing required key 'uavs')"},
         BadCase{"non-finite", "duration_s: .nan\n" + M, R"(duration_s: must be a finite number)"},
-        BadCase{"out of range", "target:\n  ball: {mass_kg: -1}\n" + M, R"(s\.yaml:2:19: target\.ball\.mass_kg: value -1 is out of range)"},
-        BadCase{"bad choice", "target: {path: {shape: circle}}\n" + M, R"(target\.path\.shape: 'circle' is not one of: lemniscate, racetrack)"},
-        BadCase{"path outside arena", "target: {path: {length_m: 150}}\n" + M, R"(target\.path: the target path leaves the arena)"},
-        BadCase{"ball below ground", "target: {path: {center_m: [0, 0, 1]}}\n" + M, R"(target\.path: the target path leaves the arena)"},
-        BadCase{"racetrack too short", "target: {path: {shape: racetrack, length_m: 30, width_m: 20}}\n" + M, R"(target\.path: a racetrack eight needs)"},
-        BadCase{"balloon outside", "balloons: {count: 1, positions_m: [[60, 0]]}\n" + M, R"(s\.yaml:1:\d+: balloons\.positions_m\[0\]: the balloon does not fit inside the arena)"},
-        BadCase{"balloon in take-off zone", "balloons: {count: 1, positions_m: [[2, 2]]}\n" + M, R"(balloons\.positions_m\[0\]: the balloon is inside the take-off zone)"},
-        BadCase{"balloons overlap", "balloons: {count: 2, positions_m: [[20, 20], [20.3, 20]]}\n" + M, R"(balloons\.positions_m\[1\]: the balloon overlaps balloon 0)"},
-        BadCase{"count mismatch", "balloons: {count: 3, positions_m: [[20, 20]]}\n" + M, R"(balloons\.positions_m: lists 1 positions but count is 3)"},
-        BadCase{"duplicate ids", "uavs:\n  - {id: a, role: grabber, start_m: [-3, -3]}\n  - {id: a, role: popper, start_m: [3, 3]}\n", R"(s\.yaml:3:\d+: uavs\[1\]\.id: duplicate UAV id 'a')"},
+        BadCase{"out of range", "target:\n  ball: {mass_kg: -1}\n" + M,
+                R"(s\.yaml:2:19: target\.ball\.mass_kg: value -1 is out of range)"},
+        BadCase{"bad choice", "target: {path: {shape: circle}}\n" + M,
+                R"(target\.path\.shape: 'circle' is not one of: lemniscate, racetrack)"},
+        BadCase{"path outside arena", "target: {path: {length_m: 150}}\n" + M,
+                R"(target\.path: the target path leaves the arena)"},
+        BadCase{"ball below ground", "target: {path: {center_m: [0, 0, 1]}}\n" + M,
+                R"(target\.path: the target path leaves the arena)"},
+        BadCase{"racetrack too short", "target: {path: {shape: racetrack, length_m: 30, width_m: 20}}\n" + M,
+                R"(target\.path: a racetrack eight needs)"},
+        BadCase{"balloon outside", "balloons: {count: 1, positions_m: [[60, 0]]}\n" + M,
+                R"(s\.yaml:1:\d+: balloons\.positions_m\[0\]: the balloon does not fit inside the arena)"},
+        BadCase{"balloon in take-off zone", "balloons: {count: 1, positions_m: [[2, 2]]}\n" + M,
+                R"(balloons\.positions_m\[0\]: the balloon is inside the take-off zone)"},
+        BadCase{"balloons overlap", "balloons: {count: 2, positions_m: [[20, 20], [20.3, 20]]}\n" + M,
+                R"(balloons\.positions_m\[1\]: the balloon overlaps balloon 0)"},
+        BadCase{"count mismatch", "balloons: {count: 3, positions_m: [[20, 20]]}\n" + M,
+                R"(balloons\.positions_m: lists 1 positions but count is 3)"},
+        BadCase{"duplicate ids",
+                "uavs:\n  - {id: a, role: grabber, start_m: [-3, -3]}\n  - {id: a, role: popper, start_m: [3, 3]}\n",
+                R"(s\.yaml:3:\d+: uavs\[1\]\.id: duplicate UAV id 'a')"},
         BadCase{"no uav", "uavs: []\n", R"(uavs: at least one UAV is needed)"},
-        BadCase{"start outside zone", "uavs:\n  - {id: a, role: grabber, start_m: [30, 3]}\n", R"(uavs\[0\]\.start_m: the UAV must start inside the take-off zone)"},
-        BadCase{"fault names unknown uav", "faults:\n  - {at_s: 5, kind: dead, uav: uav9}\n" + M, R"(s\.yaml:2:\d+: faults\[0\]\.uav: no UAV with id 'uav9')"},
-        BadCase{"fault window", "faults:\n  - {at_s: 5, until_s: 2, kind: comm_loss, uav: a}\n" + M, R"(faults\[0\]\.until_s: must be after at_s)"},
-        BadCase{"speeds out of order", "target: {speed_schedule: [{until_s: 400, speed_mps: 3}, {until_s: 100, speed_mps: 7}]}\n" + M, R"(target\.speed_schedule\[1\]\.until_s: times must increase)"},
+        BadCase{"start outside zone", "uavs:\n  - {id: a, role: grabber, start_m: [30, 3]}\n",
+                R"(uavs\[0\]\.start_m: the UAV must start inside the take-off zone)"},
+        BadCase{"fault names unknown uav", "faults:\n  - {at_s: 5, kind: dead, uav: uav9}\n" + M,
+                R"(s\.yaml:2:\d+: faults\[0\]\.uav: no UAV with id 'uav9')"},
+        BadCase{"fault window", "faults:\n  - {at_s: 5, until_s: 2, kind: comm_loss, uav: a}\n" + M,
+                R"(faults\[0\]\.until_s: must be after at_s)"},
+        BadCase{"speeds out of order",
+                "target: {speed_schedule: [{until_s: 400, speed_mps: 3}, {until_s: 100, speed_mps: 7}]}\n" + M,
+                R"(target\.speed_schedule\[1\]\.until_s: times must increase)"},
         BadCase{"duplicate key", "name: a\nname: b\n" + M, R"(s\.yaml:2:1: name: duplicate key)"},
         BadCase{"not a mapping", "- 1\n- 2\n", R"(\(top-level\): expected a mapping)"},
         BadCase{"empty", "", R"(the scenario is empty)"},
@@ -144,9 +165,7 @@ TEST(Scenario, ReportsEveryProblemNotJustTheFirst) {
   EXPECT_NE(msg.find("seed"), std::string::npos);
 }
 
-TEST(Scenario, MissingFileIsAnInputError) {
-  EXPECT_THROW(LoadScenarioFromFile("/nonexistent/x.yaml"), InputError);
-}
+TEST(Scenario, MissingFileIsAnInputError) { EXPECT_THROW(LoadScenarioFromFile("/nonexistent/x.yaml"), InputError); }
 
 }  // namespace
 }  // namespace interceptor

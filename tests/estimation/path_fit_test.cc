@@ -25,7 +25,8 @@ TEST_P(PathFitTest, RecoversTheEightWithinHalfAMetre) {
   std::mt19937_64 gen(11);
   std::normal_distribution<double> noise(0, 0.3);
   std::vector<Vec3> pts;
-  for (double t = 0; t < 60; t += 0.1) pts.push_back(truth.Position(c.speed * t) + Vec3(noise(gen), noise(gen), noise(gen)));
+  for (double t = 0; t < 60; t += 0.1)
+    pts.push_back(truth.Position(c.speed * t) + Vec3(noise(gen), noise(gen), noise(gen)));
   const PathFit fit = FitFigureEight(pts);
   ASSERT_TRUE(fit.summary.usable()) << fit.summary.message;
   EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);
@@ -48,12 +49,15 @@ TEST_P(PathFitTest, RecoversTheEightWithinHalfAMetre) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shapes, PathFitTest,
-    ::testing::Values(FitCase{"lemniscate", {PathShape::kLemniscate, Vec3(3, -2, 10), 50, 20, {0.3, 0, 0}}, 3.0},
-                      FitCase{"racetrack", {PathShape::kRacetrack, Vec3(-4, 5, 11), 60, 20, {-0.5, 0, 0}}, 3.0},
-                      FitCase{"tilted lemniscate", {PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20,
-                                                    {DegToRad(25), DegToRad(12), DegToRad(-8)}}, 7.0},
-                      FitCase{"tilted racetrack", {PathShape::kRacetrack, Vec3(0, 0, 10), 56, 18,
-                                                   {DegToRad(-40), DegToRad(-10), DegToRad(15)}}, 7.0}),
+    ::testing::Values(
+        FitCase{"lemniscate", {PathShape::kLemniscate, Vec3(3, -2, 10), 50, 20, {0.3, 0, 0}}, 3.0},
+        FitCase{"racetrack", {PathShape::kRacetrack, Vec3(-4, 5, 11), 60, 20, {-0.5, 0, 0}}, 3.0},
+        FitCase{"tilted lemniscate",
+                {PathShape::kLemniscate, Vec3(0, 0, 10), 50, 20, {DegToRad(25), DegToRad(12), DegToRad(-8)}},
+                7.0},
+        FitCase{"tilted racetrack",
+                {PathShape::kRacetrack, Vec3(0, 0, 10), 56, 18, {DegToRad(-40), DegToRad(-10), DegToRad(15)}},
+                7.0}),
     [](const ::testing::TestParamInfo<FitCase>& param_info) {
       std::string n = param_info.param.name;
       for (char& ch : n)

@@ -54,7 +54,8 @@ TEST(PathPhase, TheWayRoundComesFromTheVelocityHintThenFromTheFixes) {
   EXPECT_DOUBLE_EQ(tr.rate(), rate);
   EXPECT_TRUE(tr.valid(0.32));
   // ... until several in a row say the track is wrong: it starts again from them.
-  for (int i = 0; i < 3; ++i) tr.Update(path, path.Position(s0 + path.length() / 2 - 0.3 * i), Vec3::Zero(), 7.0, 0.36 + 0.04 * i);
+  for (int i = 0; i < 3; ++i)
+    tr.Update(path, path.Position(s0 + path.length() / 2 - 0.3 * i), Vec3::Zero(), 7.0, 0.36 + 0.04 * i);
   EXPECT_NEAR(std::fmod(tr.ArcAt(path, 0.44) - s0 + 2 * path.length(), path.length()), path.length() / 2, 2.0);
 }
 

@@ -38,8 +38,8 @@ TEST(TargetEkf, TracksATargetOnAnEightBetterThanItsMeasurements) {
   }
   const double est = std::sqrt(sum_est / n), meas = std::sqrt(sum_meas / n), pred = std::sqrt(sum_pred / np),
                cv = std::sqrt(sum_cv / np);
-  std::printf("EKF: position RMS %.3f m (measurements %.3f m), 1 s prediction RMS %.3f m (straight line %.3f m)\n",
-              est, meas, pred, cv);
+  std::printf("EKF: position RMS %.3f m (measurements %.3f m), 1 s prediction RMS %.3f m (straight line %.3f m)\n", est,
+              meas, pred, cv);
   EXPECT_LT(est, 0.8 * meas);
   EXPECT_LT(pred, cv);  // the curvature model predicts the turns better than a straight line
   EXPECT_NEAR(ekf.state()(3), v, 0.7);

@@ -27,8 +27,10 @@ TEST(TetheredBall, SwingsWithThePendulumsPeriod) {
   prm.drag_rate = 0;
   prm.step = 0.001;
   const double period = 2 * std::numbers::pi * std::sqrt(L / kGravity);
-  const BallState half = PredictTetheredBall(start, 0, period / 2, [&](double) { return a; }, prm);
-  const BallState full = PredictTetheredBall(start, 0, period, [&](double) { return a; }, prm);
+  const BallState half = PredictTetheredBall(
+      start, 0, period / 2, [&](double) { return a; }, prm);
+  const BallState full = PredictTetheredBall(
+      start, 0, period, [&](double) { return a; }, prm);
   EXPECT_NEAR(half.p_W.x(), -start.p_W.x(), 0.01);
   EXPECT_NEAR(full.p_W.x(), start.p_W.x(), 0.01);
   EXPECT_NEAR((full.p_W - a).norm(), L, 1e-6);
@@ -58,9 +60,8 @@ TEST(TetheredBall, FitFromFixesOfASwingingBallUnderAFlyingDrone) {
   ASSERT_TRUE(est.has_value());
   EXPECT_NEAR(est->t, t_last, 1e-12);
   const BallState truth_later = PredictTetheredBall(truth, t, t_last + 1.0, anchor, prm);
-  const BallState from_est = PredictTetheredBall(est->ball, est->t, t_last + 1.0, [&](double tt) {
-    return Vec3(est->anchor_W + shift(tt) - shift(est->t));
-  }, prm);
+  const BallState from_est = PredictTetheredBall(
+      est->ball, est->t, t_last + 1.0, [&](double tt) { return Vec3(est->anchor_W + shift(tt) - shift(est->t)); }, prm);
   EXPECT_NEAR(from_est.p_W.y(), truth_later.p_W.y(), 0.1);
   EXPECT_NEAR(from_est.p_W.z(), truth_later.p_W.z(), 0.1);
   // From the last frame's fit too: never a worse fit than from the fixes alone, and as good a
@@ -72,9 +73,9 @@ TEST(TetheredBall, FitFromFixesOfASwingingBallUnderAFlyingDrone) {
   const auto warm = FitTetheredBall(fixes, Vec3(1, 0, 0), shift, prm, 0.6, &*previous);
   ASSERT_TRUE(warm.has_value());
   EXPECT_LE(warm->cost, est->cost + 1e-9);
-  const BallState from_warm = PredictTetheredBall(warm->ball, warm->t, t_last + 1.0, [&](double tt) {
-    return Vec3(warm->anchor_W + shift(tt) - shift(warm->t));
-  }, prm);
+  const BallState from_warm = PredictTetheredBall(
+      warm->ball, warm->t, t_last + 1.0, [&](double tt) { return Vec3(warm->anchor_W + shift(tt) - shift(warm->t)); },
+      prm);
   EXPECT_NEAR(from_warm.p_W.y(), truth_later.p_W.y(), 0.1);
   EXPECT_NEAR(from_warm.p_W.z(), truth_later.p_W.z(), 0.1);
   // Too few fixes: no estimate.
@@ -119,9 +120,8 @@ TEST(TetheredBall, FitAlongTheCamerasRaysOfABallSwungFarOut) {
     est = FitTetheredBall(seen, Vec3(1, 0, 0), shift, prm, 0.35, est ? &*est : nullptr);
     ASSERT_TRUE(est.has_value()) << n << " fixes";
   }
-  const BallState from_est = PredictTetheredBall(est->ball, est->t, t_last + 0.5, [&](double tt) {
-    return Vec3(est->anchor_W + shift(tt) - shift(est->t));
-  }, prm);
+  const BallState from_est = PredictTetheredBall(
+      est->ball, est->t, t_last + 0.5, [&](double tt) { return Vec3(est->anchor_W + shift(tt) - shift(est->t)); }, prm);
   EXPECT_LT((from_est.p_W - truth_later.p_W).norm(), 0.1);
   // Without a last fit, fixes without the drone give no estimate.
   EXPECT_FALSE(FitTetheredBall(std::vector<TetherFix>(fixes.begin() + 10, fixes.end()), Vec3(1, 0, 0), shift, prm, 0.35)

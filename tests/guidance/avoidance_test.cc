@@ -70,7 +70,8 @@ TEST(Avoidance, NoCollisionInTenThousandRandomEncounters) {
     min_sep = std::min(min_sep, ep_min);
   }
   RecordProperty("min_separation_m", std::to_string(min_sep));
-  std::printf("avoidance: %d collisions in %d encounters, minimum separation %.3f m\n", collisions, kEncounters, min_sep);
+  std::printf("avoidance: %d collisions in %d encounters, minimum separation %.3f m\n", collisions, kEncounters,
+              min_sep);
   EXPECT_EQ(collisions, 0);
 }
 

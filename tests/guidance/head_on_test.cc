@@ -37,7 +37,8 @@ TEST(StepAsideFromBall, SidewaysAwayFromTheBallsWayOnlyWhenItWouldMeetIt) {
   const FigureEightPath path({PathShape::kRacetrack, Vec3(0, 0, 10), 200, 40, {}});
   double s = 0;
   for (double a = 0; a < path.length(); a += 0.5)
-    if (std::abs(path.Tangent(a).dot(path.Tangent(a + 40)) - 1) < 1e-9 && std::abs(path.Tangent(a).dot(path.Tangent(a - 20)) - 1) < 1e-9) {
+    if (std::abs(path.Tangent(a).dot(path.Tangent(a + 40)) - 1) < 1e-9 &&
+        std::abs(path.Tangent(a).dot(path.Tangent(a - 20)) - 1) < 1e-9) {
       s = a;
       break;
     }

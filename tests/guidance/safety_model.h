@@ -11,10 +11,10 @@ namespace interceptor::testing {
 
 struct PointVehicle {
   Vec3 p = Vec3::Zero(), v = Vec3::Zero();
-  double tau = 0.43;         // [s] as the autopilot's 1 s rise time
-  double a_max = 5.0;        // [m/s^2] horizontal, as the autopilot emulation limits it
-  double az_max = 4.0;       // [m/s^2] vertical, limited apart from the horizontal
-  double v_cap = 30 / 3.6;   // [m/s] horizontal
+  double tau = 0.43;        // [s] as the autopilot's 1 s rise time
+  double a_max = 5.0;       // [m/s^2] horizontal, as the autopilot emulation limits it
+  double az_max = 4.0;      // [m/s^2] vertical, limited apart from the horizontal
+  double v_cap = 30 / 3.6;  // [m/s] horizontal
   void Step(Vec3 cmd, double dt) {
     const double h = cmd.head<2>().norm();
     if (h > v_cap) cmd.head<2>() *= v_cap / h;

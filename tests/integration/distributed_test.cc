@@ -90,7 +90,8 @@ class DistributedTest : public ::testing::Test {
     dir_ = std::string(TEST_OUT_DIR) + "/" + info->name();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    const std::string src = std::getenv("INTERCEPTOR_SOURCE_DIR") ? std::getenv("INTERCEPTOR_SOURCE_DIR") : INTERCEPTOR_SOURCE_DIR;
+    const std::string src =
+        std::getenv("INTERCEPTOR_SOURCE_DIR") ? std::getenv("INTERCEPTOR_SOURCE_DIR") : INTERCEPTOR_SOURCE_DIR;
     setenv("CYCLONEDDS_URI", ("file://" + src + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
     domain_ = std::to_string(10 + static_cast<int>(std::hash<std::string>()(info->name()) % 80));
     procs_ = std::make_unique<Processes>(dir_);
@@ -234,8 +235,7 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   StartAll();
   WaitForSimTime(50);  // uav3, the popper, is popping
   const double kill_t = SimTime();
-  const double kill_wall =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double kill_wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   procs_->Kill9("uav3");
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
@@ -250,9 +250,10 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   for (const auto& a : Events("allocation"))
     if (a["reason"] == "reallocated from failed uav3") {
       reallocated = true;
-      std::printf("reaction to uav3's death: noticed by the simulator after %.2f s (wall), reallocated %.2f s "
-                  "(simulated) after the last step it answered\n",
-                  noticed_wall, a["t"].get<double>() - lost[0]["t"].get<double>());
+      std::printf(
+          "reaction to uav3's death: noticed by the simulator after %.2f s (wall), reallocated %.2f s "
+          "(simulated) after the last step it answered\n",
+          noticed_wall, a["t"].get<double>() - lost[0]["t"].get<double>());
       EXPECT_GT(a["t"].get<double>(), kill_t);
       EXPECT_LT(a["t"].get<double>(), kill_t + 6.0);  // the master's heartbeat timeout, 3 s
     }

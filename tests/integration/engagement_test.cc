@@ -23,8 +23,8 @@
 namespace interceptor {
 namespace {
 
-constexpr double kDt = 0.02;  // [s] control rate
-constexpr int kHandEvery = 2; // hand camera every other tick (25 Hz here)
+constexpr double kDt = 0.02;   // [s] control rate
+constexpr int kHandEvery = 2;  // hand camera every other tick (25 Hz here)
 
 Scenario Target(double speed, PathShape shape = PathShape::kLemniscate) {
   Scenario s = LoadDefaultScenario();
@@ -76,7 +76,8 @@ TEST(Engagement, TrackingAFigureEightAtFourMetresPerSecondFromEight) {
         if (t.cls == DetectionClass::kBall) seen = true, errors.push_back(std::abs(t.range - 8.0));
       in_view += seen;
       for (const Detection& b : d.items)
-        if (b.cls == DetectionClass::kBall) last = law.Update(b.center_px, b.range, d.K, d.X_WC.R, st.yaw, kDt * kHandEvery, 4.0);
+        if (b.cls == DetectionClass::kBall)
+          last = law.Update(b.center_px, b.range, d.K, d.X_WC.R, st.yaw, kDt * kHandEvery, 4.0);
     }
     w.SetCommand("uav1", FromGuidance(last, w.time()));
     w.Advance(kDt);
@@ -122,7 +123,8 @@ TEST(Engagement, PaperGrabbingEngagementTwoAgainstTwoAndAHalf) {
 }
 
 bool Verdict(std::uint64_t seed, bool grabbed, const std::string& why, double t) {
-  if (std::getenv("ENGAGE_DEBUG")) std::printf("seed %llu: %s at %.1f s\n", static_cast<unsigned long long>(seed), why.c_str(), t);
+  if (std::getenv("ENGAGE_DEBUG"))
+    std::printf("seed %llu: %s at %.1f s\n", static_cast<unsigned long long>(seed), why.c_str(), t);
   return grabbed;
 }
 
@@ -196,9 +198,11 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
         }
       }
       if (o.event) {
-        std::printf("  %.1f %s  closest ball-basket %.2f m: fwd %.2f left %.2f up %.2f (speed %.1f; ball above its fit "
-                    "%.2f, basket above it %.2f)\n", w.time(), ToString(*o.event), closest.norm(), closest.x(), closest.y(),
-                    closest.z(), closest_v.norm(), closest_path_dz, closest_uav_dz);
+        std::printf(
+            "  %.1f %s  closest ball-basket %.2f m: fwd %.2f left %.2f up %.2f (speed %.1f; ball above its fit "
+            "%.2f, basket above it %.2f)\n",
+            w.time(), ToString(*o.event), closest.norm(), closest.x(), closest.y(), closest.z(), closest_v.norm(),
+            closest_path_dz, closest_uav_dz);
         closest = Vec3::Constant(1e3);
       }
     }
@@ -223,14 +227,15 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
       if (rel.x() <= 0.4 && prev_fwd > 0.4 && rel.norm() < 3.0 && vrel.x() < -0.5) {
         const double dt_c = rel.x() / -vrel.x();
         const Vec3 at = gt.ball.p_W + dt_c * gt.ball.v_W;
-        std::printf("  crossing at %.3f s: W %.3f %.3f %.3f, basket %.3f %.3f %.3f\n", w.time() + dt_c, at.x(), at.y(), at.z(),
-                    basket.x(), basket.y(), basket.z());
+        std::printf("  crossing at %.3f s: W %.3f %.3f %.3f, basket %.3f %.3f %.3f\n", w.time() + dt_c, at.x(), at.y(),
+                    at.z(), basket.x(), basket.y(), basket.z());
       }
       prev_fwd = rel.x();
       if ((first_contact >= 0 && w.time() - first_contact < 1.0) || (first_contact < 0 && rel.norm() < 3.0)) {
         const Vec3 tether = now.R_WB.transpose() * (gt.ball.p_W - gt.target.p_W);
-        std::printf("    %.2f ball fwd %.2f left %.2f up %.2f  v %.1f %.1f %.1f  attached %d  tether %.2f %.2f %.2f\n", w.time(),
-                    rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(), gt.ball_attached, tether.x(), tether.y(), tether.z());
+        std::printf("    %.2f ball fwd %.2f left %.2f up %.2f  v %.1f %.1f %.1f  attached %d  tether %.2f %.2f %.2f\n",
+                    w.time(), rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(), gt.ball_attached, tether.x(),
+                    tether.y(), tether.z());
       }
     }
     for (const auto& e : w.TakeEvents()) {
@@ -240,13 +245,15 @@ bool Engage(GrabStrategy strategy, std::uint64_t seed, double speed) {
         const Vec3 basket = now.p_W + now.R_WB * Vec3(cfg.arm_reach, 0, -cfg.arm_drop);
         const Vec3 rel = now.R_WB.transpose() * (w.Truth().ball.p_W - basket);
         const Vec3 vrel = now.R_WB.transpose() * (w.Truth().ball.v_W - now.v_W);
-        std::printf("  %.2f sim %s %s %s %.2f  ball at fwd %.2f left %.2f up %.2f, moving %.1f %.1f %.1f (vehicle %.1f m/s)\n",
-                    e.t, e.kind.c_str(), e.uav.c_str(), e.other.c_str(), e.value, rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(), vrel.z(),
-                    now.v_W.norm());
+        std::printf(
+            "  %.2f sim %s %s %s %.2f  ball at fwd %.2f left %.2f up %.2f, moving %.1f %.1f %.1f (vehicle %.1f m/s)\n",
+            e.t, e.kind.c_str(), e.uav.c_str(), e.other.c_str(), e.value, rel.x(), rel.y(), rel.z(), vrel.x(), vrel.y(),
+            vrel.z(), now.v_W.norm());
       }
       if (e.kind == "ball_dropped") return Verdict(seed, false, "ball_dropped", w.time());
     }
-    if (o.failed && strategy == GrabStrategy::kStandoff) return Verdict(seed, false, o.event ? ToString(*o.event) : "", w.time());
+    if (o.failed && strategy == GrabStrategy::kStandoff)
+      return Verdict(seed, false, o.event ? ToString(*o.event) : "", w.time());
   }
   return Verdict(seed, false, "time_out", w.time());
 }
@@ -255,7 +262,8 @@ void CompareStrategies(int engagements, double speed, bool expect_standoff_bette
   int standoff = 0, pursuit = 0;
   // ENGAGE_ONLY=standoff|pursuit runs one strategy (to look at it).
   const char* only = std::getenv("ENGAGE_ONLY");
-  const bool run_standoff = !only || std::string(only) == "standoff", run_pursuit = !only || std::string(only) == "pursuit";
+  const bool run_standoff = !only || std::string(only) == "standoff",
+             run_pursuit = !only || std::string(only) == "pursuit";
   const int first = std::getenv("ENGAGE_FIRST") ? std::atoi(std::getenv("ENGAGE_FIRST")) : 0;
   for (int i = first; i < engagements; ++i) {
     if (run_standoff) standoff += Engage(GrabStrategy::kStandoff, 100 + i, speed);
@@ -282,7 +290,6 @@ TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
   CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, speed, speed >= 5.0);
 }
 
-
 // The tethered ball's model (estimation/tethered_ball.h) against the simulated ball, from the
 // true state and the drone's true path: where the ball is 1 s on, on the lemniscate at 7 m/s,
 // where it swings the most. (The model is only as good as the world agrees with it: with the
@@ -301,9 +308,10 @@ TEST(Engagement, TetheredBallModelFollowsTheSimulatedBall) {
     const Vec3 drone0 = w.Truth().target.p_W;
     TetheredBallParams prm;
     prm.length = (now.p_W - drone0).norm();
-    const BallState p = PredictTetheredBall(now, t0, t0 + 1.0, [&](double t) {
-      return Vec3(drone0 + X_WA.R * (path.Position(s0 + 7.0 * (t - t0)) - path.Position(s0)));
-    }, prm);
+    const BallState p = PredictTetheredBall(
+        now, t0, t0 + 1.0,
+        [&](double t) { return Vec3(drone0 + X_WA.R * (path.Position(s0 + 7.0 * (t - t0)) - path.Position(s0))); },
+        prm);
     w.Advance(1.0);
     err.push_back((w.Truth().ball.p_W - p.p_W).norm());
   }

@@ -52,7 +52,8 @@ TEST(Mission, NominalMissionCompletes) {
   // Redundancy: once the ball is in, the other grabber goes to the balloons.
   bool redundant = false;
   for (const auto& e : Events("nominal"))
-    redundant |= e["kind"] == "allocation" && e["reason"].get<std::string>().find("redundant after the grab") != std::string::npos;
+    redundant |= e["kind"] == "allocation" &&
+                 e["reason"].get<std::string>().find("redundant after the grab") != std::string::npos;
   EXPECT_TRUE(redundant);
 }
 
@@ -86,7 +87,8 @@ TEST(Mission, MasterUnreachableFrom100To400sTheMissionStillCompletes) {
     if (e["kind"] == "task_switch" && t > 100.1 && t < 400) {
       EXPECT_EQ(e["reason"].get<std::string>().rfind("master:", 0), std::string::npos) << e.dump();
     }
-    if (e["kind"] == "task_switch" && t >= 400 && e["reason"].get<std::string>().rfind("master:", 0) == 0) heard_again = true;
+    if (e["kind"] == "task_switch" && t >= 400 && e["reason"].get<std::string>().rfind("master:", 0) == 0)
+      heard_again = true;
   }
   (void)heard_again;  // after 400 s the master may have nothing left to say
 }
@@ -99,12 +101,13 @@ TEST(Mission, Uav2DeadAt65sItsTaskIsReallocated) {
               HasAllocation("dead", "uav3", "reallocated from failed uav2", 65));
   // Noticed within the heartbeat timeout (3 s) and a master period.
   for (const auto& e : Events("dead"))
-    if (e["kind"] == "allocation" && e["reason"].get<std::string>().find("reallocated from failed uav2") != std::string::npos) {
+    if (e["kind"] == "allocation" &&
+        e["reason"].get<std::string>().find("reallocated from failed uav2") != std::string::npos) {
       EXPECT_LT(e["t"].get<double>(), 65 + 3.5);
     }
   EXPECT_EQ(r["balloons"]["popped"], 5) << r.dump(2);
   EXPECT_TRUE(HasEvent("dead", "grab"));  // the grabbers' work went on (whether the ball stayed in is #5's)
-  EXPECT_EQ(r["landed_in_zone"], 2);  // all but the dead one
+  EXPECT_EQ(r["landed_in_zone"], 2);      // all but the dead one
   ExpectSafe(r);
 }
 

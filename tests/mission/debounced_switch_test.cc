@@ -13,7 +13,7 @@ TEST(DebouncedSwitch, BridgesShortDropoutsOnly) {
   EXPECT_DOUBLE_EQ(*sw.Update(1.25, false), 1.0);
   EXPECT_DOUBLE_EQ(*sw.Update(1.3, true), 1.0);
   EXPECT_DOUBLE_EQ(*sw.Update(1.5, false), 1.0);
-  EXPECT_FALSE(sw.Update(1.65, false));            // off for longer than the dropout: off
+  EXPECT_FALSE(sw.Update(1.65, false));  // off for longer than the dropout: off
   EXPECT_DOUBLE_EQ(*sw.Update(2.0, true), 2.0);
 }
 

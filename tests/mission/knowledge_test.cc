@@ -163,7 +163,7 @@ TEST(BalloonRecords, ATeammatesPopMarksTheNearestRecordOfThatBalloonOnly) {
 TEST(BalloonTally, EstimatesOfOneBalloonCountOnce) {
   BalloonTally t;
   t.Add(Vec3(0, 0, 2));
-  t.Add(Vec3(1.0, 0.5, 2));   // the same balloon, seen from elsewhere
+  t.Add(Vec3(1.0, 0.5, 2));  // the same balloon, seen from elsewhere
   t.Add(Vec3(6, 0, 2));
   EXPECT_EQ(t.count(), 2);
 }

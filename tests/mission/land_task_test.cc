@@ -69,7 +69,7 @@ TEST(LandTask, TheZonesMarkingCorrectsTheSpotByAtMostOneAndAHalfMetres) {
     EXPECT_LT(o.v_W.y(), -1);  // south, to the spot
     return o.v_W.x();
   };
-  EXPECT_GT(eastward(Vec3(0.5, 4, 0)), 0.3);     // the spot moved 0.5 m east
+  EXPECT_GT(eastward(Vec3(0.5, 4, 0)), 0.3);      // the spot moved 0.5 m east
   EXPECT_NEAR(eastward(Vec3(6, 4, 0)), 0, 1e-9);  // the spot stayed
 }
 

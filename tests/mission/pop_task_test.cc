@@ -33,8 +33,8 @@ struct PopBench : TaskBench {
   }
   // From the approach point through the servo (the balloon unseen for 4 s ends it) and back.
   TaskOutput FlyOnePass(double t0) {
-    Step(t0);        // at the approach point, aligned: the servo starts
-    Step(t0 + 4.1);  // unseen for 4 s: back to look
+    Step(t0);               // at the approach point, aligned: the servo starts
+    Step(t0 + 4.1);         // unseen for 4 s: back to look
     return Step(t0 + 4.2);  // at the approach point: looking
   }
 };

@@ -68,7 +68,8 @@ inline Detection SeenAt(const Pose& X_WC, const Vec3& target_W, DetectionClass c
 inline void SeeInHand(Detections& hand, Percepts& percepts, const Vec3& target_W, DetectionClass cls, double t,
                       double radius_px = 10) {
   Detection d = SeenAt(hand.X_WC, target_W, cls);
-  d.center_px = Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
+  d.center_px =
+      Vec2(hand.K.cx + hand.K.fx * d.los_C.x() / d.los_C.z(), hand.K.cy + hand.K.fy * d.los_C.y() / d.los_C.z());
   d.radius_px = radius_px;
   hand.items = {d};
   hand.t_capture = t;

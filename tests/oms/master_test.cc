@@ -30,8 +30,8 @@ TEST(Master, ARestartedMasterRebuildsItsViewAndContinuesTheNumbering) {
   // Started at 120 s, it hears each agent's last status, sent long before.
   Envelope grabbed = Status("uav2", TaskKind::kLand, MissionEvent::kGrabbed, 7, 80.0);
   std::get<TaskStatusMsg>(grabbed.msg).grabbed = true;
-  const std::vector<Envelope> history = {Status("uav1", TaskKind::kExplorePop, MissionEvent::kTaskStarted, 5, 81.0), grabbed,
-                                         Status("uav3", TaskKind::kPop, MissionEvent::kPopped, 4, 110.0)};
+  const std::vector<Envelope> history = {Status("uav1", TaskKind::kExplorePop, MissionEvent::kTaskStarted, 5, 81.0),
+                                         grabbed, Status("uav3", TaskKind::kPop, MissionEvent::kPopped, 4, 110.0)};
   const auto out = m.Step(120.0, history);
   // History is no event: nothing is reassigned (a replayed "grabbed" would send uav2 to land again).
   EXPECT_TRUE(Assignments(out).empty());
@@ -42,7 +42,8 @@ TEST(Master, ARestartedMasterRebuildsItsViewAndContinuesTheNumbering) {
   for (const Allocation& a : m.log()) rebuilt += a.reason.find("view rebuilt") != std::string::npos;
   EXPECT_EQ(rebuilt, 3);
   // Rebuilt, not forgotten: the ball is held, so a grabber's lost ball hands nothing over.
-  EXPECT_TRUE(Assignments(m.Step(120.2, {Status("uav1", TaskKind::kExplorePop, MissionEvent::kGrabMissed, 5, 120.1)})).empty());
+  EXPECT_TRUE(
+      Assignments(m.Step(120.2, {Status("uav1", TaskKind::kExplorePop, MissionEvent::kGrabMissed, 5, 120.1)})).empty());
   // And its assignments continue each agent's numbering (an agent takes only a higher one).
   std::vector<Envelope> pops;
   for (int i = 0; i < 5; ++i) {

@@ -83,7 +83,7 @@ TEST_F(BallPipelineTest, AYellowBlobAwayFromAnyDroneIsNotTheBall) {
   for (int k = 0; k < 20; ++k) {
     cv::Mat img = testing::Background();
     DrawDrone(img, s.drone, s.w());
-    DrawDisc(img, s.drone + cv::Point2d(300, 40), s.r(), testing::kYellow);  // beside, not below
+    DrawDisc(img, s.drone + cv::Point2d(300, 40), s.r(), testing::kYellow);       // beside, not below
     DrawDisc(img, s.drone + cv::Point2d(0, 3 * s.L()), s.r(), testing::kYellow);  // far too low for its size
     EXPECT_EQ(Ball(p.Process(img, Info(k))), nullptr) << "frame " << k;
   }

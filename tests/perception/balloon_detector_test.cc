@@ -31,8 +31,9 @@ TEST(BalloonDetector, TheBalloonOnItsPoleIn3DWithAStableId) {
     std::set<int> ids;
     for (int k = 0; k < 5; ++k) {
       cv::Mat img = testing::Background();
-      cv::line(img, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y() + r)), cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y() + 6 * r)),
-               cv::Scalar(215, 215, 215), 2);  // the pole
+      cv::line(img, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y() + r)),
+               cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y() + 6 * r)), cv::Scalar(215, 215, 215),
+               2);  // the pole
       testing::DrawDisc(img, {c.x(), c.y()}, r, testing::kGreen);
       for (const Detection& d : fresh.Update(img, kK, 0.1)) last = d, ids.insert(d.track_id);
     }
@@ -69,7 +70,8 @@ TEST(LandingPadDetector, TheZonesCentreOnTheGround) {
   const Pose X_WC = DownCameraAt5m();
   cv::Mat img(240, 320, CV_8UC3, testing::kSand);
   const Vec2 c = *ProjectToPixel(K, X_WC.inverse().apply(Vec3(1, 0, 0)));
-  cv::rectangle(img, cv::Rect(static_cast<int>(c.x()) - 40, static_cast<int>(c.y()) - 40, 80, 80), cv::Scalar(255, 255, 255), 3);
+  cv::rectangle(img, cv::Rect(static_cast<int>(c.x()) - 40, static_cast<int>(c.y()) - 40, 80, 80),
+                cv::Scalar(255, 255, 255), 3);
   LandingPadOptions o;
   o.size_m = Vec2(2.5, 2.5);
   LandingPadDetector pad(o);

@@ -32,7 +32,8 @@ TEST(ColorModel, TheTableAgreesWithTheMixtures) {
   int disagree = 0, n = 4000;
   for (int i = 0; i < n; ++i) {
     // Colours at the centre of a table cell, where the table was evaluated.
-    const cv::Vec3b bgr(static_cast<uchar>((u(rng) & ~3) | 2), static_cast<uchar>((u(rng) & ~3) | 2), static_cast<uchar>((u(rng) & ~3) | 2));
+    const cv::Vec3b bgr(static_cast<uchar>((u(rng) & ~3) | 2), static_cast<uchar>((u(rng) & ~3) | 2),
+                        static_cast<uchar>((u(rng) & ~3) | 2));
     cv::Mat one(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2])), hsv;
     cv::cvtColor(one, hsv, cv::COLOR_BGR2HSV);
     const cv::Vec3b h = hsv.at<cv::Vec3b>(0, 0);

@@ -19,14 +19,16 @@ inline cv::Mat Background(int w = 1280, int h = 720, int horizon = 420) {
   img(cv::Rect(0, horizon, w, h - horizon)).setTo(kSand);
   // A checker on the sand, for the flow's features.
   for (int y = horizon; y < h; y += 24)
-    for (int x = (y / 24) % 2 * 24; x < w; x += 48) img(cv::Rect(x, y, 24, 24) & cv::Rect(0, 0, w, h)) = cv::Scalar(100, 128, 146);
+    for (int x = (y / 24) % 2 * 24; x < w; x += 48)
+      img(cv::Rect(x, y, 24, 24) & cv::Rect(0, 0, w, h)) = cv::Scalar(100, 128, 146);
   return img;
 }
 
 // A drone seen from the side: a dark flat box with rotors, w px wide.
 inline void DrawDrone(cv::Mat& img, cv::Point2d c, double w) {
   const int h = std::max(2, static_cast<int>(w * 0.25));
-  cv::rectangle(img, cv::Rect(static_cast<int>(c.x - w / 2), static_cast<int>(c.y - h / 2), static_cast<int>(w), h), kDark, cv::FILLED);
+  cv::rectangle(img, cv::Rect(static_cast<int>(c.x - w / 2), static_cast<int>(c.y - h / 2), static_cast<int>(w), h),
+                kDark, cv::FILLED);
 }
 
 inline void DrawDisc(cv::Mat& img, cv::Point2d c, double r, const cv::Scalar& colour) {
@@ -34,7 +36,8 @@ inline void DrawDisc(cv::Mat& img, cv::Point2d c, double r, const cv::Scalar& co
   for (int y = static_cast<int>(c.y - r - 1); y <= static_cast<int>(c.y + r + 1); ++y)
     for (int x = static_cast<int>(c.x - r - 1); x <= static_cast<int>(c.x + r + 1); ++x)
       if (x >= 0 && y >= 0 && x < img.cols && y < img.rows && std::hypot(x + 0.5 - c.x, y + 0.5 - c.y) <= r)
-        img.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]), static_cast<uchar>(colour[2]));
+        img.at<cv::Vec3b>(y, x) =
+            cv::Vec3b(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]), static_cast<uchar>(colour[2]));
 }
 
 // HSV samples around a BGR colour, with shading (value) and a little hue and saturation noise.
@@ -45,8 +48,9 @@ inline cv::Mat Samples(const std::vector<cv::Scalar>& colours, int n, std::mt199
   for (int i = 0; i < n; ++i) {
     const cv::Scalar& c = colours[static_cast<size_t>(i) % colours.size()];
     const double s = shade(rng);
-    bgr.at<cv::Vec3b>(i) = cv::Vec3b(cv::saturate_cast<uchar>(c[0] * s + noise(rng)), cv::saturate_cast<uchar>(c[1] * s + noise(rng)),
-                                     cv::saturate_cast<uchar>(c[2] * s + noise(rng)));
+    bgr.at<cv::Vec3b>(i) =
+        cv::Vec3b(cv::saturate_cast<uchar>(c[0] * s + noise(rng)), cv::saturate_cast<uchar>(c[1] * s + noise(rng)),
+                  cv::saturate_cast<uchar>(c[2] * s + noise(rng)));
   }
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
@@ -61,6 +65,8 @@ inline ColorModel TrainModel(const cv::Scalar& target, const std::vector<cv::Sca
 }
 
 inline ColorModel BallModel() { return TrainModel(kYellow, {kSky, kSand, kDark, kGreen, cv::Scalar(100, 128, 146)}); }
-inline ColorModel BalloonModel() { return TrainModel(kGreen, {kSky, kSand, kDark, kYellow, cv::Scalar(100, 128, 146)}); }
+inline ColorModel BalloonModel() {
+  return TrainModel(kGreen, {kSky, kSand, kDark, kYellow, cv::Scalar(100, 128, 146)});
+}
 
 }  // namespace interceptor::perception::testing

@@ -92,7 +92,7 @@ TEST(DnnUavDetector, NamesAMissingModel) {
 TEST(DecodeYolo, NonMaximumSuppressionKeepsTheBestOfOverlappingBoxes) {
   // Three rows in the YOLOv5 layout (input pixels, score = objectness x class): two overlapping.
   cv::Mat out = (cv::Mat_<float>(3, 6) << 100, 100, 40, 40, 0.9f, 1.0f,  //
-                 104, 102, 40, 40, 0.8f, 1.0f,                            //
+                 104, 102, 40, 40, 0.8f, 1.0f,                           //
                  300, 200, 30, 30, 0.7f, 1.0f);
   DnnUavOptions o;
   o.output = YoloOutput::kYoloV5;

@@ -51,23 +51,24 @@ TEST_F(RenderTest, ProjectedBallMatchesTheRenderedBlob) {
   const Vec3 offsets[] = {Vec3(-4, 0.0, -0.1), Vec3(-3, 0.8, 0.3), Vec3(-6, -1.5, -0.6)};
   // Full resolution, and binned 2 x 2 (the balloon survey's read-out).
   for (const int binning : {1, 2})
-  for (const Vec3& off : offsets) {
-    world_->PlaceUav("uav1", ball + off, 0, true);
-    world_->Advance(0.1);  // the arm slides out
-    RenderedFrame f;
-    renderer_->Render("uav1", CameraKind::kHand, f, binning);
-    EXPECT_EQ(f.image.width, world_->Intrinsics(CameraKind::kHand).width / binning);
-    const auto px = ProjectToPixel(f.K, f.X_WC.inverse().apply(world_->Truth().ball.p_W));
-    ASSERT_TRUE(px.has_value());
-    Vec2 blob;
-    int count = 0;
-    ASSERT_TRUE(YellowCentroid(f.image, blob, count)) << "no yellow pixels from offset " << off.transpose() << " projected at " << px->transpose();
-    EXPECT_GT(count, 10);
-    EXPECT_LT((blob - *px).norm(), 1.0) << "blob " << blob.transpose() << " projected " << px->transpose();
-    // The blob's area agrees with the apparent radius as well.
-    const double r = SphereRadiusPx(f.K, 0.05, (f.X_WC.p - world_->Truth().ball.p_W).norm());
-    EXPECT_NEAR(std::sqrt(count / 3.14159265), r, 0.15 * r + 1.0);
-  }
+    for (const Vec3& off : offsets) {
+      world_->PlaceUav("uav1", ball + off, 0, true);
+      world_->Advance(0.1);  // the arm slides out
+      RenderedFrame f;
+      renderer_->Render("uav1", CameraKind::kHand, f, binning);
+      EXPECT_EQ(f.image.width, world_->Intrinsics(CameraKind::kHand).width / binning);
+      const auto px = ProjectToPixel(f.K, f.X_WC.inverse().apply(world_->Truth().ball.p_W));
+      ASSERT_TRUE(px.has_value());
+      Vec2 blob;
+      int count = 0;
+      ASSERT_TRUE(YellowCentroid(f.image, blob, count))
+          << "no yellow pixels from offset " << off.transpose() << " projected at " << px->transpose();
+      EXPECT_GT(count, 10);
+      EXPECT_LT((blob - *px).norm(), 1.0) << "blob " << blob.transpose() << " projected " << px->transpose();
+      // The blob's area agrees with the apparent radius as well.
+      const double r = SphereRadiusPx(f.K, 0.05, (f.X_WC.p - world_->Truth().ball.p_W).norm());
+      EXPECT_NEAR(std::sqrt(count / 3.14159265), r, 0.15 * r + 1.0);
+    }
 }
 
 TEST_F(RenderTest, FramesCarryCaptureTimePoseAndIntrinsics) {

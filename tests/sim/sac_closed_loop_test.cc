@@ -43,8 +43,9 @@ double TrackingErrorRms(bool with_sac, SacChannelParams p = {}) {
 
 TEST(SacClosedLoop, HeavierVehicleInAGustTracksBetterWithSac) {
   const double without = TrackingErrorRms(false), with = TrackingErrorRms(true);
-  std::printf("velocity tracking RMS, mass +20%% and a 3 m/s gust: %.3f m/s without SAC, %.3f m/s with (%.0f%% lower)\n",
-              without, with, 100 * (1 - with / without));
+  std::printf(
+      "velocity tracking RMS, mass +20%% and a 3 m/s gust: %.3f m/s without SAC, %.3f m/s with (%.0f%% lower)\n",
+      without, with, 100 * (1 - with / without));
   RecordProperty("rms_without_sac", std::to_string(without));
   RecordProperty("rms_with_sac", std::to_string(with));
   EXPECT_LT(with, 0.7 * without);

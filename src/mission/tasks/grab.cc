@@ -12,20 +12,22 @@ namespace interceptor {
 using namespace tasks;
 
 namespace {
-constexpr double kStandoffLostMin = 20.0;    // [s] a stand-off waits at least this long unseen ...
-constexpr double kStandoffLostLaps = 1.5;    // ... or this many laps of the fitted path
-constexpr double kStandoffLostMax = 90.0;    // [s] ... but no longer (a speed estimate spoilt by a fall is low)
-constexpr double kEngageLead = 2.0;          // [s] start the head-on push this long before the ball arrives
-constexpr double kEngageMinLead = 0.15;      // [s] the basket to where the ball will pass in the time to go, or this
-constexpr double kEngageMaxSpeed = 4.0;      // [m/s] ... this fast at most
-constexpr double kEngageWindow = 3.5;        // [s] after which a missed pass is given up
-constexpr double kEngageNear = 1.0;          // [m] the engage starts only this close to its goal
-constexpr double kTransitNear = 2.0;         // [m] closer to its stand-off point, a grabber waits for the ball there
-constexpr double kAimAbove = 0.05;           // [m] the ball aimed this far above the basket's centre (the lip is low, the mouth tall)
-constexpr double kReplanEvery = 1.0;         // [s]
-constexpr double kPhaseSpeedAgrees = 0.5;    // the tracked speed round the path at least this fraction of the filter's
-constexpr double kCarriedOnAtMost = 30.0;    // [s] without a track, the last estimate goes on along the path this long at most
-constexpr double kMinSpeed = 0.5;            // [m/s] the ball's speed round the path, at least
+constexpr double kStandoffLostMin = 20.0;  // [s] a stand-off waits at least this long unseen ...
+constexpr double kStandoffLostLaps = 1.5;  // ... or this many laps of the fitted path
+constexpr double kStandoffLostMax = 90.0;  // [s] ... but no longer (a speed estimate spoilt by a fall is low)
+constexpr double kEngageLead = 2.0;        // [s] start the head-on push this long before the ball arrives
+constexpr double kEngageMinLead = 0.15;    // [s] the basket to where the ball will pass in the time to go, or this
+constexpr double kEngageMaxSpeed = 4.0;    // [m/s] ... this fast at most
+constexpr double kEngageWindow = 3.5;      // [s] after which a missed pass is given up
+constexpr double kEngageNear = 1.0;        // [m] the engage starts only this close to its goal
+constexpr double kTransitNear = 2.0;       // [m] closer to its stand-off point, a grabber waits for the ball there
+// [m] the ball aimed this far above the basket's centre (the lip is low, the mouth tall)
+constexpr double kAimAbove = 0.05;
+constexpr double kReplanEvery = 1.0;       // [s]
+constexpr double kPhaseSpeedAgrees = 0.5;  // the tracked speed round the path at least this fraction of the filter's
+// [s] without a track, the last estimate goes on along the path this long at most
+constexpr double kCarriedOnAtMost = 30.0;
+constexpr double kMinSpeed = 0.5;  // [m/s] the ball's speed round the path, at least
 
 // The ball's tracked phase round the path, when there is one and it is not far slower than the
 // filter says: a track that has put a pass on the wrong leg fits a speed that is none (0.3 m/s of
@@ -107,7 +109,8 @@ PathMotion GrabTask::BallOnPath(const TaskContext& c) const {
   path.DistanceTo(c.know.ball_ekf.position(), &b.s);
   b.dir = BallDirectionOnPath(c.know, b.s);
   if (c.know.ball_ekf.initialised() && c.know.last_ball_seen) {
-    b.s = std::fmod(b.s + b.dir * b.speed * std::clamp(c.t - *c.know.last_ball_seen, 0.0, kCarriedOnAtMost), path.length());
+    b.s = std::fmod(b.s + b.dir * b.speed * std::clamp(c.t - *c.know.last_ball_seen, 0.0, kCarriedOnAtMost),
+                    path.length());
     if (b.s < 0) b.s += path.length();
   }
   return b;

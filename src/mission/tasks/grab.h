@@ -20,10 +20,10 @@ namespace interceptor {
 
 class GrabTask final : public Task {
  public:
-  static constexpr double kPursueBelow = 5.0;  // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
-  static constexpr double kGrabConfirm = 0.5;  // [s] limit switches on this long
-  static constexpr double kLostAfter = 1.5;    // [s] pursuit: the ball unseen this long
-  static constexpr int kMaxAttempts = 10;      // head-on passes before the grab gives up
+  static constexpr double kPursueBelow = 5.0;    // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
+  static constexpr double kGrabConfirm = 0.5;    // [s] limit switches on this long
+  static constexpr double kLostAfter = 1.5;      // [s] pursuit: the ball unseen this long
+  static constexpr int kMaxAttempts = 10;        // head-on passes before the grab gives up
   static constexpr double kPassFitWindow = 0.6;  // [s] of the latest fixes that the tethered ball's model is fitted to
 
   GrabTask();
@@ -48,7 +48,7 @@ class GrabTask final : public Task {
   Phase phase_ = Phase::kApproach;
   StandoffSelector selector_;  // the stand-off point
   double engage_start_ = 0, activated_ = 0;
-  BallPassPredictor pass_;  // the ball's pass through the point, from the fixes before it
+  BallPassPredictor pass_;              // the ball's pass through the point, from the fixes before it
   Vec3 point_offset_W_ = Vec3::Zero();  // [m] where the ball passes the stand-off point, from the fitted path
   int attempts_ = 0;
 };

@@ -18,7 +18,7 @@ TaskOutput GrabStandbyTask::Update(const TaskContext& c) {
   // On the way, look where it flies: the cameras then see the drone in its way, which the
   // collision cone avoids. There, watch the ball if it can be seen, else the arena's centre.
   const Vec3 to_point(point_.x() - c.state.p_W.x(), point_.y() - c.state.p_W.y(), 0);
-  const Vec3 look = to_point.norm() > kLookAhead          ? point_
+  const Vec3 look = to_point.norm() > kLookAhead    ? point_
                     : c.know.ball_ekf.initialised() ? c.know.ball_ekf.position()
                                                     : c.cfg.zone_center_W;
   o.yaw_rate = YawTo(YawOf(look - c.state.p_W), c.state);

@@ -9,11 +9,11 @@ namespace interceptor {
 
 class LandTask final : public Task {
  public:
-  static constexpr double kAltitude = 4.0;        // [m] hover above the spot before descending
-  static constexpr double kAligned = 0.4;         // [m]
+  static constexpr double kAltitude = 4.0;          // [m] hover above the spot before descending
+  static constexpr double kAligned = 0.4;           // [m]
   static constexpr double kMaxPadCorrection = 1.5;  // [m] the most the zone's marking moves the spot
-  static constexpr double kCarryAccel = 0.8;      // [m/s^2] speed changes while carrying the ball
-  static constexpr double kCarrySpeed = 3.0;      // [m/s]
+  static constexpr double kCarryAccel = 0.8;        // [m/s^2] speed changes while carrying the ball
+  static constexpr double kCarrySpeed = 3.0;        // [m/s]
 
   TaskKind kind() const override { return TaskKind::kLand; }
   void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;

@@ -110,7 +110,8 @@ void PopTask::Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o)
   // burst (never unseen, never passed) and led the vehicle to it, past the timeout.
   const Detection* d = Find(c.percepts.hand, DetectionClass::kBalloon, &b.p_W);
   if (d && IsThisBalloon(*c.percepts.hand, *d, b.p_W)) {
-    last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw, c.cfg.hand_frame_dt);
+    last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw,
+                        c.cfg.hand_frame_dt);
     last_seen_ = c.t;
   }
   if (last_.valid) {

@@ -16,17 +16,17 @@ namespace interceptor {
 
 class PopTask final : public Task {
  public:
-  static constexpr double kApproach = 5.0;         // [m] start the servo this far from the balloon
-  static constexpr double kSpeed = 1.8;            // [m/s]
-  static constexpr double kUnseenPass = 1.0;       // [s] the balloon out of view this long, and passed
-  static constexpr double kUnseenGiveUp = 4.0;     // [s] out of view this long: back to look, passed or not
-  static constexpr double kLook = 1.5;             // [s] looking for the balloon back at the approach point
-  static constexpr double kConfirmRadius = 2.0;    // [m] a balloon seen this close means it is still there
-  static constexpr double kConfirmAngle = 0.35;    // [rad] ... or seen in its direction
-  static constexpr double kConfirmRange = 15.0;    // [m] within this range
+  static constexpr double kApproach = 5.0;       // [m] start the servo this far from the balloon
+  static constexpr double kSpeed = 1.8;          // [m/s]
+  static constexpr double kUnseenPass = 1.0;     // [s] the balloon out of view this long, and passed
+  static constexpr double kUnseenGiveUp = 4.0;   // [s] out of view this long: back to look, passed or not
+  static constexpr double kLook = 1.5;           // [s] looking for the balloon back at the approach point
+  static constexpr double kConfirmRadius = 2.0;  // [m] a balloon seen this close means it is still there
+  static constexpr double kConfirmAngle = 0.35;  // [rad] ... or seen in its direction
+  static constexpr double kConfirmRange = 15.0;  // [m] within this range
   static constexpr int kMaxAttempts = 2;
-  static constexpr double kTimeout = 60;           // [s] the longest one balloon's pop may take
-  static constexpr double kApproachTimeout = 40.0; // [s] an unreachable balloon is abandoned
+  static constexpr double kTimeout = 60;            // [s] the longest one balloon's pop may take
+  static constexpr double kApproachTimeout = 40.0;  // [s] an unreachable balloon is abandoned
 
   PopTask();
   TaskKind kind() const override { return TaskKind::kPop; }

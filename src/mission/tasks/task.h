@@ -19,7 +19,7 @@
 namespace interceptor {
 
 struct Percepts {
-  const Detections* hand = nullptr;    // this tick's new frame, or null
+  const Detections* hand = nullptr;  // this tick's new frame, or null
   const Detections* gimbal = nullptr;
   const Detections* down = nullptr;
 };
@@ -37,9 +37,9 @@ struct TaskContext {
 // What a pop concluded about the balloon it went for (index into Knowledge::balloons).
 struct BalloonVerdict {
   size_t index = 0;
-  bool popped = false;         // it is gone: the team's count goes up
-  bool attempt = false;        // one more look found it still there
-  bool abandoned = false;      // given up: not to be tried again
+  bool popped = false;     // it is gone: the team's count goes up
+  bool attempt = false;    // one more look found it still there
+  bool abandoned = false;  // given up: not to be tried again
 };
 
 struct TaskOutput {

@@ -11,16 +11,17 @@
 
 namespace interceptor::tasks {
 
-inline constexpr double kSkid = 0.26;      // [m] CoM above the ground when landed
-inline constexpr double kCruise = 3.0;     // [m/s] exploration speed
-inline constexpr double kGoToGain = 0.9;   // [1/s]
-inline constexpr double kYawGain = 1.5;    // [1/s]
-inline constexpr double kYawRateMax = 1.2; // [rad/s]
-inline constexpr double kArrived = 0.8;    // [m]
-inline constexpr double kKeepAbove = 2.0;  // [m] a ball-chasing task climbs when lower than this ...
-inline constexpr double kKeepAboveClimb = 0.5;  // [m/s] ... at least this fast
-inline constexpr double kBallOnGroundFor = 1.5;     // [s] seen on the ground this long: it fell off its tether
-inline constexpr double kStandbyClearance = 5.0;    // [m] a standby point this far (horizontally) from where the ball flew
+inline constexpr double kSkid = 0.26;            // [m] CoM above the ground when landed
+inline constexpr double kCruise = 3.0;           // [m/s] exploration speed
+inline constexpr double kGoToGain = 0.9;         // [1/s]
+inline constexpr double kYawGain = 1.5;          // [1/s]
+inline constexpr double kYawRateMax = 1.2;       // [rad/s]
+inline constexpr double kArrived = 0.8;          // [m]
+inline constexpr double kKeepAbove = 2.0;        // [m] a ball-chasing task climbs when lower than this ...
+inline constexpr double kKeepAboveClimb = 0.5;   // [m/s] ... at least this fast
+inline constexpr double kBallOnGroundFor = 1.5;  // [s] seen on the ground this long: it fell off its tether
+// [m] a standby point this far (horizontally) from where the ball flew
+inline constexpr double kStandbyClearance = 5.0;
 
 double Altitude(const VehicleState& s);
 // Proportional to the goal, at most v_max.
