@@ -78,6 +78,12 @@ void AppendRacetrack(double length, double width, int samples, std::vector<Vec3>
 
 std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double width, int samples) {
   std::vector<Vec3> pts;
+  FigureEightPlanePoints(shape, length, width, samples, pts);
+  return pts;
+}
+
+void FigureEightPlanePoints(PathShape shape, double length, double width, int samples, std::vector<Vec3>& pts) {
+  pts.clear();
   pts.reserve(static_cast<size_t>(samples));
   if (shape == PathShape::kLemniscate) {
     for (int i = 0; i < samples; ++i) {
@@ -87,7 +93,6 @@ std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double 
   } else {
     AppendRacetrack(length, width, samples, pts);
   }
-  return pts;
 }
 
 FigureEightPath::FigureEightPath(const FigureEightParams& params, int samples) : params_(params) {

@@ -65,6 +65,8 @@ class FigureEightPath {
 
 // Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.
 std::vector<Vec3> FigureEightPlanePoints(PathShape shape, double length, double width, int samples);
+// The same into `out`, its capacity kept (a solver evaluates the curve at every step).
+void FigureEightPlanePoints(PathShape shape, double length, double width, int samples, std::vector<Vec3>& out);
 
 // A motion round a path (the ball's round the fitted eight): arc length now, direction (+1 with
 // increasing arc length) and speed.

@@ -17,15 +17,20 @@ constexpr size_t kMaxFitPoints = 400;
 // Parameters in the plane: centre (2), rotation, half-length, half-width.
 using Params = Eigen::Matrix<double, 5, 1>;
 
-std::vector<Vec2> CurvePoints(PathShape shape, const Params& q) {
+// The buffers of one fit's curve evaluations, kept from one evaluation to the next.
+struct CurveBuffers {
+  std::vector<Vec3> plane;
+  std::vector<Vec2> curve;
+};
+
+// The curve of parameters q into b.curve (empty for a racetrack no longer than twice its width).
+void CurvePoints(PathShape shape, const Params& q, CurveBuffers& b) {
   const double L = 2 * std::abs(q(3)), W = 2 * std::abs(q(4));
-  std::vector<Vec2> out;
-  if (shape == PathShape::kRacetrack && !(L > 2 * W)) return out;
-  const auto pts = FigureEightPlanePoints(shape, L, W, kCurveSamples);
+  b.curve.clear();
+  if (shape == PathShape::kRacetrack && !(L > 2 * W)) return;
+  FigureEightPlanePoints(shape, L, W, kCurveSamples, b.plane);
   const double c = std::cos(q(2)), s = std::sin(q(2));
-  out.reserve(pts.size());
-  for (const Vec3& p : pts) out.emplace_back(q(0) + c * p.x() - s * p.y(), q(1) + s * p.x() + c * p.y());
-  return out;
+  for (const Vec3& p : b.plane) b.curve.emplace_back(q(0) + c * p.x() - s * p.y(), q(1) + s * p.x() + c * p.y());
 }
 
 // Distance from a point to a closed polyline.
@@ -41,15 +46,14 @@ double DistanceToCurve(const Vec2& p, const std::vector<Vec2>& curve) {
   return std::sqrt(best);
 }
 
-Eigen::VectorXd Residuals(PathShape shape, const Params& q, const std::vector<Vec2>& pts) {
-  const auto curve = CurvePoints(shape, q);
-  Eigen::VectorXd r(pts.size());
-  if (curve.empty()) {
+void Residuals(PathShape shape, const Params& q, const std::vector<Vec2>& pts, CurveBuffers& b, Eigen::VectorXd& r) {
+  CurvePoints(shape, q, b);
+  r.resize(static_cast<Eigen::Index>(pts.size()));
+  if (b.curve.empty()) {
     r.setConstant(1e3);
-    return r;
+    return;
   }
-  for (size_t i = 0; i < pts.size(); ++i) r(static_cast<Eigen::Index>(i)) = DistanceToCurve(pts[i], curve);
-  return r;
+  for (size_t i = 0; i < pts.size(); ++i) r(static_cast<Eigen::Index>(i)) = DistanceToCurve(pts[i], b.curve);
 }
 
 }  // namespace
@@ -112,7 +116,9 @@ Params InitialGuess(PathShape shape, const std::vector<Vec2>& pts) {
 SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathFitParams& params, Params& q) {
   SolverSummary sum;
   sum.termination = SolverTermination::kMaxIterations;
-  Eigen::VectorXd r = Residuals(shape, q, pts), rn;
+  CurveBuffers buffers;
+  Eigen::VectorXd r, rn, rk;
+  Residuals(shape, q, pts, buffers, r);
   Eigen::MatrixXd J(r.size(), 5);
   double cost = r.squaredNorm();
   sum.initial_cost = cost;
@@ -122,7 +128,8 @@ SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathF
       Params qk = q;
       const double h = kFiniteStep * std::max(1.0, std::abs(q(k)));
       qk(k) += h;
-      J.col(k) = (Residuals(shape, qk, pts) - r) / h;
+      Residuals(shape, qk, pts, buffers, rk);
+      J.col(k) = (rk - r) / h;
     }
     const Eigen::Matrix<double, 5, 5> A = J.transpose() * J;
     const Params g = J.transpose() * r;
@@ -132,7 +139,7 @@ SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathF
       M.diagonal() += lambda * A.diagonal().cwiseMax(1e-6);
       const Params step = -M.ldlt().solve(g);
       const Params qn = q + step;
-      rn = Residuals(shape, qn, pts);
+      Residuals(shape, qn, pts, buffers, rn);
       const double cn = rn.squaredNorm();
       if (cn >= cost) {
         lambda *= 4;
@@ -162,7 +169,9 @@ SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathF
 
 // The share of the curve with data near it.
 double Coverage(PathShape shape, const Params& q, const std::vector<Vec2>& pts) {
-  const auto curve = CurvePoints(shape, q);
+  CurveBuffers b;
+  CurvePoints(shape, q, b);
+  const std::vector<Vec2>& curve = b.curve;
   int covered = 0;
   for (const Vec2& c : curve) {
     bool near = false;
