@@ -24,7 +24,7 @@ git ls-files 'src/*.cc' | xargs -P "$JOBS" -n 4 clang-tidy -p "$BUILD" --quiet >
 grep -E "^/.*:[0-9]+:[0-9]+: (warning|error):" "$out/tidy.txt" | sed "s#^$PWD/##" | sort -u > "$out/findings.txt" || true
 grep -E "readability-function-(size|cognitive-complexity)" "$out/findings.txt" |
   sed -E "s#:[0-9]+:[0-9]+: (warning|error): function '([^']*)'.*#:\2#" | sort -u > "$out/large.txt" || true
-grep -v '^#' scripts/lint-known-large.txt | sort -u > "$out/known.txt"
+{ grep -v '^#' scripts/lint-known-large.txt || true; } | sort -u > "$out/known.txt"
 status=0
 if grep -vE "readability-function-(size|cognitive-complexity)" "$out/findings.txt" > "$out/other.txt"; then
   echo "lint: clang-tidy findings:"; cat "$out/other.txt"; status=1
