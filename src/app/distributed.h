@@ -1,5 +1,5 @@
 // Distributed mode: the simulator, the master and each agent as separate processes over
-// Cyclone DDS (ARCHITECTURE.md's `interceptor sim --serve`, `interceptor master`,
+// Cyclone DDS (docs/architecture.md: `interceptor sim --serve`, `interceptor master`,
 // `interceptor agent --uav ID`). The simulator owns the clock and steps everyone in lockstep
 // (or paces itself to the wall clock with --realtime, or to a multiple of it with --speed); the
 // master steps on the simulator's clock every 0.2 s; an agent steps on each feed of its UAV and

@@ -1,4 +1,4 @@
-// The target's figure-eight path, in the two families of ARCHITECTURE.md:
+// The target's figure-eight path, in two families:
 //
 //   lemniscate  the smooth eight of Gerono, x = L/2 cos t, y = W/2 sin 2t
 //   racetrack   two arcs of radius W/2 centred at (+-(L-W)/2, 0), joined by straight legs that

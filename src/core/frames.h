@@ -1,4 +1,4 @@
-// Frames and rotations, in the monogram notation of ARCHITECTURE.md.
+// Frames and rotations, in the monogram notation of docs/architecture.md ("Frames and units").
 //
 //   W  world, ENU (x east, y north, z up), origin on the ground at the arena centre
 //   B  body, FLU (x forward, y left, z up)
