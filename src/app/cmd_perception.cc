@@ -109,7 +109,7 @@ struct TrainOptions {
 struct TrainingPixels {
   std::vector<cv::Vec3f> target, background;
   static void Add(std::vector<cv::Vec3f>& to, const cv::Mat& hsv, int x, int y) {
-    const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+    const cv::Vec3b& p = hsv.at<cv::Vec3b>(y, x);
     to.emplace_back(p[0], p[1], p[2]);
   }
 };
