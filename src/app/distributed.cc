@@ -9,9 +9,6 @@
 #include <set>
 #include <thread>
 
-#include <opencv2/imgproc.hpp>
-
-#include "app/camera_rig.h"
 #include "app/lockstep.h"
 #include "app/mission_record.h"
 #include "app/report.h"
@@ -21,9 +18,6 @@
 #include "core/error.h"
 #include "mission/agent.h"
 #include "oms/master.h"
-#include "sim/oracle.h"
-#include "sim/renderer.h"
-#include "sim/world.h"
 
 namespace interceptor {
 

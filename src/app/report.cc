@@ -137,7 +137,7 @@ class RunReport {
   }
 
  private:
-  void save(const LinePlot& p, const std::string& name) {
+  void Save(const LinePlot& p, const std::string& name) {
     std::string error;
     const std::string path = dir_ + "/plots/" + name;
     if (WriteLinePlotPng(p, path, &error))
@@ -198,8 +198,8 @@ void RunReport::Trajectories() {
       box.x.push_back(u), box.y.push_back(w);
     }
   iso.series.insert(iso.series.begin(), box);
-  save(top, "trajectories_top.png");
-  save(iso, "trajectories_3d.png");
+  Save(top, "trajectories_top.png");
+  Save(iso, "trajectories_3d.png");
 }
 
 // The task timeline, one row per UAV.
@@ -221,7 +221,7 @@ void RunReport::Timeline() {
     for (size_t i = 0; i < rows.size(); ++i) r += (i ? ", " : "") + std::to_string(i + 1) + " " + rows[i];
     return r;
   }();
-  save(tl, "timeline.png");
+  Save(tl, "timeline.png");
 }
 
 // The grab engagement of the capturing grabber (or the one that tried longest).
@@ -260,8 +260,8 @@ void RunReport::GrabEngagement() {
       y.x.push_back(a.t), y.y.push_back(RadToDeg(WrapAngle(std::atan2(dy, dx) - a.yaw)));
     }
     dist.series.push_back(d), yaw.series.push_back(y);
-    save(dist, "grab_los_distance.png");
-    save(yaw, "grab_yaw_offset.png");
+    Save(dist, "grab_los_distance.png");
+    Save(yaw, "grab_yaw_offset.png");
   }
 }
 
@@ -292,7 +292,7 @@ void RunReport::PathFitPlot() {
       pf.series.push_back(m), pf.series.push_back(c);
       color = 9;
     }
-    save(pf, "path_fit.png");
+    Save(pf, "path_fit.png");
   }
 }
 
@@ -314,7 +314,7 @@ void RunReport::Pops() {
     if (!p.x.empty()) p.label = id + " (popping)", pops.series.push_back(p);
   }
   pops.series.push_back(standing), pops.series.push_back(popped);
-  save(pops, "pops.png");
+  Save(pops, "pops.png");
 }
 
 // report.html: the summary's table, the plots inline, the events.

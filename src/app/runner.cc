@@ -1,15 +1,11 @@
 #include "app/runner.h"
 
 #include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
-#include <unistd.h>
 
-#include "app/camera_rig.h"
 #include "app/lockstep.h"
 #include "app/mission_record.h"
 #include "app/report.h"
@@ -18,12 +14,6 @@
 #include "core/error.h"
 #include "mission/agent.h"
 #include "oms/master.h"
-#include <opencv2/imgproc.hpp>
-
-#include "perception/pipeline.h"
-#include "sim/oracle.h"
-#include "sim/renderer.h"
-#include "sim/world.h"
 
 namespace interceptor {
 

@@ -43,7 +43,7 @@ void Renderer::DropGoneGeoms(mjvScene_& scene) const {
 
 std::unique_ptr<Renderer> Renderer::Create(World& world, GlBackend backend, std::string* error) {
   int w = 0, h = 0;
-  for (CameraKind k : {CameraKind::kHand, CameraKind::kGimbal, CameraKind::kDown}) {
+  for (CameraKind k : kCameraKinds) {
     const CameraIntrinsics K = world.Intrinsics(k);
     w = std::max(w, K.width);
     h = std::max(h, K.height);

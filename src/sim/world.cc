@@ -127,6 +127,8 @@ struct World::Uav {
   bool grab_reported = false;
   bool gate_closed = false;
   double min_vz_on_touch = 0;
+  double load_kg = 0;                 // a carried load at the centre of mass (SetMassScale)
+  Vec3 load_v_prev_W = Vec3::Zero();  // the velocity a step ago, for the load's inertial force
 };
 
 World::World(const Scenario& scenario, const SimOptions& options)
@@ -638,12 +640,9 @@ void World::PlaceUav(const std::string& uav, const Vec3& p_W, double yaw, bool a
 }
 
 void World::SetMassScale(const std::string& uav, double factor) {
-  const Uav& u = Find(uav);
-  const size_t i = static_cast<size_t>(
-      std::find_if(uavs_.begin(), uavs_.end(), [&](const auto& p) { return p.get() == &u; }) - uavs_.begin());
-  Load& load = loads_[static_cast<int>(i)];
-  load.mass_kg = (factor - 1) * model_->m()->body_mass[u.body];
-  load.v_prev_W = Vec3(model_->d()->qvel + u.qvel);
+  Uav& u = Find(uav);
+  u.load_kg = (factor - 1) * model_->m()->body_mass[u.body];
+  u.load_v_prev_W = Vec3(model_->d()->qvel + u.qvel);
 }
 
 // Each carried load at its vehicle's centre of mass: its weight, and the force it takes to
@@ -651,13 +650,13 @@ void World::SetMassScale(const std::string& uav, double factor) {
 void World::ApplyLoads() {
   mjData* d = model_->d();
   const double dt = model_->m()->opt.timestep;
-  for (auto& [i, load] : loads_) {
-    const Uav& u = *uavs_[static_cast<size_t>(i)];
-    const Vec3 v_W(d->qvel + u.qvel);
-    const Vec3 a_W = (v_W - load.v_prev_W) / dt;
-    load.v_prev_W = v_W;
-    const Vec3 f_W = -load.mass_kg * (a_W + Vec3(0, 0, kGravity));
-    for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * u.body + k] += f_W[k];
+  for (auto& u : uavs_) {
+    if (u->load_kg == 0) continue;
+    const Vec3 v_W(d->qvel + u->qvel);
+    const Vec3 a_W = (v_W - u->load_v_prev_W) / dt;
+    u->load_v_prev_W = v_W;
+    const Vec3 f_W = -u->load_kg * (a_W + Vec3(0, 0, kGravity));
+    for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * u->body + k] += f_W[k];
   }
 }
 

@@ -200,11 +200,6 @@ class World {
   Vec3 gust_dir_ = Vec3::UnitX();
   std::map<std::tuple<int, int, int>, double> last_pair_event_;  // debounce of contact events: (kind, a, b)
   std::vector<bool> fault_started_, fault_ended_;
-  struct Load {
-    double mass_kg = 0;
-    Vec3 v_prev_W = Vec3::Zero();
-  };
-  std::map<int, Load> loads_;  // per UAV index
 };
 
 }  // namespace interceptor::sim
