@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "app/commands.h"
@@ -52,6 +53,53 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   r["speed_schedule"] = nlohmann::json::array();
   for (const SpeedSegment& seg : s.target.speed_schedule) r["speed_schedule"].push_back({seg.until, seg.speed});
   return r;
+}
+
+// The failure taxonomy over the campaign: for each kind, the missions that failed that way (a
+// mission may fail in several); the knock-offs with their contact; the standing balloons by why;
+// and the missions the time fail-safe ended, by the work still going on then.
+nlohmann::json FailureTaxonomy(const std::vector<nlohmann::json>& runs) {
+  nlohmann::json kinds = nlohmann::json::object(), standing = nlohmann::json::object();
+  nlohmann::json knock_offs = nlohmann::json::array(), late = nlohmann::json::array();
+  std::map<std::string, int> knock_parts, late_work;
+  int failed = 0;
+  for (const auto& r : runs) {
+    const auto seed = r["seed"].get<std::uint64_t>();
+    const nlohmann::json fs = r.value("failures", nlohmann::json::array());
+    failed += !fs.empty();
+    for (const auto& f : fs) {
+      nlohmann::json& k = kinds[f.get<std::string>()];
+      k["runs"] = k.value("runs", 0) + 1;
+      k["seeds"].push_back(seed);
+    }
+    if (const auto& ko = r["ball"].value("knocked_off", nlohmann::json()); !ko.is_null()) {
+      nlohmann::json entry = ko;
+      entry["seed"] = seed;
+      knock_offs.push_back(entry);
+      ++knock_parts[ko["part"].get<std::string>()];
+    }
+    for (const auto& b : r["balloons"].value("standing", nlohmann::json::array())) {
+      nlohmann::json& w = standing[b["why"].get<std::string>()];
+      w["balloons"] = w.value("balloons", 0) + 1;
+      w["seeds"].push_back(seed);
+    }
+    const nlohmann::json at_work = r.value("time_failsafe_at_work", nlohmann::json::array());
+    if (!at_work.empty()) late.push_back({{"seed", seed}, {"at_work", at_work}});
+    for (const auto& w : at_work) {
+      const std::string task = w.get<std::string>();
+      ++late_work[task.substr(task.find(':') + 1)];
+    }
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(runs.size()));
+  return {{"failed_runs", failed},
+          {"by_kind", kinds},
+          {"knock_offs",
+           {{"runs", knock_offs.size()},
+            {"rate", static_cast<double>(knock_offs.size()) / n},
+            {"by_part", knock_parts},
+            {"list", knock_offs}}},
+          {"standing_balloons", standing},
+          {"time_failsafe", {{"runs", late.size()}, {"by_task", late_work}, {"list", late}}}};
 }
 
 nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
@@ -116,6 +164,7 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs) {
   for (const auto& [k, v] : by_speed)
     bs[k] = {{"runs", v.first}, {"ball_capture_rate", v.first ? static_cast<double>(v.second) / v.first : 0.0}};
   c["by_target_speed"] = bs;
+  c["failure_taxonomy"] = FailureTaxonomy(runs);
   c["ball_contacts"] = {{"contacts", contacts},
                         {"through_mouth_rate", contacts ? static_cast<double>(through_mouth) / contacts : 0.0},
                         {"off_axis_p50_m", PercentileOr0(off_axis, 0.5)},
@@ -131,7 +180,8 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::ofstream(out + "/campaign.json") << c.dump(2) << "\n";
   std::ofstream csv(out + "/runs.csv");
   csv << "index,seed,guidance,captured,capture_time_s,speed_at_capture_mps,balloons_popped,balloons_total,"
-         "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m\n";
+         "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m,"
+         "failures\n";
   for (const auto& r : runs) {
     const bool cap = r["ball"]["captured"].get<bool>();
     csv << r["index"].get<int>() << "," << r["seed"].get<std::uint64_t>() << "," << r["guidance"].get<std::string>()
@@ -141,7 +191,13 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
         << r["mission_complete"].get<bool>() << "," << r["sim_time_s"].get<double>() << ","
         << r["safety"]["uav_collisions"].get<int>() << "," << r["safety"]["geofence_breaches"].get<int>() << ","
         << r["safety"]["net_contacts"].get<int>() << "," << r["safety"]["crashes"].get<int>() << ","
-        << r["safety"]["min_separation_m"].get<double>() << "\n";
+        << r["safety"]["min_separation_m"].get<double>() << ",";
+    std::string failures;
+    for (const auto& f : r.value("failures", nlohmann::json::array())) {
+      if (!failures.empty()) failures += ';';
+      failures += f.get<std::string>();
+    }
+    csv << failures << "\n";
   }
   std::ofstream lines(out + "/runs.jsonl");
   for (const auto& r : runs) lines << r.dump() << "\n";

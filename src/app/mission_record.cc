@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "core/clock.h"
+#include "mission/mission_config.h"
 
 namespace interceptor {
 
@@ -66,7 +67,7 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     }
     if (e.kind == "takeoff")
       if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.took_off = true, it->second.landed = false;
-    if (e.kind == "grab" && !captured_) captured_ = true, capture_t_ = e.t, captured_by_ = e.uav;
+    if (e.kind == "grab" && !captured_) captured_ = true, ever_grabbed_ = true, capture_t_ = e.t, captured_by_ = e.uav;
     // A ball that bounces out of the basket onto the ground was not caught after all.
     // (The ground under a landed basket touches the ball through it: that is no drop.)
     if (e.kind == "ball_dropped" && captured_ && !world.Truth().ball_in_basket)
@@ -86,8 +87,11 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
       if (e.kind == "ball_contact") {
         const std::string part = e.other.substr(e.other.rfind('/') + 1);
         contacts_.push_back({{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
+        if (auto it = uavs_.find(e.uav); it != uavs_.end())
+          it->second.last_ball_contact = {{"part", part}, {"off_axis_m", off_axis}};
       }
     }
+    if (e.kind == "ball_released") OnBallReleased(e, j.value("off_axis_m", 0.0));
     events_.Write(j);
   }
 }
@@ -101,11 +105,13 @@ void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from
                  {"from", ToString(from)},
                  {"to", ToString(to)},
                  {"reason", reason}});
-  if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = ToString(to);
+  if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = to;
 }
 
 void MissionRecord::OnAgentEvent(double t, const std::string& uav, MissionEvent e, const std::string& detail) {
   // Take-off and landing are the simulator's events (with where it landed); the agent's say no more.
+  ball_found_ |= e == MissionEvent::kBallDetected;
+  path_fitted_ |= e == MissionEvent::kPathEstimated || e == MissionEvent::kPathFitGood;
   if (e == MissionEvent::kTakeoffDone || e == MissionEvent::kLanded) return;
   nlohmann::json j = {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", ToString(e)}};
   if (!detail.empty()) j["detail"] = detail;
@@ -117,8 +123,28 @@ void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task
       {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
 }
 
+void MissionRecord::OnBallReleased(const sim::SimEvent& e, double off_axis_m) {
+  release_ = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"force_n", e.value}, {"off_axis_m", off_axis_m}};
+  const auto it = uavs_.find(e.uav);
+  const bool touched = it != uavs_.end() && !it->second.last_ball_contact.is_null();
+  release_["part"] = touched ? it->second.last_ball_contact["part"] : nlohmann::json("none");
+  if (touched) release_["contact_off_axis_m"] = it->second.last_ball_contact["off_axis_m"];
+}
+
+// The mission-time fail-safe lands everyone still at work (MissionConfig::land_reserve before
+// the end); who that was tells which work made the mission late. Read one control step before
+// the agents' own check fires, while their tasks still say what they were doing.
+void MissionRecord::CheckTimeFailsafe(double t) {
+  if (failsafe_checked_ || t + kControlDt <= s_.duration - MissionConfig().land_reserve) return;
+  failsafe_checked_ = true;
+  for (const auto& [id, u] : uavs_)
+    if (u.took_off && !u.landed && u.task != TaskKind::kLand && u.task != TaskKind::kIdle)
+      at_work_at_failsafe_.push_back(id + ":" + ToString(u.task));
+}
+
 void MissionRecord::OnStep(const sim::World& world, bool progress) {
   const double t = world.time();
+  CheckTimeFailsafe(t);
   const Pose X_AW = s_.arena.X_WA().inverse();
   // Geo-fence breach: the footprint leaves the arena.
   for (auto& [id, u] : uavs_) {
@@ -144,7 +170,7 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
     for (const UavConfig& c : s_.uavs) {
       const VehicleState st = world.State(c.id);
       std::snprintf(line, sizeof line, "%.2f,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%s\n", t, c.id.c_str(), st.p_W.x(),
-                    st.p_W.y(), st.p_W.z(), st.v_W.x(), st.v_W.y(), st.v_W.z(), st.yaw, uavs_.at(c.id).task.c_str());
+                    st.p_W.y(), st.p_W.z(), st.v_W.x(), st.v_W.y(), st.v_W.z(), st.yaw, ToString(uavs_.at(c.id).task));
       telemetry_.Write(std::string(line));
     }
     std::snprintf(line, sizeof line, "%.2f,target,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.target.p_W.x(),
@@ -163,7 +189,7 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
       std::string bar(static_cast<size_t>(filled), '#');
       bar.resize(width, '-');
       std::string tasks;
-      for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + uavs_.at(c.id).task;
+      for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + ToString(uavs_.at(c.id).task);
       std::fprintf(
           stderr,
           tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s",
@@ -188,8 +214,42 @@ bool MissionRecord::AllDown(const sim::World& world, const std::map<std::string,
   return all_down;
 }
 
+// The failure taxonomy of this mission (see app/failure_taxonomy.h), with the knock-off's
+// contact, why each standing balloon stands, and who was still at work at the time fail-safe.
+nlohmann::json MissionRecord::FailuresJson(const sim::World& world,
+                                           const std::optional<std::vector<BalloonBelief>>& beliefs,
+                                           const std::string& guidance, bool complete) const {
+  MissionFacts f;
+  f.ball_found = ball_found_;
+  f.path_fitted = path_fitted_;
+  f.needs_fit = guidance != ToString(GrabStrategy::kPursuit);
+  f.captured = captured_;
+  f.dropped_after_grab = dropped_after_grab_;
+  f.knocked_off = !release_.is_null() && !(ever_grabbed_ && release_["uav"] == captured_by_);
+  f.balloons_popped = popped_;
+  f.balloons_total = static_cast<int>(s_.balloons.positions.size());
+  for (const auto& [id, u] : uavs_) {
+    f.landed_outside += u.landed && !u.landed_in_zone;
+    f.not_landed += !u.landed;
+  }
+  f.safety_events = collisions_ + crashes_ + breaches_ + net_contacts_;
+  nlohmann::json j;
+  j["failures"] = nlohmann::json::array();
+  for (Failure x : Failures(f)) j["failures"].push_back(ToString(x));
+  if (!complete && j["failures"].empty()) j["failures"].push_back("over_time");
+  j["knocked_off"] = f.knocked_off ? release_ : nlohmann::json(nullptr);
+  j["standing"] = nlohmann::json::array();
+  const sim::GroundTruth& gt = world.Truth();
+  for (size_t i = 0; i < gt.balloons_W.size(); ++i)
+    if (!gt.balloon_popped[i])
+      j["standing"].push_back({{"index", i}, {"why", ToString(WhyStanding(gt.balloons_W[i], beliefs))}});
+  j["at_work_at_time_failsafe"] = at_work_at_failsafe_;
+  return j;
+}
+
 nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string& perception,
-                                      const std::string& guidance) const {
+                                      const std::string& guidance,
+                                      const std::optional<std::vector<BalloonBelief>>& beliefs) const {
   nlohmann::json summary;
   summary["scenario"] = s_.name;
   summary["seed"] = s_.seed;
@@ -222,6 +282,12 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
   summary["task_switches"] = switches_;
   summary["mission_complete"] = captured_ && popped_ >= total_balloons && everyone_home && collisions_ == 0 &&
                                 crashes_ == 0 && net_contacts_ == 0 && world.time() <= s_.duration + 1e-6;
+  const nlohmann::json why = FailuresJson(world, beliefs, guidance, summary["mission_complete"].get<bool>());
+  summary["failures"] = why["failures"];
+  summary["ball"]["knocked_off"] = why["knocked_off"];
+  summary["ball"]["release"] = release_;
+  summary["balloons"]["standing"] = why["standing"];
+  summary["time_failsafe_at_work"] = why["at_work_at_time_failsafe"];
   return summary;
 }
 

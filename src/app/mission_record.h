@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/failure_taxonomy.h"
 #include "msgs/messages.h"
 #include "core/scenario.h"
 #include "sim/world.h"
@@ -63,7 +64,10 @@ class MissionRecord {
   bool AllDown(const sim::World& world, const std::map<std::string, TaskKind>& tasks) const;
 
   // summary.json without what only the caller knows (camera timings, bus counts, allocations).
-  nlohmann::json Summary(const sim::World& world, const std::string& perception, const std::string& guidance) const;
+  // `beliefs`: every agent's balloon records at the end, which tell why a balloon still stands
+  // (absent where the agents run in their own processes).
+  nlohmann::json Summary(const sim::World& world, const std::string& perception, const std::string& guidance,
+                         const std::optional<std::vector<BalloonBelief>>& beliefs = std::nullopt) const;
   void Flush() {
     events_.Flush();
     telemetry_.Flush();
@@ -79,13 +83,25 @@ class MissionRecord {
  private:
   struct Uav {
     bool took_off = false, landed = false, landed_in_zone = false, breaching = false;
-    std::string task = "idle";
+    TaskKind task = TaskKind::kIdle;
+    nlohmann::json last_ball_contact;  // part and offset of its latest touch of the hanging ball
   };
+  void OnBallReleased(const sim::SimEvent& e, double off_axis_m);
+  void CheckTimeFailsafe(double t);
+  nlohmann::json FailuresJson(const sim::World& world, const std::optional<std::vector<BalloonBelief>>& beliefs,
+                              const std::string& guidance, bool complete) const;
   const Scenario& s_;
   LineLog events_, telemetry_;
   std::map<std::string, Uav> uavs_;
   int collisions_ = 0, net_contacts_ = 0, crashes_ = 0, breaches_ = 0, switches_ = 0, popped_ = 0;
-  bool captured_ = false, dropped_after_grab_ = false;
+  bool captured_ = false, dropped_after_grab_ = false, ever_grabbed_ = false;
+  bool ball_found_ = false, path_fitted_ = false;
+  // The link's release by a vehicle's touch: a grab when that vehicle keeps the ball, else a
+  // knock-off (its part and offset are those of the touch that released it).
+  nlohmann::json release_;
+  // The vehicles still at work when the mission-time fail-safe sent everyone home.
+  std::vector<std::string> at_work_at_failsafe_;
+  bool failsafe_checked_ = false;
   double capture_t_ = -1;
   std::string captured_by_;
   std::vector<double> pop_times_;

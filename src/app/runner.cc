@@ -197,7 +197,12 @@ bool MissionRun::Done(double t) const {
 }
 
 nlohmann::json MissionRun::Summary() const {
-  nlohmann::json summary = record_.Summary(lockstep_.world(), ToString(o_.perception), ToString(o_.strategy));
+  std::vector<BalloonBelief> beliefs;
+  for (const Vehicle& v : vehicles_)
+    for (const BalloonRecord& b : v.agent->knowledge().balloons)
+      beliefs.push_back({b.p_W, b.sightings, b.popped, b.abandoned});
+  nlohmann::json summary =
+      record_.Summary(lockstep_.world(), ToString(o_.perception), ToString(o_.strategy), std::move(beliefs));
   if (resume_t_) summary["resumed_from_s"] = *resume_t_;
   if (o_.perception == PerceptionMode::kCamera) {
     const long n = lockstep_.frames();
