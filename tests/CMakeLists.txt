@@ -8,6 +8,7 @@ interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor
 
 interceptor_test(mission_record_test app/mission_record_test.cc app_lib)
 interceptor_test(failure_taxonomy_test app/failure_taxonomy_test.cc app_lib)
+interceptor_test(campaign_stats_test app/campaign_stats_test.cc app_lib)
 interceptor_test(lockstep_test app/lockstep_test.cc app_lib)
 
 # The command line as a user meets it: exit codes, messages, --help, --json.

@@ -1,0 +1,141 @@
+#include "app/campaign_stats.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "core/stats.h"
+
+namespace interceptor {
+
+namespace {
+
+// JSON has no NaN: an empty campaign reports 0.
+double PercentileOr0(const std::vector<double>& values, double q) {
+  return values.empty() ? 0.0 : Percentile(values, q);
+}
+
+// The failure taxonomy over the campaign: for each kind, the missions that failed that way (a
+// mission may fail in several); the knock-offs with their contact; the standing balloons by why;
+// and the missions the time fail-safe ended, by the work still going on then.
+nlohmann::json FailureTaxonomy(const std::vector<nlohmann::json>& runs) {
+  nlohmann::json kinds = nlohmann::json::object(), standing = nlohmann::json::object();
+  nlohmann::json knock_offs = nlohmann::json::array(), late = nlohmann::json::array();
+  std::map<std::string, int> knock_parts, late_work;
+  int failed = 0;
+  for (const auto& r : runs) {
+    const auto seed = r["seed"].get<std::uint64_t>();
+    const nlohmann::json fs = r.value("failures", nlohmann::json::array());
+    failed += !fs.empty();
+    for (const auto& f : fs) {
+      nlohmann::json& k = kinds[f.get<std::string>()];
+      if (k.is_null()) k = {{"runs", 0}, {"seeds", nlohmann::json::array()}};
+      k["runs"] = k["runs"].get<int>() + 1;
+      k["seeds"].push_back(seed);
+    }
+    if (const auto& ko = r["ball"].value("knocked_off", nlohmann::json()); !ko.is_null()) {
+      nlohmann::json entry = ko;
+      entry["seed"] = seed;
+      knock_offs.push_back(entry);
+      ++knock_parts[ko["part"].get<std::string>()];
+    }
+    for (const auto& b : r["balloons"].value("standing", nlohmann::json::array())) {
+      nlohmann::json& w = standing[b["why"].get<std::string>()];
+      if (w.is_null()) w = {{"balloons", 0}, {"seeds", nlohmann::json::array()}};
+      w["balloons"] = w["balloons"].get<int>() + 1;
+      w["seeds"].push_back(seed);
+    }
+    const nlohmann::json at_work = r.value("time_failsafe_at_work", nlohmann::json::array());
+    if (!at_work.empty()) late.push_back({{"seed", seed}, {"at_work", at_work}});
+    for (const auto& w : at_work) {
+      const std::string task = w.get<std::string>();
+      ++late_work[task.substr(task.find(':') + 1)];
+    }
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(runs.size()));
+  return {{"failed_runs", failed},
+          {"by_kind", kinds},
+          {"knock_offs",
+           {{"runs", knock_offs.size()},
+            {"rate", static_cast<double>(knock_offs.size()) / n},
+            {"by_part", knock_parts},
+            {"list", knock_offs}}},
+          {"standing_balloons", standing},
+          {"time_failsafe", {{"runs", late.size()}, {"by_task", late_work}, {"list", late}}}};
+}
+
+}  // namespace
+
+nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs) {
+  nlohmann::json c;
+  const double n = static_cast<double>(runs.size());
+  int captured = 0, all_balloons = 0, complete = 0, coll = 0, breach = 0, net = 0, crash = 0;
+  std::vector<double> times;
+  std::map<std::string, std::pair<int, int>> by_speed;  // speed -> (runs in that phase, captures)
+  double min_sep = 1e9;
+  // Where the hanging ball met the vehicles: the grab's alignment, which sizes the gripper. A
+  // contact with the basket's back wall or bottom came in through the mouth; any other part (the
+  // rim, the lid, a rotor) is a miss that may knock the ball off its link.
+  std::vector<double> off_axis;
+  std::map<std::string, int> by_part;
+  int contacts = 0, through_mouth = 0;
+  for (const auto& r : runs) {
+    for (const auto& k : r["ball"].value("contacts", nlohmann::json::array())) {
+      ++contacts;
+      const std::string part = k["part"].get<std::string>();
+      ++by_part[part];
+      through_mouth += part == "basket_back" || part == "basket_bottom";
+      off_axis.push_back(k["off_axis_m"].get<double>());
+    }
+    const bool cap = r["ball"]["captured"].get<bool>();
+    captured += cap;
+    all_balloons += r["balloons"]["popped"].get<int>() >= r["balloons"]["total"].get<int>();
+    const bool done = r["mission_complete"].get<bool>();
+    complete += done;
+    if (done) times.push_back(r["sim_time_s"].get<double>());
+    coll += r["safety"]["uav_collisions"].get<int>();
+    breach += r["safety"]["geofence_breaches"].get<int>();
+    net += r["safety"]["net_contacts"].get<int>();
+    crash += r["safety"]["crashes"].get<int>();
+    if (r["safety"]["min_separation_m"].get<double>() > 0)
+      min_sep = std::min(min_sep, r["safety"]["min_separation_m"].get<double>());
+    // Capture by speed phase: a phase counts the runs whose ball was still free when it began.
+    double phase_start = 0;
+    for (const auto& seg : r["speed_schedule"]) {
+      const double until = seg[0].get<double>(), speed = seg[1].get<double>();
+      char key[16];
+      std::snprintf(key, sizeof key, "%.0f", speed);
+      const double t_cap = cap ? r["ball"]["capture_time_s"].get<double>() : 1e18;
+      if (t_cap >= phase_start && phase_start < r["sim_time_s"].get<double>()) {
+        by_speed[key].first++;
+        if (t_cap < until) by_speed[key].second++;
+      }
+      phase_start = until;
+    }
+  }
+  c["runs"] = runs.size();
+  c["ball_capture_rate"] = n > 0 ? captured / n : 0;
+  c["all_balloons_rate"] = n > 0 ? all_balloons / n : 0;
+  c["mission_success_rate"] = n > 0 ? complete / n : 0;
+  c["median_mission_time_s"] = PercentileOr0(times, 0.5);
+  c["p90_mission_time_s"] = PercentileOr0(times, 0.9);
+  c["uav_collisions"] = coll;
+  c["geofence_breaches"] = breach;
+  c["net_contacts"] = net;
+  c["crashes"] = crash;
+  c["min_separation_m"] = min_sep < 1e8 ? min_sep : 0;
+  nlohmann::json bs = nlohmann::json::object();
+  for (const auto& [k, v] : by_speed)
+    bs[k] = {{"runs", v.first}, {"ball_capture_rate", v.first ? static_cast<double>(v.second) / v.first : 0.0}};
+  c["by_target_speed"] = bs;
+  c["failure_taxonomy"] = FailureTaxonomy(runs);
+  c["ball_contacts"] = {{"contacts", contacts},
+                        {"through_mouth_rate", contacts ? static_cast<double>(through_mouth) / contacts : 0.0},
+                        {"off_axis_p50_m", PercentileOr0(off_axis, 0.5)},
+                        {"off_axis_p90_m", PercentileOr0(off_axis, 0.9)},
+                        {"by_part", by_part}};
+  return c;
+}
+
+}  // namespace interceptor

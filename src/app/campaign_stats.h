@@ -1,0 +1,15 @@
+// A campaign's statistics from its missions' summaries (summary.json, one per run): the rates,
+// mission times, safety counts, capture by target speed, the ball's contacts with the vehicles,
+// and the failure taxonomy (app/failure_taxonomy.h) with the knock-offs, the standing balloons
+// and the missions the time fail-safe ended. Pure: tests/app/campaign_stats_test.cc.
+#pragma once
+
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace interceptor {
+
+nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs);
+
+}  // namespace interceptor

@@ -1,0 +1,63 @@
+#include "app/campaign_stats.h"
+
+#include <gtest/gtest.h>
+
+namespace interceptor {
+namespace {
+
+// One mission's summary, as the runner writes it, with only what the campaign reads.
+nlohmann::json Mission(std::uint64_t seed, bool captured, int popped, double t, nlohmann::json failures) {
+  nlohmann::json r;
+  r["seed"] = seed;
+  r["index"] = static_cast<int>(seed);
+  r["sim_time_s"] = t;
+  r["mission_complete"] = failures.empty();
+  r["ball"] = {{"captured", captured},
+               {"capture_time_s", captured ? nlohmann::json(30.0) : nlohmann::json(nullptr)},
+               {"contacts", nlohmann::json::array()},
+               {"knocked_off", nullptr}};
+  r["balloons"] = {{"popped", popped}, {"total", 5}, {"standing", nlohmann::json::array()}};
+  r["safety"] = {
+      {"uav_collisions", 0}, {"geofence_breaches", 0}, {"net_contacts", 0}, {"crashes", 0}, {"min_separation_m", 4.0}};
+  r["speed_schedule"] = nlohmann::json::array({nlohmann::json::array({420.0, 3.0})});
+  r["failures"] = failures;
+  r["time_failsafe_at_work"] = nlohmann::json::array();
+  return r;
+}
+
+TEST(CampaignStats, RatesTimesAndTheFailureTaxonomy) {
+  std::vector<nlohmann::json> runs = {
+      Mission(1, true, 5, 100, nlohmann::json::array()),
+      Mission(2, false, 5, 822, nlohmann::json::array({"ball_knocked_off"})),
+      Mission(3, false, 4, 822, nlohmann::json::array({"ball_knocked_off", "balloons_short"}))};
+  runs[1]["ball"]["knocked_off"] = {{"t", 50.0}, {"uav", "uav1"}, {"part", "basket_side0"}, {"off_axis_m", 0.35}};
+  runs[2]["ball"]["knocked_off"] = {{"t", 40.0}, {"uav", "uav2"}, {"part", "rotor0"}, {"off_axis_m", 0.5}};
+  runs[2]["balloons"]["standing"] = nlohmann::json::array({{{"index", 3}, {"why", "given_up"}}});
+  runs[2]["time_failsafe_at_work"] = nlohmann::json::array({"uav1:explore_grab", "uav2:explore_grab"});
+  const nlohmann::json c = AggregateCampaign(runs);
+  EXPECT_NEAR(c["ball_capture_rate"].get<double>(), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(c["mission_success_rate"].get<double>(), 1.0 / 3, 1e-12);
+  EXPECT_DOUBLE_EQ(c["median_mission_time_s"].get<double>(), 100);  // over the completed missions
+  const nlohmann::json& f = c["failure_taxonomy"];
+  EXPECT_EQ(f["failed_runs"], 2);
+  EXPECT_EQ(f["by_kind"]["ball_knocked_off"]["runs"], 2);
+  EXPECT_EQ(f["by_kind"]["ball_knocked_off"]["seeds"], nlohmann::json({2, 3}));
+  EXPECT_EQ(f["by_kind"]["balloons_short"]["runs"], 1);
+  EXPECT_EQ(f["knock_offs"]["runs"], 2);
+  EXPECT_NEAR(f["knock_offs"]["rate"].get<double>(), 2.0 / 3, 1e-12);
+  EXPECT_EQ(f["knock_offs"]["by_part"]["basket_side0"], 1);
+  EXPECT_EQ(f["knock_offs"]["list"][1]["seed"], 3);
+  EXPECT_EQ(f["standing_balloons"]["given_up"]["balloons"], 1);
+  EXPECT_EQ(f["time_failsafe"]["runs"], 1);
+  EXPECT_EQ(f["time_failsafe"]["by_task"]["explore_grab"], 2);
+}
+
+TEST(CampaignStats, AnEmptyCampaignReportsZeros) {
+  const nlohmann::json c = AggregateCampaign({});
+  EXPECT_EQ(c["runs"], 0);
+  EXPECT_EQ(c["failure_taxonomy"]["failed_runs"], 0);
+  EXPECT_DOUBLE_EQ(c["p90_mission_time_s"].get<double>(), 0);
+}
+
+}  // namespace
+}  // namespace interceptor
