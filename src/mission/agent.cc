@@ -10,6 +10,7 @@ namespace {
 constexpr double kStateEvery = 0.1;          // [s] 10 Hz state to the others
 constexpr double kHeartbeatEvery = 0.5;      // [s]
 constexpr double kNeighbourStale = 1.0;      // [s]
+constexpr double kClaimStale = 3.0;          // [s] a silent teammate's pop claims nothing
 constexpr double kTargetObstacleFor = 2.0;   // [s] after the ball was last seen
 constexpr int kTargetPriority = 100;         // the target never yields
 constexpr double kDroneAfterGrabFor = 40.0;  // [s] the drone, predicted along its path, stays an obstacle
@@ -44,7 +45,8 @@ TaskKind Agent::NextOnEvent(TaskKind k, MissionEvent e) const {
     case MissionEvent::kBalloonDetected: return TaskKind::kPop;
     case MissionEvent::kPopped:
     case MissionEvent::kPopFailed:
-    case MissionEvent::kPoppedByTeam: return TaskKind::kExplorePop;
+    case MissionEvent::kPoppedByTeam:
+    case MissionEvent::kPopYielded: return TaskKind::kExplorePop;
     case MissionEvent::kBalloonsDone: return TaskKind::kLand;
     case MissionEvent::kLanded: return TaskKind::kIdle;
     case MissionEvent::kTaskStarted:
@@ -66,10 +68,11 @@ void Agent::Switch(TaskKind to, const std::string& reason, double t, const Vehic
   const TaskContext ctx{t, 0.0, s, none, cfg_, know_, task_point_W_, std::nullopt};
   task_->Activate(ctx, last_cmd_);
   out.switches.push_back({t, cfg_.uav, from, to, reason});
-  Report(MissionEvent::kTaskStarted, t, out, reason);
+  Report(MissionEvent::kTaskStarted, t, out, reason, task_->Claim(know_));
 }
 
 void Agent::HearPeer(const TaskStatusMsg& st) {
+  if (st.event == MissionEvent::kTaskStarted) SetClaim(know_, st.uav, st.point_W, st.stamp);
   if (st.grabbed) team_.grabbed_by = st.uav;
   team_.ball_gone |= st.ball_gone;
   if (st.event == MissionEvent::kPopped && st.point_W) {
@@ -157,6 +160,10 @@ void Agent::ReadInbox(double t, const VehicleState& s, const std::vector<Envelop
       }
     }
   }
+  std::erase_if(know_.pop_claims, [&](const PopClaim& c) {
+    const auto it = neighbours_.find(c.uav);
+    return it == neighbours_.end() || t - it->second.stamp > kClaimStale;
+  });
 }
 
 // The master's loss and return, told to the master (and whoever records the mission); without
@@ -226,7 +233,7 @@ TaskOutput Agent::RunTask(const TaskContext& ctx, Outputs& out) {
   return o;
 }
 
-// Every task that is not after the ball keeps clear of the target, where this vehicle saw it
+// The teammates, airborne or landed; and every task that is not after the ball keeps clear of the target, where this vehicle saw it
 // lately: the ball on its tether, as one obstacle at the tether's middle (not once the ball is
 // in this vehicle's own basket, which would repel it from itself; not a ball lying on the ground
 // or in a teammate's basket), the drone as the cameras see it (it flies on after its ball is
@@ -234,8 +241,11 @@ TaskOutput Agent::RunTask(const TaskContext& ctx, Outputs& out) {
 // close by, unseen behind the vehicle).
 std::vector<Neighbour> Agent::Obstacles(double t, const VehicleState& s) const {
   std::vector<Neighbour> nbrs;
+  // A teammate on the ground is an obstacle that cannot yield: a grabber kept low by the drone
+  // above it once flew into a landed one (seed 1015 of the randomized campaign).
   for (const auto& [id, st] : neighbours_)
-    if (t - st.stamp < kNeighbourStale && st.airborne) nbrs.push_back({id, st.p_W, st.v_W, st.priority});
+    if (t - st.stamp < kNeighbourStale)
+      nbrs.push_back({id, st.p_W, st.airborne ? st.v_W : Vec3::Zero(), st.airborne ? st.priority : kTargetPriority});
   if (task() == TaskKind::kTrack || task() == TaskKind::kGrab) return nbrs;
   if (!grabbed_ && team_.grabbed_by.empty() && !s.limit_switch && know_.ball_ekf.initialised() &&
       know_.last_ball_seen && t - *know_.last_ball_seen < kTargetObstacleFor && !know_.ball_low_since)

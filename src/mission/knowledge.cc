@@ -188,6 +188,17 @@ int BalloonIndex(const Knowledge& k, int id) {
   return -1;
 }
 
+const PopClaim* ClaimOn(const Knowledge& k, const Vec3& p_W) {
+  for (const PopClaim& c : k.pop_claims)
+    if ((c.p_W - p_W).norm() < BalloonTally::kSameBalloon) return &c;
+  return nullptr;
+}
+
+void SetClaim(Knowledge& k, const std::string& uav, const std::optional<Vec3>& p_W, double t) {
+  std::erase_if(k.pop_claims, [&](const PopClaim& c) { return c.uav == uav; });
+  if (p_W) k.pop_claims.push_back({uav, *p_W, t});
+}
+
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {
   BalloonRecord* best = nullptr;
   double best_d = 1e18;

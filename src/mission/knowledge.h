@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/detections.h"
@@ -44,6 +45,16 @@ class BalloonTally {
   std::vector<Vec3> points_;
 };
 
+// A teammate's pop under way: the balloon it flies at, and since when (its task's start). A
+// record within BalloonTally::kSameBalloon of it is that teammate's to pop: two vehicles on one
+// balloon keep each other from its approach point until both time out and give it up
+// (tests/mission/pop_task_test.cc, PopTask.LeavesAnEarlierTeammatesBalloon).
+struct PopClaim {
+  std::string uav;
+  Vec3 p_W = Vec3::Zero();
+  double since = 0;  // [s]
+};
+
 // The target drone, or any aircraft that is not one of ours, from the cameras' UAV detections:
 // its last position and a velocity from low-passed differences. A detection near a position a
 // teammate shares is that teammate.
@@ -79,6 +90,7 @@ struct Knowledge {
   std::optional<double> last_fit;  // [s]
   size_t fitted_points = 0;        // ball_track_W size at the last fit
   std::vector<BalloonRecord> balloons;
+  std::vector<PopClaim> pop_claims;  // the teammates' pops under way
   int next_balloon_id = 0;
   int popped = 0;
   double ball_speed_estimate = 0;  // [m/s]
@@ -99,6 +111,10 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav_W, bo
 // and claim the pop again from its own, farther estimate (counted twice by the team's tally, the
 // mission ended with a balloon standing). Returns whether a record was marked.
 bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W);
+// The teammate's claim on the balloon at p_W, or null.
+const PopClaim* ClaimOn(const Knowledge& k, const Vec3& p_W);
+// The teammate `uav` now flies at the balloon at p_W (nullopt: at none), since t.
+void SetClaim(Knowledge& k, const std::string& uav, const std::optional<Vec3>& p_W, double t);
 // The index of the record of balloon `id` now: the record itself, or the one it was merged into;
 // -1 when there is none.
 int BalloonIndex(const Knowledge& k, int id);

@@ -49,7 +49,7 @@ struct TaskStatusMsg {
   int count = 0;  // popped balloons so far
   double stamp = 0;
   std::string detail;           // task_started: why the task changed
-  std::optional<Vec3> point_W;  // popped: where the balloon was
+  std::optional<Vec3> point_W;  // popped: where the balloon was; task_started of a pop: the balloon it flies at
   // What this agent knows of the mission, so that a restarted master rebuilds its view from the
   // agents' last reports.
   bool grabbed = false;        // this agent holds the ball

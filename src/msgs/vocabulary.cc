@@ -33,6 +33,7 @@ const char* ToString(MissionEvent e) {
     case MissionEvent::kPopped: return "popped";
     case MissionEvent::kPopFailed: return "pop_failed";
     case MissionEvent::kPoppedByTeam: return "popped_by_team";
+    case MissionEvent::kPopYielded: return "pop_yielded";
     case MissionEvent::kBalloonsDone: return "balloons_done";
     case MissionEvent::kLanded: return "landed";
     case MissionEvent::kMasterLost: return "master_lost";

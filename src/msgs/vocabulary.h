@@ -29,6 +29,7 @@ enum class MissionEvent {
   kPopped,
   kPopFailed,
   kPoppedByTeam,
+  kPopYielded,  // the balloon a pop flew at is an earlier teammate's claim: left to it
   kBalloonsDone,
   kLanded,
   kMasterLost,

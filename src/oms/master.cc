@@ -84,6 +84,7 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kPopped:
     case MissionEvent::kPopFailed:
     case MissionEvent::kPoppedByTeam:
+    case MissionEvent::kPopYielded:
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:

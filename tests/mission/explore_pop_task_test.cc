@@ -39,6 +39,17 @@ TEST(ExplorePopTask, DoneOnABalloonSeenThreeTimes) {
   EXPECT_EQ(o.event, MissionEvent::kBalloonDetected);
 }
 
+// A balloon a teammate flies at is its to pop: the search goes on.
+TEST(ExplorePopTask, LeavesATeammatesBalloonToIt) {
+  TaskBench b(TaskKind::kExplorePop);
+  b.Activate(0);
+  b.know.balloons = {Balloon(Vec3(5, 5, 3), 10)};
+  b.know.pop_claims = {{"uav2", Vec3(5.5, 5, 3), 0.5}};
+  EXPECT_FALSE(b.Update(1).done);
+  b.know.pop_claims.clear();
+  EXPECT_EQ(b.Update(2).event, MissionEvent::kBalloonDetected);
+}
+
 // Two distinct balloons confirmed gone, each seen 20 times (the scenario has two): done. A second
 // record of one of them, 1 m off, is the same balloon.
 TEST(ExplorePopTask, BalloonsDoneWhenAsManyDistinctBalloonsAreGoneAsThereAre) {
@@ -52,7 +63,8 @@ TEST(ExplorePopTask, BalloonsDoneWhenAsManyDistinctBalloonsAreGoneAsThereAre) {
   EXPECT_EQ(o.event, MissionEvent::kBalloonsDone);
 }
 
-// Two whole rounds of the three waypoints without a new record end the search.
+// Two whole rounds of the three waypoints without a new believed record end the search; stray
+// records (seen once or twice, far away) that each round adds are nothing new.
 TEST(ExplorePopTask, BalloonsDoneAfterTwoEmptyRounds) {
   TaskBench b(TaskKind::kExplorePop);
   b.state.p_W = b.cfg.lawnmower_W[0];
@@ -62,6 +74,7 @@ TEST(ExplorePopTask, BalloonsDoneAfterTwoEmptyRounds) {
   for (int round = 0; round < 2 && !o.done; ++round)
     for (size_t i = 0; i < b.cfg.lawnmower_W.size() && !o.done; ++i) {
       b.state.p_W = b.cfg.lawnmower_W[i];
+      b.know.balloons.push_back(Balloon(Vec3(40, 10.0 * static_cast<double>(i), 3), 1));
       o = b.Update(t += 1);
     }
   EXPECT_TRUE(o.done);

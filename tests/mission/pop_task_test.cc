@@ -163,6 +163,27 @@ TEST(PopTask, TheServosYawLawKeepsItsDerivative) {
   EXPECT_NEAR(b.Step(0.06).yaw_rate, 2 * 0.12 + 0.1 * 0.02 * 30, 1e-9);
 }
 
+// Two vehicles on one balloon kept each other from its approach point until both gave it up:
+// a teammate's claim on it keeps this vehicle off it, and of two claims that crossed on the bus
+// the earlier stays (at one time, the earlier name).
+TEST(PopTask, LeavesAnEarlierTeammatesBalloon) {
+  PopBench b;
+  b.know.pop_claims = {{"uav2", Vec3(10.5, 0.5, 3), 0.0}};
+  b.Activate(1.0);  // the only balloon is uav2's: nothing to fly at
+  EXPECT_FALSE(b.task->Claim(b.know));
+  PopBench crossed;
+  crossed.Activate(1.0);
+  ASSERT_TRUE(crossed.task->Claim(crossed.know));
+  EXPECT_DOUBLE_EQ(crossed.task->Claim(crossed.know)->x(), 10);
+  crossed.know.pop_claims = {{"uav2", Vec3(10.5, 0.5, 3), 1.0}};  // uav2's, at the same time
+  EXPECT_FALSE(crossed.Step(1.02).event);                         // uav1 keeps it
+  crossed.know.pop_claims = {{"uav0", Vec3(10.5, 0.5, 3), 1.0}};
+  const TaskOutput o = crossed.Step(1.04);
+  EXPECT_EQ(o.event, MissionEvent::kPopYielded);
+  EXPECT_TRUE(o.done);
+  EXPECT_FALSE(o.balloon);  // left, not given up: the record stays to be popped
+}
+
 TEST(IsThisBalloon, NearTheEstimateOrInItsDirection) {
   const Pose X_WC = ForwardCamera(Vec3::Zero());
   Detections h;
@@ -171,6 +192,10 @@ TEST(IsThisBalloon, NearTheEstimateOrInItsDirection) {
   EXPECT_TRUE(IsThisBalloon(h, SeenAt(X_WC, Vec3(11.5, 0, 0), DetectionClass::kBalloon), b_W));
   EXPECT_TRUE(IsThisBalloon(h, SeenAt(X_WC, Vec3(14, 0.5, 0), DetectionClass::kBalloon), b_W));  // along the ray
   EXPECT_FALSE(IsThisBalloon(h, SeenAt(X_WC, Vec3(10, 8, 0), DetectionClass::kBalloon), b_W));
+  // From the look point, kApproach short of it: one standing behind it, in line, is another.
+  const Vec3 near_W(PopTask::kApproach, 0, 0);
+  EXPECT_TRUE(IsThisBalloon(h, SeenAt(X_WC, Vec3(7, 0.3, 0), DetectionClass::kBalloon), near_W));
+  EXPECT_FALSE(IsThisBalloon(h, SeenAt(X_WC, Vec3(9.5, 0.3, 0), DetectionClass::kBalloon), near_W));
   EXPECT_FALSE(IsThisBalloon(h, SeenAt(X_WC, Vec3(10, 0, 0), DetectionClass::kBall), b_W));
 }
 

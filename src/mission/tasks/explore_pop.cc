@@ -6,19 +6,29 @@ namespace interceptor {
 
 using namespace tasks;
 
+namespace {
+// Records seen often enough to be believed: far, poor sightings add stray records every round,
+// which once kept a search that had found everything going until the mission's time.
+int Believed(const Knowledge& k) {
+  int n = 0;
+  for (const BalloonRecord& b : k.balloons) n += b.sightings >= ExplorePopTask::kBalloonSightings;
+  return n;
+}
+}  // namespace
+
 void ExplorePopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
   double best = 1e18;
   for (size_t i = 0; i < c.cfg.lawnmower_W.size(); ++i) {
     const double d = (c.cfg.lawnmower_W[i] - c.state.p_W).norm();
     if (d < best) best = d, next_ = i;
   }
-  known_at_start_ = static_cast<int>(c.know.balloons.size());
+  known_at_start_ = Believed(c.know);
 }
 
 TaskOutput ExplorePopTask::Update(const TaskContext& c) {
   TaskOutput o;
   for (const BalloonRecord& b : c.know.balloons)
-    if (!b.popped && !b.abandoned && b.sightings >= kBalloonSightings) {
+    if (!b.popped && !b.abandoned && b.sightings >= kBalloonSightings && !ClaimOn(c.know, b.p_W)) {
       o.event = MissionEvent::kBalloonDetected;
       o.done = true;
       return o;
@@ -38,7 +48,7 @@ TaskOutput ExplorePopTask::Update(const TaskContext& c) {
     next_ = (next_ + 1) % c.cfg.lawnmower_W.size();
     if (next_ == 0) {
       // A round is over: rounds without anything new end the popping.
-      const int known = static_cast<int>(c.know.balloons.size());
+      const int known = Believed(c.know);
       empty_rounds_ = known == known_at_start_ ? empty_rounds_ + 1 : 0;
       known_at_start_ = known;
       if (empty_rounds_ >= kEmptyRounds) {

@@ -1,7 +1,7 @@
 // The popper's search for balloons: a lawn-mower grid of the role's waypoints, heading along the
 // path, resumed from the nearest waypoint. Done with balloon_detected when a believed balloon
 // (kBalloonSightings) is neither popped nor given up; with balloons_done when the team's
-// confirmed pops reach the scenario's count, or after two rounds that found nothing new.
+// confirmed pops reach the scenario's count, or after two rounds that found no new believed one.
 #pragma once
 
 #include "mission/tasks/task.h"

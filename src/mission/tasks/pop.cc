@@ -25,9 +25,14 @@ PopTask::PopTask() : law_(BalloonPursuit()) {}
 bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W) {
   if (d.cls != DetectionClass::kBalloon) return false;
   const Vec3 seen = h.X_WC.apply(d.range * d.los_C);
-  const Vec3 expected_C = h.X_WC.inverse().apply(b_W).normalized();
+  const Vec3 b_C = h.X_WC.inverse().apply(b_W);
+  const double expected_range = b_C.norm();
+  // Along the ray, the range may be off by a share of itself; a balloon farther behind is another.
+  const bool in_range =
+      d.range < PopTask::kConfirmRange &&
+      std::abs(d.range - expected_range) < PopTask::kConfirmRadius + PopTask::kConfirmRangeShare * expected_range;
   return (seen - b_W).norm() < PopTask::kConfirmRadius ||
-         (d.los_C.dot(expected_C) > std::cos(PopTask::kConfirmAngle) && d.range < PopTask::kConfirmRange);
+         (d.los_C.dot(b_C / expected_range) > std::cos(PopTask::kConfirmAngle) && in_range);
 }
 
 void PopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoint*/) {
@@ -36,7 +41,8 @@ void PopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoi
   for (const BalloonRecord& b : c.know.balloons) {
     ps.push_back(b.p_W);
     // A lone sighting is no balloon.
-    done.push_back(b.popped || b.abandoned || b.sightings < ExplorePopTask::kBalloonSightings);
+    done.push_back(b.popped || b.abandoned || b.sightings < ExplorePopTask::kBalloonSightings ||
+                   ClaimOn(c.know, b.p_W));
   }
   const int nearest = NearestFirst(c.state.p_W, ps, done);
   target_id_ = nearest < 0 ? -1 : c.know.balloons[static_cast<size_t>(nearest)].id;
@@ -63,8 +69,15 @@ TaskOutput PopTask::Update(const TaskContext& c) {
     o.done = true;
     return o;
   }
-  // However it goes (two vehicles on one balloon keep each other from its approach point), a
-  // pop ends: this balloon is given up and the search goes on.
+  // Two vehicles went for one balloon (claims cross on the bus): the later claim, or at one
+  // time the later name, leaves it.
+  if (const PopClaim* other = ClaimOn(c.know, b.p_W);
+      other && (other->since < started_ || (other->since == started_ && other->uav < c.cfg.uav))) {
+    o.event = MissionEvent::kPopYielded;
+    o.done = true;
+    return o;
+  }
+  // However it goes, a pop ends: this balloon is given up and the search goes on.
   if (c.t - started_ > kTimeout) {
     GiveUp(i, o);
     return o;
@@ -75,6 +88,12 @@ TaskOutput PopTask::Update(const TaskContext& c) {
     case Phase::kReturn: Return(c, b, i, o); break;
   }
   return o;
+}
+
+std::optional<Vec3> PopTask::Claim(const Knowledge& know) const {
+  const int index = BalloonIndex(know, target_id_);
+  if (index < 0) return std::nullopt;
+  return know.balloons[static_cast<size_t>(index)].p_W;
 }
 
 void PopTask::GiveUp(size_t index, TaskOutput& o) const {

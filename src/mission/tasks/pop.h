@@ -16,23 +16,25 @@ namespace interceptor {
 
 class PopTask final : public Task {
  public:
-  static constexpr double kApproach = 5.0;       // [m] start the servo this far from the balloon
-  static constexpr double kSpeed = 1.8;          // [m/s]
-  static constexpr double kUnseenPass = 1.0;     // [s] the balloon out of view this long, and passed
-  static constexpr double kUnseenGiveUp = 4.0;   // [s] out of view this long: back to look, passed or not
-  static constexpr double kLook = 1.5;           // [s] looking for the balloon back at the approach point
-  static constexpr double kConfirmRadius = 2.0;  // [m] a balloon seen this close means it is still there
-  static constexpr double kConfirmAngle = 0.35;  // [rad] ... or seen in its direction
-  static constexpr double kConfirmRange = 15.0;  // [m] within this range
+  static constexpr double kApproach = 5.0;           // [m] start the servo this far from the balloon
+  static constexpr double kSpeed = 1.8;              // [m/s]
+  static constexpr double kUnseenPass = 1.0;         // [s] the balloon out of view this long, and passed
+  static constexpr double kUnseenGiveUp = 4.0;       // [s] out of view this long: back to look, passed or not
+  static constexpr double kLook = 1.5;               // [s] looking for the balloon back at the approach point
+  static constexpr double kConfirmRadius = 2.0;      // [m] a balloon seen this close means it is still there
+  static constexpr double kConfirmAngle = 0.35;      // [rad] ... or seen in its direction
+  static constexpr double kConfirmRange = 15.0;      // [m] within this range
+  static constexpr double kConfirmRangeShare = 0.3;  // ... and within kConfirmRadius + this share of the expected range
   static constexpr int kMaxAttempts = 2;
   static constexpr double kTimeout = 60;            // [s] the longest one balloon's pop may take
   static constexpr double kApproachTimeout = 40.0;  // [s] an unreachable balloon is abandoned
 
   PopTask();
   TaskKind kind() const override { return TaskKind::kPop; }
-  // Picks the nearest believed balloon that is neither popped nor given up.
+  // Picks the nearest believed balloon that is neither popped, nor given up, nor a teammate's claim.
   void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
   TaskOutput Update(const TaskContext& c) override;
+  std::optional<Vec3> Claim(const Knowledge& know) const override;
 
  private:
   enum class Phase { kApproach, kServo, kReturn };
@@ -54,7 +56,9 @@ class PopTask final : public Task {
 };
 
 // A balloon detection that is the balloon estimated at b_W: seen near the estimate, or in its
-// direction (the estimate's error is mostly along the line of sight).
+// direction at about its range (the estimate's error is mostly along the line of sight; a
+// balloon standing farther behind it, in line, is another one: taken for this one, it failed the
+// look after a pop and the popped balloon was given up).
 bool IsThisBalloon(const Detections& h, const Detection& d, const Vec3& b_W);
 
 }  // namespace interceptor

@@ -64,6 +64,8 @@ class Task {
   virtual void Activate(const TaskContext& ctx, const VehicleCommand& last_setpoint) = 0;
   virtual TaskOutput Update(const TaskContext& ctx) = 0;
   virtual void Deactivate() {}
+  // The balloon this task flies at, told to the team when it starts (a pop's claim).
+  virtual std::optional<Vec3> Claim(const Knowledge& /*know*/) const { return std::nullopt; }
 };
 
 std::unique_ptr<Task> MakeTask(TaskKind kind);
