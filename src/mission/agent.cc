@@ -7,10 +7,14 @@
 namespace interceptor {
 
 namespace {
-constexpr double kStateEvery = 0.1;          // [s] 10 Hz state to the others
-constexpr double kHeartbeatEvery = 0.5;      // [s]
-constexpr double kNeighbourStale = 1.0;      // [s]
-constexpr double kClaimStale = 3.0;          // [s] a silent teammate's pop claims nothing
+constexpr double kStateEvery = 0.1;      // [s] 10 Hz state to the others
+constexpr double kHeartbeatEvery = 0.5;  // [s]
+constexpr double kNeighbourStale = 1.0;  // [s]
+constexpr double kClaimStale = 3.0;      // [s] a silent teammate's pop claims nothing
+constexpr double kEstimateEvery = 0.2;   // [s] the ball's estimate (and a good fit of its path) to the others
+constexpr double kEstimateFresh =
+    0.5;  // [s] the ball seen this lately is shared; a shared one this old is kept clear of
+constexpr int kTeamPathSamples = 512;        // a shared path is only kept clear of
 constexpr double kTargetObstacleFor = 2.0;   // [s] after the ball was last seen
 constexpr int kTargetPriority = 100;         // the target never yields
 constexpr double kDroneAfterGrabFor = 40.0;  // [s] the drone, predicted along its path, stays an obstacle
@@ -150,6 +154,7 @@ void Agent::ReadInbox(double t, const VehicleState& s, const std::vector<Envelop
     if (const auto* hb = std::get_if<HeartbeatMsg>(&e.msg); hb && hb->sender == kMaster) master_heard_ = t;
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg); st && st->uav != cfg_.uav) neighbours_[st->uav] = *st;
     if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && st->uav != cfg_.uav) HearPeer(*st);
+    if (const auto* est = std::get_if<TargetEstimateMsg>(&e.msg); est && est->sender != cfg_.uav) HearEstimate(*est);
     if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg); a && a->uav == cfg_.uav && a->seq > assignment_seq_) {
       master_heard_ = t;
       assignment_seq_ = a->seq;
@@ -251,6 +256,13 @@ std::vector<Neighbour> Agent::Obstacles(double t, const VehicleState& s) const {
       know_.last_ball_seen && t - *know_.last_ball_seen < kTargetObstacleFor && !know_.ball_low_since)
     nbrs.push_back({"target", know_.ball_ekf.position() + Vec3(0, 0, cfg_.tether / 2), know_.ball_ekf.velocity(),
                     kTargetPriority});
+  // Out of view, the ball where a teammate sees it: a grabber standing by on its way once had a
+  // rotor knock it off its tether (seed 1090 of the randomized campaign).
+  const bool own_fresh = know_.last_ball_seen && t - *know_.last_ball_seen < kTargetObstacleFor;
+  if (!own_fresh && !grabbed_ && team_.grabbed_by.empty() && !team_.ball_gone && team_ball_ &&
+      t - team_ball_->stamp < kEstimateFresh)
+    nbrs.push_back({"target", team_ball_->p_W + (t - team_ball_->stamp) * team_ball_->v_W + Vec3(0, 0, cfg_.tether / 2),
+                    team_ball_->v_W, kTargetPriority});
   Vec3 drone_W, drone_v_W;
   if (grabbed_ && grabbed_at_ && t - *grabbed_at_ < kDroneAfterGrabFor && PredictBall(know_, t, drone_W, drone_v_W))
     nbrs.push_back({"target", drone_W + Vec3(0, 0, cfg_.tether), drone_v_W, kTargetPriority});
@@ -305,6 +317,45 @@ void Agent::Share(double t, const VehicleState& s, Outputs& out) {
     out.outbox.emplace_back("", st);
   }
   if (Due(t, kHeartbeatEvery, last_heartbeat_)) out.outbox.emplace_back(kMaster, HeartbeatMsg{cfg_.uav, t});
+  const bool seeing =
+      know_.ball_ekf.initialised() && know_.last_ball_seen && t - *know_.last_ball_seen < kEstimateFresh;
+  if (seeing && !grabbed_ && Due(t, kEstimateEvery, last_estimate_sent_)) out.outbox.emplace_back("", Estimate());
+}
+
+TargetEstimateMsg Agent::Estimate() const {
+  TargetEstimateMsg e;
+  e.sender = cfg_.uav;
+  e.stamp = know_.ball_ekf_t;  // the time the estimate is at
+  e.p_W = know_.ball_ekf.position();
+  e.v_W = know_.ball_ekf.velocity();
+  e.path_valid = know_.fit.good && know_.path;
+  if (!e.path_valid) return e;
+  const FigureEightParams& p = know_.path->params();
+  e.shape = static_cast<int>(p.shape);
+  e.center_W = p.center;
+  e.length = p.length;
+  e.width = p.width;
+  e.yaw = p.orientation.yaw;
+  e.pitch = p.orientation.pitch;
+  e.roll = p.orientation.roll;
+  return e;
+}
+
+// A teammate's estimate of the ball, and its fit of the ball's path.
+void Agent::HearEstimate(const TargetEstimateMsg& e) {
+  team_ball_ = e;
+  if (!e.path_valid || e.shape < 0 || e.shape > static_cast<int>(PathShape::kRacetrack)) return;
+  FigureEightParams p;
+  p.shape = static_cast<PathShape>(e.shape);
+  p.center = e.center_W;
+  p.length = e.length;
+  p.width = e.width;
+  p.orientation = {e.yaw, e.pitch, e.roll};
+  if (!FigureEightInvalidReason(p).empty()) return;
+  const bool same = know_.team_path && know_.team_path->params().center == p.center &&
+                    know_.team_path->params().length == p.length && know_.team_path->params().width == p.width &&
+                    know_.team_path->params().shape == p.shape;
+  if (!same) know_.team_path.emplace(p, kTeamPathSamples);
 }
 
 AgentSnapshot Agent::Snapshot() const {

@@ -99,6 +99,8 @@ class Agent {
               const std::optional<Vec3>& point_W = std::nullopt);
   // The others' statuses, and what this agent does with them while the master is lost.
   void HearPeer(const TaskStatusMsg& st);
+  void HearEstimate(const TargetEstimateMsg& e);
+  TargetEstimateMsg Estimate() const;  // the ball and its fitted path, for the others
   void ActWithoutMaster(double t, const VehicleState& s, Outputs& out);
 
   MissionConfig cfg_;
@@ -109,7 +111,8 @@ class Agent {
   std::optional<Vec3> task_point_W_;
   int assignment_seq_ = 0;
   std::optional<double> master_heard_;  // [s] the master's last word
-  std::optional<double> last_state_sent_, last_heartbeat_;
+  std::optional<double> last_state_sent_, last_heartbeat_, last_estimate_sent_;
+  std::optional<TargetEstimateMsg> team_ball_;  // the latest a teammate shared
   std::map<std::string, UavStateMsg> neighbours_;
   bool grabbed_ = false;
   std::optional<double> grabbed_at_;              // [s] when this vehicle grabbed the ball

@@ -85,7 +85,11 @@ struct Knowledge {
   std::vector<Vec3> ball_track_W;           // EKF estimates for the fit, 10 Hz
   std::optional<double> last_track_sample;  // [s]
   std::optional<FigureEightPath> path;      // the fitted path of the ball (where it can be caught)
-  PathPhaseTracker ball_phase;              // where along `path` the ball is, and its speed round it
+  // A teammate's good fit of the ball's path, as it shares it: where a vehicle that has none of
+  // its own keeps out of the ball's way (a standby grabber that had lost the ball waited on its
+  // path and a rotor knocked the ball off, seed 1090 of the randomized campaign).
+  std::optional<FigureEightPath> team_path;
+  PathPhaseTracker ball_phase;  // where along `path` the ball is, and its speed round it
   PathFit fit;
   std::optional<double> last_fit;  // [s]
   size_t fitted_points = 0;        // ball_track_W size at the last fit

@@ -38,5 +38,56 @@ TEST(Agent, ABallRattlingInTheBasketOutsideTheGrabIsAGrab) {
   EXPECT_EQ(agent.task(), TaskKind::kLand);
 }
 
+// A teammate's pop under way, heard from its task_started, is a claim on that balloon; its next
+// task ends the claim, and so does its silence. Its shared fit of the ball's path is kept.
+TEST(Agent, HearsTheTeamsPopClaimsAndSharedPath) {
+  MissionConfig cfg;
+  cfg.uav = "uav1";
+  cfg.role = UavRole::kPopper;
+  cfg.lawnmower_W = {Vec3(-10, -10, 4), Vec3(10, -10, 4)};
+  Agent agent(cfg, Geofence::ForArena(Vec3(100, 60, 20), Pose()));
+  VehicleState s;
+  s.p_W = Vec3(0, 0, 5);
+  s.armed = s.airborne = s.arm_extended = true;
+  UavStateMsg peer;
+  peer.uav = "uav3";
+  peer.airborne = true;
+  TaskStatusMsg pop;
+  pop.uav = "uav3";
+  pop.task = TaskKind::kPop;
+  pop.event = MissionEvent::kTaskStarted;
+  pop.stamp = 1.0;
+  pop.point_W = Vec3(10, 5, 3);
+  TargetEstimateMsg est;
+  est.sender = "uav2";
+  est.path_valid = true;
+  est.shape = static_cast<int>(PathShape::kLemniscate);
+  est.center_W = Vec3(0, 0, 8);
+  est.length = 40;
+  est.width = 16;
+  const auto step = [&](double t, std::vector<Message> msgs) {
+    std::vector<Envelope> inbox;
+    for (Message& m : msgs) inbox.push_back({"peer", "", t, std::move(m)});
+    peer.stamp = t;
+    if (t < 3.0) inbox.push_back({"uav3", "", t, peer});
+    agent.Step(t, 0.02, s, Percepts{}, inbox);
+  };
+  step(1.0, {pop, est});
+  ASSERT_EQ(agent.knowledge().pop_claims.size(), 1u);
+  EXPECT_EQ(agent.knowledge().pop_claims[0].uav, "uav3");
+  EXPECT_DOUBLE_EQ(agent.knowledge().pop_claims[0].since, 1.0);
+  ASSERT_TRUE(agent.knowledge().team_path);
+  EXPECT_DOUBLE_EQ(agent.knowledge().team_path->params().length, 40);
+  TaskStatusMsg next = pop;
+  next.task = TaskKind::kExplorePop;
+  next.point_W.reset();
+  step(2.0, {next});
+  EXPECT_TRUE(agent.knowledge().pop_claims.empty());
+  step(2.5, {pop});
+  EXPECT_EQ(agent.knowledge().pop_claims.size(), 1u);
+  step(7.0, {});  // uav3 silent since 2.98 s
+  EXPECT_TRUE(agent.knowledge().pop_claims.empty());
+}
+
 }  // namespace
 }  // namespace interceptor

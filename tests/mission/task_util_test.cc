@@ -50,5 +50,19 @@ TEST(TaskUtil, ClearOfTargetPathMovesAPointOffTheBallsTrack) {
   EXPECT_TRUE(ClearOfTargetPath(Vec3(10, 0, 6), k).isApprox(Vec3(10, 0, 6)));
 }
 
+// Without a fit of its own (it lost the ball early), a vehicle keeps clear of the path a
+// teammate shares.
+TEST(TaskUtil, ClearOfTargetPathKeepsOffATeammatesPath) {
+  Knowledge k;
+  FigureEightParams p;
+  p.center = Vec3(0, 0, 8);
+  p.length = 40;
+  p.width = 16;
+  k.team_path.emplace(p, 512);
+  const Vec3 on_path = k.team_path->Position(5.0);
+  const Vec3 q = ClearOfTargetPath(Vec3(on_path.x(), on_path.y(), 6), k);
+  EXPECT_GE(k.team_path->DistanceTo(Vec3(q.x(), q.y(), 8)), kStandbyClearance - 0.5);
+}
+
 }  // namespace
 }  // namespace interceptor

@@ -66,8 +66,8 @@ bool BallOnGround(const TaskContext& c) {
 Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k) {
   std::vector<Vec2> where;
   for (const Vec3& q : k.ball_track_W) where.push_back(q.head<2>());
-  if (k.path)
-    for (double s = 0; s < k.path->length(); s += 1.0) where.push_back(k.path->Position(s).head<2>());
+  if (const FigureEightPath* path = k.path ? &*k.path : k.team_path ? &*k.team_path : nullptr)
+    for (double s = 0; s < path->length(); s += 1.0) where.push_back(path->Position(s).head<2>());
   Vec2 p = p_W.head<2>();
   for (int iter = 0; iter < 20 && !where.empty(); ++iter) {
     const Vec2* nearest = nullptr;

@@ -43,7 +43,8 @@ bool BallLostFor(const TaskContext& c, double lost_after, TaskOutput& o);
 // is nothing left to catch.
 bool BallOnGround(const TaskContext& c);
 // A point moved out of the target's way: horizontally at least kStandbyClearance from every
-// place the ball was measured and from the fitted path (the drone flies right above its ball).
+// place the ball was measured and from the fitted path, its own or else a teammate's (the drone flies
+// right above its ball).
 // A grabber that stood by on the path after the ball fell was hit by the drone at every lap: its
 // cameras watched the ball on the ground and never saw the drone coming.
 Vec3 ClearOfTargetPath(const Vec3& p_W, const Knowledge& k);
