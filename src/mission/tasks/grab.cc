@@ -66,12 +66,10 @@ TaskOutput GrabTask::Update(const TaskContext& c) {
     }
     return o;
   }
-  // Our strategy meets the ball head-on from the fitted path unless it all but stands: the
-  // paper's pursuit from behind met the swinging ball with the basket's side and knocked it off
-  // its tether in about one mission in fourteen of the randomized campaigns, and a fast one it
-  // cannot catch up with. The speed is the faster of the one round the fitted path, where it is
-  // tracked (the filter's swings with the ball), and the filter's (a track restarted on a pass or
-  // two reads low).
+  // Our strategy picks the law by the target's speed: the paper's pursuit catches a slow target
+  // from behind; a fast one it cannot catch up with, and is met head-on from the fitted path. The
+  // speed is the faster of the one round the fitted path, where it is tracked (the filter's
+  // swings with the ball), and the filter's (a track restarted on a pass or two reads low).
   const double target_speed = c.know.path && c.know.ball_phase.valid(c.t)
                                   ? std::max(std::abs(c.know.ball_phase.rate()), c.know.ball_speed_estimate)
                                   : c.know.ball_speed_estimate;

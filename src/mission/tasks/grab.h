@@ -1,5 +1,5 @@
 // Grabbing the ball: Algorithm 2 (pursuit along the hand camera's line of sight, the paper's), or,
-// with the stand-off strategy and a ball moving round a fitted path (faster than kPursueBelow), head-on
+// with the stand-off strategy and a target faster than kPursueBelow round a fitted path, head-on
 // from stand-off points on the path (ours). Head-on, the grabber waits at its point, timing the
 // ball by its tracked arc length; the hand camera's fixes of the ball (and of the drone above it)
 // on the straight before the point are fitted to the tethered ball's model, and the basket is
@@ -20,8 +20,7 @@ namespace interceptor {
 
 class GrabTask final : public Task {
  public:
-  static constexpr double kPursueBelow =
-      1.0;  // [m/s] a ball this slow round its path is pursued (Algorithm 2), faster met head-on
+  static constexpr double kPursueBelow = 5.0;    // [m/s] slower targets are pursued (Algorithm 2), faster met head-on
   static constexpr double kGrabConfirm = 0.5;    // [s] limit switches on this long
   static constexpr double kLostAfter = 1.5;      // [s] pursuit: the ball unseen this long
   static constexpr int kMaxAttempts = 10;        // head-on passes before the grab gives up
