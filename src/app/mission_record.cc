@@ -76,24 +76,28 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     if (e.kind == "net_contact") ++net_contacts_;
     if (e.kind == "crash") ++crashes_;
     if (e.kind == "ball_released" || e.kind == "ball_dropped" || e.kind == "ball_contact") j["value"] = e.value;
-    if ((e.kind == "ball_released" || e.kind == "ball_contact") && !e.uav.empty()) {
-      // Where the ball was relative to the vehicle (body axes), and how far off the manipulator's
-      // axis, the basket's: the alignment the grab achieved, which sizes the gripper.
-      const sim::BodyTruth& b = world.Truth().uavs.at(e.uav);
-      const Vec3 rel = b.R_WB.transpose() * (world.Truth().ball.p_W - b.p_W);
-      j["ball_in_body_m"] = {rel.x(), rel.y(), rel.z()};
-      const double off_axis = std::hypot(rel.y(), rel.z() - s_.vehicle.arm_height);
-      j["off_axis_m"] = off_axis;
-      if (e.kind == "ball_contact") {
-        const std::string part = e.other.substr(e.other.rfind('/') + 1);
-        contacts_.push_back({{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
-        if (auto it = uavs_.find(e.uav); it != uavs_.end())
-          it->second.last_ball_contact = {{"part", part}, {"off_axis_m", off_axis}};
-      }
-    }
-    if (e.kind == "ball_released") OnBallReleased(e, j.value("off_axis_m", 0.0));
+    if ((e.kind == "ball_released" || e.kind == "ball_contact") && !e.uav.empty()) OnBallTouch(world, e, j);
+    if (e.kind == "ball_released" && e.uav.empty()) OnBallReleased(e, 0.0);  // no vehicle had touched it
     events_.Write(j);
   }
+}
+
+// The hanging ball against a vehicle, or released by its touch: where the ball was relative to
+// the vehicle (body axes), and how far off the manipulator's axis, the basket's: the alignment
+// the grab achieved, which sizes the gripper.
+void MissionRecord::OnBallTouch(const sim::World& world, const sim::SimEvent& e, nlohmann::json& j) {
+  const sim::BodyTruth& b = world.Truth().uavs.at(e.uav);
+  const Vec3 rel = b.R_WB.transpose() * (world.Truth().ball.p_W - b.p_W);
+  j["ball_in_body_m"] = {rel.x(), rel.y(), rel.z()};
+  const double off_axis = std::hypot(rel.y(), rel.z() - s_.vehicle.arm_height);
+  j["off_axis_m"] = off_axis;
+  if (e.kind == "ball_released") {
+    OnBallReleased(e, off_axis);
+    return;
+  }
+  const std::string part = e.other.substr(e.other.rfind('/') + 1);
+  contacts_.push_back({{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"part", part}, {"off_axis_m", off_axis}});
+  if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.last_ball_contact = BallTouch{part, off_axis};
 }
 
 void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to,
@@ -126,9 +130,9 @@ void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task
 void MissionRecord::OnBallReleased(const sim::SimEvent& e, double off_axis_m) {
   release_ = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"force_n", e.value}, {"off_axis_m", off_axis_m}};
   const auto it = uavs_.find(e.uav);
-  const bool touched = it != uavs_.end() && !it->second.last_ball_contact.is_null();
-  release_["part"] = touched ? it->second.last_ball_contact["part"] : nlohmann::json("none");
-  if (touched) release_["contact_off_axis_m"] = it->second.last_ball_contact["off_axis_m"];
+  const bool touched = it != uavs_.end() && it->second.last_ball_contact;
+  release_["part"] = touched ? it->second.last_ball_contact->part : std::string("none");
+  if (touched) release_["contact_off_axis_m"] = it->second.last_ball_contact->off_axis_m;
 }
 
 // The mission-time fail-safe lands everyone still at work (MissionConfig::land_reserve before

@@ -81,11 +81,16 @@ class MissionRecord {
   void EndProgress(bool progress) const;
 
  private:
+  struct BallTouch {
+    std::string part;
+    double off_axis_m = 0;
+  };
   struct Uav {
     bool took_off = false, landed = false, landed_in_zone = false, breaching = false;
     TaskKind task = TaskKind::kIdle;
-    nlohmann::json last_ball_contact;  // part and offset of its latest touch of the hanging ball
+    std::optional<BallTouch> last_ball_contact;  // its latest touch of the hanging ball
   };
+  void OnBallTouch(const sim::World& world, const sim::SimEvent& e, nlohmann::json& j);
   void OnBallReleased(const sim::SimEvent& e, double off_axis_m);
   void CheckTimeFailsafe(double t);
   nlohmann::json FailuresJson(const sim::World& world, const std::optional<std::vector<BalloonBelief>>& beliefs,
