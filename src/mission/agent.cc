@@ -352,10 +352,13 @@ void Agent::HearEstimate(const TargetEstimateMsg& e) {
   p.width = e.width;
   p.orientation = {e.yaw, e.pitch, e.roll};
   if (!FigureEightInvalidReason(p).empty()) return;
-  const bool same = know_.team_path && know_.team_path->params().center == p.center &&
-                    know_.team_path->params().length == p.length && know_.team_path->params().width == p.width &&
-                    know_.team_path->params().shape == p.shape;
-  if (!same) know_.team_path.emplace(p, kTeamPathSamples);
+  // Resampled only when the fit changed (the teammate sends it five times a second).
+  const auto same = [&p](const FigureEightParams& q) {
+    return q.shape == p.shape && q.center == p.center && q.length == p.length && q.width == p.width &&
+           q.orientation.yaw == p.orientation.yaw && q.orientation.pitch == p.orientation.pitch &&
+           q.orientation.roll == p.orientation.roll;
+  };
+  if (!know_.team_path || !same(know_.team_path->params())) know_.team_path.emplace(p, kTeamPathSamples);
 }
 
 AgentSnapshot Agent::Snapshot() const {
