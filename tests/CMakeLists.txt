@@ -3,6 +3,7 @@ interceptor_test(frames_test core/frames_test.cc interceptor::core)
 interceptor_test(figure_eight_test core/figure_eight_test.cc interceptor::core)
 interceptor_test(scenario_test core/scenario_test.cc interceptor::core)
 interceptor_test(clock_rng_test core/clock_rng_test.cc interceptor::core)
+interceptor_test(polyline_test core/polyline_test.cc interceptor::core)
 interceptor_test(collision_cone_test guidance/collision_cone_test.cc interceptor::guidance)
 interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor::guidance)
 

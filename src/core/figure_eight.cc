@@ -104,6 +104,7 @@ FigureEightPath::FigureEightPath(const FigureEightParams& params, int samples) :
   cumulative_.resize(points_.size() + 1, 0.0);
   for (size_t i = 0; i < points_.size(); ++i)
     cumulative_[i + 1] = cumulative_[i] + (points_[(i + 1) % points_.size()] - points_[i]).norm();
+  polyline_.Assign(points_);
 }
 
 int FigureEightPath::SegmentAt(double s, double& frac) const {
@@ -134,22 +135,12 @@ Vec3 FigureEightPath::Tangent(double s) const {
 }
 
 double FigureEightPath::DistanceTo(const Vec3& p, double* s_nearest) const {
-  double best = std::numeric_limits<double>::infinity();
-  double best_s = 0;
-  const size_t n = points_.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& a = points_[i];
-    const Vec3 ab = points_[(i + 1) % n] - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    const double dist = (a + t * ab - p).norm();
-    if (dist < best) {
-      best = dist;
-      best_s = cumulative_[i] + t * std::sqrt(len2);
-    }
+  const ClosedPolyline<3>::Nearest near = polyline_.NearestTo(p);
+  if (s_nearest) {
+    const Vec3 ab = points_[(near.segment + 1) % points_.size()] - points_[near.segment];
+    *s_nearest = cumulative_[near.segment] + near.t * ab.norm();
   }
-  if (s_nearest) *s_nearest = best_s;
-  return best;
+  return std::sqrt(near.distance_sq);
 }
 
 double PathMotion::AheadTo(double s_point, double length) const {

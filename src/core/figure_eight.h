@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/frames.h"
+#include "core/polyline.h"
 
 namespace interceptor {
 
@@ -61,6 +62,7 @@ class FigureEightPath {
   Mat3 R_plane_;
   std::vector<Vec3> points_;        // in the placing frame, closed: back() != front()
   std::vector<double> cumulative_;  // arc length at points_[i]; size points_.size() + 1
+  ClosedPolyline<3> polyline_;      // of points_, for DistanceTo
 };
 
 // Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/polyline.h"
+
 namespace interceptor {
 
 namespace {
@@ -21,6 +23,7 @@ using Params = Eigen::Matrix<double, 5, 1>;
 struct CurveBuffers {
   std::vector<Vec3> plane;
   std::vector<Vec2> curve;
+  ClosedPolyline<2> index;  // of `curve`, for the residuals' nearest points
 };
 
 // The curve of parameters q into b.curve (empty for a racetrack no longer than twice its width).
@@ -33,19 +36,6 @@ void CurvePoints(PathShape shape, const Params& q, CurveBuffers& b) {
   for (const Vec3& p : b.plane) b.curve.emplace_back(q(0) + c * p.x() - s * p.y(), q(1) + s * p.x() + c * p.y());
 }
 
-// Distance from a point to a closed polyline.
-double DistanceToCurve(const Vec2& p, const std::vector<Vec2>& curve) {
-  double best = std::numeric_limits<double>::infinity();
-  const size_t n = curve.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& a = curve[i];
-    const Vec2 ab = curve[(i + 1) % n] - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - p).squaredNorm());
-  }
-  return std::sqrt(best);
-}
-
 void Residuals(PathShape shape, const Params& q, const std::vector<Vec2>& pts, CurveBuffers& b, Eigen::VectorXd& r) {
   CurvePoints(shape, q, b);
   r.resize(static_cast<Eigen::Index>(pts.size()));
@@ -53,7 +43,9 @@ void Residuals(PathShape shape, const Params& q, const std::vector<Vec2>& pts, C
     r.setConstant(1e3);
     return;
   }
-  for (size_t i = 0; i < pts.size(); ++i) r(static_cast<Eigen::Index>(i)) = DistanceToCurve(pts[i], b.curve);
+  b.index.Assign(b.curve);
+  for (size_t i = 0; i < pts.size(); ++i)
+    r(static_cast<Eigen::Index>(i)) = std::sqrt(b.index.NearestTo(pts[i]).distance_sq);
 }
 
 }  // namespace
