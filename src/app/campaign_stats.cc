@@ -67,6 +67,24 @@ nlohmann::json FailureTaxonomy(const std::vector<nlohmann::json>& runs) {
 
 }  // namespace
 
+nlohmann::json CampaignTiming(const std::vector<nlohmann::json>& runs) {
+  double sim = 0, wall = 0, cpu = 0;
+  std::vector<double> rtf_wall, rtf_cpu;
+  for (const auto& r : runs) {
+    const double s = r.value("sim_time_s", 0.0), w = r.value("wall_time_s", 0.0), c = r.value("cpu_time_s", 0.0);
+    sim += s, wall += w, cpu += c;
+    if (w > 0) rtf_wall.push_back(s / w);
+    if (c > 0) rtf_cpu.push_back(s / c);
+  }
+  return {{"sim_time_s", sim},
+          {"wall_time_s", wall},
+          {"cpu_time_s", cpu},
+          {"real_time_factor_wall", wall > 0 ? sim / wall : 0.0},
+          {"real_time_factor_cpu", cpu > 0 ? sim / cpu : 0.0},
+          {"median_real_time_factor_wall", PercentileOr0(rtf_wall, 0.5)},
+          {"median_real_time_factor_cpu", PercentileOr0(rtf_cpu, 0.5)}};
+}
+
 nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs) {
   nlohmann::json c;
   const double n = static_cast<double>(runs.size());
@@ -130,6 +148,7 @@ nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs) {
     bs[k] = {{"runs", v.first}, {"ball_capture_rate", v.first ? static_cast<double>(v.second) / v.first : 0.0}};
   c["by_target_speed"] = bs;
   c["failure_taxonomy"] = FailureTaxonomy(runs);
+  c["timing"] = CampaignTiming(runs);
   c["ball_contacts"] = {{"contacts", contacts},
                         {"through_mouth_rate", contacts ? static_cast<double>(through_mouth) / contacts : 0.0},
                         {"off_axis_p50_m", PercentileOr0(off_axis, 0.5)},

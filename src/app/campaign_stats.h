@@ -12,4 +12,9 @@ namespace interceptor {
 
 nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs);
 
+// The missions' simulated, wall and CPU time summed, the real-time factors of the sums (simulated
+// over wall, simulated over CPU: per core), and the missions' median factors. Records without a
+// CPU time (older binaries) count for the wall figures only.
+nlohmann::json CampaignTiming(const std::vector<nlohmann::json>& runs);
+
 }  // namespace interceptor

@@ -1,8 +1,10 @@
 // interceptor campaign: many missions, their statistics, and shards that merge.
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -87,6 +89,7 @@ void RunCampaign(const CampaignOptions& o) {
   if (std::sscanf(o.shard.c_str(), "%d/%d", &k, &n) != 2 || n < 1 || k < 1 || k > n)
     throw InputError("campaign: --shard must be K/N with 1 <= K <= N");
   const Scenario base = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+  const auto wall0 = std::chrono::steady_clock::now();
   GrabStrategy g;
   if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
   std::vector<int> mine;
@@ -128,8 +131,19 @@ void RunCampaign(const CampaignOptions& o) {
   }
   if (!ok) throw std::runtime_error("a campaign job failed");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  // The whole campaign's elapsed time, and the CPU time of its jobs (waited for above).
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  const auto seconds = [](const timeval& tv) {
+    return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec);
+  };
+  const nlohmann::json elapsed = {
+      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()},
+      {"jobs_cpu_s", seconds(children.ru_utime) + seconds(children.ru_stime)},
+      {"jobs", jobs}};
   WriteOutputs(o.out, runs,
-               {{"guidance", o.guidance},
+               {{"elapsed", elapsed},
+                {"guidance", o.guidance},
                 {"perception", o.perception},
                 {"randomize", o.randomize},
                 {"seed", o.seed},

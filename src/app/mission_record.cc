@@ -39,7 +39,7 @@ void LineLog::Write(const std::string& line) {
 
 MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, long keep_event_lines,
                              long keep_telemetry_lines)
-    : s_(s), wall0_(std::chrono::steady_clock::now()) {
+    : s_(s), wall0_(std::chrono::steady_clock::now()), cpu0_s_(ProcessCpuSeconds()) {
   const auto path = [&](const char* name) { return out_dir.empty() ? std::string() : out_dir + "/" + name; };
   events_.Open(path("events.jsonl"), keep_event_lines);
   telemetry_.Open(path("telemetry.csv"), keep_telemetry_lines);
@@ -50,6 +50,8 @@ MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, long
 double MissionRecord::wall_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
 }
+
+double MissionRecord::cpu_s() const { return ProcessCpuSeconds() - cpu0_s_; }
 
 void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events) {
   for (const sim::SimEvent& e : events) {
@@ -270,6 +272,9 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
   summary["sim_time_s"] = OnTheClock(world.time());
   summary["wall_time_s"] = wall;
   summary["real_time_factor"] = world.time() / std::max(wall, 1e-9);
+  const double cpu = cpu_s();
+  summary["cpu_time_s"] = cpu;
+  summary["real_time_factor_cpu"] = world.time() / std::max(cpu, 1e-9);
   summary["ball"] = {{"captured", captured_},
                      {"capture_time_s", captured_ ? nlohmann::json(OnTheClock(capture_t_)) : nlohmann::json(nullptr)},
                      {"captured_by", captured_ ? nlohmann::json(captured_by_) : nlohmann::json(nullptr)},

@@ -78,6 +78,8 @@ class MissionRecord {
   bool captured() const { return captured_; }
   int task_switches() const { return switches_; }
   double wall_s() const;
+  // The process's CPU time since the record began [s].
+  double cpu_s() const;
   void EndProgress(bool progress) const;
 
  private:
@@ -115,6 +117,7 @@ class MissionRecord {
   std::optional<double> last_tel_;  // [s] simulated, the last telemetry row
   double last_progress_wall_ = -1;
   std::chrono::steady_clock::time_point wall0_;
+  double cpu0_s_ = 0;
 };
 
 }  // namespace interceptor

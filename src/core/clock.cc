@@ -1,5 +1,7 @@
 #include "core/clock.h"
 
+#include <time.h>
+
 #include <cmath>
 
 namespace interceptor {
@@ -10,6 +12,12 @@ std::int64_t SecondsToMicros(double s) {
 
 double OnTheClock(double s) {
   return static_cast<double>(SecondsToMicros(s)) / static_cast<double>(SimClock::kMicrosPerSecond);
+}
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 void SimClock::Advance(double dt) { now_us_ += SecondsToMicros(dt); }

@@ -32,4 +32,8 @@ std::int64_t SecondsToMicros(double s);
 // own float sum of its steps reads 54.64400000002082 where the clock says 54.644).
 double OnTheClock(double s);
 
+// The CPU time this process has used so far, all its threads together [s]: what the run records
+// print beside their wall time (never read by an algorithm).
+double ProcessCpuSeconds();
+
 }  // namespace interceptor

@@ -61,3 +61,27 @@ TEST(CampaignStats, AnEmptyCampaignReportsZeros) {
 
 }  // namespace
 }  // namespace interceptor
+
+namespace interceptor {
+namespace {
+
+TEST(CampaignStats, TimingSumsTheMissionsAndGivesBothRealTimeFactors) {
+  std::vector<nlohmann::json> runs = {Mission(1, true, 5, 100, nlohmann::json::array()),
+                                      Mission(2, true, 5, 200, nlohmann::json::array()),
+                                      Mission(3, true, 5, 300, nlohmann::json::array())};
+  const double wall[] = {10, 10, 20}, cpu[] = {4, 5, 10};
+  for (size_t i = 0; i < runs.size(); ++i) runs[i]["wall_time_s"] = wall[i], runs[i]["cpu_time_s"] = cpu[i];
+  runs[2].erase("cpu_time_s");  // a record of an older binary: wall figures only
+  const nlohmann::json t = AggregateCampaign(runs)["timing"];
+  EXPECT_DOUBLE_EQ(t["sim_time_s"].get<double>(), 600);
+  EXPECT_DOUBLE_EQ(t["wall_time_s"].get<double>(), 40);
+  EXPECT_DOUBLE_EQ(t["cpu_time_s"].get<double>(), 9);
+  EXPECT_DOUBLE_EQ(t["real_time_factor_wall"].get<double>(), 15);
+  EXPECT_DOUBLE_EQ(t["real_time_factor_cpu"].get<double>(), 600.0 / 9);
+  EXPECT_DOUBLE_EQ(t["median_real_time_factor_wall"].get<double>(), 15);  // of 10, 20, 15
+  EXPECT_GT(t["median_real_time_factor_cpu"].get<double>(), 25);          // between 25 and 40
+  EXPECT_LT(t["median_real_time_factor_cpu"].get<double>(), 40);
+}
+
+}  // namespace
+}  // namespace interceptor
