@@ -54,10 +54,12 @@ bool BuiltinFilter(const mjModel* m, int g1, int g2) {
   return filter_parent && (weld1 == parent2 || weld2 == parent1);
 }
 
-// 1: no contact between the geoms. The built-in rule, and nothing with a geom that is gone.
+// 1: no contact between the geoms. The built-in rule, nothing with a geom that is gone, and no
+// net with what is out of its reach.
 int ContactFilter(const mjModel* m, mjData* /*d*/, int g1, int g2) {
   if (g_colliding && (g_colliding->GeomGone(g1) || g_colliding->GeomGone(g2))) return 1;
-  return BuiltinFilter(m, g1, g2) ? 1 : 0;
+  if (BuiltinFilter(m, g1, g2)) return 1;
+  return g_colliding && g_colliding->NetOutOfReach(g1, g2) ? 1 : 0;
 }
 }  // namespace
 
@@ -242,6 +244,30 @@ bool World::GeomGone(int geom) const {
   const GeomInfo& g = geoms_[static_cast<size_t>(geom)];
   if (g.balloon >= 0) return balloon_popped_[static_cast<size_t>(g.balloon)];
   return g.gate && !uavs_[static_cast<size_t>(g.owner)]->gate_closed;
+}
+
+bool World::NetOutOfReach(int g1, int g2) const {
+  const bool net1 = geoms_[static_cast<size_t>(g1)].net, net2 = geoms_[static_cast<size_t>(g2)].net;
+  if (net1 == net2) return false;
+  const int net = net1 ? g1 : g2, other = net1 ? g2 : g1;
+  const mjModel* m = model_->m();
+  const mjData* d = model_->d();
+  const double reach = m->geom_rbound[other];
+  if (!(reach > 0)) return false;  // a plane: unbounded
+  // The other geom's centre in the box's frame (geom_xmat is row-major R_WG), and its distance
+  // outside the box.
+  const double* c = d->geom_xpos + 3 * net;
+  const double* R = d->geom_xmat + 9 * net;
+  const double* size = m->geom_size + 3 * net;
+  const double* p = d->geom_xpos + 3 * other;
+  double outside2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double local = R[k] * (p[0] - c[0]) + R[3 + k] * (p[1] - c[1]) + R[6 + k] * (p[2] - c[2]);
+    const double gap = std::abs(local) - size[k];
+    if (gap > 0) outside2 += gap * gap;
+  }
+  const double margin = m->geom_margin[net] + m->geom_margin[other] + 1e-6;
+  return outside2 > (reach + margin) * (reach + margin);
 }
 
 World::~World() = default;

@@ -133,6 +133,12 @@ class World {
   // A geom that is not there now: a popped balloon, or a basket's gate while it is open. It makes
   // no contact (the world's contact filter), casts no ray and is not rendered.
   bool GeomGone(int geom) const;
+  // A net's wall or ceiling and a geom whose bounding sphere is farther from it than the pair's
+  // margins: no contact can come of it, and MuJoCo's narrow phase (libccd's MPR for the rotors'
+  // cylinders against a box) is spared. The nets' own bounding spheres span the arena, so
+  // MuJoCo's sphere test passes every pair with them. Exact: world_test checks that the contacts
+  // are those MuJoCo finds without it.
+  bool NetOutOfReach(int g1, int g2) const;
   const std::vector<std::string>& uav_ids() const { return uav_ids_; }
 
  private:

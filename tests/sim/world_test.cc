@@ -321,3 +321,54 @@ TEST(World, IdenticalSeedsGiveIdenticalGroundTruth) {
 
 }  // namespace
 }  // namespace interceptor::sim
+
+namespace interceptor::sim {
+namespace {
+
+// The contacts of the current state with nets, as MuJoCo's own bitmask filter finds them.
+std::vector<std::pair<int, int>> NetContactsWithoutTheWorldsFilter(World& w) {
+  mjModel* m = w.model().m();
+  mjData* d = w.model().d();
+  const auto saved = mjcb_contactfilter;
+  mjcb_contactfilter = nullptr;
+  mj_forward(m, d);
+  mjcb_contactfilter = saved;
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < d->ncon; ++i) {
+    const std::string n1 =
+        mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1) : "";
+    const std::string n2 =
+        mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) ? mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2) : "";
+    if (n1.rfind("net/", 0) == 0 || n2.rfind("net/", 0) == 0)
+      pairs.emplace_back(d->contact[i].geom1, d->contact[i].geom2);
+  }
+  return pairs;
+}
+
+TEST(World, TheNetsReachCullsNoContactMujocoFinds) {
+  const Scenario s = Default();
+  World w(s);
+  const Pose X_WA = s.arena.X_WA();
+  const double hy = s.arena.size.y() / 2, h = s.arena.size.z();
+  int found = 0;
+  // A vehicle flown into the north wall and up into the ceiling, a centimetre at a time, tilted.
+  for (double gap = -0.8; gap <= 0.2; gap += 0.01) {
+    for (const Vec3& p_A : {Vec3(5, hy + gap, 8), Vec3(-5, 3, h + gap)}) {
+      w.PlaceUav("uav1", X_WA.apply(p_A), 0.3, true);
+      for (const auto& [g1, g2] : NetContactsWithoutTheWorldsFilter(w)) {
+        ++found;
+        EXPECT_FALSE(w.NetOutOfReach(g1, g2)) << "gap " << gap;
+      }
+    }
+  }
+  EXPECT_GT(found, 20);
+  // Far from every net, every pair with a net is out of reach.
+  w.PlaceUav("uav1", X_WA.apply(Vec3(0, 0, 8)), 0, true);
+  const mjModel* m = w.model().m();
+  const int net = mj_name2id(m, mjOBJ_GEOM, "net/north"), rotor = mj_name2id(m, mjOBJ_GEOM, "uav/uav1/rotor0");
+  EXPECT_TRUE(w.NetOutOfReach(net, rotor));
+  EXPECT_TRUE(w.NetOutOfReach(rotor, net));
+}
+
+}  // namespace
+}  // namespace interceptor::sim
