@@ -11,3 +11,4 @@ interceptor_bench(guidance_bench guidance_bench.cc interceptor::guidance interce
 interceptor_bench(sim_bench sim_bench.cc interceptor::sim)
 interceptor_bench(perception_bench perception_bench.cc interceptor::perception)
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/perception)
+interceptor_bench(mission_bench mission_bench.cc app_lib)

@@ -101,7 +101,8 @@ MissionRun::MissionRun(const Scenario& s, const RunOptions& o)
 }
 
 nlohmann::json MissionRun::Fly() {
-  while (lockstep_.world().time() < s_.duration - 1e-9) {
+  const double end = o_.stop_at > 0 ? std::min(o_.stop_at, s_.duration) : s_.duration;
+  while (lockstep_.world().time() < end - 1e-9) {
     const double t = lockstep_.Advance();
     record_.OnSimEvents(lockstep_.world(), lockstep_.world().TakeEvents());
     for (Vehicle& v : vehicles_) StepAgent(t, v);

@@ -38,6 +38,9 @@ struct RunOptions {
   std::optional<nlohmann::json> resume;
   double checkpoint_every = 10;  // [s] simulated
   double abort_at = -1;          // [s] stop dead here, as a kill would (tests); returns null
+  // [s] end the mission here, summary and all, as if its time were up (a benchmark's fixed
+  // stretch of the real mission: a shorter scenario duration would move its fail-safes too).
+  double stop_at = -1;
 };
 
 // Runs the scenario; throws InputError for options it cannot honour.

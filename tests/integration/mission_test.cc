@@ -144,6 +144,21 @@ TEST(Mission, RestartAfterAKillLosesAndRepeatsNothing) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "event " << i;
 }
 
+TEST(Mission, StoppedAtAFixedTimeItIsTheSameFlightSummarised) {
+  // A fixed stretch of the default mission (what mission_bench measures): the summary comes at
+  // the stop, and the flight up to it is the longer one's.
+  RunOptions short_run, longer;
+  short_run.stop_at = 15;
+  longer.stop_at = 30;
+  const nlohmann::json a = Fly(LoadDefaultScenario(), "stop15", short_run);
+  const nlohmann::json b = Fly(LoadDefaultScenario(), "stop30", longer);
+  EXPECT_DOUBLE_EQ(a["sim_time_s"].get<double>(), 15);
+  EXPECT_DOUBLE_EQ(b["sim_time_s"].get<double>(), 30);
+  ASSERT_GE(a["balloons"]["popped"].get<int>(), 1);
+  EXPECT_EQ(a["balloons"]["pop_times_s"][0], b["balloons"]["pop_times_s"][0]);
+  EXPECT_GT(a["cpu_time_s"].get<double>(), 0);
+}
+
 TEST(Mission, WithCamerasInTheLoopTheBallIsFoundTrackedAndGrabbed) {
   // The default scenario with the camera pipeline instead of the oracle, the first 70 s: the
   // grabbers find the ball in their hand cameras, one tracks it, fits its path and grabs it.
