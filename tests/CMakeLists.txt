@@ -42,6 +42,12 @@ interceptor_test(tethered_ball_test estimation/tethered_ball_test.cc interceptor
 set(INTERCEPTOR_TEST_LABEL closed_loop)
 interceptor_test(mission_test integration/mission_test.cc app_lib)
 target_compile_definitions(mission_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# campaign --resume after a kill -9, and campaign merge's refusals, against the binary itself.
+interceptor_test(campaign_resume_test app/campaign_resume_test.cc nlohmann_json::nlohmann_json)
+if(TARGET campaign_resume_test)
+  target_compile_definitions(campaign_resume_test PRIVATE INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>")
+  add_dependencies(campaign_resume_test interceptor)
+endif()
 
 interceptor_test(sac_closed_loop_test sim/sac_closed_loop_test.cc interceptor::sim interceptor::guidance)
 interceptor_test(engagement_test integration/engagement_test.cc interceptor::mission interceptor::sim)

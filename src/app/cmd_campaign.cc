@@ -1,9 +1,11 @@
 // interceptor campaign: many missions, their statistics, and shards that merge.
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "app/campaign_stats.h"
@@ -34,6 +37,7 @@ struct CampaignOptions {
   long long seed = 1;
   int jobs = 1;
   double duration = -1;  // [s] each mission's, overriding the scenario's (<= 0: the scenario's)
+  bool resume = false;   // keep the finished missions already in `out`
 };
 
 nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index) {
@@ -84,31 +88,81 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::cout << c.dump(2) << "\n";
 }
 
-void RunCampaign(const CampaignOptions& o) {
-  int k = 1, n = 1;
-  if (std::sscanf(o.shard.c_str(), "%d/%d", &k, &n) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError("campaign: --shard must be K/N with 1 <= K <= N");
-  const Scenario base = o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
-  const auto wall0 = std::chrono::steady_clock::now();
-  GrabStrategy g;
-  if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
-  std::vector<int> mine;
-  for (int i = 0; i < o.runs; ++i)
-    if (i % n == k - 1) mine.push_back(i);
-  std::filesystem::create_directories(o.out);
-  // Parallel processes: each job runs every J-th of this shard's missions into its own file.
-  const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(mine.size())));
+// What makes two campaign folders parts of one campaign: the binary that flew them (a hash of
+// its executable) and every option that changes a mission. --jobs and --out do not.
+nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
+  std::ifstream exe("/proc/self/exe", std::ios::binary);
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
+  char buf[1 << 16];
+  while (exe.read(buf, sizeof buf) || exe.gcount() > 0) {
+    for (std::streamsize i = 0; i < exe.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ULL;
+    if (!exe) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  const std::string yaml = ScenarioToYaml(base);
+  return {{"binary", hex},
+          {"options",
+           {{"runs", o.runs},
+            {"seed", o.seed},
+            {"randomize", o.randomize},
+            {"perception", o.perception},
+            {"guidance", o.guidance},
+            {"duration_s", o.duration},
+            {"scenario", base.name},
+            {"scenario_hash", std::to_string(std::hash<std::string>{}(yaml))}}}};
+}
+
+// The records already on disk in `out`: the finished missions of earlier attempts, kept in
+// .done.jsonl. A job file's last line, cut short by a kill, does not parse and is dropped: that
+// mission runs again.
+std::vector<nlohmann::json> CollectFinished(const std::string& out) {
+  std::vector<nlohmann::json> runs;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (name == ".done.jsonl" || (name.rfind(".job", 0) == 0 && e.path().extension() == ".jsonl"))
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::set<int> seen;
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    for (std::string line; std::getline(in, line);) {
+      nlohmann::json r = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+      if (r.is_discarded() || !r.is_object() || !r.contains("index")) continue;
+      if (seen.insert(r["index"].get<int>()).second) runs.push_back(std::move(r));
+    }
+  }
+  const std::string tmp = out + "/.done.jsonl.tmp";
+  {
+    std::ofstream done(tmp);
+    for (const auto& r : runs) done << r.dump() << "\n";
+    if (!done.flush()) throw std::runtime_error(tmp + ": cannot write");
+  }
+  std::filesystem::rename(tmp, out + "/.done.jsonl");
+  for (const auto& f : files)
+    if (f.filename() != ".done.jsonl") std::filesystem::remove(f);
+  return runs;
+}
+
+// Each of `jobs` processes runs every jobs-th mission of `todo` into its own file; a worker dies
+// with the campaign (PR_SET_PDEATHSIG), so a killed campaign leaves no mission running.
+bool RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<int>& todo, int jobs) {
   std::vector<pid_t> pids;
+  const pid_t parent = getpid();
   for (int j = 0; j < jobs; ++j) {
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(1);  // the campaign died before the line above
       std::ofstream f(o.out + "/.job" + std::to_string(j) + ".jsonl");
-      for (size_t m = static_cast<size_t>(j); m < mine.size(); m += static_cast<size_t>(jobs)) {
+      for (size_t m = static_cast<size_t>(j); m < todo.size(); m += static_cast<size_t>(jobs)) {
         try {
-          f << RunOne(base, o, mine[m]).dump() << "\n" << std::flush;
+          f << RunOne(base, o, todo[m]).dump() << "\n" << std::flush;
         } catch (const std::exception& e) {
-          std::fprintf(stderr, "run %d failed: %s\n", mine[m], e.what());
+          std::fprintf(stderr, "run %d failed: %s\n", todo[m], e.what());
           _exit(1);
         }
       }
@@ -122,14 +176,48 @@ void RunCampaign(const CampaignOptions& o) {
     waitpid(pid, &status, 0);
     ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   }
+  return ok;
+}
+
+Scenario BaseScenario(const CampaignOptions& o) {
+  return o.scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o.scenario);
+}
+
+void RunCampaign(const CampaignOptions& o) {
+  int k = 1, n = 1;
+  if (std::sscanf(o.shard.c_str(), "%d/%d", &k, &n) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("campaign: --shard must be K/N with 1 <= K <= N");
+  const Scenario base = BaseScenario(o);
+  const auto wall0 = std::chrono::steady_clock::now();
+  GrabStrategy g;
+  if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
+  std::vector<int> mine;
+  for (int i = 0; i < o.runs; ++i)
+    if (i % n == k - 1) mine.push_back(i);
+  std::filesystem::create_directories(o.out);
+  nlohmann::json identity = Identity(o, base);
+  identity["options"]["shard"] = o.shard;
+  identity["options"]["scenario_file"] = o.scenario;
+  identity["options"]["keep_runs"] = o.keep_runs;
+  const std::string id_path = o.out + "/.campaign-options.json";
   std::vector<nlohmann::json> runs;
-  for (int j = 0; j < jobs; ++j) {
-    std::ifstream f(o.out + "/.job" + std::to_string(j) + ".jsonl");
-    for (std::string line; std::getline(f, line);)
-      if (!line.empty()) runs.push_back(nlohmann::json::parse(line));
-    std::filesystem::remove(o.out + "/.job" + std::to_string(j) + ".jsonl");
+  if (o.resume) {
+    runs = CollectFinished(o.out);
+  } else {
+    for (const auto& e : std::filesystem::directory_iterator(o.out))
+      if (e.path().extension() == ".jsonl" && e.path().filename().string()[0] == '.') std::filesystem::remove(e.path());
+    std::ofstream(id_path) << identity.dump(2) << "\n";
   }
-  if (!ok) throw std::runtime_error("a campaign job failed");
+  std::set<int> finished;
+  for (const auto& r : runs) finished.insert(r["index"].get<int>());
+  std::vector<int> todo;
+  for (int i : mine)
+    if (!finished.count(i)) todo.push_back(i);
+  const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(todo.size())));
+  const bool ok = todo.empty() || RunJobs(base, o, todo, jobs);
+  for (auto& r : CollectFinished(o.out))
+    if (!finished.count(r["index"].get<int>())) runs.push_back(std::move(r));
+  if (!ok) throw std::runtime_error("a campaign job failed (finished missions kept: campaign --resume " + o.out + ")");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   // The whole campaign's elapsed time, and the CPU time of its jobs (waited for above).
   rusage children{};
@@ -140,9 +228,11 @@ void RunCampaign(const CampaignOptions& o) {
   const nlohmann::json elapsed = {
       {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()},
       {"jobs_cpu_s", seconds(children.ru_utime) + seconds(children.ru_stime)},
-      {"jobs", jobs}};
+      {"jobs", jobs},
+      {"resumed_with_finished", o.resume ? static_cast<int>(finished.size()) : 0}};
   WriteOutputs(o.out, runs,
                {{"elapsed", elapsed},
+                {"identity", identity},
                 {"guidance", o.guidance},
                 {"perception", o.perception},
                 {"randomize", o.randomize},
@@ -150,23 +240,79 @@ void RunCampaign(const CampaignOptions& o) {
                 {"shard", o.shard},
                 {"scenario", base.name},
                 {"duration_s", o.duration > 0 ? o.duration : base.duration}});
+  std::filesystem::remove(o.out + "/.done.jsonl");
+}
+
+// A killed campaign's folder: its options as it saved them, and the same binary.
+void ResumeCampaign(const std::string& dir, int jobs) {
+  std::ifstream in(dir + "/.campaign-options.json");
+  if (!in) throw InputError(dir + "/.campaign-options.json: cannot open (not a campaign folder)");
+  const nlohmann::json saved = nlohmann::json::parse(in);
+  const nlohmann::json& so = saved["options"];
+  CampaignOptions o;
+  o.runs = so["runs"].get<int>();
+  o.seed = so["seed"].get<long long>();
+  o.randomize = so["randomize"].get<bool>();
+  o.perception = so["perception"].get<std::string>();
+  o.guidance = so["guidance"].get<std::string>();
+  o.duration = so["duration_s"].get<double>();
+  o.shard = so["shard"].get<std::string>();
+  o.scenario = so["scenario_file"].get<std::string>();
+  o.keep_runs = so["keep_runs"].get<bool>();
+  o.out = dir;
+  o.jobs = jobs;
+  o.resume = true;
+  nlohmann::json now = Identity(o, BaseScenario(o));
+  if (now["binary"] != saved["binary"])
+    throw InputError("campaign --resume " + dir + ": started by another binary (" + saved["binary"].get<std::string>() +
+                     ", this one is " + now["binary"].get<std::string>() + ")");
+  now["options"]["shard"] = o.shard;
+  now["options"]["scenario_file"] = o.scenario;
+  now["options"]["keep_runs"] = o.keep_runs;
+  if (now["options"] != so)
+    throw InputError("campaign --resume " + dir + ": its scenario file changed since the campaign began");
+  RunCampaign(o);
+}
+
+// Shards of one campaign: the same binary and options (the shard aside). Folders from before
+// campaigns recorded them carry no identity and are taken as they are.
+void CheckSameCampaign(const std::string& first_dir, const nlohmann::json& first, const std::string& dir,
+                       const nlohmann::json& c) {
+  if (first.is_null() || !first.contains("identity") || !c.contains("identity")) return;
+  const nlohmann::json &a = first["identity"], &b = c["identity"];
+  if (a["binary"] != b["binary"])
+    throw InputError("campaign merge: " + dir + " was flown by another binary than " + first_dir + " (" +
+                     b["binary"].get<std::string>() + " vs " + a["binary"].get<std::string>() + ")");
+  for (const auto& [key, value] : a["options"].items()) {
+    if (key == "shard" || key == "keep_runs") continue;
+    if (!b["options"].contains(key) || b["options"][key] != value)
+      throw InputError("campaign merge: " + dir + " has " + key + " = " +
+                       (b["options"].contains(key) ? b["options"][key].dump() : "nothing") + ", " + first_dir +
+                       " has " + value.dump());
+  }
 }
 
 void Merge(const std::vector<std::string>& dirs, const std::string& out) {
   std::vector<nlohmann::json> runs;
-  nlohmann::json meta;
+  nlohmann::json meta, first;
   for (const std::string& d : dirs) {
     std::ifstream f(d + "/runs.jsonl");
     if (!f) throw InputError(d + "/runs.jsonl: cannot open (is it a campaign folder?)");
     for (std::string line; std::getline(f, line);)
       if (!line.empty()) runs.push_back(nlohmann::json::parse(line));
     std::ifstream cj(d + "/campaign.json");
-    if (cj) {
-      const nlohmann::json c = nlohmann::json::parse(cj);
-      for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario", "duration_s"})
-        if (c.contains(key)) meta[key] = c[key];
-    }
+    if (!cj) throw InputError(d + "/campaign.json: cannot open (an unfinished shard? campaign --resume " + d + ")");
+    const nlohmann::json c = nlohmann::json::parse(cj);
+    for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario", "duration_s"})
+      if (c.contains(key)) meta[key] = c[key];
+    CheckSameCampaign(dirs.front(), first, d, c);
+    if (d == dirs.front()) first = c;
   }
+  std::set<int> indices;
+  for (const auto& r : runs)
+    if (!indices.insert(r["index"].get<int>()).second)
+      throw InputError("campaign merge: mission " + std::to_string(r["index"].get<int>()) +
+                       " is in more than one shard (the same shard given twice?)");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   meta["merged_from"] = dirs;
   WriteOutputs(out, runs, meta);
@@ -195,9 +341,16 @@ void RegisterCampaignCommands(CLI::App& app) {
   m->add_option("dirs", *dirs, "shard folders")->required();
   m->add_option("--out", *merge_out, "merged campaign folder")->capture_default_str();
   m->callback([dirs, merge_out] { Merge(*dirs, *merge_out); });
-  c->callback([o, c] {
+  auto resume = std::make_shared<std::string>();
+  c->add_option("--resume", *resume,
+                "continue the killed campaign in this folder, with its own options: finished missions are kept")
+      ->check(CLI::ExistingDirectory);
+  c->callback([o, c, resume] {
     if (c->got_subcommand("merge")) return;
-    RunCampaign(*o);
+    if (!resume->empty())
+      ResumeCampaign(*resume, o->jobs);
+    else
+      RunCampaign(*o);
   });
 }
 
