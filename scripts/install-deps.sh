@@ -27,6 +27,7 @@ PACKAGES=(
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-tidy clang-format
+  slurmctld slurmd slurm-client munge jq
 )
 if [ "$WITH_TEST" -eq 1 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 

@@ -85,3 +85,9 @@ unset(INTERCEPTOR_TEST_LABEL)
 target_compile_definitions(distributed_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>" TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/distributed")
 add_dependencies(distributed_test interceptor)
+
+# A campaign on a single-node Slurm started by the test (scripts/slurm/campaign.sbatch): label
+# slurm; skipped (exit 77) where Slurm, munge or jq is missing. `make test` installs them.
+add_test(NAME slurm_campaign_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_campaign_test.sh
+         $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_campaign_test PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
