@@ -11,6 +11,8 @@ interceptor_test(mission_record_test app/mission_record_test.cc app_lib)
 interceptor_test(failure_taxonomy_test app/failure_taxonomy_test.cc app_lib)
 interceptor_test(campaign_stats_test app/campaign_stats_test.cc app_lib)
 interceptor_test(lockstep_test app/lockstep_test.cc app_lib)
+interceptor_test(randomize_test app/randomize_test.cc app_lib)
+target_compile_definitions(randomize_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command line as a user meets it: exit codes, messages, --help, --json.
 add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:interceptor> -DSRC=${PROJECT_SOURCE_DIR}

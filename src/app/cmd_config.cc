@@ -1,7 +1,8 @@
-// interceptor config check FILE | config show [FILE]
+// interceptor config check FILE | config show [FILE] [--seed N]
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/randomize.h"
 #include "core/scenario.h"
 
 namespace interceptor {
@@ -21,10 +22,14 @@ void RegisterConfigCommands(CLI::App& app) {
 
   auto* show = config->add_subcommand("show", "Print the resolved scenario (defaults filled in) as YAML");
   auto show_file = std::make_shared<std::string>();
+  auto show_seed = std::make_shared<long long>(-1);
   show->add_option("file", *show_file, "scenario YAML file (default: the embedded challenge1)");
-  show->callback([show_file] {
+  show->add_option("--seed", *show_seed,
+                   "the scenario `campaign --randomize` flies with this seed (its randomize block's draw)")
+      ->check(CLI::Range(0LL, 1LL << 53));
+  show->callback([show_file, show_seed] {
     const Scenario s = show_file->empty() ? LoadDefaultScenario() : LoadScenarioFromFile(*show_file);
-    std::cout << ScenarioToYaml(s);
+    std::cout << ScenarioToYaml(*show_seed >= 0 ? RandomizeScenario(s, static_cast<std::uint64_t>(*show_seed)) : s);
   });
 }
 

@@ -423,6 +423,123 @@ void ReadBalloons(Reader& r, MapReader m, BalloonsConfig& b) {
   m.Finish();
 }
 
+// ----- the randomize block ---------------------------------------------------------------------
+
+bool IsKeep(const YAML::Node& n) { return n.IsScalar() && n.Scalar() == "keep"; }
+
+// [lo, hi] with lo <= hi, both in [min, max].
+bool ReadRange(Reader& r, const YAML::Node& n, const std::string& p, RandomRange& out, double min, double max) {
+  Vec2 v;
+  if (!MapReader::ReadVector<2>(r, n, p, v, min, max)) return false;
+  if (v.x() > v.y()) {
+    r.Error(LocationOf(n), p, "the range's low end is above its high end");
+    return false;
+  }
+  out = {v.x(), v.y()};
+  return true;
+}
+
+// {min: [...], max: [...]}, each component's min at most its max.
+bool ReadBox(Reader& r, MapReader m, RandomBox<3>& out, double min, double max) {
+  RandomBox<3> b;
+  const bool ok = m.Vector<3>("min", b.lo, min, max, true) & m.Vector<3>("max", b.hi, min, max, true);
+  m.Finish();
+  if (!ok) return false;
+  if ((b.lo.array() > b.hi.array()).any()) {
+    r.Error(m.path(), "min is above max in some component");
+    return false;
+  }
+  out = b;
+  return true;
+}
+
+// A quantity of the block: `keep` empties it; otherwise `read` parses the node into it.
+template <class T, class F>
+void ReadDraw(MapReader& m, const std::string& key, std::optional<T>& out, F read) {
+  const YAML::Node n = m.Child(key, false);
+  if (!n.IsDefined()) return;
+  if (IsKeep(n)) {
+    out.reset();
+    return;
+  }
+  T v = out.value_or(T{});
+  if (read(n, Join(m.path(), key), v)) out = v;
+}
+
+void ReadPathDraws(Reader& r, MapReader& m, RandomizeConfig& c) {
+  const YAML::Node whole = m.Child("target.path", false);
+  if (whole.IsDefined()) {
+    if (!IsKeep(whole)) r.Error(LocationOf(whole), Join(m.path(), "target.path"), "expected keep");
+    c.shapes.reset(), c.length.reset(), c.width.reset(), c.center.reset(), c.orientation_deg.reset();
+  }
+  ReadDraw(m, "target.path.shape", c.shapes, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    v.clear();
+    const auto one = [&](const YAML::Node& e, const std::string& ep) {
+      PathShape s;
+      if (e.IsScalar() && ParsePathShape(e.Scalar(), s)) return v.push_back(s), true;
+      r.Error(LocationOf(e), ep, "expected lemniscate or racetrack");
+      return false;
+    };
+    if (n.IsScalar()) return one(n, p);
+    if (!n.IsSequence() || n.size() == 0) {
+      r.Error(LocationOf(n), p, "expected keep, a shape or a list of shapes to choose from");
+      return false;
+    }
+    bool ok = true;
+    for (size_t i = 0; i < n.size(); ++i) ok = one(n[i], Index(p, i)) && ok;
+    return ok;
+  });
+  ReadDraw(m, "target.path.length_m", c.length,
+           [&](const YAML::Node& n, const std::string& p, auto& v) { return ReadRange(r, n, p, v, 1, kMaxDistance); });
+  ReadDraw(m, "target.path.width_m", c.width, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    return ReadRange(r, n, p, v, 0.5, kMaxDistance);
+  });
+  ReadDraw(m, "target.path.center_m", c.center, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    return ReadBox(r, MapReader(r, n, p), v, -kMaxDistance, kMaxDistance);
+  });
+  ReadDraw(
+      m, "target.path.orientation_deg", c.orientation_deg,
+      [&](const YAML::Node& n, const std::string& p, auto& v) { return ReadBox(r, MapReader(r, n, p), v, -90, 90); });
+}
+
+void ReadRandomize(Reader& r, MapReader m, RandomizeConfig& c) {
+  if (!m.valid()) return;
+  ReadPathDraws(r, m, c);
+  ReadDraw(m, "target.speed_schedule", c.speed_schedule, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    MapReader s(r, n, p);
+    if (!s.valid()) return false;
+    bool ok = true;
+    if (const YAML::Node k = s.Child("slow_mps", false); k.IsDefined())
+      ok = ReadRange(r, k, Join(p, "slow_mps"), v.slow, 0.1, kMaxSpeed) && ok;
+    if (const YAML::Node k = s.Child("fast_mps", false); k.IsDefined())
+      ok = ReadRange(r, k, Join(p, "fast_mps"), v.fast, 0.1, kMaxSpeed) && ok;
+    s.Number("switch_s", v.switch_s, 0, kMaxDuration);
+    s.Finish();
+    return ok;
+  });
+  if (const YAML::Node n = m.Child("balloons", false); n.IsDefined()) {
+    if (IsKeep(n) || (n.IsScalar() && n.Scalar() == "random"))
+      c.balloons_random = !IsKeep(n);
+    else
+      r.Error(LocationOf(n), Join(m.path(), "balloons"), "expected keep or random");
+  }
+  ReadDraw(m, "wind", c.wind, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    MapReader w(r, n, p);
+    if (!w.valid()) return false;
+    bool ok = true;
+    if (const YAML::Node k = w.Child("speed_mps", false); k.IsDefined())
+      ok = ReadRange(r, k, Join(p, "speed_mps"), v.speed, 0, kMaxSpeed) && ok;
+    if (const YAML::Node k = w.Child("gust_mps", false); k.IsDefined())
+      ok = ReadRange(r, k, Join(p, "gust_mps"), v.gust, 0, kMaxSpeed) && ok;
+    w.Finish();
+    return ok;
+  });
+  ReadDraw(m, "uavs.start_jitter_m", c.start_jitter, [&](const YAML::Node& n, const std::string& p, auto& v) {
+    return MapReader::ReadNumber(r, n, p, v, 0, kMaxDistance);
+  });
+  m.Finish();
+}
+
 void ReadWind(MapReader m, WindConfig& w) {
   m.Vector<3>("mean_mps", w.mean, -kMaxSpeed, kMaxSpeed);
   m.Number("gust_mps", w.gust, 0, kMaxSpeed);
@@ -642,6 +759,7 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& sour
   ReadVehicle(top.Sub("vehicle"), s.vehicle);
   ReadUavs(r, top, s.uavs);
   ReadFaults(top, s.faults);
+  ReadRandomize(r, top.Sub("randomize"), s.randomize);
   top.Finish();
   if (r.errors().empty()) CheckGeometry(r, s);
 
@@ -808,6 +926,53 @@ void VehicleToYaml(YAML::Node& root, const Scenario& s) {
   root["vehicle"] = v;
 }
 
+// The randomize block, every quantity named (keep, or what is drawn).
+void RandomizeToYaml(YAML::Node& root, const Scenario& s) {
+  const RandomizeConfig& c = s.randomize;
+  YAML::Node n;
+  const auto range = [](const std::optional<RandomRange>& v) {
+    return v ? VecNode<2>(Vec2(v->lo, v->hi)) : YAML::Node("keep");
+  };
+  const auto box = [](const std::optional<RandomBox<3>>& v) {
+    if (!v) return YAML::Node("keep");
+    YAML::Node b;
+    b["min"] = VecNode<3>(v->lo);
+    b["max"] = VecNode<3>(v->hi);
+    return Flow(b);
+  };
+  if (c.shapes) {
+    YAML::Node shapes;
+    for (PathShape p : *c.shapes) shapes.push_back(ToString(p));
+    n["target.path.shape"] = Flow(shapes);
+  } else {
+    n["target.path.shape"] = "keep";
+  }
+  n["target.path.length_m"] = range(c.length);
+  n["target.path.width_m"] = range(c.width);
+  n["target.path.center_m"] = box(c.center);
+  n["target.path.orientation_deg"] = box(c.orientation_deg);
+  if (c.speed_schedule) {
+    YAML::Node sp;
+    sp["slow_mps"] = range(c.speed_schedule->slow);
+    sp["fast_mps"] = range(c.speed_schedule->fast);
+    sp["switch_s"] = Num(c.speed_schedule->switch_s);
+    n["target.speed_schedule"] = Flow(sp);
+  } else {
+    n["target.speed_schedule"] = "keep";
+  }
+  n["balloons"] = c.balloons_random ? "random" : "keep";
+  if (c.wind) {
+    YAML::Node w;
+    w["speed_mps"] = range(c.wind->speed);
+    w["gust_mps"] = range(c.wind->gust);
+    n["wind"] = Flow(w);
+  } else {
+    n["wind"] = "keep";
+  }
+  n["uavs.start_jitter_m"] = c.start_jitter ? YAML::Node(Num(*c.start_jitter)) : YAML::Node("keep");
+  root["randomize"] = n;
+}
+
 }  // namespace
 
 std::string ScenarioToYaml(const Scenario& s) {
@@ -821,6 +986,7 @@ std::string ScenarioToYaml(const Scenario& s) {
   WindUavsFaultsToYaml(root, s);
   CamerasToYaml(root, s);
   VehicleToYaml(root, s);
+  RandomizeToYaml(root, s);
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";

@@ -132,6 +132,45 @@ struct VehicleConfig {
   double command_timeout = 0.5;  // [s] an older command makes the vehicle hold
 };
 
+// A quantity drawn uniformly from [lo, hi] (each component of a vector on its own).
+struct RandomRange {
+  double lo = 0, hi = 0;
+  bool operator==(const RandomRange&) const = default;
+};
+template <int N>
+struct RandomBox {
+  Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Zero(), hi = Eigen::Matrix<double, N, 1>::Zero();
+  bool operator==(const RandomBox&) const = default;
+};
+struct SpeedScheduleDraw {
+  RandomRange slow{2.5, 4.0};  // [m/s] until switch_s, rounded to 0.1
+  RandomRange fast{6.0, 8.0};  // [m/s] after it, to the end
+  double switch_s = 420;       // [s]
+  bool operator==(const SpeedScheduleDraw&) const = default;
+};
+struct WindDraw {
+  RandomRange speed{0, 3};   // [m/s] of the mean wind, in a direction drawn uniformly
+  RandomRange gust{0, 1.5};  // [m/s]
+  bool operator==(const WindDraw&) const = default;
+};
+
+// What `campaign --randomize` draws around the scenario: the file's `randomize:` block, each
+// quantity by its dotted name. An empty optional keeps the base scenario's value (`keep` in the
+// file); a quantity the block does not name is drawn as below, today's distribution.
+struct RandomizeConfig {
+  std::optional<std::vector<PathShape>> shapes = std::vector<PathShape>{PathShape::kLemniscate, PathShape::kRacetrack};
+  std::optional<RandomRange> length = RandomRange{44, 64};  // [m] (a racetrack at least 2.1 widths)
+  std::optional<RandomRange> width = RandomRange{14, 22};   // [m]
+  std::optional<RandomBox<3>> center = RandomBox<3>{Vec3(-6, -4, 8.5), Vec3(6, 4, 12)};  // [m] in A
+  // [deg] yaw, pitch, roll of the path's plane
+  std::optional<RandomBox<3>> orientation_deg = RandomBox<3>{Vec3(-25, -8, -8), Vec3(25, 8, 8)};
+  std::optional<SpeedScheduleDraw> speed_schedule = SpeedScheduleDraw{};
+  bool balloons_random = true;  // new positions from the seed (false: the base's)
+  std::optional<WindDraw> wind = WindDraw{};
+  std::optional<double> start_jitter = 0.7;  // [m] each UAV's start moved up to this in x and y
+  bool operator==(const RandomizeConfig&) const = default;
+};
+
 struct Scenario {
   std::string name = "challenge1";
   std::uint64_t seed = 1;
@@ -144,6 +183,7 @@ struct Scenario {
   std::vector<FaultConfig> faults;
   CamerasConfig cameras;
   VehicleConfig vehicle;
+  RandomizeConfig randomize;
 
   const UavConfig* FindUav(const std::string& id) const;
 };

@@ -155,9 +155,44 @@ INSTANTIATE_TEST_SUITE_P(
                 "target: {speed_schedule: [{until_s: 400, speed_mps: 3}, {until_s: 100, speed_mps: 7}]}\n" + M,
                 R"(target\.speed_schedule\[1\]\.until_s: times must increase)"},
         BadCase{"duplicate key", "name: a\nname: b\n" + M, R"(s\.yaml:2:1: name: duplicate key)"},
+        BadCase{
+            "randomize: unknown quantity", "randomize: {target.path.lenght_m: keep}\n" + M,
+            R"(s\.yaml:1:\d+: randomize\.target\.path\.lenght_m: unknown key.*did you mean 'target\.path\.length_m')"},
+        BadCase{"randomize: inverted range", "randomize: {target.path.length_m: [60, 40]}\n" + M,
+                R"(s\.yaml:1:\d+: randomize\.target\.path\.length_m: the range's low end is above its high end)"},
+        BadCase{"randomize: bad shape", "randomize: {target.path.shape: [lemniscate, circle]}\n" + M,
+                R"(randomize\.target\.path\.shape\[1\]: expected lemniscate or racetrack)"},
+        BadCase{"randomize: box", "randomize: {target.path.center_m: {min: [1, 1, 9], max: [0, 2, 10]}}\n" + M,
+                R"(randomize\.target\.path\.center_m: min is above max)"},
+        BadCase{"randomize: speeds", "randomize: {target.speed_schedule: {slow_mps: [3, 2]}}\n" + M,
+                R"(randomize\.target\.speed_schedule\.slow_mps: the range's low end)"},
+        BadCase{"randomize: balloons", "randomize: {balloons: sometimes}\n" + M,
+                R"(s\.yaml:1:\d+: randomize\.balloons: expected keep or random)"},
+        BadCase{"randomize: whole path", "randomize: {target.path: [1, 2]}\n" + M,
+                R"(randomize\.target\.path: expected keep)"},
         BadCase{"not a mapping", "- 1\n- 2\n", R"(\(top-level\): expected a mapping)"},
         BadCase{"empty", "", R"(the scenario is empty)"},
         BadCase{"deep nesting", std::string(5000, '[') + "\n", R"(\(yaml\): syntax error)"}));
+
+TEST(Scenario, TheRandomizeBlockKeepsWhatItNamesAndRoundTrips) {
+  const Scenario plain = LoadScenarioFromString(M, "s.yaml");
+  EXPECT_EQ(plain.randomize, RandomizeConfig{});  // absent: today's distribution
+  const Scenario s =
+      LoadScenarioFromString(std::string(DefaultScenarioYaml()) +
+                                 "randomize: {target.path: keep, target.speed_schedule: keep,\n"
+                                 "  wind: {speed_mps: [1, 2]}, uavs.start_jitter_m: keep, balloons: keep}\n",
+                             "s.yaml");
+  EXPECT_FALSE(s.randomize.shapes || s.randomize.length || s.randomize.width || s.randomize.center ||
+               s.randomize.orientation_deg);
+  EXPECT_FALSE(s.randomize.speed_schedule);
+  EXPECT_FALSE(s.randomize.start_jitter);
+  EXPECT_FALSE(s.randomize.balloons_random);
+  ASSERT_TRUE(s.randomize.wind);
+  EXPECT_EQ(s.randomize.wind->speed, (RandomRange{1, 2}));
+  EXPECT_EQ(s.randomize.wind->gust, (RandomRange{0, 1.5}));  // the part not named keeps its default
+  const Scenario back = LoadScenarioFromString(ScenarioToYaml(s), "shown.yaml");
+  EXPECT_EQ(back.randomize, s.randomize);
+}
 
 TEST(Scenario, ReportsEveryProblemNotJustTheFirst) {
   const std::string msg = ErrorOf("duraton_s: 1\nseed: -4\n" + M);
