@@ -442,7 +442,9 @@ bool ReadRange(Reader& r, const YAML::Node& n, const std::string& p, RandomRange
 // {min: [...], max: [...]}, each component's min at most its max.
 bool ReadBox(Reader& r, MapReader m, RandomBox<3>& out, double min, double max) {
   RandomBox<3> b;
-  const bool ok = m.Vector<3>("min", b.lo, min, max, true) & m.Vector<3>("max", b.hi, min, max, true);
+  // Both ends read (and their problems reported) before either is judged.
+  const bool lo_ok = m.Vector<3>("min", b.lo, min, max, true);
+  const bool ok = m.Vector<3>("max", b.hi, min, max, true) && lo_ok;
   m.Finish();
   if (!ok) return false;
   if ((b.lo.array() > b.hi.array()).any()) {
