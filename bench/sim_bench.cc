@@ -33,7 +33,7 @@ void BM_PhysicsStep(benchmark::State& state) {
   }
   for (auto _ : state) {
     Hover(w);
-    w.Advance(0.002);
+    w.Advance(w.physics_dt());
   }
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

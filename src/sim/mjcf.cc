@@ -1,5 +1,6 @@
 #include "sim/mjcf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -38,11 +39,13 @@ std::string Contact(int type, int affinity) {
 }
 const std::string kNoContact = Contact(0, 0);
 // The tether's hook on the drone: a mocap body has no velocity for MuJoCo's constraints, so a
-// soft equality's damping drags the hook 2 x time constant x speed behind the drone (0.28 m at
-// 7 m/s with the default 0.02 s), and the ball swung as if on a spring-loaded, braked hook. Two
-// physics steps' time constant keeps the lag to 6 cm.
-constexpr double kHookTimeConstant = 0.004;  // [s]
-constexpr double kNetTimeConstant = 0.005;   // [s] the basket's contacts (at least two 2 ms steps)
+// soft equality's damping drags the hook 2 x time constant x speed behind the point it is tied to
+// (0.28 m at 7 m/s with the default 0.02 s), and the ball swung as if on a spring-loaded, braked
+// hook. The stiffest that MuJoCo takes, two physics steps (its floor on a time constant), and the
+// point led ahead of the drone by that lag (World::DriveTarget) keep the hook on the drone.
+double HookTimeConstant(const MjcfOptions& o) { return 2 * o.timestep; }
+// The basket's contacts: stiff, at MuJoCo's floor of two steps (or 5 ms, should the step be finer).
+double NetTimeConstant(const MjcfOptions& o) { return std::max(0.005, 2 * o.timestep); }
 
 // The airframe: its body and free joint, frame, rotors and skids.
 void Airframe(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
@@ -90,7 +93,7 @@ void Arm(std::ostringstream& x, const Scenario& s, const std::string& id) {
 }
 
 // The end effector: a grabber's basket with its gate, or a popper's needles.
-void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u) {
+void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u, const MjcfOptions& o) {
   using G = AirframeGeometry;
   const std::string id = u.id;
   const bool grabber = u.role == UavRole::kGrabber;
@@ -104,9 +107,10 @@ void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u) {
     // The net stops the ball: MuJoCo's default contact (time constant 0.02 s) lets a 60 g ball
     // met head-on at 9 m/s sink 6.6 cm into a surface, past the middle of a 2.4 cm wall and out
     // through it (seen in head-on engagements: the ball came out behind the basket). A stiff,
-    // critically damped contact that wins over the ball's own (priority) sinks it 1.7 cm and
-    // returns it without a bounce, as a net does.
-    const std::string stiff = " priority=\"1\" solref=\"" + F(kNetTimeConstant) + " 1\"";
+    // critically damped contact that wins over the ball's own (priority) sank it 1.7 cm at a 5 ms
+    // time constant and returns it without a bounce, as a net does; at the 4 ms physics step the
+    // time constant is MuJoCo's floor of two steps, 8 ms (NetTimeConstant).
+    const std::string stiff = " priority=\"1\" solref=\"" + F(NetTimeConstant(o)) + " 1\"";
     const std::string b = Contact(kBasketBit, kBallBit | kBalloonBit) + stiff + " group=\"2\"";
     x << "        <geom name=\"uav/" << id << "/basket_back\" type=\"box\" size=\"" << t << " " << r << " " << r
       << "\" pos=\"" << F(c - r) << " 0 0\" rgba=\"0.9 0.9 0.9 0.5\"" << b << "/>\n"
@@ -147,10 +151,10 @@ void EndEffector(std::ostringstream& x, const Scenario& s, const UavConfig& u) {
   }
 }
 
-void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA) {
+void Interceptor(std::ostringstream& x, const Scenario& s, const UavConfig& u, const Pose& X_WA, const MjcfOptions& o) {
   Airframe(x, s, u, X_WA);
   Arm(x, s, u.id);
-  EndEffector(x, s, u);
+  EndEffector(x, s, u, o);
   x << "      </body>\n    </body>\n";
 }
 
@@ -274,6 +278,9 @@ void Target(std::ostringstream& x, const Scenario& s, const Pose& X_WA) {
       << F(d * std::cos(a)) << " " << F(d * std::sin(a)) << " 0.03\" rgba=\"0.15 0.15 0.15 1\"" << tgt << "/>\n";
   }
   x << "    </body>\n";
+  // The point the tether's hook is tied to: a mocap body of its own that the world leads ahead of
+  // the drone by the hook's lag (World::DriveTarget), so that the hook itself rides on the drone.
+  x << "    <body name=\"" << names::kHookPoint << "\" mocap=\"true\" pos=\"" << V(p0) << "\"/>\n";
   x << "    <body name=\"" << names::kTether << "\" pos=\"" << V(p0) << "\">\n"
     << "      <freejoint/>\n"
     << "      <geom type=\"capsule\" fromto=\"0 0 0 0 0 " << F(-L) << "\" size=\"" << kTetherRadius << "\" mass=\""
@@ -302,10 +309,10 @@ void Cameras(std::ostringstream& x, const Scenario& s) {
 }
 
 // The tether's hook and the magnetic link; each manipulator's slide servo.
-void EqualitiesAndActuators(std::ostringstream& x, const Scenario& s) {
+void EqualitiesAndActuators(std::ostringstream& x, const Scenario& s, const MjcfOptions& o) {
   x << "  <equality>\n"
-    << "    <connect name=\"" << names::kHook << "\" body1=\"" << names::kTether << "\" body2=\"" << names::kTarget
-    << "\" anchor=\"0 0 0\" solref=\"" << F(kHookTimeConstant) << " 1\"/>\n"
+    << "    <connect name=\"" << names::kHook << "\" body1=\"" << names::kTether << "\" body2=\"" << names::kHookPoint
+    << "\" anchor=\"0 0 0\" solref=\"" << F(HookTimeConstant(o)) << " 1\"/>\n"
     << "    <weld name=\"" << names::kMagnet << "\" body1=\"" << names::kBall << "\" body2=\"" << names::kTether
     << "\"/>\n"
     << "  </equality>\n";
@@ -333,10 +340,10 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
   Balloons(x, s, X_WA);
   Distractors(x, s, X_WA);
   Target(x, s, X_WA);
-  for (const UavConfig& u : s.uavs) Interceptor(x, s, u, X_WA);
+  for (const UavConfig& u : s.uavs) Interceptor(x, s, u, X_WA, o);
   Cameras(x, s);
   x << "  </worldbody>\n";
-  EqualitiesAndActuators(x, s);
+  EqualitiesAndActuators(x, s, o);
   return x.str();
 }
 

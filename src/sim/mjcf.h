@@ -35,6 +35,7 @@ inline const char* kTether = "tether";
 inline const char* kBall = "ball";
 inline const char* kBallGeom = "ball/skin";
 inline const char* kHook = "hook";
+inline const char* kHookPoint = "target/hook_point";  // the mocap body the hook is tied to
 inline const char* kMagnet = "magnet";
 inline const char* kGround = "ground";
 }  // namespace names
@@ -50,7 +51,7 @@ struct AirframeGeometry {
 };
 
 struct MjcfOptions {
-  double timestep = 0.002;     // [s] physics step (500 Hz)
+  double timestep = 0.004;     // [s] physics step (250 Hz)
   bool render_net = true;      // draw the net walls (they always collide)
   int offscreen_width = 1280;  // [px] largest camera image
   int offscreen_height = 720;

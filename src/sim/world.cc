@@ -149,6 +149,12 @@ World::World(const Scenario& scenario, const SimOptions& options)
   };
   target_body_ = id(mjOBJ_BODY, names::kTarget);
   target_mocap_ = m->body_mocapid[target_body_];
+  hook_point_mocap_ = m->body_mocapid[id(mjOBJ_BODY, names::kHookPoint)];
+  {
+    // MuJoCo's floor on a soft constraint's time constant is two steps.
+    const int hook = id(mjOBJ_EQUALITY, names::kHook);
+    hook_lag_per_speed_ = 2 * std::max(m->eq_solref[mjNREF * hook], 2 * m->opt.timestep);
+  }
   tether_body_ = id(mjOBJ_BODY, names::kTether);
   ball_body_ = id(mjOBJ_BODY, names::kBall);
   ball_geom_ = id(mjOBJ_GEOM, names::kBallGeom);
@@ -384,6 +390,10 @@ void World::DriveTarget(double dt) {
   const double yaw = std::atan2(t_W.y(), t_W.x());
   for (int k = 0; k < 3; ++k) d->mocap_pos[3 * target_mocap_ + k] = p_W[k];
   QuatToMujoco(Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())), d->mocap_quat + 4 * target_mocap_);
+  // The hook's point ahead by the hook's steady lag (2 x its time constant x the speed), so that
+  // the hook rides on the drone: Engagement.TetheredBallModelFollowsTheSimulatedBall.
+  const Vec3 lead_W = hook_lag_per_speed_ * speed * t_W;
+  for (int k = 0; k < 3; ++k) d->mocap_pos[3 * hook_point_mocap_ + k] = p_W[k] + lead_W[k];
 }
 
 void World::ApplyEnvironment() {

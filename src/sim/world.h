@@ -1,4 +1,4 @@
-// The simulated arena: MuJoCo physics at 500 Hz, the target driven along its path, the ball on
+// The simulated arena: MuJoCo physics at 250 Hz, the target driven along its path, the ball on
 // its tether and magnetic link, swaying balloons, wind, interceptors flown by the autopilot
 // emulation, contact events and ground truth. It knows the scenario (core) and nothing of the
 // autonomy: the runner hands it VehicleCommands and reads VehicleStates, events and truth.
@@ -25,7 +25,9 @@ struct mjData_;
 namespace interceptor::sim {
 
 struct SimOptions {
-  double physics_dt = 0.002;  // [s]
+  // [s] 250 Hz: the 200-mission campaign of seeds 30000-30199 flew as well as at 500 Hz (docs/results.md)
+  // at twice the speed.
+  double physics_dt = 0.004;
   bool render_net = true;
 };
 
@@ -93,6 +95,7 @@ class World {
   // Steps physics until `dt` more seconds have passed.
   void Advance(double dt);
   double time() const;
+  double physics_dt() const { return options_.physics_dt; }  // [s] one physics step
 
   void SetCommand(const std::string& uav, const VehicleCommand& cmd);
   VehicleState State(const std::string& uav) const;
@@ -178,12 +181,13 @@ class World {
   std::vector<SimEvent> events_;
 
   int target_body_ = -1, tether_body_ = -1, ball_body_ = -1, ball_geom_ = -1, ground_geom_ = -1;
-  int target_mocap_ = -1, magnet_eq_ = -1;
+  int target_mocap_ = -1, hook_point_mocap_ = -1, magnet_eq_ = -1;
+  double hook_lag_per_speed_ = 0;  // [s] the hook's lag behind its point per unit speed
   std::vector<int> balloon_bodies_, balloon_geoms_;
   std::vector<Vec3> balloon_sway_dir_;
   std::vector<double> balloon_sway_phase_;
   std::vector<int> net_geoms_;
-  // What each geom is, built once (ProcessContacts reads it at 500 Hz).
+  // What each geom is, built once (ProcessContacts reads it at every physics step).
   struct GeomInfo {
     int owner = -1;    // the UAV (index) whose body subtree holds it; kTargetOwner; -1 none
     int balloon = -1;  // balloon index

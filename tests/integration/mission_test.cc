@@ -133,7 +133,7 @@ TEST(Mission, RestartAfterAKillLosesAndRepeatsNothing) {
   ASSERT_TRUE(in);
   RunOptions again;
   again.resume = nlohmann::json::parse(in);
-  EXPECT_LE((*again.resume)["t"].get<double>(), 100.0);
+  EXPECT_LE((*again.resume)["t"].get<double>(), 100.0 + 1e-9);  // the physics steps summed: 100 to rounding
   const nlohmann::json resumed = Fly(s, "restart", again);
   // THEN the mission ends as the uninterrupted one does, event for event
   const nlohmann::json whole = Fly(s, "restart_whole");

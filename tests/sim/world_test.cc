@@ -76,7 +76,7 @@ TEST(World, BallSwingsWithItsTethersPendulumPeriod) {
   std::vector<double> crossings;
   double prev = 0;
   for (int i = 0; i < 5000; ++i) {
-    w.Advance(0.002);
+    w.Advance(w.physics_dt());
     const double x = (w.Truth().ball.p_W - w.Truth().target.p_W).dot(dir);
     if (i > 0 && ((prev < 0) != (x < 0))) crossings.push_back(w.time());
     prev = x;
