@@ -439,6 +439,12 @@ bool ReadRange(Reader& r, const YAML::Node& n, const std::string& p, RandomRange
   return true;
 }
 
+// A range under `key` of a mapping, if it is there; false only for one that is wrong.
+bool OptionalRange(Reader& r, MapReader& m, const std::string& key, RandomRange& out, double min, double max) {
+  const YAML::Node n = m.Child(key, false);
+  return !n.IsDefined() || ReadRange(r, n, Join(m.path(), key), out, min, max);
+}
+
 // {min: [...], max: [...]}, each component's min at most its max.
 bool ReadBox(Reader& r, MapReader m, RandomBox<3>& out, double min, double max) {
   RandomBox<3> b;
@@ -510,11 +516,8 @@ void ReadRandomize(Reader& r, MapReader m, RandomizeConfig& c) {
   ReadDraw(m, "target.speed_schedule", c.speed_schedule, [&](const YAML::Node& n, const std::string& p, auto& v) {
     MapReader s(r, n, p);
     if (!s.valid()) return false;
-    bool ok = true;
-    if (const YAML::Node k = s.Child("slow_mps", false); k.IsDefined())
-      ok = ReadRange(r, k, Join(p, "slow_mps"), v.slow, 0.1, kMaxSpeed) && ok;
-    if (const YAML::Node k = s.Child("fast_mps", false); k.IsDefined())
-      ok = ReadRange(r, k, Join(p, "fast_mps"), v.fast, 0.1, kMaxSpeed) && ok;
+    const bool slow_ok = OptionalRange(r, s, "slow_mps", v.slow, 0.1, kMaxSpeed);
+    const bool ok = OptionalRange(r, s, "fast_mps", v.fast, 0.1, kMaxSpeed) && slow_ok;
     s.Number("switch_s", v.switch_s, 0, kMaxDuration);
     s.Finish();
     return ok;
@@ -528,11 +531,8 @@ void ReadRandomize(Reader& r, MapReader m, RandomizeConfig& c) {
   ReadDraw(m, "wind", c.wind, [&](const YAML::Node& n, const std::string& p, auto& v) {
     MapReader w(r, n, p);
     if (!w.valid()) return false;
-    bool ok = true;
-    if (const YAML::Node k = w.Child("speed_mps", false); k.IsDefined())
-      ok = ReadRange(r, k, Join(p, "speed_mps"), v.speed, 0, kMaxSpeed) && ok;
-    if (const YAML::Node k = w.Child("gust_mps", false); k.IsDefined())
-      ok = ReadRange(r, k, Join(p, "gust_mps"), v.gust, 0, kMaxSpeed) && ok;
+    const bool speed_ok = OptionalRange(r, w, "speed_mps", v.speed, 0, kMaxSpeed);
+    const bool ok = OptionalRange(r, w, "gust_mps", v.gust, 0, kMaxSpeed) && speed_ok;
     w.Finish();
     return ok;
   });
