@@ -88,20 +88,31 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::cout << c.dump(2) << "\n";
 }
 
-// What makes two campaign folders parts of one campaign: the binary that flew them (a hash of
-// its executable) and every option that changes a mission. --jobs and --out do not.
-nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
-  std::ifstream exe("/proc/self/exe", std::ios::binary);
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
-  char buf[1 << 16];
-  while (exe.read(buf, sizeof buf) || exe.gcount() > 0) {
-    for (std::streamsize i = 0; i < exe.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ULL;
-    if (!exe) break;
-  }
+// FNV-1a (64 bits) of bytes, carried on from `h`: the same on every machine and build.
+std::uint64_t Fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ULL) {
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
+  return h;
+}
+
+std::string Hex(std::uint64_t h) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// What makes two campaign folders parts of one campaign: the binary that flew them (a hash of
+// its executable) and every option that changes a mission, with the shard, the scenario file and
+// --keep-runs (what a resume needs). --jobs and --out are not part of it.
+nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
+  std::ifstream exe("/proc/self/exe", std::ios::binary);
+  std::uint64_t h = Fnv1a(nullptr, 0);
+  char buf[1 << 16];
+  while (exe.read(buf, sizeof buf) || exe.gcount() > 0) {
+    h = Fnv1a(buf, static_cast<std::size_t>(exe.gcount()), h);
+    if (!exe) break;
+  }
   const std::string yaml = ScenarioToYaml(base);
-  return {{"binary", hex},
+  return {{"binary", Hex(h)},
           {"options",
            {{"runs", o.runs},
             {"seed", o.seed},
@@ -110,7 +121,10 @@ nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
             {"guidance", o.guidance},
             {"duration_s", o.duration},
             {"scenario", base.name},
-            {"scenario_hash", std::to_string(std::hash<std::string>{}(yaml))}}}};
+            {"scenario_hash", Hex(Fnv1a(yaml.data(), yaml.size()))},
+            {"shard", o.shard},
+            {"scenario_file", o.scenario},
+            {"keep_runs", o.keep_runs}}}};
 }
 
 // The records already on disk in `out`: the finished missions of earlier attempts, kept in
@@ -195,10 +209,7 @@ void RunCampaign(const CampaignOptions& o) {
   for (int i = 0; i < o.runs; ++i)
     if (i % n == k - 1) mine.push_back(i);
   std::filesystem::create_directories(o.out);
-  nlohmann::json identity = Identity(o, base);
-  identity["options"]["shard"] = o.shard;
-  identity["options"]["scenario_file"] = o.scenario;
-  identity["options"]["keep_runs"] = o.keep_runs;
+  const nlohmann::json identity = Identity(o, base);
   const std::string id_path = o.out + "/.campaign-options.json";
   std::vector<nlohmann::json> runs;
   if (o.resume) {
@@ -262,13 +273,10 @@ void ResumeCampaign(const std::string& dir, int jobs) {
   o.out = dir;
   o.jobs = jobs;
   o.resume = true;
-  nlohmann::json now = Identity(o, BaseScenario(o));
+  const nlohmann::json now = Identity(o, BaseScenario(o));
   if (now["binary"] != saved["binary"])
     throw InputError("campaign --resume " + dir + ": started by another binary (" + saved["binary"].get<std::string>() +
                      ", this one is " + now["binary"].get<std::string>() + ")");
-  now["options"]["shard"] = o.shard;
-  now["options"]["scenario_file"] = o.scenario;
-  now["options"]["keep_runs"] = o.keep_runs;
   if (now["options"] != so)
     throw InputError("campaign --resume " + dir + ": its scenario file changed since the campaign began");
   RunCampaign(o);

@@ -99,12 +99,12 @@ FigureEightPath::FigureEightPath(const FigureEightParams& params, int samples) :
   INTERCEPTOR_CHECK(FigureEightInvalidReason(params).empty(), "invalid figure-eight parameters");
   INTERCEPTOR_CHECK(samples >= 16, "too few samples");
   R_plane_ = RotationFromEulerZYX(params.orientation);
-  points_ = FigureEightPlanePoints(params.shape, params.length, params.width, samples);
-  for (Vec3& p : points_) p = params.center + R_plane_ * p;
-  cumulative_.resize(points_.size() + 1, 0.0);
-  for (size_t i = 0; i < points_.size(); ++i)
-    cumulative_[i + 1] = cumulative_[i] + (points_[(i + 1) % points_.size()] - points_[i]).norm();
-  polyline_.Assign(points_);
+  std::vector<Vec3> pts = FigureEightPlanePoints(params.shape, params.length, params.width, samples);
+  for (Vec3& p : pts) p = params.center + R_plane_ * p;
+  cumulative_.resize(pts.size() + 1, 0.0);
+  for (size_t i = 0; i < pts.size(); ++i)
+    cumulative_[i + 1] = cumulative_[i] + (pts[(i + 1) % pts.size()] - pts[i]).norm();
+  polyline_.Assign(std::move(pts));
 }
 
 int FigureEightPath::SegmentAt(double s, double& frac) const {
@@ -112,7 +112,7 @@ int FigureEightPath::SegmentAt(double s, double& frac) const {
   s = std::fmod(s, lap);
   if (s < 0) s += lap;
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
-  const int i = std::clamp(static_cast<int>(it - cumulative_.begin()) - 1, 0, static_cast<int>(points_.size()) - 1);
+  const int i = std::clamp(static_cast<int>(it - cumulative_.begin()) - 1, 0, static_cast<int>(points().size()) - 1);
   const double seg = cumulative_[static_cast<size_t>(i) + 1] - cumulative_[static_cast<size_t>(i)];
   frac = seg > 0 ? (s - cumulative_[static_cast<size_t>(i)]) / seg : 0.0;
   return i;
@@ -121,23 +121,23 @@ int FigureEightPath::SegmentAt(double s, double& frac) const {
 Vec3 FigureEightPath::Position(double s) const {
   double frac = 0;
   const int i = SegmentAt(s, frac);
-  const Vec3& a = points_[static_cast<size_t>(i)];
-  const Vec3& b = points_[(static_cast<size_t>(i) + 1) % points_.size()];
+  const Vec3& a = points()[static_cast<size_t>(i)];
+  const Vec3& b = points()[(static_cast<size_t>(i) + 1) % points().size()];
   return a + frac * (b - a);
 }
 
 Vec3 FigureEightPath::Tangent(double s) const {
   double frac = 0;
   const int i = SegmentAt(s, frac);
-  const Vec3& a = points_[static_cast<size_t>(i)];
-  const Vec3& b = points_[(static_cast<size_t>(i) + 1) % points_.size()];
+  const Vec3& a = points()[static_cast<size_t>(i)];
+  const Vec3& b = points()[(static_cast<size_t>(i) + 1) % points().size()];
   return (b - a).normalized();
 }
 
 double FigureEightPath::DistanceTo(const Vec3& p, double* s_nearest) const {
   const ClosedPolyline<3>::Nearest near = polyline_.NearestTo(p);
   if (s_nearest) {
-    const Vec3 ab = points_[(near.segment + 1) % points_.size()] - points_[near.segment];
+    const Vec3 ab = points()[(near.segment + 1) % points().size()] - points()[near.segment];
     *s_nearest = cumulative_[near.segment] + near.t * ab.norm();
   }
   return std::sqrt(near.distance_sq);

@@ -48,7 +48,7 @@ class FigureEightPath {
   // Unit tangent at arc length s.
   Vec3 Tangent(double s) const;
   // The point of the path in the plane frame P (z = 0) for a sample index.
-  const std::vector<Vec3>& points() const { return points_; }
+  const std::vector<Vec3>& points() const { return polyline_.vertices(); }
   const FigureEightParams& params() const { return params_; }
   // Distance from p to the polyline [m], and the arc length of the nearest point.
   double DistanceTo(const Vec3& p, double* s_nearest = nullptr) const;
@@ -60,9 +60,9 @@ class FigureEightPath {
 
   FigureEightParams params_;
   Mat3 R_plane_;
-  std::vector<Vec3> points_;        // in the placing frame, closed: back() != front()
-  std::vector<double> cumulative_;  // arc length at points_[i]; size points_.size() + 1
-  ClosedPolyline<3> polyline_;      // of points_, for DistanceTo
+  // The points in the placing frame, closed (back() != front()), and their nearest-segment index.
+  ClosedPolyline<3> polyline_;
+  std::vector<double> cumulative_;  // arc length at points()[i]; size points().size() + 1
 };
 
 // Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.

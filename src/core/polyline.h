@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace interceptor {
@@ -30,16 +31,17 @@ class ClosedPolyline {
   };
 
   ClosedPolyline() = default;
-  explicit ClosedPolyline(const std::vector<Point>& vertices) { Assign(vertices); }
+  explicit ClosedPolyline(std::vector<Point> vertices) { Assign(std::move(vertices)); }
 
-  // Takes a copy of the vertices and groups them; the buffers' capacity is kept from call to call.
-  void Assign(const std::vector<Point>& vertices) {
-    vertices_ = vertices;
+  // Takes the vertices and groups them.
+  void Assign(std::vector<Point> vertices) {
+    vertices_ = std::move(vertices);
     const std::size_t n = vertices_.size();
-    block_ = std::max<std::size_t>(8, static_cast<std::size_t>(std::sqrt(static_cast<double>(n)) / 1.5));
+    const std::size_t block =
+        std::max<std::size_t>(8, static_cast<std::size_t>(std::sqrt(static_cast<double>(n)) / 1.5));
     blocks_.clear();
-    for (std::size_t first = 0; first < n; first += block_) {
-      const std::size_t end = std::min(n, first + block_);
+    for (std::size_t first = 0; first < n; first += block) {
+      const std::size_t end = std::min(n, first + block);
       Block b;
       b.first = first;
       b.end = end;
@@ -104,7 +106,6 @@ class ClosedPolyline {
 
   std::vector<Point> vertices_;
   std::vector<Block> blocks_;
-  std::size_t block_ = 8;
 };
 
 }  // namespace interceptor

@@ -25,8 +25,7 @@ struct mjData_;
 namespace interceptor::sim {
 
 struct SimOptions {
-  // [s] 250 Hz: the 200-mission campaign of seeds 30000-30199 flew as well as at 500 Hz (docs/results.md)
-  // at twice the speed.
+  // [s] 250 Hz (docs/results.md: the 200-mission campaign of seeds 30000-30199 at 500 and at 250 Hz)
   double physics_dt = 0.004;
   bool render_net = true;
 };
