@@ -94,7 +94,7 @@ void Agent::ActWithoutMaster(double t, const VehicleState& s, Outputs& out) {
   const TaskKind k = task();
   BalloonTally popped = team_.popped;
   for (const BalloonRecord& b : know_.balloons)
-    if (b.popped) popped.Add(b.p_W);
+    if (b.popped_here) popped.Add(b.p_W);
   const bool balloons_done = popped.count() >= cfg_.balloon_count;
   if (cfg_.role == UavRole::kGrabber && !grabbed_ && (!team_.grabbed_by.empty() || team_.ball_gone) &&
       (k == TaskKind::kGrabStandby || k == TaskKind::kExploreGrab || k == TaskKind::kTrack || k == TaskKind::kGrab)) {

@@ -155,6 +155,7 @@ void MergeBalloonRecords(Knowledge& k) {
       a.sightings += b.sightings;
       a.attempts = std::max(a.attempts, b.attempts);
       a.popped = a.popped || b.popped;
+      a.popped_here = a.popped_here || b.popped_here;
       a.abandoned = a.abandoned && b.abandoned;
       a.merged_ids.push_back(b.id);
       a.merged_ids.insert(a.merged_ids.end(), b.merged_ids.begin(), b.merged_ids.end());

@@ -25,7 +25,8 @@ struct BalloonRecord {
   double weight = 0;           // sum of the sightings' inverse variances (1 / range^2)
   double nearest_range = 1e9;  // [m] the closest it was seen from
   int attempts = 0;
-  bool popped = false;
+  bool popped = false;       // gone: burst by this vehicle, by a teammate, or found gone
+  bool popped_here = false;  // burst by this vehicle's own servo (what it tells the team)
   bool abandoned = false;
 };
 

@@ -50,19 +50,43 @@ TEST(PopTask, FliesToTheApproachPointFirst) {
   EXPECT_FALSE(o.balloon);
 }
 
-// Gone when not seen in 1.5 s of looking: popped, the verdict's index the record's, and the point
-// told to the team (seen more than 20 times).
+// Seen by the servo, then gone when not seen in 1.5 s of looking: popped, the verdict's index the
+// record's, and the point told to the team (seen more than 20 times).
 TEST(PopTask, PoppedWhenItIsGoneOnReturn) {
   PopBench b;
   b.Activate(0);
-  EXPECT_FALSE(b.FlyOnePass(0.02).done);
-  const TaskOutput o = b.Step(5.8);
+  b.Step(0.02);  // the servo starts
+  b.hand.items = {SeenAt(b.hand.X_WC, b.know.balloons[0].p_W, DetectionClass::kBalloon)};
+  b.percepts.hand = &b.hand;
+  EXPECT_FALSE(b.Step(1.0).done);  // the servo sees it
+  b.percepts.hand = nullptr;
+  EXPECT_FALSE(b.Step(5.1).done);  // unseen for 4 s: back to look
+  EXPECT_FALSE(b.Step(5.2).done);  // looking
+  const TaskOutput o = b.Step(6.8);
   EXPECT_TRUE(o.done);
   EXPECT_EQ(o.event, MissionEvent::kPopped);
   ASSERT_TRUE(o.event_point_W);
   EXPECT_DOUBLE_EQ(o.event_point_W->x(), 10);
   EXPECT_TRUE(b.know.balloons[0].popped);
+  EXPECT_TRUE(b.know.balloons[0].popped_here);
   EXPECT_EQ(b.know.popped, 1);
+}
+
+// Never seen by the servo and gone on return: a teammate burst it before this vehicle came. The
+// record is closed, but this vehicle counts no pop and tells the team no point, which the
+// master's tally would have taken for another balloon when the record lies more than 3 m from
+// the teammate's.
+TEST(PopTask, ABalloonGoneBeforeTheServoSawItIsNoPop) {
+  PopBench b;
+  b.Activate(0);
+  EXPECT_FALSE(b.FlyOnePass(0.02).done);
+  const TaskOutput o = b.Step(5.8);
+  EXPECT_TRUE(o.done);
+  EXPECT_EQ(o.event, MissionEvent::kPoppedByTeam);
+  EXPECT_FALSE(o.event_point_W);
+  EXPECT_TRUE(b.know.balloons[0].popped);
+  EXPECT_FALSE(b.know.balloons[0].popped_here);
+  EXPECT_EQ(b.know.popped, 0);
 }
 
 // Still there: a second attempt; still there again: given up with pop_failed.

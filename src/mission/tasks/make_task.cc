@@ -32,9 +32,10 @@ void ApplyVerdict(const BalloonVerdict& v, Knowledge& know) {
   if (v.attempt) ++b.attempts;
   if (v.abandoned) b.abandoned = true;
   if (v.popped) {
-    b.popped = true;
+    b.popped = b.popped_here = true;
     ++know.popped;
   }
+  if (v.found_gone) b.popped = true;
 }
 
 }  // namespace interceptor

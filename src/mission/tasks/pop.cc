@@ -48,6 +48,7 @@ void PopTask::Activate(const TaskContext& c, const VehicleCommand& /*last_setpoi
   target_id_ = nearest < 0 ? -1 : c.know.balloons[static_cast<size_t>(nearest)].id;
   phase_ = Phase::kApproach;
   phase_start_ = started_ = c.t;
+  seen_ = false;
   law_.Reset();
 }
 
@@ -132,6 +133,7 @@ void PopTask::Servo(const TaskContext& c, const BalloonRecord& b, TaskOutput& o)
     last_ = law_.Update(d->center_px, d->radius_px, 0.0, c.percepts.hand->K, c.percepts.hand->X_WC.R, c.state.yaw,
                         c.cfg.hand_frame_dt);
     last_seen_ = c.t;
+    seen_ = true;
   }
   if (last_.valid) {
     o.v_W = last_.v_W;
@@ -158,7 +160,16 @@ void PopTask::Return(const TaskContext& c, const BalloonRecord& b, size_t index,
     for (const Detection& d : h->items)
       if (IsThisBalloon(*h, d, b.p_W)) still_there_ = true;
   if (c.t - *look_start_ <= kLook) return;
-  if (!still_there_) {
+  if (!still_there_ && !seen_) {
+    // Gone before this vehicle came near: a teammate's pop, seen from here as a record whose
+    // estimate can lie metres from the teammate's (uav2's, 4.2 m off, was counted as a sixth
+    // balloon and the team landed with one standing: seed 30181 of the randomized campaign).
+    // Closed, and told to nobody (tests/mission/pop_task_test.cc,
+    // PopTask.ABalloonGoneBeforeTheServoSawItIsNoPop).
+    o.event = MissionEvent::kPoppedByTeam;
+    o.done = true;
+    o.balloon = BalloonVerdict{.index = index, .found_gone = true};
+  } else if (!still_there_) {
     o.event = MissionEvent::kPopped;
     o.done = true;
     o.balloon = BalloonVerdict{.index = index, .popped = true};

@@ -1,7 +1,7 @@
 // Popping one balloon, after the paper's flow chart: approach a point kApproach short of it,
 // servo through it on the hand camera (Algorithm 2 without the push), pass test, return to the
-// approach point and look. Gone: popped (told to the team with its point when it was seen
-// kTeamPopSightings times). Still there: another attempt, up to kMaxAttempts. One pursuit law
+// approach point and look. Gone after the servo saw it: popped (told to the team with its point
+// when it was seen kTeamPopSightings times); gone before the servo saw it: a teammate's pop. Still there: another attempt, up to kMaxAttempts. One pursuit law
 // serves the whole servo, so that its yaw derivative acts between frames
 // (tests/mission/pop_task_test.cc, PopTask.TheServosYawLawKeepsItsDerivative). The verdict on the
 // balloon comes back in TaskOutput::balloon; the task never writes the knowledge.
@@ -53,6 +53,7 @@ class PopTask final : public Task {
   double last_seen_ = 0, phase_start_ = 0, started_ = 0;
   std::optional<double> look_start_;
   bool still_there_ = false;
+  bool seen_ = false;  // the servo saw this balloon: gone afterwards, this vehicle burst it
 };
 
 // A balloon detection that is the balloon estimated at b_W: seen near the estimate, or in its
