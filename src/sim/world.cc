@@ -27,6 +27,10 @@ constexpr double kHardLandingSpeed = 1.5;              // [m/s] skid touchdown f
 constexpr double kCrashTilt = 0.8;                     // [rad] lying on the ground at this tilt
 constexpr double kContactDebounce = 1.0;               // [s] one event per pair per second
 constexpr double kTakeoffAltitude = 0.5;               // [m] above which the vehicle is airborne
+// [m/s^2] the target drone changes speed at most this fast: the schedule's step from 3 to 7 m/s
+// taken at once jerked the ball off its tether (4.15 N against the 4 N magnet, seed 30033 of the
+// randomized campaign; World.TheTargetChangesSpeedAtItsAcceleration).
+constexpr double kTargetAccel = 2.0;
 
 // Debounce kinds of contact events.
 enum PairEvent : int { kBallTouchEvent, kCollisionEvent, kNetEvent };
@@ -383,7 +387,9 @@ void World::Advance(double dt) {
 
 void World::DriveTarget(double dt) {
   mjData* d = model_->d();
-  const double speed = target_frozen_ ? 0.0 : scenario_.target.SpeedAt(d->time);
+  const double goal = scenario_.target.SpeedAt(d->time);
+  target_speed_ = dt > 0 ? target_speed_ + std::clamp(goal - target_speed_, -kTargetAccel * dt, kTargetAccel * dt) : goal;
+  const double speed = target_frozen_ ? 0.0 : target_speed_;
   target_s_ += speed * dt;
   const Vec3 p_W = X_WA_.apply(path_.Position(target_s_));
   const Vec3 t_W = X_WA_.R * path_.Tangent(target_s_);
@@ -628,7 +634,7 @@ void World::UpdateTruth() {
   const mjData* d = model_->d();
   truth_.t = d->time;
   truth_.target = Body(target_body_);
-  const double speed = target_frozen_ ? 0.0 : scenario_.target.SpeedAt(d->time);
+  const double speed = target_frozen_ ? 0.0 : target_speed_;
   truth_.target.v_W = speed * (X_WA_.R * path_.Tangent(target_s_));
   truth_.target_path_s = target_s_;
   truth_.ball = Body(ball_body_);

@@ -44,7 +44,7 @@ TEST(World, TargetFollowsItsCurveAtTheScheduledSpeed) {
     max_dev = std::max(max_dev, path.DistanceTo(X_AW.apply(p)));
     const double v = (p - prev).norm() / (w.time() - prev_t);
     if (w.time() > 1 && w.time() < 9.9) speeds_slow.push_back(v);
-    if (w.time() > 11) speeds_fast.push_back(v);
+    if (w.time() > 12.1) speeds_fast.push_back(v);
     prev = p;
     prev_t = w.time();
   }
@@ -56,6 +56,33 @@ TEST(World, TargetFollowsItsCurveAtTheScheduledSpeed) {
   };
   EXPECT_NEAR(mean(speeds_slow), 3.0, 0.02 * 3.0);
   EXPECT_NEAR(mean(speeds_fast), 7.0, 0.02 * 7.0);
+}
+
+// The schedule's step from 3 to 7 m/s is flown at 2 m/s^2 (5 m/s one second into it), and the
+// ball stays on its tether through it: taken at once, the step pulled it off (seed 30033).
+TEST(World, TheTargetChangesSpeedAtItsAcceleration) {
+  Scenario s = Default();
+  s.wind.mean = Vec3::Zero();
+  s.wind.gust = 0;
+  s.target.speed_schedule = {{10, 3}, {900, 7}};
+  World w(s);
+  bool attached = true;
+  int at_11 = 0;
+  while (w.time() < 14) {
+    w.Advance(0.02);
+    attached = attached && w.Truth().ball_attached;
+    const double v = w.Truth().target.v_W.norm(), t = w.time();
+    if (t < 10 - 1e-9) {
+      EXPECT_NEAR(v, 3.0, 1e-9) << t;
+    } else if (std::abs(t - 11) < 0.005) {
+      EXPECT_NEAR(v, 5.0, 0.01);
+      ++at_11;
+    } else if (t > 12.02) {
+      EXPECT_NEAR(v, 7.0, 1e-9) << t;
+    }
+  }
+  EXPECT_TRUE(attached);
+  EXPECT_EQ(at_11, 1);
 }
 
 TEST(World, BallSwingsWithItsTethersPendulumPeriod) {
