@@ -28,6 +28,25 @@ TEST(ExplorePopTask, ResumesFromTheNearestWaypoint) {
   EXPECT_NEAR(o.v_W.y(), -0.9, 1e-9);
 }
 
+// Held 3.5 m short of its waypoint (by a teammate's avoidance at that waypoint, seed 30121), it
+// flies on to the next once it has come no nearer for 10 s; while it still nears it, it keeps it.
+TEST(ExplorePopTask, AWaypointItCannotNearIsPassedOver) {
+  TaskBench b(TaskKind::kExplorePop);
+  const Vec3 w0 = b.cfg.lawnmower_W[0], w1 = b.cfg.lawnmower_W[1];
+  b.state.p_W = w0 + Vec3(3.5, 0, 0);
+  b.Activate(0);
+  const auto heading_to = [&](const TaskOutput& o, const Vec3& w) {
+    return o.v_W.normalized().dot((w - b.state.p_W).normalized()) > 0.999;
+  };
+  EXPECT_TRUE(heading_to(b.Update(0.02), w0));
+  EXPECT_TRUE(heading_to(b.Update(9.9), w0));
+  b.state.p_W = w0 + Vec3(2.9, 0, 0);  // 0.6 m nearer at 9.9 s: progress
+  EXPECT_TRUE(heading_to(b.Update(10.0), w0));
+  EXPECT_TRUE(heading_to(b.Update(19.9), w0));
+  b.Update(20.1);                                // 10.2 s without coming nearer: passed over
+  EXPECT_TRUE(heading_to(b.Update(20.12), w1));
+}
+
 TEST(ExplorePopTask, DoneOnABalloonSeenThreeTimes) {
   TaskBench b(TaskKind::kExplorePop);
   b.Activate(0);

@@ -23,6 +23,8 @@ void ExplorePopTask::Activate(const TaskContext& c, const VehicleCommand& /*last
     if (d < best) best = d, next_ = i;
   }
   known_at_start_ = Believed(c.know);
+  closest_ = 1e18;
+  closest_t_ = c.t;
 }
 
 TaskOutput ExplorePopTask::Update(const TaskContext& c) {
@@ -44,8 +46,16 @@ TaskOutput ExplorePopTask::Update(const TaskContext& c) {
     return o;
   }
   const Vec3& goal = c.cfg.lawnmower_W[next_];
-  if ((goal - c.state.p_W).norm() < kArrived) {
+  const double to_goal = (goal - c.state.p_W).norm();
+  if (to_goal < closest_ - kProgress) closest_ = to_goal, closest_t_ = c.t;
+  // Not nearer for kStalled: the waypoint is someone else's now (two vehicles resuming one
+  // lawn-mower at one waypoint kept each other 3.5 m from it for 530 s, the avoidance's equal
+  // shares balanced: seed 30121 of the randomized campaign). On to the next one.
+  const bool stalled = c.t - closest_t_ > kStalled;
+  if (to_goal < kArrived || stalled) {
     next_ = (next_ + 1) % c.cfg.lawnmower_W.size();
+    closest_ = 1e18;
+    closest_t_ = c.t;
     if (next_ == 0) {
       // A round is over: rounds without anything new end the popping.
       const int known = Believed(c.know);
