@@ -29,4 +29,34 @@ std::optional<Vec3> StepAsideFromBall(const FigureEightPath& path, const PathMot
   return std::nullopt;
 }
 
+const char* ToString(PassVerdict v) {
+  switch (v) {
+    case PassVerdict::kStay: return "stay";
+    case PassVerdict::kSwingAcross: return "swing_across";
+    case PassVerdict::kBasketOffAim: return "basket_off_aim";
+  }
+  return "?";
+}
+
+PassVerdict JudgePass(const Vec3& facing_W, const Vec3& ball_v_W, const Vec3& off_aim_W, const PassLimits& l) {
+  const Vec3 across(-facing_W.y(), facing_W.x(), 0);
+  if (across.norm() < 1e-9) return PassVerdict::kStay;
+  const Vec3 a = across.normalized();
+  if (std::abs(ball_v_W.dot(a)) > l.max_across_mps) return PassVerdict::kSwingAcross;
+  if (std::abs(off_aim_W.dot(a)) > l.max_off_aim_m) return PassVerdict::kBasketOffAim;
+  return PassVerdict::kStay;
+}
+
+Vec3 DodgeBall(const Vec3& ball_rel_W, const Vec3& v_rel_W, double speed) {
+  Vec3 r(ball_rel_W.x(), ball_rel_W.y(), 0), v(v_rel_W.x(), v_rel_W.y(), 0);
+  // The ball's closest approach, relative to the vehicle: r less its part along the flight.
+  Vec3 miss = v.norm() > 1e-6 ? Vec3(r - r.dot(v.normalized()) * v.normalized()) : r;
+  if (miss.norm() < 0.05) {
+    // Dead on: to the left of the ball's flight as seen from the ball.
+    const Vec3 along = v.norm() > 1e-6 ? Vec3(v.normalized()) : Vec3(-r.normalized());
+    return speed * Vec3(-along.y(), along.x(), 0);
+  }
+  return -speed * miss.normalized();
+}
+
 }  // namespace interceptor

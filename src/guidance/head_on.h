@@ -34,4 +34,24 @@ struct BallWayClearance {
 std::optional<Vec3> StepAsideFromBall(const FigureEightPath& path, const PathMotion& ball, const Vec3& p_W,
                                       const Vec3& v_cmd_W, const BallWayClearance& c = {});
 
+// A head-on pass judged once, a second before the ball arrives: whether to stay on it, and why
+// not. Over seeds 30000-30040 (oracle), every kept ball of the 34 crossed the grabber's axis at
+// under 1.1 m/s, its basket within 0.36 m of the aim; the five knocked off crossed at 0.3-3.3 m/s
+// (a swing, or a ball on another leg than the point's) or with the basket 0.67 m off the aim.
+enum class PassVerdict { kStay, kSwingAcross, kBasketOffAim };
+const char* ToString(PassVerdict v);
+struct PassLimits {
+  double max_across_mps = 1.2;  // the ball's speed across the basket's axis
+  double max_off_aim_m = 0.45;  // the basket's distance across from where the ball will cross
+};
+// facing_W: the basket's axis (horizontal, toward the oncoming ball); ball_v_W: the ball's
+// velocity; off_aim_W: the aim point less the basket's centre.
+PassVerdict JudgePass(const Vec3& facing_W, const Vec3& ball_v_W, const Vec3& off_aim_W, const PassLimits& l = {});
+
+// Out of the way of a ball given up on: horizontal, at `speed`, away from the line the ball
+// flies relative to the vehicle (its closest approach). A ball coming dead on is dodged to the
+// vehicle's left of it. ball_rel_W: the ball less the vehicle; v_rel_W: the ball's velocity less
+// the vehicle's.
+Vec3 DodgeBall(const Vec3& ball_rel_W, const Vec3& v_rel_W, double speed);
+
 }  // namespace interceptor

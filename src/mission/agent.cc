@@ -55,6 +55,7 @@ TaskKind Agent::NextOnEvent(TaskKind k, MissionEvent e) const {
     case MissionEvent::kLanded: return TaskKind::kIdle;
     case MissionEvent::kTaskStarted:
     case MissionEvent::kPassMissed:
+    case MissionEvent::kPassGivenUp:
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:

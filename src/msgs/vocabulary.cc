@@ -26,6 +26,7 @@ const char* ToString(MissionEvent e) {
     case MissionEvent::kPathEstimated: return "path_estimated";
     case MissionEvent::kBallLost: return "ball_lost";
     case MissionEvent::kPassMissed: return "pass_missed";
+    case MissionEvent::kPassGivenUp: return "pass_given_up";
     case MissionEvent::kGrabMissed: return "grab_missed";
     case MissionEvent::kGrabbed: return "grabbed";
     case MissionEvent::kBallOnGround: return "ball_on_ground";

@@ -36,8 +36,9 @@ enum class MissionEvent {
   kMasterBack,
   kPathFitGood,  // the agent's path fit turned good (the record only)
   kPathFit,      // the agent refitted the ball's path (the record only, with the fit's figures)
+  kPassGivenUp,  // a head-on pass judged bad a second out and dodged (the grab goes on)
 };
-inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kPathFit;
+inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kPassGivenUp;
 
 const char* ToString(TaskKind k);
 const char* ToString(MissionEvent e);

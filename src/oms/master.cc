@@ -80,6 +80,7 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
       m.task = TaskKind::kIdle;
       return;
     case MissionEvent::kPassMissed:
+    case MissionEvent::kPassGivenUp:
     case MissionEvent::kBalloonDetected:
     case MissionEvent::kPopped:
     case MissionEvent::kPopFailed:

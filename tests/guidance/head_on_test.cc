@@ -53,5 +53,33 @@ TEST(StepAsideFromBall, SidewaysAwayFromTheBallsWayOnlyWhenItWouldMeetIt) {
   EXPECT_FALSE(StepAsideFromBall(path, ball, path.Position(s) + 14 * T + 10 * N, Vec3::Zero()).has_value());
 }
 
+// Facing +x (the ball coming down -x): a ball crossing at 1.5 m/s, or a basket 0.5 m across from
+// the aim, is given up; along the axis or within the limits it is kept.
+TEST(JudgePass, GivesUpABallSwingingAcrossOrABasketOffTheAim) {
+  const Vec3 facing = Vec3::UnitX();
+  EXPECT_EQ(JudgePass(facing, Vec3(-3, 0.3, 0.5), Vec3(0.1, 0.2, 0.1)), PassVerdict::kStay);
+  EXPECT_EQ(JudgePass(facing, Vec3(-3, 1.5, 0), Vec3::Zero()), PassVerdict::kSwingAcross);
+  EXPECT_EQ(JudgePass(facing, Vec3(-3, -1.5, 0), Vec3::Zero()), PassVerdict::kSwingAcross);
+  EXPECT_EQ(JudgePass(facing, Vec3(-3, 0, 0), Vec3(0.3, -0.5, 0)), PassVerdict::kBasketOffAim);
+  // Along the axis and up and down do not count as across.
+  EXPECT_EQ(JudgePass(facing, Vec3(-6, 0, 2), Vec3(0.8, 0, 0.3)), PassVerdict::kStay);
+}
+
+// Away from the ball's closest approach, horizontally, at the speed asked: a ball passing 0.3 m
+// to the vehicle's left (+y) is dodged to the right; one coming dead on, to the left of its way.
+TEST(DodgeBall, AwayFromTheLineTheBallFlies) {
+  const Vec3 left = DodgeBall(Vec3(3, 0.3, 0.2), Vec3(-3, 0, 0.5), 3.0);
+  EXPECT_NEAR(left.x(), 0, 1e-9);
+  EXPECT_NEAR(left.y(), -3.0, 1e-9);
+  EXPECT_NEAR(left.z(), 0, 1e-12);
+  const Vec3 dead_on = DodgeBall(Vec3(3, 0, 0), Vec3(-3, 0, 0), 2.0);
+  EXPECT_NEAR(dead_on.y(), -2.0, 1e-9);  // the ball flies -x: its left is -y
+  EXPECT_NEAR(dead_on.x(), 0, 1e-9);
+  // A ball crossing from the right ahead of the vehicle (at +x, flying +y): dodged back, -x.
+  const Vec3 crossing = DodgeBall(Vec3(1.0, -2, 0), Vec3(0, 3, 0), 3.0);
+  EXPECT_NEAR(crossing.x(), -3.0, 1e-9);
+  EXPECT_NEAR(crossing.y(), 0, 1e-9);
+}
+
 }  // namespace
 }  // namespace interceptor

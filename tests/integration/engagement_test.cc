@@ -284,7 +284,7 @@ TEST(Engagement, StandoffAndPursuitAtThreeMetresPerSecond) { CompareStrategies(4
 
 // The full figure (50 engagements): ctest -L long.
 // ENGAGE_N=k runs the first k instead (fewer, to look at them with ENGAGE_DEBUG=1; or 100);
-// ENGAGE_SPEED=v at another speed (below GrabTask::kPursueBelow both strategies pursue).
+// ENGAGE_SPEED=v at another speed.
 TEST(Engagement, DISABLED_FiftyEngagementsAtSevenMetresPerSecond) {
   const double speed = std::getenv("ENGAGE_SPEED") ? std::atof(std::getenv("ENGAGE_SPEED")) : 7.0;
   CompareStrategies(std::getenv("ENGAGE_N") ? std::atoi(std::getenv("ENGAGE_N")) : 50, speed, speed >= 5.0);

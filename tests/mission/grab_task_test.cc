@@ -11,8 +11,7 @@ namespace {
 
 using testing::TaskBench;
 
-// A slow ball (3 m/s, below the 5 m/s of the head-on strategy): Algorithm 2's pursuit along the
-// hand camera's line of sight.
+// A 3 m/s ball without a fitted path: Algorithm 2's pursuit along the hand camera's line of sight.
 struct GrabBench : TaskBench {
   GrabBench() : TaskBench(TaskKind::kGrab) { know.ball_speed_estimate = 3; }
 };
@@ -86,7 +85,27 @@ TEST(GrabTask, FailsWithBallOnGround) {
   EXPECT_EQ(o.event, MissionEvent::kBallOnGround);
 }
 
-// Head-on (a 7 m/s ball round a fitted path): a grabber that has not seen the ball for a lap and
+// A fitted path with no stand-off place (an eight of 24 x 10 m turns everywhere but at its
+// crossing, where the other leg passes): the ball is pursued, at any speed, instead of waited for
+// at a point the path never offers.
+TEST(GrabTask, PursuesWhereTheFittedPathHasNoStandoffPlace) {
+  GrabBench b;
+  FigureEightParams small;
+  small.length = 24;
+  small.width = 10;
+  b.know.path.emplace(small);
+  StandoffParams prm;
+  prm.ball_drop = 0;
+  ASSERT_TRUE(PlanStandoffs(*b.know.path, 0, 1.0, b.state.p_W, prm).empty());
+  b.know.ball_speed_estimate = 7;
+  b.Activate(0);
+  b.SeeBallAt(b.state.p_W + Vec3(6, 0, 0), 0.02);
+  const TaskOutput o = b.Update(0.02);
+  EXPECT_GT(o.v_W.x(), 7);
+  EXPECT_NEAR(o.v_W.y(), 0, 1e-6);
+}
+
+// Head-on (a 7 m/s ball round a fitted path that has stand-off places): a grabber that has not seen the ball for a lap and
 // a half of the path (clamped to 20-90 s) gives it up.
 TEST(GrabTask, HeadOnGivesUpABallUnseenForALapAndAHalf) {
   GrabBench b;

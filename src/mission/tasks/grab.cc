@@ -20,6 +20,9 @@ constexpr double kEngageMinLead = 0.15;    // [s] the basket to where the ball w
 constexpr double kEngageMaxSpeed = 4.0;    // [m/s] ... this fast at most
 constexpr double kEngageWindow = 3.5;      // [s] after which a missed pass is given up
 constexpr double kEngageNear = 1.0;        // [m] the engage starts only this close to its goal
+constexpr double kJudgeAt = 1.0;           // [s] before the ball arrives, the pass is judged (JudgePass)
+constexpr double kDodgeSpeed = 3.0;        // [m/s] a pass given up is dodged this fast ...
+constexpr double kDodgeFor = 1.5;          // [s] ... this long
 constexpr double kTransitNear = 2.0;       // [m] closer to its stand-off point, a grabber waits for the ball there
 // [m] the ball aimed this far above the basket's centre (the lip is low, the mouth tall)
 constexpr double kAimAbove = 0.05;
@@ -45,6 +48,8 @@ void GrabTask::Activate(const TaskContext& c, const VehicleCommand& last_setpoin
   phase_ = Phase::kApproach;
   attempts_ = 0;
   selector_.ReplanNow();
+  places_known_ = false;
+  dodge_until_.reset();
   activated_ = c.t;
   BallPassOptions o;
   o.fit_window_s = kPassFitWindow;
@@ -66,15 +71,12 @@ TaskOutput GrabTask::Update(const TaskContext& c) {
     }
     return o;
   }
-  // Our strategy picks the law by the target's speed: the paper's pursuit catches a slow target
-  // from behind; a fast one it cannot catch up with, and is met head-on from the fitted path. The
-  // speed is the faster of the one round the fitted path, where it is tracked (the filter's
-  // swings with the ball), and the filter's (a track restarted on a pass or two reads low).
-  const double target_speed = c.know.path && c.know.ball_phase.valid(c.t)
-                                  ? std::max(std::abs(c.know.ball_phase.rate()), c.know.ball_speed_estimate)
-                                  : c.know.ball_speed_estimate;
-  const bool standoff =
-      c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value() && target_speed > kPursueBelow;
+  // Our strategy meets the ball head-on from stand-off points on the fitted path, where the
+  // path has any; where it has none (no straight run-in clear of its other legs), the paper's
+  // pursuit catches it from behind. Pursued below 5 m/s, the slow phase lost one ball in 16 to a
+  // basket's side wall (the ball swinging 0.4-0.7 m across); waiting for a point that a path
+  // never offers, a grabber hovered from 46 s to the end (seed 30157).
+  const bool standoff = c.cfg.strategy == GrabStrategy::kStandoff && c.know.path.has_value() && HasStandoffPlaces(c);
   if (BallOnGround(c)) {
     o.event = MissionEvent::kBallOnGround;
     o.failed = true;
@@ -92,6 +94,16 @@ TaskOutput GrabTask::Pursuit(const TaskContext& c, TaskOutput& o) {
   if (BallLostFor(c, kLostAfter, o)) return o;
   FollowLaw(last_, c.state, o);
   return o;
+}
+
+bool GrabTask::HasStandoffPlaces(const TaskContext& c) {
+  if (!places_known_ || places_for_fit_ != c.know.last_fit) {
+    places_known_ = true;
+    places_for_fit_ = c.know.last_fit;
+    // Whether a place exists does not depend on the ball's speed or where it is.
+    has_places_ = !PlanStandoffs(*c.know.path, 0, 1.0, c.state.p_W, StandoffPlan(c)).empty();
+  }
+  return has_places_;
 }
 
 PathMotion GrabTask::BallOnPath(const TaskContext& c) const {
@@ -116,11 +128,15 @@ PathMotion GrabTask::BallOnPath(const TaskContext& c) const {
   return b;
 }
 
-void GrabTask::PlanPoint(const TaskContext& c, const PathMotion& ball) {
+StandoffParams GrabTask::StandoffPlan(const TaskContext& c) {
   StandoffParams prm;
   prm.ball_drop = 0;  // the path is the ball's own
   prm.interceptor_speed = 0.7 * c.cfg.max_speed;
-  if (!selector_.Update(c.t, *c.know.path, ball, c.state.p_W, prm)) return;
+  return prm;
+}
+
+void GrabTask::PlanPoint(const TaskContext& c, const PathMotion& ball) {
+  if (!selector_.Update(c.t, *c.know.path, ball, c.state.p_W, StandoffPlan(c))) return;
   point_offset_W_ = LocalOffset(*c.know.path, c.know.ball_track_W, selector_.point().s);
   pass_.Reset();
 }
@@ -162,6 +178,11 @@ TaskOutput GrabTask::Standoff(const TaskContext& c, TaskOutput& o) {
     o.failed = true;
     return o;
   }
+  if (dodge_until_ && c.t < *dodge_until_) {
+    o.v_W = dodge_v_W_;
+    o.yaw_rate = 0;
+    return o;
+  }
   const PathMotion ball = BallOnPath(c);
   if (phase_ == Phase::kApproach) {
     PlanPoint(c, ball);
@@ -199,6 +220,7 @@ void GrabTask::Approach(const TaskContext& c, const PathMotion& ball, const Vec3
   if ((goal - c.state.p_W).norm() < kEngageNear) {
     phase_ = Phase::kEngage;
     engage_start_ = c.t;
+    judged_ = false;
     pursuit_.Reset();
   } else {
     selector_.Drop();  // not there in time: the next one
@@ -211,14 +233,32 @@ void GrabTask::Engage(const TaskContext& c, const Vec3& goal, double ttg, TaskOu
   o.v_W = LagCompensatedVelocity(goal - c.state.p_W, c.state.v_W, c.cfg.velocity_rise, ttg, kEngageMinLead,
                                  kEngageMaxSpeed);
   o.yaw_rate = YawTo(YawOf(selector_.point().facing_W), c.state);
-  if (c.t - engage_start_ <= kEngageWindow) return;
+  // A second out, the pass is judged once: a ball swinging across, or a basket that cannot reach
+  // the aim, is dodged rather than touched, and the next point is chosen after the dodge.
+  if (!judged_ && ttg <= kJudgeAt) {
+    judged_ = true;
+    const PassVerdict verdict = JudgePass(selector_.point().facing_W, c.know.ball_ekf.velocity(), goal - c.state.p_W);
+    if (verdict != PassVerdict::kStay) {
+      dodge_v_W_ = DodgeBall(c.know.ball_ekf.position() - c.state.p_W, c.know.ball_ekf.velocity() - c.state.v_W,
+                             kDodgeSpeed);
+      dodge_until_ = c.t + kDodgeFor;
+      o.v_W = dodge_v_W_;
+      EndPass(MissionEvent::kPassGivenUp, o);
+      return;
+    }
+  }
+  if (c.t - engage_start_ > kEngageWindow) EndPass(MissionEvent::kPassMissed, o);
+}
+
+// A pass over, given up or missed, counts toward kMaxAttempts; the next point is chosen afresh.
+void GrabTask::EndPass(MissionEvent why, TaskOutput& o) {
   phase_ = Phase::kApproach;
   selector_.Drop();
   if (++attempts_ >= kMaxAttempts) {
     o.event = MissionEvent::kGrabMissed;
     o.failed = true;
   } else {
-    o.event = MissionEvent::kPassMissed;
+    o.event = why;
   }
 }
 
