@@ -27,9 +27,11 @@ constexpr double kHardLandingSpeed = 1.5;              // [m/s] skid touchdown f
 constexpr double kCrashTilt = 0.8;                     // [rad] lying on the ground at this tilt
 constexpr double kContactDebounce = 1.0;               // [s] one event per pair per second
 constexpr double kTakeoffAltitude = 0.5;               // [m] above which the vehicle is airborne
-// [m/s^2] the target drone changes speed at most this fast: the schedule's step from 3 to 7 m/s
-// taken at once jerked the ball off its tether (4.15 N against the 4 N magnet, seed 30033 of the
-// randomized campaign; World.TheTargetChangesSpeedAtItsAcceleration).
+// [m/s^2] the target drone starts from the hover and changes speed at most this fast: the
+// schedule's step from 3 to 7 m/s taken at once jerked the ball off its tether (4.15 N against
+// the 4 N magnet, seed 30033 of the randomized campaign), as did a start at 6-8 m/s (7 of 100
+// missions of config/scenarios/fast_target.yaml lost the ball at 8 ms; tests/sim/world_test.cc,
+// World.TheTargetChangesSpeedAtItsAcceleration).
 constexpr double kTargetAccel = 2.0;
 
 // Debounce kinds of contact events.
@@ -388,7 +390,7 @@ void World::Advance(double dt) {
 void World::DriveTarget(double dt) {
   mjData* d = model_->d();
   const double goal = scenario_.target.SpeedAt(d->time);
-  target_speed_ = dt > 0 ? target_speed_ + std::clamp(goal - target_speed_, -kTargetAccel * dt, kTargetAccel * dt) : goal;
+  target_speed_ += std::clamp(goal - target_speed_, -kTargetAccel * dt, kTargetAccel * dt);
   const double speed = target_frozen_ ? 0.0 : target_speed_;
   target_s_ += speed * dt;
   const Vec3 p_W = X_WA_.apply(path_.Position(target_s_));

@@ -199,7 +199,7 @@ class World {
   std::vector<double> step_switch_force_;  // per UAV, this physics step's contacts
   std::vector<bool> step_on_ground_;
   double target_s_ = 0;
-  double target_speed_ = 0;  // [m/s] the schedule's, followed at kTargetAccel
+  double target_speed_ = 0;  // [m/s] from the hover to the schedule's, at kTargetAccel
   bool target_frozen_ = false;
   double magnet_force_ = 0;
   bool ball_on_ground_ = false;

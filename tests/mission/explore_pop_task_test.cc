@@ -43,7 +43,7 @@ TEST(ExplorePopTask, AWaypointItCannotNearIsPassedOver) {
   b.state.p_W = w0 + Vec3(2.9, 0, 0);  // 0.6 m nearer at 9.9 s: progress
   EXPECT_TRUE(heading_to(b.Update(10.0), w0));
   EXPECT_TRUE(heading_to(b.Update(19.9), w0));
-  b.Update(20.1);                                // 10.2 s without coming nearer: passed over
+  b.Update(20.1);  // 10.2 s without coming nearer: passed over
   EXPECT_TRUE(heading_to(b.Update(20.12), w1));
 }
 

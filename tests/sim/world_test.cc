@@ -43,7 +43,7 @@ TEST(World, TargetFollowsItsCurveAtTheScheduledSpeed) {
     const Vec3 p = w.Truth().target.p_W;
     max_dev = std::max(max_dev, path.DistanceTo(X_AW.apply(p)));
     const double v = (p - prev).norm() / (w.time() - prev_t);
-    if (w.time() > 1 && w.time() < 9.9) speeds_slow.push_back(v);
+    if (w.time() > 1.6 && w.time() < 9.9) speeds_slow.push_back(v);
     if (w.time() > 12.1) speeds_fast.push_back(v);
     prev = p;
     prev_t = w.time();
@@ -58,8 +58,9 @@ TEST(World, TargetFollowsItsCurveAtTheScheduledSpeed) {
   EXPECT_NEAR(mean(speeds_fast), 7.0, 0.02 * 7.0);
 }
 
-// The schedule's step from 3 to 7 m/s is flown at 2 m/s^2 (5 m/s one second into it), and the
-// ball stays on its tether through it: taken at once, the step pulled it off (seed 30033).
+// From the hover to 3 m/s, then the schedule's step from 3 to 7 m/s, at 2 m/s^2 (1 m/s half a
+// second in, 5 m/s one second into the step), the ball on its tether throughout: taken at once,
+// the step pulled it off (seed 30033), and so did a start at 7 m/s.
 TEST(World, TheTargetChangesSpeedAtItsAcceleration) {
   Scenario s = Default();
   s.wind.mean = Vec3::Zero();
@@ -67,12 +68,15 @@ TEST(World, TheTargetChangesSpeedAtItsAcceleration) {
   s.target.speed_schedule = {{10, 3}, {900, 7}};
   World w(s);
   bool attached = true;
-  int at_11 = 0;
+  int at_05 = 0, at_11 = 0;
   while (w.time() < 14) {
     w.Advance(0.02);
     attached = attached && w.Truth().ball_attached;
     const double v = w.Truth().target.v_W.norm(), t = w.time();
-    if (t < 10 - 1e-9) {
+    if (std::abs(t - 0.5) < 0.005) {
+      EXPECT_NEAR(v, 1.0, 0.01);
+      ++at_05;
+    } else if (t > 1.52 && t < 10 - 1e-9) {
       EXPECT_NEAR(v, 3.0, 1e-9) << t;
     } else if (std::abs(t - 11) < 0.005) {
       EXPECT_NEAR(v, 5.0, 0.01);
@@ -82,7 +86,17 @@ TEST(World, TheTargetChangesSpeedAtItsAcceleration) {
     }
   }
   EXPECT_TRUE(attached);
+  EXPECT_EQ(at_05, 1);
   EXPECT_EQ(at_11, 1);
+  // A schedule at 7 m/s from the start.
+  s.target.speed_schedule = {{900, 7}};
+  World fast(s);
+  while (fast.time() < 5) {
+    fast.Advance(0.02);
+    attached = attached && fast.Truth().ball_attached;
+  }
+  EXPECT_TRUE(attached);
+  EXPECT_NEAR(fast.Truth().target.v_W.norm(), 7.0, 1e-9);
 }
 
 TEST(World, BallSwingsWithItsTethersPendulumPeriod) {

@@ -239,8 +239,8 @@ void GrabTask::Engage(const TaskContext& c, const Vec3& goal, double ttg, TaskOu
     judged_ = true;
     const PassVerdict verdict = JudgePass(selector_.point().facing_W, c.know.ball_ekf.velocity(), goal - c.state.p_W);
     if (verdict != PassVerdict::kStay) {
-      dodge_v_W_ = DodgeBall(c.know.ball_ekf.position() - c.state.p_W, c.know.ball_ekf.velocity() - c.state.v_W,
-                             kDodgeSpeed);
+      dodge_v_W_ =
+          DodgeBall(c.know.ball_ekf.position() - c.state.p_W, c.know.ball_ekf.velocity() - c.state.v_W, kDodgeSpeed);
       dodge_until_ = c.t + kDodgeFor;
       o.v_W = dodge_v_W_;
       EndPass(MissionEvent::kPassGivenUp, o);

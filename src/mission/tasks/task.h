@@ -37,10 +37,10 @@ struct TaskContext {
 // What a pop concluded about the balloon it went for (index into Knowledge::balloons).
 struct BalloonVerdict {
   size_t index = 0;
-  bool popped = false;     // this vehicle burst it: its record is closed and its count goes up
-  bool found_gone = false; // gone before this vehicle reached it: the record is closed, no count
-  bool attempt = false;    // one more look found it still there
-  bool abandoned = false;  // given up: not to be tried again
+  bool popped = false;      // this vehicle burst it: its record is closed and its count goes up
+  bool found_gone = false;  // gone before this vehicle reached it: the record is closed, no count
+  bool attempt = false;     // one more look found it still there
+  bool abandoned = false;   // given up: not to be tried again
 };
 
 struct TaskOutput {
