@@ -27,6 +27,7 @@ TEST(LandTask, HoversAboveTheSpotThenLandsThenSaysLanded) {
   EXPECT_EQ(o.mode, FlightMode::kVelocity);  // the tick it arrives
   o = b.Update(0.06);
   EXPECT_EQ(o.mode, FlightMode::kLand);
+  EXPECT_EQ(o.priority, LandTask::kDescendingPriority);  // it cannot yield now: above every task's
   b.state.armed = b.state.airborne = false;
   o = b.Update(10);
   EXPECT_TRUE(o.done);

@@ -36,6 +36,10 @@ TaskOutput LandTask::Update(const TaskContext& c) {
     if (off.norm() < kMaxPadCorrection) offset_ = 0.8 * offset_ + 0.2 * off;
   }
   if (descending_) {
+    // In the autopilot's land mode the avoidance no longer acts: it cannot yield, so the others
+    // yield to it (a grabber carrying the ball, landing at equal priority, took half the
+    // manoeuvre and flew into it: seed 40133; tests/mission/land_task_test.cc).
+    o.priority = kDescendingPriority;
     o.mode = FlightMode::kLand;
     return o;
   }

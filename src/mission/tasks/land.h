@@ -14,6 +14,7 @@ class LandTask final : public Task {
   static constexpr double kMaxPadCorrection = 1.5;  // [m] the most the zone's marking moves the spot
   static constexpr double kCarryAccel = 0.8;        // [m/s^2] speed changes while carrying the ball
   static constexpr double kCarrySpeed = 3.0;        // [m/s]
+  static constexpr int kDescendingPriority = 5;     // in the autopilot's land mode: above every task's
 
   TaskKind kind() const override { return TaskKind::kLand; }
   void Activate(const TaskContext& c, const VehicleCommand& last_setpoint) override;
