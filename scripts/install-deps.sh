@@ -23,12 +23,18 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo
+  libssl-dev
 )
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-tidy clang-format
   slurmctld slurmd slurm-client munge jq
 )
+# Node.js and npm for the test oracles: Debian's packages where no node is on the PATH already
+# (a machine with another Node.js build keeps it; Debian's npm would conflict with its bundled one).
+if [ "$WITH_TEST" -eq 1 ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
+  TEST_PACKAGES+=(nodejs npm)
+fi
 if [ "$WITH_TEST" -eq 1 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 
 missing=()
@@ -38,14 +44,34 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
+install_apt() {
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "install-deps: all ${#PACKAGES[@]} packages present"
+    return
+  fi
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The test oracles on npm (tools/oracles/package.json, versions pinned by its package-lock.json),
+# into tools/oracles/node_modules; npm ci runs again only when the lock file changed (a stamp
+# beside the modules keeps the lock file's hash).
+install_npm() {
+  local dir stamp
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/oracles"
+  stamp="$dir/node_modules/.interceptor-lock.sha256"
+  if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$(sha256sum < "$dir/package-lock.json")" ]; then
+    echo "install-deps: npm test oracles present"
+    return
+  fi
+  echo "install-deps: npm ci in $dir"
+  (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  sha256sum < "$dir/package-lock.json" > "$stamp"
+}
+
+install_apt
+if [ "$WITH_TEST" -eq 1 ]; then install_npm; fi

@@ -93,3 +93,12 @@ add_dependencies(distributed_test interceptor)
 add_test(NAME slurm_campaign_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_campaign_test.sh
          $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_campaign_test PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+interceptor_test(mavlink_codec_test vehicle/mavlink_codec_test.cc interceptor::vehicle)
+# Our MAVLink against node-mavlink (npm, installed by scripts/install-deps.sh --test into tools/oracles).
+add_executable(mavlink_vectors vehicle/mavlink_vectors.cc)
+target_link_libraries(mavlink_vectors PRIVATE interceptor::vehicle nlohmann_json::nlohmann_json)
+interceptor_warnings(mavlink_vectors)
+set_target_properties(mavlink_vectors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME node_mavlink_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/node_mavlink_test.sh
+         $<TARGET_FILE:mavlink_vectors> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node_mavlink)
+set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
