@@ -102,3 +102,7 @@ set_target_properties(mavlink_vectors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_test(NAME node_mavlink_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/node_mavlink_test.sh
          $<TARGET_FILE:mavlink_vectors> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node_mavlink)
 set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
+interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc interceptor::vehicle)
+target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
+interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc interceptor::vehicle)
+target_include_directories(emulated_autopilot_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -49,6 +49,8 @@ Mat3 AttitudeNedFrdToEnuFlu(const Mat3& R_NF) { return R_NedFromEnu() * R_NF * R
 
 double YawEnuToNed(double yaw_enu) { return WrapAngle(std::numbers::pi / 2 - yaw_enu); }
 double YawNedToEnu(double yaw_ned) { return WrapAngle(std::numbers::pi / 2 - yaw_ned); }
+double YawRateEnuToNed(double yaw_rate_enu) { return -yaw_rate_enu; }
+double YawRateNedToEnu(double yaw_rate_ned) { return -yaw_rate_ned; }
 
 Quat QuatFromMujoco(const double wxyz[4]) { return Quat(wxyz[0], wxyz[1], wxyz[2], wxyz[3]); }
 void QuatToMujoco(const Quat& q, double wxyz[4]) {

@@ -66,6 +66,9 @@ Mat3 AttitudeNedFrdToEnuFlu(const Mat3& R_NF);
 // Heading: ENU yaw is counter-clockwise from east; NED yaw is clockwise from north.
 double YawEnuToNed(double yaw_enu);
 double YawNedToEnu(double yaw_ned);
+// A yaw rate: about W z (up) counter-clockwise, about N z (down) clockwise: the sign flips.
+double YawRateEnuToNed(double yaw_rate_enu);
+double YawRateNedToEnu(double yaw_rate_ned);
 
 // --- MuJoCo's quaternion order ---------------------------------------------------------------
 // MuJoCo stores quaternions as (w, x, y, z); Eigen's coeffs() are (x, y, z, w). These two

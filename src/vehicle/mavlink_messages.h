@@ -237,7 +237,12 @@ std::optional<MessageInfo> FindMessage(std::uint32_t id);
 enum MavType : std::uint8_t { kMavTypeGcs = 6, kMavTypeQuadrotor = 2, kMavTypeOnboardController = 18 };
 enum MavAutopilot : std::uint8_t { kMavAutopilotArdupilotmega = 3, kMavAutopilotInvalid = 8, kMavAutopilotPx4 = 12 };
 enum MavModeFlag : std::uint8_t { kMavModeFlagCustomModeEnabled = 1, kMavModeFlagSafetyArmed = 128 };
-enum MavState : std::uint8_t { kMavStateStandby = 3, kMavStateActive = 4, kMavStateCritical = 5 };
+enum MavState : std::uint8_t {
+  kMavStateStandby = 3,
+  kMavStateActive = 4,
+  kMavStateCritical = 5,
+  kMavStateFlightTermination = 7
+};
 enum MavComponent : std::uint8_t { kMavCompIdAutopilot1 = 1, kMavCompIdOnboardComputer = 191 };
 enum MavFrame : std::uint8_t { kMavFrameLocalNed = 1 };
 enum MavLandedState : std::uint8_t {

@@ -41,6 +41,10 @@ TEST(Frames, YawedVehicle) {
   // As the autopilot sees it: heading 0 (north) in NED.
   EXPECT_NEAR(YawEnuToNed(kPi / 2), 0.0, kTol);
   EXPECT_NEAR(YawEnuToNed(0), kPi / 2, kTol);  // east is 90 deg clockwise from north
+  // Turning left (counter-clockwise seen from above) lowers the NED heading.
+  const double dt = 0.01, rate_enu = 0.5;
+  EXPECT_NEAR(YawEnuToNed(kPi / 4 + rate_enu * dt) - YawEnuToNed(kPi / 4), YawRateEnuToNed(rate_enu) * dt, kTol);
+  EXPECT_NEAR(YawRateNedToEnu(YawRateEnuToNed(rate_enu)), rate_enu, kTol);
 }
 
 TEST(Frames, PitchedAndRolledVehicle) {

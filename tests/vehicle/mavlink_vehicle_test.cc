@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include "tests/vehicle/vehicle_bench.h"
+
+namespace interceptor::vehicle {
+namespace {
+using testing::Bench;
+using testing::Mode;
+using testing::Takeoff;
+using testing::Velocity;
+
+const Vec3 kStart(4, -2, 0);
+
+// Take off, fly north-east-up in W, hold, land and disarm: through each autopilot's own sequence.
+void FliesAWholeFlight(Autopilot a) {
+  SCOPED_TRACE(ToString(a));
+  Bench b(a, kStart);
+  ASSERT_TRUE(b.FlyUntil(Takeoff(3), 20,
+                         [&] {
+                           const VehicleState s = b.companion.State(b.t);
+                           return s.airborne && std::abs(s.p_W.z() - 3) < 0.2;
+                         }))
+      << "take-off not done: mode " << ToString(b.autopilot.mode()) << ", z " << b.body.s.p_W.z();
+  EXPECT_TRUE(b.autopilot.armed());
+
+  // North-east-up in W (ENU: +y north, +x east, +z up) is x>0, y>0, z<0 in the autopilot's NED.
+  const Vec3 v_W(1.0, 2.0, 0.5);
+  b.Fly(Velocity(v_W, 0.3), 2.0);
+  EXPECT_EQ(b.autopilot.mode(), AutopilotMode::kOffboard);
+  EXPECT_EQ(b.physics.mode, FlightMode::kVelocity);
+  EXPECT_NEAR((b.physics.v_W - v_W).norm(), 0, 1e-6);
+  EXPECT_NEAR(b.physics.yaw_rate, 0.3, 1e-6);
+  const Vec3 p_N = EnuToNed(b.body.s.p_W - kStart);
+  EXPECT_GT(p_N.x(), 2.0);   // north
+  EXPECT_GT(p_N.y(), 1.0);   // east
+  EXPECT_LT(p_N.z(), -3.5);  // up: above the take-off altitude
+  // The companion reads the same place back in W, origin and all.
+  EXPECT_LT((b.companion.State(b.t).p_W - b.body.s.p_W).norm(), 0.05);
+  EXPECT_NEAR(b.companion.State(b.t).yaw, b.body.s.yaw, 1e-3);
+
+  b.Fly(Mode(FlightMode::kHold), 1.0);
+  EXPECT_EQ(b.autopilot.mode(), AutopilotMode::kHold);
+  EXPECT_EQ(b.physics.mode, FlightMode::kHold);
+
+  ASSERT_TRUE(b.FlyUntil(Mode(FlightMode::kLand), 20, [&] {
+    const VehicleState s = b.companion.State(b.t);
+    return !s.armed && !s.airborne;
+  })) << "not landed and disarmed";
+  EXPECT_EQ(b.companion.parser_stats().bad_checksum, 0u);
+  EXPECT_GT(b.companion.bytes_sent(), 0u);
+}
+
+TEST(MavlinkVehicle, FliesAWholeFlightOnPx4) { FliesAWholeFlight(Autopilot::kPx4); }
+TEST(MavlinkVehicle, FliesAWholeFlightOnArduPilot) { FliesAWholeFlight(Autopilot::kArduPilot); }
+
+TEST(MavlinkVehicle, SendsNoSetpointFromAStaleStateAndPx4HoldsThenLands) {
+  Bench b(Autopilot::kPx4, kStart);
+  ASSERT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.companion.State(b.t).p_W.z() - 3) < 0.2; }));
+  b.Fly(Velocity(Vec3(1, 0, 0)), 1.0);
+  ASSERT_EQ(b.autopilot.mode(), AutopilotMode::kOffboard);
+  const auto setpoints = b.autopilot.stats().setpoints;
+  b.downlink = false;  // the companion hears nothing more
+  const double cut_at = b.t;
+  b.Fly(Velocity(Vec3(1, 0, 0)), 0.5);
+  EXPECT_EQ(b.companion.Health(b.t), LinkHealth::kStale);
+  EXPECT_LE(b.autopilot.stats().setpoints - setpoints, 12u);  // only until the state is 0.2 s old
+  ASSERT_TRUE(b.FlyUntil(Velocity(Vec3(1, 0, 0)), 3, [&] { return b.autopilot.mode() == AutopilotMode::kHold; }));
+  const double to_hold = b.t - cut_at;
+  EXPECT_GT(to_hold, 1.0);  // COM_OF_LOSS_T after the last set-point (0.2 s after the cut)
+  EXPECT_LT(to_hold, 1.4);
+  EXPECT_EQ(b.physics.mode, FlightMode::kHold);
+  ASSERT_TRUE(b.FlyUntil(Velocity(Vec3(1, 0, 0)), 7, [&] { return b.autopilot.mode() == AutopilotMode::kLand; }));
+  EXPECT_NEAR(b.t - cut_at - to_hold, 5.0, 0.1);  // COM_FAIL_ACT_T
+  EXPECT_EQ(b.companion.Health(b.t), LinkHealth::kLost);
+}
+
+TEST(MavlinkVehicle, RefusesToArmOutsideTheFenceOrWithoutAFreshState) {
+  MavlinkVehicleOptions o = Bench::Options(Autopilot::kPx4, kStart, std::nullopt);
+  MavlinkVehicle never_heard(o);
+  EXPECT_NE(never_heard.ArmRefusal(0).find("not fresh"), std::string::npos);
+
+  Bench b(Autopilot::kPx4, kStart);
+  b.Fly(Mode(FlightMode::kHold), 0.5);
+  EXPECT_EQ(b.companion.ArmRefusal(b.t), "");
+  Bench outside(Autopilot::kPx4, kStart);
+  outside.companion = MavlinkVehicle([&] {
+    MavlinkVehicleOptions f = Bench::Options(Autopilot::kPx4, kStart, std::nullopt);
+    f.position_allowed = [](const Vec3& p_W) { return p_W.x() < 0; };
+    return f;
+  }());
+  outside.Fly(Takeoff(3), 2.0);
+  EXPECT_NE(outside.companion.ArmRefusal(outside.t).find("geo-fence"), std::string::npos);
+  EXPECT_FALSE(outside.autopilot.armed());
+}
+
+TEST(MavlinkVehicle, ASignedLinkFlies) {
+  mavlink::SigningKey key;
+  key.secret.fill(0x42);
+  key.link_id = 1;
+  Bench b(Autopilot::kArduPilot, kStart, key);
+  EXPECT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.body.s.p_W.z() - 3) < 0.2; }));
+  EXPECT_EQ(b.autopilot.parser_stats().bad_signature, 0u);
+  EXPECT_GT(b.autopilot.parser_stats().frames, 0u);
+}
+
+}  // namespace
+}  // namespace interceptor::vehicle
