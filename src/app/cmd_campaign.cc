@@ -33,6 +33,7 @@ namespace {
 struct CampaignOptions {
   int runs = 10;
   std::string scenario, perception = "oracle", guidance = "standoff", shard = "1/1", out = "campaign";
+  std::string vehicles = "native";
   bool randomize = false, keep_runs = false;
   long long seed = 1;
   int jobs = 1;
@@ -48,6 +49,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   RunOptions ro;
   ro.perception = ParsePerceptionMode(o.perception, "campaign");
   ParseGrabStrategy(o.guidance, ro.strategy);
+  ro.vehicles = ParseVehicleLinkKind(o.vehicles, "campaign");
   ro.report = false;  // a campaign's runs keep their data files; plots would cost more than the missions
   if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);
   nlohmann::json r = RunMission(s, ro);
@@ -112,19 +114,22 @@ nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
     if (!exe) break;
   }
   const std::string yaml = ScenarioToYaml(base);
-  return {{"binary", Hex(h)},
-          {"options",
-           {{"runs", o.runs},
-            {"seed", o.seed},
-            {"randomize", o.randomize},
-            {"perception", o.perception},
-            {"guidance", o.guidance},
-            {"duration_s", o.duration},
-            {"scenario", base.name},
-            {"scenario_hash", Hex(Fnv1a(yaml.data(), yaml.size()))},
-            {"shard", o.shard},
-            {"scenario_file", o.scenario},
-            {"keep_runs", o.keep_runs}}}};
+  nlohmann::json identity = {{"binary", Hex(h)},
+                             {"options",
+                              {{"runs", o.runs},
+                               {"seed", o.seed},
+                               {"randomize", o.randomize},
+                               {"perception", o.perception},
+                               {"guidance", o.guidance},
+                               {"duration_s", o.duration},
+                               {"scenario", base.name},
+                               {"scenario_hash", Hex(Fnv1a(yaml.data(), yaml.size()))},
+                               {"shard", o.shard},
+                               {"scenario_file", o.scenario},
+                               {"keep_runs", o.keep_runs}}}};
+  // Named only when not native, so that a native campaign's identity reads as it always did.
+  if (o.vehicles != "native") identity["options"]["vehicles"] = o.vehicles;
+  return identity;
 }
 
 // The records already on disk in `out`: the finished missions of earlier attempts, kept in
@@ -205,6 +210,7 @@ void RunCampaign(const CampaignOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   GrabStrategy g;
   if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
+  ParseVehicleLinkKind(o.vehicles, "campaign");
   std::vector<int> mine;
   for (int i = 0; i < o.runs; ++i)
     if (i % n == k - 1) mine.push_back(i);
@@ -245,6 +251,7 @@ void RunCampaign(const CampaignOptions& o) {
                {{"elapsed", elapsed},
                 {"identity", identity},
                 {"guidance", o.guidance},
+                {"vehicles", o.vehicles},
                 {"perception", o.perception},
                 {"randomize", o.randomize},
                 {"seed", o.seed},
@@ -270,6 +277,7 @@ void ResumeCampaign(const std::string& dir, int jobs) {
   o.shard = so["shard"].get<std::string>();
   o.scenario = so["scenario_file"].get<std::string>();
   o.keep_runs = so["keep_runs"].get<bool>();
+  o.vehicles = so.value("vehicles", "native");
   o.out = dir;
   o.jobs = jobs;
   o.resume = true;
@@ -311,7 +319,7 @@ void Merge(const std::vector<std::string>& dirs, const std::string& out) {
     std::ifstream cj(d + "/campaign.json");
     if (!cj) throw InputError(d + "/campaign.json: cannot open (an unfinished shard? campaign --resume " + d + ")");
     const nlohmann::json c = nlohmann::json::parse(cj);
-    for (const char* key : {"guidance", "perception", "randomize", "seed", "scenario", "duration_s"})
+    for (const char* key : {"guidance", "vehicles", "perception", "randomize", "seed", "scenario", "duration_s"})
       if (c.contains(key)) meta[key] = c[key];
     CheckSameCampaign(dirs.front(), first, d, c);
     if (d == dirs.front()) first = c;
@@ -339,6 +347,8 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
       ->capture_default_str();
   c->add_option("--duration", o->duration, "override each mission's duration [s] (the landing reserve stays)");
+  c->add_option("--vehicles", o->vehicles, "native, mavlink-px4 or mavlink-ardupilot (see run --help)")
+      ->capture_default_str();
   c->add_option("--jobs", o->jobs, "parallel processes")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--shard", o->shard, "run only shard K of N (K/N), for job arrays")->capture_default_str();
   c->add_option("--out", o->out, "campaign folder")->capture_default_str();

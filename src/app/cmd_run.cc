@@ -13,6 +13,7 @@ namespace interceptor {
 namespace {
 struct RunCliOptions {
   std::string scenario, out = "runs/latest", perception = "oracle", guidance = "standoff", uav_model, resume;
+  std::string vehicles = "native";
   double abort_at = -1;
   long long seed = -1;
   double duration = -1;
@@ -51,6 +52,10 @@ void RegisterRunCommands(CLI::App& app) {
   r->add_option(
       "--uav-model", o->uav_model,
       "camera mode: detect UAVs with this YOLO model through OpenCV DNN (darknet .cfg with its .weights beside it, or .onnx)");
+  r->add_option("--vehicles", o->vehicles,
+                "how the agents reach their vehicles: native, or MAVLink 2 to an emulated autopilot: mavlink-px4, "
+                "mavlink-ardupilot")
+      ->capture_default_str();
   r->add_flag("--no-sac", o->no_sac, "fly without the adaptive add-on (Algorithm 4)");
   r->add_flag("--json", o->json, "print summary.json on stdout");
   r->add_option("--resume", o->resume, "continue the killed run in this folder from its checkpoint.json");
@@ -71,6 +76,7 @@ void RegisterRunCommands(CLI::App& app) {
         o->guidance = c.at("options").at("guidance");
         o->no_sac = !c.at("options").at("adaptive_control").get<bool>();
         o->uav_model = c.at("options").at("uav_model");
+        o->vehicles = c.at("options").value("vehicles", "native");
         o->out = o->resume;
       } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not a checkpoint: " + e.what());
@@ -86,6 +92,7 @@ void RegisterRunCommands(CLI::App& app) {
     ro.uav_model = o->uav_model;
     ro.adaptive_control = !o->no_sac;
     ro.abort_at = o->abort_at;
+    ro.vehicles = ParseVehicleLinkKind(o->vehicles, "run");
     if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
     ro.progress = !o->json;
     const nlohmann::json summary = RunMission(s, ro);

@@ -12,6 +12,7 @@
 #include "comms/bus.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
 
@@ -41,6 +42,7 @@ class MissionRun {
     std::string id;
     std::unique_ptr<Agent> agent;
     CameraRig rig;
+    std::unique_ptr<InProcessVehicleLink> link;
   };
   static InProcessBusOptions BusOptions(const Scenario& s, const RunOptions& o);
   std::string PathOf(const char* name) const { return o_.out_dir + "/" + name; }
@@ -90,10 +92,14 @@ MissionRun::MissionRun(const Scenario& s, const RunOptions& o)
       bus_(BusOptions(s, o), s.seed),
       master_(s) {
   bus_.Register("master");
+  const auto fence = std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()));
   for (const UavConfig& u : s.uavs) {
     Vehicle v;
     v.id = u.id;
     v.agent = MakeAgent(s, u.id, o.strategy, o.adaptive_control);
+    v.link = std::make_unique<InProcessVehicleLink>(o.vehicles, u.id, static_cast<std::uint8_t>(vehicles_.size() + 1),
+                                                    lockstep_.world(),
+                                                    [fence](const Vec3& p_W) { return fence->Contains(p_W); });
     if (o.perception == PerceptionMode::kCamera) v.rig = MakeRig(u, s, o.uav_model);
     bus_.Register(u.id);
     vehicles_.push_back(std::move(v));
@@ -124,7 +130,7 @@ nlohmann::json MissionRun::Fly() {
 // The vehicle's percepts at each camera's rate, one agent step, its command and messages out.
 void MissionRun::StepAgent(double t, Vehicle& v) {
   sim::World& world = lockstep_.world();
-  const VehicleState st = world.State(v.id);
+  const VehicleState st = v.link->Read(world, t);
   PerceptSet percepts;
   lockstep_.Sense(v.id, v.agent->task(), [&](const CameraSample& c) {
     if (!c.bgr) return percepts.Put(c.camera, c.oracle);
@@ -134,7 +140,7 @@ void MissionRun::StepAgent(double t, Vehicle& v) {
   });
   const std::vector<Envelope> inbox = bus_.Receive(v.id, t);
   Agent::Outputs out = v.agent->Step(t, kControlDt, st, percepts.View(), inbox);
-  if (!st.dead) world.SetCommand(v.id, out.cmd);
+  if (!world.State(v.id).dead) v.link->Write(world, out.cmd, t);
   if (!st.dead)
     for (auto& [to, msg] : out.outbox) bus_.Publish(v.id, to, msg, t);
   for (const TaskSwitch& sw : out.switches) record_.OnTaskSwitch(sw.t, sw.uav, sw.from, sw.to, sw.reason);
@@ -178,7 +184,8 @@ void MissionRun::Checkpoint(double t) {
        {{"perception", ToString(o_.perception)},
         {"guidance", ToString(o_.strategy)},
         {"adaptive_control", o_.adaptive_control},
-        {"uav_model", o_.uav_model}}},
+        {"uav_model", o_.uav_model},
+        {"vehicles", ToString(o_.vehicles)}}},
       {"counts",
        {{"popped", record_.popped()}, {"captured", record_.captured()}, {"task_switches", record_.task_switches()}}}};
   c["agents"] = nlohmann::json::array();
@@ -215,6 +222,10 @@ nlohmann::json MissionRun::Summary() const {
                          {"perception_s", perceive_s_}};
   }
   summary["bus"] = {{"dropped", bus_.dropped()}, {"sent", bus_.messages_sent()}};
+  if (o_.vehicles != VehicleLinkKind::kNative) {
+    summary["vehicle_link"] = {{"kind", ToString(o_.vehicles)}};
+    for (const Vehicle& v : vehicles_) summary["vehicle_link"][v.id] = v.link->Stats(lockstep_.world().time());
+  }
   return summary;
 }
 

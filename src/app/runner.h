@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/perception_mode.h"
+#include "app/vehicle_link.h"
 #include "core/scenario.h"
 #include "mission/mission_config.h"
 
@@ -29,6 +30,9 @@ struct RunOptions {
   bool progress = false;      // a progress bar on stderr
   double bus_latency = 0.02;  // [s]
   double bus_loss = 0.0;
+  // How the agents reach their vehicles (app/vehicle_link.h): natively, or over MAVLink to an
+  // emulated PX4 or ArduPilot.
+  VehicleLinkKind vehicles = VehicleLinkKind::kNative;
   bool stop_when_done = true;  // end once everyone is down after the work
   bool report = true;          // plots/*.png and report.html (campaigns turn it off)
   // Restart after a kill: the run folder's checkpoint.json (written every checkpoint_every

@@ -8,9 +8,12 @@ namespace interceptor::vehicle {
 namespace mav = mavlink;
 
 namespace {
-constexpr float kPx4ForceDisarm = 21196;                                   // MAV_CMD_COMPONENT_ARM_DISARM param2: force
+constexpr float kPx4ForceDisarm = 21196;  // MAV_CMD_COMPONENT_ARM_DISARM param2: force
+constexpr double kHomeAmsl_m = 0;         // the emulated home's altitude above mean sea level
 constexpr std::uint64_t kEmulatorUnixUsAtZero = 1'767'225'600'000'000ULL;  // 2026-01-01: signing clock at t = 0
 }  // namespace
+
+double EmulatedAutopilot::AltitudeAboveHome(const VehicleState& s) const { return s.p_W.z() - p_W_origin_.z(); }
 
 bool EmulatedAutopilot::Schedule::Due(double now_s) {
   if (now_s < next_s - 1e-9) return false;
@@ -45,7 +48,7 @@ void EmulatedAutopilot::Say(std::uint8_t severity, const std::string& text) {
 
 void EmulatedAutopilot::SetMode(AutopilotMode m, double now_s) {
   if (m != AutopilotMode::kHold || mode_ != AutopilotMode::kHold) failsafe_since_s_ = -1;
-  if (m == AutopilotMode::kOffboard) guided_stopped_ = false;
+  if (m == AutopilotMode::kOffboard) velocity_target_ = false;  // GUIDED begins holding where it is
   mode_ = m;
   (void)now_s;
 }
@@ -74,7 +77,7 @@ void EmulatedAutopilot::OnFrame(const mav::Frame& f, double now_s) {
     setpoint_times_.push_back(now_s);
     while (!setpoint_times_.empty() && setpoint_times_.front() < now_s - rules_.offboard_window_s)
       setpoint_times_.pop_front();
-    guided_stopped_ = false;
+    velocity_target_ = true;
   } else if (auto c = mav::Decode<mav::CommandLong>(f)) {
     if (c->target_system == sysid_) OnCommand(*c, now_s);
   }
@@ -137,12 +140,11 @@ std::uint8_t EmulatedAutopilot::OnTakeoff(const mav::CommandLong& c) {
       Say(mav::kMavSeverityWarning, "Takeoff: only in GUIDED");
       return mav::kMavResultFailed;
     }
-    takeoff_altitude_ = p_W_origin_.z() + static_cast<double>(c.param7);
+    takeoff_altitude_ = static_cast<double>(c.param7);  // above home
     return mav::kMavResultAccepted;
   }
-  // PX4: param7 is AMSL, home at 0 m; NaN takes MIS_TAKEOFF_ALT above home.
-  takeoff_altitude_ =
-      std::isfinite(c.param7) ? static_cast<double>(c.param7) : p_W_origin_.z() + rules_.takeoff_altitude_m;
+  // PX4: param7 is AMSL (home at kHomeAmsl_m); NaN takes MIS_TAKEOFF_ALT above home.
+  takeoff_altitude_ = std::isfinite(c.param7) ? static_cast<double>(c.param7) - kHomeAmsl_m : rules_.takeoff_altitude_m;
   SetMode(AutopilotMode::kTakeoff, 0);
   return mav::kMavResultAccepted;
 }
@@ -175,7 +177,7 @@ void EmulatedAutopilot::OnCommand(const mav::CommandLong& c, double now_s) {
 void EmulatedAutopilot::ApplyFailsafes(double now_s) {
   if (autopilot_ == Autopilot::kPx4) {
     if (mode_ == AutopilotMode::kOffboard && now_s - setpoint_s_ > rules_.offboard_loss_timeout_s) {
-      ++stats_.failsafes;
+      ++stats_.offboard_losses;
       Say(mav::kMavSeverityWarning, "Failsafe: no offboard set-points, holding");
       mode_ = AutopilotMode::kHold;
       failsafe_since_s_ = now_s;
@@ -186,10 +188,9 @@ void EmulatedAutopilot::ApplyFailsafes(double now_s) {
     }
     return;
   }
-  if (mode_ == AutopilotMode::kOffboard && !takeoff_altitude_ && !guided_stopped_ &&
-      now_s - setpoint_s_ > rules_.guided_timeout_s) {
-    ++stats_.failsafes;
-    guided_stopped_ = true;  // ArduPilot stops and waits in GUIDED
+  if (mode_ == AutopilotMode::kOffboard && velocity_target_ && now_s - setpoint_s_ > rules_.guided_timeout_s) {
+    ++stats_.guided_timeouts;
+    velocity_target_ = false;  // ArduPilot stops and waits in GUIDED
   }
 }
 
@@ -219,16 +220,18 @@ VehicleCommand EmulatedAutopilot::Update(double now_s, const VehicleState& physi
   if (takeoff_altitude_) {
     cmd.mode = FlightMode::kTakeoff;
     cmd.takeoff_altitude = *takeoff_altitude_;
-    if (physical.airborne && std::abs(physical.p_W.z() - *takeoff_altitude_) < rules_.altitude_tolerance_m) {
+    if (physical.airborne && std::abs(AltitudeAboveHome(physical) - *takeoff_altitude_) < rules_.altitude_tolerance_m) {
       takeoff_altitude_.reset();
       if (autopilot_ == Autopilot::kPx4) SetMode(AutopilotMode::kHold, now_s);
-      setpoint_s_ = std::max(setpoint_s_, now_s);  // ArduPilot's GUIDED time-out counts from here
+      velocity_target_ = false;  // ArduPilot holds at the take-off altitude until a set-point comes
     }
     return cmd;
   }
   switch (mode_) {
     case AutopilotMode::kOffboard:
-      if (physical.airborne && !guided_stopped_) {
+      // PX4 flies the stream's last set-point (its loss is ApplyFailsafes'); ArduPilot a velocity
+      // target until it times out.
+      if (physical.airborne && (autopilot_ == Autopilot::kPx4 || velocity_target_)) {
         cmd.mode = FlightMode::kVelocity;
         cmd.v_W = v_sp_W_;
         cmd.yaw_rate = yaw_rate_sp_;

@@ -10,7 +10,7 @@
 //             put the vehicle in Hold, and COM_FAIL_ACT_T (5 s) later it lands (COM_OBL_RC_ACT Land);
 //             NAV_TAKEOFF climbs to param7 (AMSL; home is at 0 m) or MIS_TAKEOFF_ALT (2.5 m) when
 //             NaN, then holds (AUTO.LOITER)
-//   ArduPilot GUIDED velocity set-points older than GUID_TIMEOUT (3 s) stop the vehicle; take-off
+//   ArduPilot GUIDED velocity set-points older than GUIDED_POSVEL_TIMEOUT_MS (3 s) stop the vehicle; take-off
 //             only in GUIDED and armed (else FAILED), to param7 above home
 //   both      arming refused (DENIED) unless landed and disarmed; disarming refused in the air
 //             (DENIED) but with PX4's force code 21196 in param2; armed on the ground without a
@@ -39,7 +39,7 @@ struct EmulatedAutopilotRules {
   double offboard_loss_timeout_s = 1.0;  // PX4 COM_OF_LOSS_T
   double failsafe_hold_s = 5.0;          // PX4 COM_FAIL_ACT_T: the hold before the failsafe lands
   double takeoff_altitude_m = 2.5;       // PX4 MIS_TAKEOFF_ALT
-  double guided_timeout_s = 3.0;         // ArduPilot GUID_TIMEOUT
+  double guided_timeout_s = 3.0;         // ArduPilot GUIDED_POSVEL_TIMEOUT_MS
   double altitude_tolerance_m = 0.15;    // a take-off is done this close to its altitude
   double preflight_disarm_s = 10.0;      // PX4 COM_DISARM_PRFLT, ArduPilot DISARM_DELAY: armed, no take-off
 };
@@ -47,7 +47,8 @@ struct EmulatedAutopilotRules {
 struct EmulatedAutopilotStats {
   std::uint64_t bytes_in = 0, bytes_out = 0;
   std::uint64_t setpoints = 0, commands = 0, refusals = 0;
-  std::uint64_t failsafes = 0;  // offboard loss (PX4) and GUIDED time-outs (ArduPilot)
+  std::uint64_t offboard_losses = 0;  // PX4: OFFBOARD left for Hold, its set-points stopped
+  std::uint64_t guided_timeouts = 0;  // ArduPilot: stopped in GUIDED, no set-point for GUIDED_POSVEL_TIMEOUT_MS
 };
 
 class EmulatedAutopilot {
@@ -76,6 +77,7 @@ class EmulatedAutopilot {
   std::uint8_t OnSetMode(const mavlink::CommandLong& c, double now_s);
   std::uint8_t OnTakeoff(const mavlink::CommandLong& c);
   bool OffboardStreamHealthy(double now_s) const;
+  double AltitudeAboveHome(const VehicleState& s) const;
   void SetMode(AutopilotMode m, double now_s);
   void Say(std::uint8_t severity, const std::string& text);
   void ApplyFailsafes(double now_s);
@@ -101,13 +103,15 @@ class EmulatedAutopilot {
   bool airborne_ = false;
   bool physical_armed_ = false;  // the flight controller's motors, last tick
   double armed_on_ground_since_s_ = -1;
-  std::optional<double> takeoff_altitude_;  // [m] W z of a take-off under way
+  // [m] above home (the local origin) of a take-off under way: the simulator's take-off altitude
+  // is the same height, its vehicle's rest on flat ground being the origin.
+  std::optional<double> takeoff_altitude_;
   Vec3 v_sp_W_ = Vec3::Zero();
   double yaw_rate_sp_ = 0;
   double setpoint_s_ = -1e9;           // the last set-point's arrival
   std::deque<double> setpoint_times_;  // arrivals within the offboard window
   double failsafe_since_s_ = -1;       // PX4: offboard lost, holding before the land
-  bool guided_stopped_ = false;
+  bool velocity_target_ = false;       // ArduPilot: a GUIDED velocity target is being flown
 
   Schedule heartbeat_{1.0}, sys_status_{1.0}, extended_{0.2}, position_{1.0 / 30}, attitude_{1.0 / 50};
   EmulatedAutopilotStats stats_;

@@ -232,15 +232,14 @@ std::optional<mav::CommandLong> MavlinkVehicle::TakeoffStep(const VehicleCommand
     return Command(mav::kMavCmdComponentArmDisarm, 1);
   }
   if (!takeoff_acked_ && report_.landed) {
-    const float above_home = static_cast<float>(cmd.takeoff_altitude - o_.p_W_origin.z());
-    mav::CommandLong c = Command(mav::kMavCmdNavTakeoff, 0, px4 ? kNaN : above_home);
+    mav::CommandLong c = Command(mav::kMavCmdNavTakeoff, 0, px4 ? kNaN : static_cast<float>(cmd.takeoff_altitude));
     if (px4) c.param4 = c.param5 = c.param6 = kNaN;  // yaw, latitude, longitude: the current ones
     return c;
   }
   if (!px4) return std::nullopt;  // ArduPilot climbs to the asked altitude inside GUIDED
   // PX4 holds at MIS_TAKEOFF_ALT after AUTO.TAKEOFF; from there a climb by set-points.
   if (mode == AutopilotMode::kTakeoff || report_.landed) return std::nullopt;
-  const double error = cmd.takeoff_altitude - s.p_W.z();
+  const double error = cmd.takeoff_altitude - (s.p_W.z() - o_.p_W_origin.z());  // above home
   v_sp_W =
       Vec3(0, 0, std::abs(error) < o_.altitude_tolerance ? 0.0 : std::clamp(error, -o_.climb_speed, o_.climb_speed));
   if (mode != AutopilotMode::kOffboard) return ModeCommand(AutopilotMode::kOffboard);

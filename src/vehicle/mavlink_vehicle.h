@@ -6,7 +6,8 @@
 //   the agent asks      this end sends
 //   kTakeoff            PX4: ARM, NAV_TAKEOFF (NaN: PX4 climbs to MIS_TAKEOFF_ALT), then OFFBOARD and
 //                       a climb by velocity set-points to the asked altitude;
-//                       ArduPilot: GUIDED, ARM, NAV_TAKEOFF to the asked altitude (above home)
+//                       ArduPilot: GUIDED, ARM, NAV_TAKEOFF to the asked altitude
+//                       (altitudes above home: the autopilot's local origin, where it was powered on)
 //   kVelocity           SET_POSITION_TARGET_LOCAL_NED (velocity and yaw rate, kVelocityYawRateMask)
 //                       every tick, and OFFBOARD / GUIDED when the autopilot is in another mode
 //   kHold               DO_SET_MODE AUTO.LOITER (PX4) / BRAKE (ArduPilot)

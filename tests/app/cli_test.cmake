@@ -32,6 +32,9 @@ expect_run(2 ARGS perception eval --dataset ${OUT}/nowhere STDERR_MATCH "no data
   return()
 endif()
 
+# A link the runner does not know exits 2 and names the choices.
+expect_run(2 ARGS run --vehicles mavlink-betaflight --out ${OUT}/badlink STDERR_MATCH "native, mavlink-px4 or mavlink-ardupilot")
+
 # Every command has --help.
 foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim" "perception" "perception eval"
         "perception train-color" "run" "campaign")

@@ -57,6 +57,31 @@ TEST(Mission, NominalMissionCompletes) {
   EXPECT_TRUE(redundant);
 }
 
+// The same mission with every vehicle flown over MAVLink 2 through an emulated PX4 and an emulated
+// ArduPilot: complete, safe, and the link clean (no refused frame, no failsafe, no refusal).
+TEST(Mission, OverMavlinkToPx4AndArduPilotTheMissionCompletes) {
+  for (VehicleLinkKind k : {VehicleLinkKind::kMavlinkPx4, VehicleLinkKind::kMavlinkArduPilot}) {
+    SCOPED_TRACE(ToString(k));
+    Scenario s = LoadDefaultScenario();
+    s.seed = 4;
+    RunOptions o;
+    o.vehicles = k;
+    o.report = false;
+    const nlohmann::json r = Fly(s, std::string("mavlink_") + ToString(k), o);
+    EXPECT_TRUE(r["mission_complete"].get<bool>()) << r.dump(2);
+    ExpectSafe(r);
+    ASSERT_TRUE(r.contains("vehicle_link"));
+    for (const char* uav : {"uav1", "uav2", "uav3"}) {
+      const auto& l = r["vehicle_link"][uav];
+      EXPECT_EQ(l["bad_frames"], 0) << uav;
+      EXPECT_EQ(l["refusals"], 0) << uav;
+      EXPECT_EQ(l["offboard_losses"], 0) << uav;
+      EXPECT_GT(l["setpoints"].get<int>(), 1000) << uav;
+      EXPECT_GT(l["uplink_bytes_per_s"].get<double>(), 1000) << uav;
+    }
+  }
+}
+
 Scenario FromConfig(const std::string& name) {
   return LoadScenarioFromFile(std::string(INTERCEPTOR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
 }

@@ -110,7 +110,7 @@ TEST(EmulatedPx4, AStoppedStreamHoldsThenLands) {
   while (s.ap.mode() == AutopilotMode::kHold && s.t < last + 10) s.Tick();
   EXPECT_NEAR(s.t - last, 6.0, 0.05);  // then COM_FAIL_ACT_T
   EXPECT_EQ(s.Tick().mode, FlightMode::kLand);
-  EXPECT_EQ(s.ap.stats().failsafes, 1u);
+  EXPECT_EQ(s.ap.stats().offboard_losses, 1u);
 }
 
 TEST(EmulatedArduPilot, GuidedSetpointsExpire) {
@@ -121,8 +121,9 @@ TEST(EmulatedArduPilot, GuidedSetpointsExpire) {
   const double last = s.t;
   while (s.Tick().mode == FlightMode::kVelocity && s.t < last + 5) {
   }
-  EXPECT_NEAR(s.t - last, 3.0, 0.03);                // GUID_TIMEOUT
+  EXPECT_NEAR(s.t - last, 3.0, 0.03);                // GUIDED_POSVEL_TIMEOUT_MS
   EXPECT_EQ(s.ap.mode(), AutopilotMode::kOffboard);  // it stops, still in GUIDED
+  EXPECT_EQ(s.ap.stats().guided_timeouts, 1u);
   s.Setpoint(Vec3(2, 0, 0));
   EXPECT_EQ(s.Tick().mode, FlightMode::kVelocity);
 }

@@ -9,19 +9,25 @@ using testing::Mode;
 using testing::Takeoff;
 using testing::Velocity;
 
-const Vec3 kStart(4, -2, 0);
+const Vec3 kStart(4, -2, 0.25);  // the centre rests 0.25 m above the ground: home
 
 // Take off, fly north-east-up in W, hold, land and disarm: through each autopilot's own sequence.
 void FliesAWholeFlight(Autopilot a) {
   SCOPED_TRACE(ToString(a));
   Bench b(a, kStart);
+  double asked_of_physics = 0;  // the take-off height the autopilot gave the vehicle, above home
   ASSERT_TRUE(b.FlyUntil(Takeoff(3), 20,
                          [&] {
+                           if (b.physics.mode == FlightMode::kTakeoff) asked_of_physics = b.physics.takeoff_altitude;
                            const VehicleState s = b.companion.State(b.t);
-                           return s.airborne && std::abs(s.p_W.z() - 3) < 0.2;
+                           return s.airborne && std::abs(s.p_W.z() - kStart.z() - 3) < 0.2;
                          }))
       << "take-off not done: mode " << ToString(b.autopilot.mode()) << ", z " << b.body.s.p_W.z();
   EXPECT_TRUE(b.autopilot.armed());
+  // ArduPilot climbs to the asked height; PX4 to MIS_TAKEOFF_ALT, then by set-points.
+  EXPECT_DOUBLE_EQ(asked_of_physics, a == Autopilot::kArduPilot ? 3.0 : 2.5);
+  b.Fly(Takeoff(3), 3.0);
+  EXPECT_NEAR(b.body.s.p_W.z() - kStart.z(), 3.0, 0.16);  // within the take-off's tolerance
 
   // North-east-up in W (ENU: +y north, +x east, +z up) is x>0, y>0, z<0 in the autopilot's NED.
   const Vec3 v_W(1.0, 2.0, 0.5);
@@ -55,7 +61,8 @@ TEST(MavlinkVehicle, FliesAWholeFlightOnArduPilot) { FliesAWholeFlight(Autopilot
 
 TEST(MavlinkVehicle, SendsNoSetpointFromAStaleStateAndPx4HoldsThenLands) {
   Bench b(Autopilot::kPx4, kStart);
-  ASSERT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.companion.State(b.t).p_W.z() - 3) < 0.2; }));
+  ASSERT_TRUE(
+      b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.companion.State(b.t).p_W.z() - kStart.z() - 3) < 0.2; }));
   b.Fly(Velocity(Vec3(1, 0, 0)), 1.0);
   ASSERT_EQ(b.autopilot.mode(), AutopilotMode::kOffboard);
   const auto setpoints = b.autopilot.stats().setpoints;
@@ -72,6 +79,20 @@ TEST(MavlinkVehicle, SendsNoSetpointFromAStaleStateAndPx4HoldsThenLands) {
   ASSERT_TRUE(b.FlyUntil(Velocity(Vec3(1, 0, 0)), 7, [&] { return b.autopilot.mode() == AutopilotMode::kLand; }));
   EXPECT_NEAR(b.t - cut_at - to_hold, 5.0, 0.1);  // COM_FAIL_ACT_T
   EXPECT_EQ(b.companion.Health(b.t), LinkHealth::kLost);
+}
+
+TEST(MavlinkVehicle, ALostLinkStopsArduPilotAfterGuidedTimeout) {
+  Bench b(Autopilot::kArduPilot, kStart);
+  ASSERT_TRUE(
+      b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.companion.State(b.t).p_W.z() - kStart.z() - 3) < 0.2; }));
+  b.Fly(Velocity(Vec3(1, 0, 0)), 1.0);
+  ASSERT_EQ(b.physics.mode, FlightMode::kVelocity);
+  b.downlink = false;
+  const double cut_at = b.t;
+  ASSERT_TRUE(b.FlyUntil(Velocity(Vec3(1, 0, 0)), 5, [&] { return b.physics.mode == FlightMode::kHold; }));
+  EXPECT_NEAR(b.t - cut_at, 3.2, 0.05);  // the state's 0.2 s, then GUIDED_POSVEL_TIMEOUT_MS
+  EXPECT_EQ(b.autopilot.mode(), AutopilotMode::kOffboard);
+  EXPECT_EQ(b.autopilot.stats().guided_timeouts, 1u);
 }
 
 TEST(MavlinkVehicle, RefusesToArmOutsideTheFenceOrWithoutAFreshState) {
@@ -98,7 +119,7 @@ TEST(MavlinkVehicle, ASignedLinkFlies) {
   key.secret.fill(0x42);
   key.link_id = 1;
   Bench b(Autopilot::kArduPilot, kStart, key);
-  EXPECT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.body.s.p_W.z() - 3) < 0.2; }));
+  EXPECT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.body.s.p_W.z() - kStart.z() - 3) < 0.2; }));
   EXPECT_EQ(b.autopilot.parser_stats().bad_signature, 0u);
   EXPECT_GT(b.autopilot.parser_stats().frames, 0u);
 }

@@ -13,6 +13,7 @@ namespace interceptor::vehicle::testing {
 
 struct PointMass {
   VehicleState s;
+  double rest_z = 0;  // [m] its centre's height on the ground: take-off altitudes are above it
   double touchdown_s = -1;
   void Step(const VehicleCommand& c, double t, double dt) {
     if (!s.armed && c.mode == FlightMode::kTakeoff) s.armed = true;
@@ -20,7 +21,9 @@ struct PointMass {
     double yaw_rate = 0;
     if (s.armed) {
       switch (c.mode) {
-        case FlightMode::kTakeoff: v.z() = std::clamp(2.0 * (c.takeoff_altitude - s.p_W.z()), -1.5, 1.5); break;
+        case FlightMode::kTakeoff:
+          v.z() = std::clamp(2.0 * (c.takeoff_altitude + rest_z - s.p_W.z()), -1.5, 1.5);
+          break;
         case FlightMode::kVelocity:
           v = c.v_W;
           yaw_rate = c.yaw_rate;
@@ -32,8 +35,8 @@ struct PointMass {
     if (!s.airborne && v.z() <= 0) v.setZero();
     s.v_W = v;
     s.p_W += v * dt;
-    s.p_W.z() = std::max(0.0, s.p_W.z());
-    s.airborne = s.p_W.z() > 0.05;
+    s.p_W.z() = std::max(rest_z, s.p_W.z());
+    s.airborne = s.p_W.z() > rest_z + 0.05;
     s.yaw = WrapAngle(s.yaw + yaw_rate * dt);
     s.R_WB = RotZ(s.yaw);
     s.w_B = Vec3(0, 0, yaw_rate);
@@ -59,6 +62,7 @@ struct Bench {
   Bench(Autopilot a, const Vec3& p_W_start, std::optional<mavlink::SigningKey> key = std::nullopt)
       : companion(Options(a, p_W_start, key)), autopilot(a, 1, p_W_start, key) {
     body.s.p_W = p_W_start;
+    body.rest_z = p_W_start.z();
   }
   static MavlinkVehicleOptions Options(Autopilot a, const Vec3& origin, std::optional<mavlink::SigningKey> key) {
     MavlinkVehicleOptions o;
