@@ -204,10 +204,11 @@ void MavlinkVehicle::ServicePending(double now_s, std::vector<std::uint8_t>& out
   Send(pending_->cmd, now_s, out);
 }
 
-void MavlinkVehicle::SendSetpoint(const Vec3& v_W, double yaw_rate, double now_s, std::vector<std::uint8_t>& out) {
+mav::SetPositionTargetLocalNed VelocitySetpoint(std::uint8_t target_system, const Vec3& v_W, double yaw_rate,
+                                                double now_s) {
   mav::SetPositionTargetLocalNed sp;
   sp.time_boot_ms = static_cast<std::uint32_t>(std::max(0.0, now_s) * 1000.0);
-  sp.target_system = o_.target_system;
+  sp.target_system = target_system;
   sp.target_component = mav::kMavCompIdAutopilot1;
   sp.coordinate_frame = mav::kMavFrameLocalNed;
   sp.type_mask = mav::kVelocityYawRateMask;
@@ -216,7 +217,11 @@ void MavlinkVehicle::SendSetpoint(const Vec3& v_W, double yaw_rate, double now_s
   sp.vy = static_cast<float>(v_N.y());
   sp.vz = static_cast<float>(v_N.z());
   sp.yaw_rate = static_cast<float>(YawRateEnuToNed(yaw_rate));
-  Send(sp, now_s, out);
+  return sp;
+}
+
+void MavlinkVehicle::SendSetpoint(const Vec3& v_W, double yaw_rate, double now_s, std::vector<std::uint8_t>& out) {
+  Send(VelocitySetpoint(o_.target_system, v_W, yaw_rate, now_s), now_s, out);
 }
 
 std::optional<mav::CommandLong> MavlinkVehicle::TakeoffStep(const VehicleCommand& cmd, double now_s, Vec3& v_sp_W,

@@ -70,6 +70,10 @@ struct AutopilotReport {
   bool heartbeat_seen = false;
 };
 
+// A velocity and yaw-rate set-point (W, rad/s about W z) as SET_POSITION_TARGET_LOCAL_NED.
+mavlink::SetPositionTargetLocalNed VelocitySetpoint(std::uint8_t target_system, const Vec3& v_W, double yaw_rate,
+                                                    double now_s);
+
 class MavlinkVehicle {
  public:
   explicit MavlinkVehicle(MavlinkVehicleOptions o);

@@ -38,17 +38,7 @@ struct Station {
     EXPECT_EQ(acks.size(), 1u);
     return acks.empty() ? 255 : acks.back().result;
   }
-  void Setpoint(const Vec3& v_W) {
-    mav::SetPositionTargetLocalNed sp;
-    sp.target_system = 1;
-    sp.coordinate_frame = mav::kMavFrameLocalNed;
-    sp.type_mask = mav::kVelocityYawRateMask;
-    const Vec3 v_N = EnuToNed(v_W);
-    sp.vx = static_cast<float>(v_N.x());
-    sp.vy = static_cast<float>(v_N.y());
-    sp.vz = static_cast<float>(v_N.z());
-    Send(sp);
-  }
+  void Setpoint(const Vec3& v_W) { Send(VelocitySetpoint(1, v_W, 0, t)); }
   // In the air, armed, in `m` (set up through the autopilot's own commands).
   void Airborne(Autopilot a) {
     if (a == Autopilot::kArduPilot) {
