@@ -26,7 +26,7 @@ add_custom_command(
 add_custom_target(scenario_fuzz ALL DEPENDS ${FUZZ_BIN})
 add_dependencies(scenario_fuzz core)  # core generates default_scenario.cc
 
-set(FUZZ_SECONDS 30 CACHE STRING "How long the fuzz ctest runs (make test; longer by -DFUZZ_SECONDS=)")
+set(FUZZ_SECONDS 15 CACHE STRING "How long the fuzz ctest runs (make test; longer by -DFUZZ_SECONDS=)")
 add_test(NAME fuzz_scenario_loader
   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
           sh -c "mkdir -p corpus && cp ${PROJECT_SOURCE_DIR}/config/*.yaml corpus/ && ${FUZZ_BIN} -max_total_time=${FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 corpus"

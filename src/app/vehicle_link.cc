@@ -22,6 +22,9 @@ VehicleLinkKind ParseVehicleLinkKind(const std::string& text, const std::string&
 InProcessVehicleLink::InProcessVehicleLink(VehicleLinkKind kind, const std::string& uav, std::uint8_t sysid,
                                            const sim::World& world, std::function<bool(const Vec3&)> allowed)
     : kind_(kind), uav_(uav) {
+  for (const FaultConfig& f : world.scenario().faults)
+    if (f.kind == FaultKind::kVehicleLinkLoss && f.uav == uav) cuts_.push_back(f);
+  last_native_ = world.State(uav);
   if (kind == VehicleLinkKind::kNative) return;
   const vehicle::Autopilot a =
       kind == VehicleLinkKind::kMavlinkPx4 ? vehicle::Autopilot::kPx4 : vehicle::Autopilot::kArduPilot;
@@ -37,19 +40,36 @@ InProcessVehicleLink::InProcessVehicleLink(VehicleLinkKind kind, const std::stri
   autopilot_ = std::make_unique<vehicle::EmulatedAutopilot>(a, sysid, origin, std::nullopt);
 }
 
+bool InProcessVehicleLink::Cut(double t) const {
+  for (const FaultConfig& f : cuts_)
+    if (t >= f.at && (!f.until || t < *f.until)) return true;
+  return false;
+}
+
 VehicleState InProcessVehicleLink::Read(const sim::World& world, double t) {
   const VehicleState physical = world.State(uav_);
-  if (kind_ == VehicleLinkKind::kNative) return physical;
-  companion_->Receive(autopilot_->Publish(t, physical), t);
+  if (kind_ == VehicleLinkKind::kNative) {
+    if (!Cut(t)) return last_native_ = physical;
+    VehicleState stale = last_native_;
+    stale.link_ok = false;
+    return stale;
+  }
+  const auto frames = autopilot_->Publish(t, physical);
+  if (!Cut(t)) companion_->Receive(frames, t);
   VehicleState s = companion_->State(t);
+  s.link_ok = companion_->Health(t) == vehicle::LinkHealth::kOk;
   s.arm_extended = physical.arm_extended;  // the device's way, not the autopilot's
   s.limit_switch = physical.limit_switch;
   return s;
 }
 
 void InProcessVehicleLink::Write(sim::World& world, const VehicleCommand& cmd, double t) {
-  if (kind_ == VehicleLinkKind::kNative) return world.SetCommand(uav_, cmd);
-  autopilot_->Receive(companion_->Command(cmd, t), t);
+  if (kind_ == VehicleLinkKind::kNative) {
+    if (!Cut(t)) world.SetCommand(uav_, cmd);
+    return;
+  }
+  const auto frames = companion_->Command(cmd, t);
+  if (!Cut(t)) autopilot_->Receive(frames, t);
   VehicleCommand physics = autopilot_->Update(t, world.State(uav_));
   physics.extend_arm = cmd.extend_arm;
   world.SetCommand(uav_, physics);

@@ -11,12 +11,19 @@
 // the physics. Both ends run on the simulated clock, so a run stays deterministic. The
 // manipulator (arm out, basket switches) is not autopilot I/O: it goes the device's way, straight
 // between the agent and the world, on every link.
+//
+// The scenario's vehicle_link_loss faults cut a vehicle's link both ways for their window: over
+// MAVLink every frame is lost (the companion's state goes stale, the autopilot's failsafe acts);
+// natively the agent sees the last state it had, marked stale, and its commands are lost (the
+// simulator's flight controller holds once the last one is older than command_timeout). Either
+// way VehicleState::link_ok is false and the agent holds.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -45,8 +52,12 @@ class InProcessVehicleLink {
   nlohmann::json Stats(double duration_s) const;
 
  private:
+  bool Cut(double t) const;
+
   VehicleLinkKind kind_;
   std::string uav_;
+  std::vector<FaultConfig> cuts_;  // this vehicle's vehicle_link_loss faults
+  VehicleState last_native_;       // what a cut native link keeps showing
   std::unique_ptr<vehicle::MavlinkVehicle> companion_;
   std::unique_ptr<vehicle::EmulatedAutopilot> autopilot_;
 };

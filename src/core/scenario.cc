@@ -46,6 +46,7 @@ const char* ToString(FaultKind kind) {
     case FaultKind::kDead: return "dead";
     case FaultKind::kCommLoss: return "comm_loss";
     case FaultKind::kCameraBlackout: return "camera_blackout";
+    case FaultKind::kVehicleLinkLoss: return "vehicle_link_loss";
   }
   return "?";
 }
@@ -615,10 +616,11 @@ void ReadFaults(MapReader& top, std::vector<FaultConfig>& faults) {
     if (f.Number("until_s", until, 0, kMaxDuration)) c.until = until;
     f.String("uav", c.uav);
     std::string kind;
-    if (f.Choice("kind", kind, {"dead", "comm_loss", "camera_blackout"}, true))
-      c.kind = kind == "dead"        ? FaultKind::kDead
-               : kind == "comm_loss" ? FaultKind::kCommLoss
-                                     : FaultKind::kCameraBlackout;
+    if (f.Choice("kind", kind, {"dead", "comm_loss", "camera_blackout", "vehicle_link_loss"}, true))
+      c.kind = kind == "dead"              ? FaultKind::kDead
+               : kind == "comm_loss"       ? FaultKind::kCommLoss
+               : kind == "camera_blackout" ? FaultKind::kCameraBlackout
+                                           : FaultKind::kVehicleLinkLoss;
     faults.push_back(c);
   });
 }

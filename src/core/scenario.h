@@ -75,7 +75,7 @@ struct UavConfig {
   Vec2 start = {0, 0};  // [m] in A
 };
 
-enum class FaultKind { kDead, kCommLoss, kCameraBlackout };
+enum class FaultKind { kDead, kCommLoss, kCameraBlackout, kVehicleLinkLoss };
 const char* ToString(FaultKind kind);
 
 struct FaultConfig {

@@ -34,6 +34,9 @@ struct VehicleState {
   bool arm_extended = false;
   bool limit_switch = false;  // the grabber's basket switches report a load of >= 50 g
   bool dead = false;          // the vehicle stopped taking commands (fault)
+  // The state is fresh: false when the link to the autopilot is stale or lost (its frames stopped),
+  // and the agent then holds (Agent::Step) while the autopilot's own failsafe is in charge.
+  bool link_ok = true;
 };
 
 }  // namespace interceptor

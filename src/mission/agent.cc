@@ -59,7 +59,9 @@ TaskKind Agent::NextOnEvent(TaskKind k, MissionEvent e) const {
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:
-    case MissionEvent::kPathFit: return k;
+    case MissionEvent::kPathFit:
+    case MissionEvent::kVehicleLinkLost:
+    case MissionEvent::kVehicleLinkBack: return k;
   }
   return k;
 }
@@ -138,6 +140,17 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   }
   ReadInbox(t, s, inbox, out);
   WatchMaster(t, s, out);
+  if (WatchVehicleLink(s, out)) {
+    // A stale state commands nothing: hold where the autopilot is, the task paused, until the
+    // link is back (tests/integration/mission_test.cc, Mission.AVehicleLinkCutFor5sHoldsThenGoesOn).
+    VehicleCommand hold;
+    hold.stamp = t;
+    hold.mode = FlightMode::kHold;
+    hold.extend_arm = last_cmd_.extend_arm;
+    out.cmd = last_cmd_ = hold;
+    Share(t, s, out);
+    return out;
+  }
   Perceive(t, s, p, out);
   const std::optional<double> basket_since = basket_.Update(t, s.limit_switch);
   Supervise(t, s, basket_since, out);
@@ -185,6 +198,13 @@ void Agent::WatchMaster(double t, const VehicleState& s, Outputs& out) {
     }
   }
   if (!MasterAlive(t) && started_) ActWithoutMaster(t, s, out);
+}
+
+bool Agent::WatchVehicleLink(const VehicleState& s, Outputs& out) {
+  if (s.link_ok == !vehicle_link_lost_) return vehicle_link_lost_;
+  vehicle_link_lost_ = !s.link_ok;
+  out.events.push_back({vehicle_link_lost_ ? MissionEvent::kVehicleLinkLost : MissionEvent::kVehicleLinkBack, ""});
+  return vehicle_link_lost_;
 }
 
 // Perception into knowledge: balloons, the ball, intruders, and the ball's path.

@@ -84,6 +84,8 @@ class Agent {
   // The stages of one Step, in order.
   void ReadInbox(double t, const VehicleState& s, const std::vector<Envelope>& inbox, Outputs& out);
   void WatchMaster(double t, const VehicleState& s, Outputs& out);
+  // True while the vehicle's state is stale (VehicleState::link_ok false): the agent then holds.
+  bool WatchVehicleLink(const VehicleState& s, Outputs& out);
   void Perceive(double t, const VehicleState& s, const Percepts& p, Outputs& out);
   void Supervise(double t, const VehicleState& s, std::optional<double> basket_since, Outputs& out);
   TaskOutput RunTask(const TaskContext& ctx, Outputs& out);
@@ -128,6 +130,7 @@ class Agent {
   bool started_ = false;
   int fenced_ = 0;
   VehicleCommand last_cmd_;  // the command of the last tick, which the next task starts from
+  bool vehicle_link_lost_ = false;
   int priority_ = 0;
 };
 

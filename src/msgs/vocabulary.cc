@@ -27,6 +27,8 @@ const char* ToString(MissionEvent e) {
     case MissionEvent::kBallLost: return "ball_lost";
     case MissionEvent::kPassMissed: return "pass_missed";
     case MissionEvent::kPassGivenUp: return "pass_given_up";
+    case MissionEvent::kVehicleLinkLost: return "vehicle_link_lost";
+    case MissionEvent::kVehicleLinkBack: return "vehicle_link_back";
     case MissionEvent::kGrabMissed: return "grab_missed";
     case MissionEvent::kGrabbed: return "grabbed";
     case MissionEvent::kBallOnGround: return "ball_on_ground";

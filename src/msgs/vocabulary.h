@@ -34,11 +34,13 @@ enum class MissionEvent {
   kLanded,
   kMasterLost,
   kMasterBack,
-  kPathFitGood,  // the agent's path fit turned good (the record only)
-  kPathFit,      // the agent refitted the ball's path (the record only, with the fit's figures)
-  kPassGivenUp,  // a head-on pass judged bad a second out and dodged (the grab goes on)
+  kPathFitGood,      // the agent's path fit turned good (the record only)
+  kPathFit,          // the agent refitted the ball's path (the record only, with the fit's figures)
+  kPassGivenUp,      // a head-on pass judged bad a second out and dodged (the grab goes on)
+  kVehicleLinkLost,  // the vehicle's state went stale: the agent holds (the record only)
+  kVehicleLinkBack,  // fresh again: the task goes on (the record only)
 };
-inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kPassGivenUp;
+inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kVehicleLinkBack;
 
 const char* ToString(TaskKind k);
 const char* ToString(MissionEvent e);

@@ -89,7 +89,9 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:
-    case MissionEvent::kPathFit: return;  // the agent's own business (pops count through their points, in Step)
+    case MissionEvent::kPathFit:
+    case MissionEvent::kVehicleLinkLost:
+    case MissionEvent::kVehicleLinkBack: return;  // the agent's own business (pops count through their points, in Step)
   }
 }
 

@@ -36,7 +36,13 @@ TEST(Avoidance, NoCollisionInTenThousandRandomEncounters) {
   CollisionAvoidance ca;
   std::mt19937_64 gen(2021);
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  // The plain build flies all 10,000; the sanitizer build (ten times slower) the first 2,000 of
+  // the same sequence, its job there being memory and undefined behaviour, not the rate.
+#ifdef __SANITIZE_ADDRESS__
+  constexpr int kEncounters = 2000;
+#else
   constexpr int kEncounters = 10000;
+#endif
   constexpr double kDt = 0.02, kLength = 20.0;
   constexpr double kCollision = 1.2;  // [m] two 1.2 m vehicles touch when their centres are this close
   int collisions = 0;

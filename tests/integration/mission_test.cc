@@ -82,6 +82,43 @@ TEST(Mission, OverMavlinkToPx4AndArduPilotTheMissionCompletes) {
   }
 }
 
+// One vehicle's link to its autopilot cut for 5 s mid-task: the agent holds while its state is
+// stale (PX4 itself holds 1 s after the last set-point), then goes on; the mission completes and
+// nothing collides. Natively the same cut freezes the agent's state and drops its commands.
+TEST(Mission, AVehicleLinkCutFor5sHoldsThenGoesOn) {
+  for (VehicleLinkKind k : {VehicleLinkKind::kMavlinkPx4, VehicleLinkKind::kNative}) {
+    SCOPED_TRACE(ToString(k));
+    Scenario s = LoadDefaultScenario();
+    s.seed = 4;
+    FaultConfig cut;
+    cut.kind = FaultKind::kVehicleLinkLoss;
+    cut.uav = "uav3";
+    cut.at = 30;
+    cut.until = 35;
+    s.faults.push_back(cut);
+    RunOptions o;
+    o.vehicles = k;
+    o.report = false;
+    const std::string name = std::string("link_cut_") + ToString(k);
+    const nlohmann::json r = Fly(s, name, o);
+    EXPECT_TRUE(r["mission_complete"].get<bool>()) << r.dump(2);
+    ExpectSafe(r);
+    double lost = -1, back = -1;
+    for (const auto& e : Events(name)) {
+      if (e["uav"] != "uav3") continue;
+      if (e["kind"] == "vehicle_link_lost") lost = e["t"].get<double>();
+      if (e["kind"] == "vehicle_link_back") back = e["t"].get<double>();
+    }
+    EXPECT_GE(lost, 30.0);
+    EXPECT_LE(lost, 30.3);  // the state 0.2 s old over MAVLink; at once natively
+    EXPECT_GE(back, 35.0);
+    EXPECT_LE(back, 35.1);
+    if (k == VehicleLinkKind::kMavlinkPx4) {
+      EXPECT_EQ(r["vehicle_link"]["uav3"]["offboard_losses"], 1);
+    }
+  }
+}
+
 Scenario FromConfig(const std::string& name) {
   return LoadScenarioFromFile(std::string(INTERCEPTOR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
 }
