@@ -1,6 +1,8 @@
 #include "app/distributed.h"
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -371,7 +373,15 @@ void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o) { AgentPro
 
 // ---------------------------------------------------------------- the master
 
+namespace {
+std::atomic<bool> g_land_all{false};  // SIGUSR1 to the master process: land every vehicle now
+}  // namespace
+extern "C" {
+static void OnLandAllSignal(int /*signal*/) { g_land_all = true; }
+}
+
 void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
+  std::signal(SIGUSR1, OnLandAllSignal);
   auto domain = Join(o.dds, "master");
   DdsBus bus({domain, false});
   ClockLink clock(domain);
@@ -394,6 +404,8 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     if (last_step && c->t - *last_step < kMasterDt - 1e-9) continue;
     last_step = c->t;
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);
+    if (g_land_all.exchange(false))
+      for (auto& [to, msg] : master.LandAll(c->t, "operator: land all (SIGUSR1)")) bus.Publish("master", to, msg, c->t);
     for (; logged < master.log().size(); ++logged) {
       const Allocation& a = master.log()[logged];
       PrintJsonLine({{"t", OnTheClock(a.t)},

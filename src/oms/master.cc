@@ -31,7 +31,7 @@ std::string Master::OtherGrabber(const std::string& uav) const {
 void Master::Assign(const std::string& uav, TaskKind task, const std::string& reason, double t,
                     std::vector<std::pair<std::string, Message>>& out) {
   Member& m = members_[uav];
-  if (m.failed) return;
+  if (m.failed || (operator_land_all_ && task != TaskKind::kLand)) return;
   m.task = task;
   TaskAssignmentMsg a;
   a.uav = uav;
@@ -157,6 +157,19 @@ void Master::BalloonsDone(const std::string& reason, double t, std::vector<std::
     if (mm.task == TaskKind::kExplorePop || mm.task == TaskKind::kPop) Assign(id, TaskKind::kLand, reason, t, out);
 }
 
+void Master::LandEveryone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out) {
+  landing_all_ = true;
+  for (auto& [id, m] : members_)
+    if (!m.done && m.task != TaskKind::kLand) Assign(id, TaskKind::kLand, reason, t, out);
+}
+
+std::vector<std::pair<std::string, Message>> Master::LandAll(double t, const std::string& reason) {
+  std::vector<std::pair<std::string, Message>> out;
+  LandEveryone(reason, t, out);
+  operator_land_all_ = true;
+  return out;
+}
+
 std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
   std::vector<std::pair<std::string, Message>> out;
   if (!started_at_) started_at_ = t;
@@ -171,11 +184,7 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
     BalloonsDone("all balloons popped", t, out);
   WatchHeartbeats(t, out);
   // Fail-safe: land everyone before the time runs out.
-  if (!landing_all_ && t > scenario_.duration - kLandReserve) {
-    landing_all_ = true;
-    for (auto& [id, m] : members_)
-      if (!m.done && m.task != TaskKind::kLand) Assign(id, TaskKind::kLand, "fail-safe: mission time", t, out);
-  }
+  if (!landing_all_ && t > scenario_.duration - kLandReserve) LandEveryone("fail-safe: mission time", t, out);
   if (!last_heartbeat_ || t - *last_heartbeat_ >= kHeartbeatEvery) {
     last_heartbeat_ = t;
     out.emplace_back("", HeartbeatMsg{"master", t});

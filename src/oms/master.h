@@ -38,6 +38,9 @@ class Master {
   const std::vector<Allocation>& log() const { return log_; }
   bool Alive(const std::string& uav, double t) const;
   TaskKind TaskOf(const std::string& uav) const;
+  // An operator's order: every vehicle not yet down lands now, whatever its task, and no other
+  // task is assigned after it (the master process does it on SIGUSR1). Returns what to send.
+  std::vector<std::pair<std::string, Message>> LandAll(double t, const std::string& reason);
 
   static constexpr double kHeartbeatTimeout = 3.0;  // [s] a UAV unheard this long has failed
   static constexpr double kLandReserve = 90.0;      // [s]
@@ -74,6 +77,7 @@ class Master {
   std::string OtherGrabber(const std::string& uav) const;
   // Every balloon is popped: whoever is on balloons lands.
   void BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
+  void LandEveryone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
 
   const Scenario& scenario_;
   std::map<std::string, Member> members_;
@@ -84,6 +88,7 @@ class Master {
   bool path_known_ = false;
   std::optional<double> last_heartbeat_;  // [s] last sent
   bool landing_all_ = false;
+  bool operator_land_all_ = false;    // LandAll: only landings from now on
   std::optional<double> started_at_;  // [s] the time of the first step
   BalloonTally popped_;               // balloons confirmed gone, by anyone
 };

@@ -53,6 +53,8 @@ class Processes {
     posix_spawn_file_actions_destroy(&fa);
     pids_[name] = pid;
   }
+  // A signal to a running process, by its id.
+  void Signal(const std::string& name, int signal) { kill(pids_.at(name), signal); }
   void Kill9(const std::string& name) {
     const pid_t pid = pids_.at(name);
     kill(pid, SIGKILL);
@@ -260,6 +262,26 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   EXPECT_TRUE(reallocated) << procs_->Log("master");
   EXPECT_EQ(s["balloons"]["popped"], s["balloons"]["total"]) << s.dump(1);
   ExpectAGrabDecidedTheBall(s);
+}
+
+TEST_F(DistributedTest, SigusrToTheMasterLandsEveryVehicleNow) {
+  StartAll();
+  WaitForSimTime(30);
+  const double order_t = SimTime();
+  procs_->Signal("master", SIGUSR1);
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  std::set<std::string> ordered;
+  for (const auto& a : Events("allocation")) {
+    if (a["reason"] == "operator: land all (SIGUSR1)") ordered.insert(a["uav"].get<std::string>());
+    if (a["t"].get<double>() > order_t + 2) {
+      EXPECT_EQ(a["task"], "land") << a.dump();
+    }
+  }
+  EXPECT_FALSE(ordered.empty()) << procs_->Log("master");
+  EXPECT_EQ(s["landed_in_zone"].get<int>(), 3) << s.dump(1);
+  for (const char* k : {"uav_collisions", "crashes", "net_contacts"}) EXPECT_EQ(s["safety"][k].get<int>(), 0) << k;
+  EXPECT_LT(s["sim_time_s"].get<double>(), order_t + 60) << "not landed soon after the order";
 }
 
 TEST_F(DistributedTest, ARestartedMasterRebuildsItsViewFromTheAgentsAndContinues) {

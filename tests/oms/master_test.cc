@@ -91,5 +91,25 @@ TEST(Master, ABalloonConfirmedByTwoVehiclesCountsOnce) {
   }
 }
 
+TEST(Master, LandAllSendsEveryoneDownAndAssignsNothingElseAfter) {
+  const Scenario s = LoadDefaultScenario();
+  Master m(s);
+  m.Step(1.0, {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+               Status("uav2", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+               Status("uav3", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0)});
+  m.Step(5.0, {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0),
+               Status("uav2", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0),
+               Status("uav3", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0)});
+  const auto landing = Assignments(m.LandAll(6.0, "operator"));
+  ASSERT_EQ(landing.size(), 3u);
+  for (const auto& a : landing) EXPECT_EQ(a.task, TaskKind::kLand) << a.uav;
+  // The events that would send a vehicle to work again send it nowhere now.
+  const auto after =
+      Assignments(m.Step(7.0, {Status("uav1", TaskKind::kLand, MissionEvent::kBallDetected, 1, 7.0),
+                               Status("uav3", TaskKind::kLand, MissionEvent::kBalloonDetected, 1, 7.0)}));
+  for (const auto& a : after) EXPECT_EQ(a.task, TaskKind::kLand) << a.uav;
+  for (const char* uav : {"uav1", "uav2", "uav3"}) EXPECT_EQ(m.TaskOf(uav), TaskKind::kLand) << uav;
+}
+
 }  // namespace
 }  // namespace interceptor
