@@ -46,11 +46,10 @@ void EmulatedAutopilot::Say(std::uint8_t severity, const std::string& text) {
   Queue(st);
 }
 
-void EmulatedAutopilot::SetMode(AutopilotMode m, double now_s) {
+void EmulatedAutopilot::SetMode(AutopilotMode m) {
   if (m != AutopilotMode::kHold || mode_ != AutopilotMode::kHold) failsafe_since_s_ = -1;
   if (m == AutopilotMode::kOffboard) velocity_target_ = false;  // GUIDED begins holding where it is
   mode_ = m;
-  (void)now_s;
 }
 
 // --- The companion's frames -------------------------------------------------------------------------
@@ -126,7 +125,7 @@ std::uint8_t EmulatedAutopilot::OnSetMode(const mav::CommandLong& c, double now_
   }
   if (autopilot_ == Autopilot::kArduPilot && m != AutopilotMode::kOffboard) takeoff_altitude_.reset();
   if (autopilot_ == Autopilot::kPx4) takeoff_altitude_.reset();
-  SetMode(m, now_s);
+  SetMode(m);
   return mav::kMavResultAccepted;
 }
 
@@ -145,7 +144,7 @@ std::uint8_t EmulatedAutopilot::OnTakeoff(const mav::CommandLong& c) {
   }
   // PX4: param7 is AMSL (home at kHomeAmsl_m); NaN takes MIS_TAKEOFF_ALT above home.
   takeoff_altitude_ = std::isfinite(c.param7) ? static_cast<double>(c.param7) - kHomeAmsl_m : rules_.takeoff_altitude_m;
-  SetMode(AutopilotMode::kTakeoff, 0);
+  SetMode(AutopilotMode::kTakeoff);
   return mav::kMavResultAccepted;
 }
 
@@ -158,7 +157,7 @@ void EmulatedAutopilot::OnCommand(const mav::CommandLong& c, double now_s) {
     case mav::kMavCmdNavTakeoff: result = OnTakeoff(c); break;
     case mav::kMavCmdNavLand:
       takeoff_altitude_.reset();
-      SetMode(AutopilotMode::kLand, now_s);
+      SetMode(AutopilotMode::kLand);
       result = mav::kMavResultAccepted;
       break;
     default: break;
@@ -184,7 +183,7 @@ void EmulatedAutopilot::ApplyFailsafes(double now_s) {
     }
     if (mode_ == AutopilotMode::kHold && failsafe_since_s_ >= 0 && now_s - failsafe_since_s_ > rules_.failsafe_hold_s) {
       Say(mav::kMavSeverityWarning, "Failsafe: landing");
-      SetMode(AutopilotMode::kLand, now_s);
+      SetMode(AutopilotMode::kLand);
     }
     return;
   }
@@ -222,7 +221,7 @@ VehicleCommand EmulatedAutopilot::Update(double now_s, const VehicleState& physi
     cmd.takeoff_altitude = *takeoff_altitude_;
     if (physical.airborne && std::abs(AltitudeAboveHome(physical) - *takeoff_altitude_) < rules_.altitude_tolerance_m) {
       takeoff_altitude_.reset();
-      if (autopilot_ == Autopilot::kPx4) SetMode(AutopilotMode::kHold, now_s);
+      if (autopilot_ == Autopilot::kPx4) SetMode(AutopilotMode::kHold);
       velocity_target_ = false;  // ArduPilot holds at the take-off altitude until a set-point comes
     }
     return cmd;

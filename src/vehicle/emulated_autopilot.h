@@ -78,7 +78,7 @@ class EmulatedAutopilot {
   std::uint8_t OnTakeoff(const mavlink::CommandLong& c);
   bool OffboardStreamHealthy(double now_s) const;
   double AltitudeAboveHome(const VehicleState& s) const;
-  void SetMode(AutopilotMode m, double now_s);
+  void SetMode(AutopilotMode m);
   void Say(std::uint8_t severity, const std::string& text);
   void ApplyFailsafes(double now_s);
   template <class M>

@@ -57,6 +57,14 @@ TEST(Mission, NominalMissionCompletes) {
   EXPECT_TRUE(redundant);
 }
 
+// Seed 4's mission with its vehicles reached over `k`, no report.
+RunOptions Over(VehicleLinkKind k) {
+  RunOptions o;
+  o.vehicles = k;
+  o.report = false;
+  return o;
+}
+
 // The same mission with every vehicle flown over MAVLink 2 through an emulated PX4 and an emulated
 // ArduPilot: complete, safe, and the link clean (no refused frame, no failsafe, no refusal).
 TEST(Mission, OverMavlinkToPx4AndArduPilotTheMissionCompletes) {
@@ -64,10 +72,7 @@ TEST(Mission, OverMavlinkToPx4AndArduPilotTheMissionCompletes) {
     SCOPED_TRACE(ToString(k));
     Scenario s = LoadDefaultScenario();
     s.seed = 4;
-    RunOptions o;
-    o.vehicles = k;
-    o.report = false;
-    const nlohmann::json r = Fly(s, std::string("mavlink_") + ToString(k), o);
+    const nlohmann::json r = Fly(s, std::string("mavlink_") + ToString(k), Over(k));
     EXPECT_TRUE(r["mission_complete"].get<bool>()) << r.dump(2);
     ExpectSafe(r);
     ASSERT_TRUE(r.contains("vehicle_link"));
@@ -96,11 +101,8 @@ TEST(Mission, AVehicleLinkCutFor5sHoldsThenGoesOn) {
     cut.at = 30;
     cut.until = 35;
     s.faults.push_back(cut);
-    RunOptions o;
-    o.vehicles = k;
-    o.report = false;
     const std::string name = std::string("link_cut_") + ToString(k);
-    const nlohmann::json r = Fly(s, name, o);
+    const nlohmann::json r = Fly(s, name, Over(k));
     EXPECT_TRUE(r["mission_complete"].get<bool>()) << r.dump(2);
     ExpectSafe(r);
     double lost = -1, back = -1;
