@@ -2,6 +2,7 @@
 # knows core only; only app wires it to the autonomy and to the simulator.
 find_package(OpenSSL REQUIRED)
 interceptor_library(vehicle
-  SOURCES autopilot_modes.cc emulated_autopilot.cc mavlink_frame.cc mavlink_messages.cc mavlink_vehicle.cc
+  SOURCES autopilot_modes.cc byte_link.cc emulated_autopilot.cc endpoint.cc mavlink_frame.cc mavlink_messages.cc
+    mavlink_vehicle.cc
   PUBLIC_DEPS interceptor::core
   PRIVATE_DEPS OpenSSL::Crypto)

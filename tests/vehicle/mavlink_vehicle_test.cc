@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <poll.h>
+#include <pty.h>
+#include <unistd.h>
+
 #include "tests/vehicle/vehicle_bench.h"
+#include "vehicle/byte_link.h"
 
 namespace interceptor::vehicle {
 namespace {
@@ -12,9 +17,8 @@ using testing::Velocity;
 const Vec3 kStart(4, -2, 0.25);  // the centre rests 0.25 m above the ground: home
 
 // Take off, fly north-east-up in W, hold, land and disarm: through each autopilot's own sequence.
-void FliesAWholeFlight(Autopilot a) {
+void FliesAWholeFlight(Bench& b, Autopilot a) {
   SCOPED_TRACE(ToString(a));
-  Bench b(a, kStart);
   double asked_of_physics = 0;  // the take-off height the autopilot gave the vehicle, above home
   ASSERT_TRUE(b.FlyUntil(Takeoff(3), 20,
                          [&] {
@@ -54,6 +58,11 @@ void FliesAWholeFlight(Autopilot a) {
   })) << "not landed and disarmed";
   EXPECT_EQ(b.companion.parser_stats().bad_checksum, 0u);
   EXPECT_GT(b.companion.bytes_sent(), 0u);
+}
+
+void FliesAWholeFlight(Autopilot a) {
+  Bench b(a, kStart);
+  FliesAWholeFlight(b, a);
 }
 
 TEST(MavlinkVehicle, FliesAWholeFlightOnPx4) { FliesAWholeFlight(Autopilot::kPx4); }
@@ -122,6 +131,83 @@ TEST(MavlinkVehicle, ASignedLinkFlies) {
   EXPECT_TRUE(b.FlyUntil(Takeoff(3), 20, [&] { return std::abs(b.body.s.p_W.z() - kStart.z() - 3) < 0.2; }));
   EXPECT_EQ(b.autopilot.parser_stats().bad_signature, 0u);
   EXPECT_GT(b.autopilot.parser_stats().frames, 0u);
+}
+
+// Bytes one way through a transport: sent on `from`, all of them received on `to` (loopback and a
+// pseudo-terminal lose nothing; a lockstep waits the same way for the count its peer stated).
+Bench::Pipe Through(ByteLink& from, ByteLink& to) {
+  return [&from, &to](const std::vector<std::uint8_t>& bytes) {
+    from.Send(bytes);
+    std::vector<std::uint8_t> got;
+    EXPECT_TRUE(to.ReceiveUntil(got, from.bytes_sent(), 2.0)) << from.Describe() << " -> " << to.Describe();
+    return got;
+  };
+}
+
+// The whole flight over UDP on loopback, each end as a user would name it: the companion listens
+// (mavlink:udpin://127.0.0.1:PORT, as for PX4 SITL's 14540) and the autopilot sends to it.
+void FliesAWholeFlightOverUdp(Autopilot a) {
+  UdpLink companion_end({"127.0.0.1", 0, "", 0});
+  UdpLink autopilot_end({"127.0.0.1", 0, "127.0.0.1", companion_end.local_port()});
+  Bench b(a, kStart);
+  b.down_pipe = Through(autopilot_end, companion_end);
+  b.up_pipe = Through(companion_end, autopilot_end);
+  FliesAWholeFlight(b, a);
+  EXPECT_EQ(companion_end.bytes_received(), autopilot_end.bytes_sent());
+  // Until the autopilot is heard the companion has no one to answer: what it said is dropped.
+  EXPECT_EQ(companion_end.bytes_sent() + companion_end.bytes_dropped(), b.companion.bytes_sent());
+}
+TEST(MavlinkVehicle, FliesAWholeFlightOverUdpOnPx4) { FliesAWholeFlightOverUdp(Autopilot::kPx4); }
+TEST(MavlinkVehicle, FliesAWholeFlightOverUdpOnArduPilot) { FliesAWholeFlightOverUdp(Autopilot::kArduPilot); }
+
+// A pseudo-terminal's controlling side as a ByteLink: the autopilot's end of the serial line.
+class SerialFd final : public ByteLink {
+ public:
+  explicit SerialFd(int fd) : fd_(fd) {}
+  ~SerialFd() override { close(fd_); }
+  SerialFd(const SerialFd&) = delete;
+  SerialFd& operator=(const SerialFd&) = delete;
+  void Send(std::span<const std::uint8_t> bytes) override {
+    for (std::size_t at = 0; at < bytes.size();) {
+      const ssize_t n = write(fd_, bytes.data() + at, bytes.size() - at);
+      ASSERT_GT(n, 0);
+      at += static_cast<std::size_t>(n);
+    }
+    bytes_sent_ += bytes.size();
+  }
+  std::size_t Receive(std::vector<std::uint8_t>& out, double timeout_s) override {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, static_cast<int>(timeout_s * 1000)) <= 0) return 0;
+    std::uint8_t buf[4096];
+    const ssize_t n = read(fd_, buf, sizeof buf);
+    if (n <= 0) return 0;
+    out.insert(out.end(), buf, buf + n);
+    bytes_received_ += static_cast<std::uint64_t>(n);
+    return static_cast<std::size_t>(n);
+  }
+  std::string Describe() const override { return "pty"; }
+
+ private:
+  int fd_;
+};
+
+// The whole flight over a serial line at 921600 baud: the companion opens the pseudo-terminal's
+// device as it would /dev/ttyUSB0; the autopilot's end is the terminal's other side.
+TEST(MavlinkVehicle, FliesAWholeFlightOverASerialLine) {
+  int autopilot_fd = -1, device_fd = -1;
+  char name[256] = {};
+  ASSERT_EQ(openpty(&autopilot_fd, &device_fd, name, nullptr, nullptr), 0);
+  {
+    const VehicleEndpoint e = ParseVehicleEndpoint(std::string("mavlink:serial:") + name + ":921600");
+    const std::unique_ptr<ByteLink> companion_end = OpenByteLink(e);
+    close(device_fd);  // the link holds its own descriptor of the device
+    SerialFd autopilot_end(autopilot_fd);
+    Bench b(Autopilot::kArduPilot, kStart);
+    b.down_pipe = Through(autopilot_end, *companion_end);
+    b.up_pipe = Through(*companion_end, autopilot_end);
+    FliesAWholeFlight(b, Autopilot::kArduPilot);
+    EXPECT_EQ(companion_end->bytes_dropped(), 0u);
+  }
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "vehicle/emulated_autopilot.h"
 #include "vehicle/mavlink_vehicle.h"
@@ -57,7 +60,10 @@ struct Bench {
   PointMass body;
   double t = 0;
   bool uplink = true, downlink = true;  // cut either way to lose the link
-  VehicleCommand physics;               // the autopilot's last command to the vehicle
+  // A transport each way (tests/vehicle/byte_link_test.cc); none: the bytes go straight across.
+  using Pipe = std::function<std::vector<std::uint8_t>(const std::vector<std::uint8_t>&)>;
+  Pipe up_pipe, down_pipe;
+  VehicleCommand physics;  // the autopilot's last command to the vehicle
 
   Bench(Autopilot a, const Vec3& p_W_start, std::optional<mavlink::SigningKey> key = std::nullopt)
       : companion(Options(a, p_W_start, key)), autopilot(a, 1, p_W_start, key) {
@@ -78,11 +84,11 @@ struct Bench {
     t += kDt;
     cmd.stamp = t;
     const auto up = companion.Command(cmd, t);
-    if (uplink) autopilot.Receive(up, t);
+    if (uplink) autopilot.Receive(up_pipe ? up_pipe(up) : up, t);
     physics = autopilot.Update(t, body.s);
     body.Step(physics, t, kDt);
     const auto down = autopilot.Publish(t, body.s);
-    if (downlink) companion.Receive(down, t);
+    if (downlink) companion.Receive(down_pipe ? down_pipe(down) : down, t);
   }
   void Fly(const VehicleCommand& cmd, double seconds) {
     for (double end = t + seconds; t < end - 1e-9;) Tick(cmd);
