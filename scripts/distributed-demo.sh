@@ -2,8 +2,10 @@
 # The distributed mode on one host: the simulator, the master and one agent per UAV as separate
 # processes over Cyclone DDS on loopback. Usage: scripts/distributed-demo.sh OUT_DIR [args for every process]
 # (e.g. --seed 4 --domain 7; a scenario file through SCENARIO=FILE; PERCEPTION=camera to send
-# the agents frames instead of detections). The run folder is OUT_DIR/run; each process's output
-# OUT_DIR/*.log.
+# the agents frames instead of detections; VEHICLES=mavlink-px4 or mavlink-ardupilot to fly every
+# vehicle through an emulated autopilot over MAVLink 2 on UDP, from MAVLINK_PORT (14540) up, signed
+# when KEYS=DIR holds a <uav>.key per vehicle). The run folder is OUT_DIR/run; each process's
+# output OUT_DIR/*.log.
 set -euo pipefail
 out=${1:?usage: $0 OUT_DIR [args]}
 shift
@@ -13,10 +15,23 @@ export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/config/dds/cyclonedds-loopb
 mkdir -p "$out"
 uavs=$("$bin" config show ${SCENARIO:-} | sed -n 's/^ *- *{id: *\([A-Za-z0-9_]*\).*/\1/p')
 [ -n "${SCENARIO:-}" ] && set -- --scenario "$SCENARIO" "$@"
+vehicles=${VEHICLES:-native}
+port=${MAVLINK_PORT:-14540}
+sim_vehicle_args=(--vehicles "$vehicles")
+[ "$vehicles" != native ] && sim_vehicle_args+=(--mavlink-port "$port")
+[ -n "${KEYS:-}" ] && sim_vehicle_args+=(--vehicle-keys "$KEYS")
 pids=()
 "$bin" master "$@" > "$out/master.log" 2>&1 & pids+=($!)
+i=0
 for u in $uavs; do
-  "$bin" agent --uav "$u" --perception "${PERCEPTION:-oracle}" "$@" > "$out/$u.log" 2>&1 & pids+=($!)
+  agent_vehicle_args=()
+  if [ "$vehicles" != native ]; then
+    agent_vehicle_args=(--vehicle "mavlink:udpin://127.0.0.1:$((port + i))")
+    [ -n "${KEYS:-}" ] && agent_vehicle_args+=(--vehicle-key "$KEYS/$u.key")
+  fi
+  "$bin" agent --uav "$u" --perception "${PERCEPTION:-oracle}" "${agent_vehicle_args[@]}" "$@" > "$out/$u.log" 2>&1 &
+  pids+=($!)
+  i=$((i + 1))
 done
-"$bin" sim --serve --perception "${PERCEPTION:-oracle}" --out "$out/run" "$@" 2> "$out/sim.log"
+"$bin" sim --serve --perception "${PERCEPTION:-oracle}" "${sim_vehicle_args[@]}" --out "$out/run" "$@" 2> "$out/sim.log"
 for p in "${pids[@]}"; do wait "$p" || echo "process $p exited with $?" >&2; done

@@ -9,7 +9,7 @@ namespace interceptor {
 
 namespace {
 struct ProcessCliOptions {
-  std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model;
+  std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model, vehicle = "sim", vehicle_key;
   long long seed = -1;
   double duration = -1;
   bool no_sac = false;
@@ -53,6 +53,12 @@ void RegisterDistributedCommands(CLI::App& app) {
       ->capture_default_str();
   agent->add_option("--uav-model", a->uav_model, "camera mode: a YOLO model for the UAV detector");
   agent->add_flag("--no-sac", a->no_sac, "fly without the adaptive add-on (Algorithm 4)");
+  agent
+      ->add_option("--vehicle", a->vehicle,
+                   "where the vehicle is: sim (the simulator's feed), mavlink:udpin://HOST:PORT, "
+                   "mavlink:udp://HOST:PORT, mavlink:serial:DEVICE:BAUD")
+      ->capture_default_str();
+  agent->add_option("--vehicle-key", a->vehicle_key, "a MAVLink 2 signing key file (64 hex digits): sign the link");
   agent->callback([a] {
     AgentProcessOptions o;
     o.dds = a->dds;
@@ -60,6 +66,8 @@ void RegisterDistributedCommands(CLI::App& app) {
     o.perception = ParsePerceptionMode(a->perception, "agent");
     o.uav_model = a->uav_model;
     o.adaptive_control = !a->no_sac;
+    o.vehicle = a->vehicle;
+    o.vehicle_key = a->vehicle_key;
     if (!ParseGrabStrategy(a->guidance, o.strategy)) throw InputError("agent: --guidance must be pursuit or standoff");
     RunAgentProcess(LoadFor(*a), o);
   });

@@ -41,6 +41,8 @@ struct SimCliOptions {
   DdsOptions dds;
   double wait_s = 60;
   double speed = 0;  // [simulated s per wall s] 0: unpaced
+  std::string vehicles = "native", vehicle_keys;
+  int mavlink_port = 14540;
 };
 
 // A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
@@ -120,6 +122,9 @@ void Serve(Scenario scenario, const SimCliOptions& o) {
   so.speed = o.realtime ? 1.0 : o.speed;
   so.wait_s = o.wait_s;
   so.progress = !o.json;
+  so.vehicles = ParseVehicleLinkKind(o.vehicles, "sim --serve");
+  so.mavlink_port = o.mavlink_port;
+  so.vehicle_keys = o.vehicle_keys;
   const nlohmann::json summary = ServeSim(scenario, so);
   if (o.json)
     std::cout << summary.dump(2) << "\n";
@@ -276,6 +281,17 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
   s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
   s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")->capture_default_str();
+  s->add_option("--vehicles", o->vehicles,
+                "--serve: native (over the feed), or each vehicle behind an emulated autopilot over MAVLink 2 on UDP: "
+                "mavlink-px4, mavlink-ardupilot")
+      ->capture_default_str();
+  s->add_option("--mavlink-port", o->mavlink_port,
+                "--serve --vehicles mavlink-*: vehicle i (from 0) talks to its agent on 127.0.0.1 at this port + i, "
+                "from this port + 40 + i")
+      ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  s->add_option("--vehicle-keys", o->vehicle_keys,
+                "--serve --vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
   s->callback([o, s] {
     o->duration_set = s->count("--duration") > 0;
     RunSim(*o);

@@ -18,6 +18,7 @@
 #include "comms/sim_link.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
 
@@ -87,7 +88,15 @@ class SimServer {
   void CollectSetpoints();
   void RecordBus(double t);
   void Lose(const std::string& id, const std::string& why);
+  void ApplySetpoint(const SetpointMsg& sp);
   nlohmann::json Summary(double wall_s);
+
+  // A vehicle served over MAVLink: its emulated autopilot and the UDP port it talks from.
+  struct ServedVehicle {
+    std::unique_ptr<SimulatedAutopilot> autopilot;
+    std::unique_ptr<vehicle::UdpLink> link;
+  };
+  void ServeOverMavlink();
 
   const Scenario& s_;
   const ServeOptions& o_;
@@ -103,6 +112,9 @@ class SimServer {
   nlohmann::json losses_ = nlohmann::json::array();
   std::uint64_t step_ = 0;
   long feeds_ = 0, images_ = 0;
+  std::map<std::string, ServedVehicle> served_;
+  std::map<std::string, LinkCuts> cuts_;          // the scenario's vehicle_link_loss faults
+  std::map<std::string, VehicleState> last_fed_;  // a native vehicle's state before its link was cut
 };
 
 std::vector<std::string> UavIds(const Scenario& s) {
@@ -120,7 +132,28 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
       link_(domain_, ids_),
       bus_({domain_, /*monitor=*/true}),
       record_(s, o.out_dir),
-      alive_(ids_.begin(), ids_.end()) {}
+      alive_(ids_.begin(), ids_.end()) {
+  for (const std::string& id : ids_) cuts_.emplace(id, LinkCuts(s, id));
+  ServeOverMavlink();
+}
+
+// Each vehicle's autopilot and port (ServeOptions::vehicles), bound before any agent says hello.
+void SimServer::ServeOverMavlink() {
+  const std::optional<vehicle::Autopilot> a = AutopilotOf(o_.vehicles);
+  if (!a) return;
+  for (std::size_t i = 0; i < ids_.size(); ++i) {
+    const std::string& id = ids_[i];
+    std::optional<mavlink::SigningKey> key;
+    if (!o_.vehicle_keys.empty()) key = mavlink::ReadSigningKeyFile(o_.vehicle_keys + "/" + id + ".key", 0);
+    const int port = o_.mavlink_port + static_cast<int>(i);
+    ServedVehicle v;
+    v.autopilot =
+        std::make_unique<SimulatedAutopilot>(*a, id, static_cast<std::uint8_t>(i + 1), lockstep_.world(), key);
+    v.link = std::make_unique<vehicle::UdpLink>(
+        vehicle::UdpLinkOptions{"127.0.0.1", port + 40, "127.0.0.1", port, /*follow_sender=*/true});
+    served_.emplace(id, std::move(v));
+  }
+}
 
 nlohmann::json SimServer::Serve() {
   WaitForAgents();
@@ -172,7 +205,21 @@ void SimServer::PublishFeed(double t, const std::string& id) {
   f.uav = id;
   f.step = step_;
   f.t = t;
-  f.state = lockstep_.world().State(id);
+  f.state = lockstep_.world().State(id);  // over MAVLink the agent takes only its origin and the arm's sensors
+  const bool cut = cuts_.at(id).Cut(t);   // a cut link: the frames are lost; natively the state is stale
+  if (auto it = served_.find(id); it != served_.end()) {
+    const std::vector<std::uint8_t> frames = it->second.autopilot->Publish(lockstep_.world(), t);
+    if (!cut) it->second.link->Send(frames);
+    f.vehicle_bytes = it->second.link->bytes_sent();
+  } else if (cut) {
+    const VehicleState now = f.state;
+    f.state = last_fed_.count(id) ? last_fed_[id] : now;
+    f.state.link_ok = false;
+    f.state.arm_extended = now.arm_extended;  // the device's way, not the link's
+    f.state.limit_switch = now.limit_switch;
+  } else {
+    last_fed_[id] = f.state;
+  }
   lockstep_.Sense(id, tasks_[id], [&](const CameraSample& c) {
     if (!c.bgr) return f.percepts.push_back(c.oracle);
     ImageMsg im;
@@ -199,7 +246,7 @@ void SimServer::CollectSetpoints() {
       if (sp.step != step_ || !pending.count(sp.uav)) continue;
       pending.erase(sp.uav);
       tasks_[sp.uav] = sp.task;
-      if (!lockstep_.world().State(sp.uav).dead) lockstep_.world().SetCommand(sp.uav, sp.cmd);
+      ApplySetpoint(sp);
     }
     for (const std::string& id : link_.TakeLostAgents()) {
       pending.erase(id);
@@ -208,6 +255,27 @@ void SimServer::CollectSetpoints() {
     if (!pending.empty() && Since(t_step) > o_.step_timeout_s)
       for (const std::string& id : std::set<std::string>(pending)) pending.erase(id), Lose(id, "no setpoint in time");
   }
+}
+
+// An agent's answer onto its vehicle: the command itself, or over MAVLink the frames it sent,
+// all of them (the count it states), through the vehicle's autopilot. While the vehicle's link
+// is cut (a vehicle_link_loss fault) both are lost, as in the in-process runner
+// (app/vehicle_link.h); the autopilot flies on by its own rules.
+void SimServer::ApplySetpoint(const SetpointMsg& sp) {
+  sim::World& world = lockstep_.world();
+  const bool cut = cuts_.at(sp.uav).Cut(world.time());
+  const auto it = served_.find(sp.uav);
+  if (it == served_.end()) {
+    if (!cut && !world.State(sp.uav).dead) world.SetCommand(sp.uav, sp.cmd);
+    return;
+  }
+  ServedVehicle& v = it->second;
+  std::vector<std::uint8_t> bytes;
+  if (!v.link->ReceiveUntil(bytes, sp.vehicle_bytes, o_.step_timeout_s))
+    return Lose(sp.uav, "its MAVLink frames did not arrive (" + std::to_string(v.link->bytes_received()) + " of " +
+                            std::to_string(sp.vehicle_bytes) + " bytes)");
+  if (!cut) v.autopilot->Receive(bytes, world.time());
+  if (!world.State(sp.uav).dead) v.autopilot->Apply(world, sp.cmd.extend_arm, world.time());
 }
 
 // What the agents and the master said, for the record.
@@ -255,6 +323,11 @@ nlohmann::json SimServer::Summary(double wall_s) {
                             {"images", images_},
                             {"agents_lost", losses_},
                             {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
+  summary["vehicle_link"] = {{"kind", ToString(o_.vehicles)}};
+  for (const auto& [id, v] : served_) {
+    summary["vehicle_link"][id] = MavlinkLinkStats(v.link->bytes_received(), v.autopilot->autopilot(), 0, world.time());
+    summary["vehicle_link"][id]["port"] = v.link->local_port();
+  }
   if (o_.perception == PerceptionMode::kCamera)
     summary["camera"] = {
         {"frames", images_},
@@ -279,8 +352,15 @@ class AgentProcess {
   void OnFeed(VehicleFeedMsg& feed);
   PerceptSet Perceive(VehicleFeedMsg& feed);
 
+  VehicleState ReadVehicle(const VehicleFeedMsg& feed);
+  void WriteVehicle(const VehicleCommand& cmd, double t, SetpointMsg& sp);
+
   const AgentProcessOptions& o_;
   std::unique_ptr<Agent> agent_;
+  std::shared_ptr<Geofence> fence_;
+  vehicle::VehicleEndpoint endpoint_;
+  std::unique_ptr<vehicle::ByteLink> vehicle_link_;  // until the first feed gives the vehicle's origin
+  std::unique_ptr<RemoteMavlinkVehicle> vehicle_;
   CameraRig rig_;
   std::shared_ptr<DdsDomain> domain_;
   DdsBus bus_;
@@ -291,9 +371,16 @@ class AgentProcess {
 AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
     : o_(o),
       agent_(MakeAgent(s, o.uav, o.strategy, o.adaptive_control)),
+      fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
+      endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
       domain_(Join(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav) {
+  if (endpoint_.kind == vehicle::EndpointKind::kPx4Dds)
+    throw InputError("agent: " + o.vehicle +
+                     ": PX4's DDS topics are not flown by this build; use mavlink:udp://, "
+                     "mavlink:udpin:// or mavlink:serial: (PX4 speaks MAVLink 2 too)");
+  if (endpoint_.IsMavlink()) vehicle_link_ = vehicle::OpenByteLink(endpoint_);  // listening before the hello
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
 }
 
@@ -341,17 +428,51 @@ PerceptSet AgentProcess::Perceive(VehicleFeedMsg& feed) {
   return set;
 }
 
+// The vehicle's state: the feed's, or its autopilot's over the --vehicle link (the simulator
+// says how many bytes it sent; the first feed places the autopilot's origin, where the vehicle
+// rests at power-on).
+VehicleState AgentProcess::ReadVehicle(const VehicleFeedMsg& feed) {
+  const bool sim_mavlink = feed.vehicle_bytes > 0;
+  if (!endpoint_.IsMavlink()) {
+    if (sim_mavlink)
+      throw InputError("agent: the simulator serves " + o_.uav +
+                       " over MAVLink: start the agent with --vehicle mavlink:udpin://127.0.0.1:PORT "
+                       "(sim --serve --mavlink-port, plus the vehicle's index)");
+    return feed.state;
+  }
+  if (!sim_mavlink)
+    throw InputError("agent: --vehicle " + o_.vehicle +
+                     " but the simulator serves its vehicles natively (sim --serve --vehicles mavlink-px4 or "
+                     "mavlink-ardupilot)");
+  if (!vehicle_) {
+    std::optional<mavlink::SigningKey> key;
+    if (!o_.vehicle_key.empty()) key = mavlink::ReadSigningKeyFile(o_.vehicle_key, 0);
+    const auto fence = fence_;
+    vehicle_ = std::make_unique<RemoteMavlinkVehicle>(
+        std::move(vehicle_link_), feed.state.p_W, [fence](const Vec3& p_W) { return fence->Contains(p_W); }, key);
+  }
+  return vehicle_->Read(feed.t, feed.state, feed.vehicle_bytes, o_.sim_timeout_s);
+}
+
+void AgentProcess::WriteVehicle(const VehicleCommand& cmd, double t, SetpointMsg& sp) {
+  sp.cmd = cmd;  // natively the command itself; over MAVLink only the arm's switch is read from it
+  if (!vehicle_) return;
+  vehicle_->Write(cmd, t);
+  sp.vehicle_bytes = vehicle_->link().bytes_sent();
+}
+
 void AgentProcess::OnFeed(VehicleFeedMsg& feed) {
   const double t = feed.t;
   const PerceptSet percepts = Perceive(feed);
-  Agent::Outputs out = agent_->Step(t, kControlDt, feed.state, percepts.View(), bus_.Receive(o_.uav, t));
+  const VehicleState state = ReadVehicle(feed);
+  Agent::Outputs out = agent_->Step(t, kControlDt, state, percepts.View(), bus_.Receive(o_.uav, t));
   if (!feed.state.dead)
     for (auto& [to, msg] : out.outbox) bus_.Publish(o_.uav, to, msg, t);
   SetpointMsg sp;
   sp.uav = o_.uav;
   sp.step = feed.step;
-  sp.cmd = out.cmd;
   sp.task = agent_->task();
+  WriteVehicle(out.cmd, t, sp);
   link_.PublishSetpoint(sp);
   for (const TaskSwitch& sw : out.switches)
     PrintJsonLine({{"t", OnTheClock(sw.t)},

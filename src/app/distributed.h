@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/perception_mode.h"
+#include "app/vehicle_link.h"
 #include "core/scenario.h"
 #include "mission/mission_config.h"
 
@@ -29,6 +30,13 @@ struct ServeOptions {
   bool progress = false;
   double wait_s = 60;          // [s] wall: how long to wait for the agents to appear
   double step_timeout_s = 10;  // [s] wall: a live agent that has not answered by then is lost
+  // native: the feed carries the state and the set-point the command. mavlink-px4/-ardupilot: an
+  // emulated autopilot per vehicle, on the simulated clock, over UDP on 127.0.0.1: vehicle i of
+  // the scenario (from 0) sends from mavlink_port + 40 + i to mavlink_port + i, where its agent
+  // listens (--vehicle mavlink:udpin://127.0.0.1:14540 for the first), as PX4 SITL's instances do.
+  VehicleLinkKind vehicles = VehicleLinkKind::kNative;
+  int mavlink_port = 14540;
+  std::string vehicle_keys;  // a folder with <uav>.key MAVLink signing keys (empty: unsigned)
 };
 
 struct AgentProcessOptions {
@@ -39,6 +47,8 @@ struct AgentProcessOptions {
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;
   double sim_timeout_s = 30;  // [s] wall without a feed after the start: the simulator is gone
+  std::string vehicle = "sim";  // where the vehicle is: a URL (vehicle/endpoint.h)
+  std::string vehicle_key;      // a MAVLink signing key file (empty: unsigned)
 };
 
 struct MasterProcessOptions {

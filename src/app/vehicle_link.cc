@@ -1,5 +1,7 @@
 #include "app/vehicle_link.h"
 
+#include <stdexcept>
+
 #include "core/error.h"
 
 namespace interceptor {
@@ -19,74 +21,175 @@ VehicleLinkKind ParseVehicleLinkKind(const std::string& text, const std::string&
   throw InputError(who + ": --vehicles must be native, mavlink-px4 or mavlink-ardupilot (not " + text + ")");
 }
 
-InProcessVehicleLink::InProcessVehicleLink(VehicleLinkKind kind, const std::string& uav, std::uint8_t sysid,
-                                           const sim::World& world, std::function<bool(const Vec3&)> allowed)
-    : kind_(kind), uav_(uav) {
-  for (const FaultConfig& f : world.scenario().faults)
-    if (f.kind == FaultKind::kVehicleLinkLoss && f.uav == uav) cuts_.push_back(f);
-  last_native_ = world.State(uav);
-  if (kind == VehicleLinkKind::kNative) return;
-  const vehicle::Autopilot a =
-      kind == VehicleLinkKind::kMavlinkPx4 ? vehicle::Autopilot::kPx4 : vehicle::Autopilot::kArduPilot;
-  // The autopilot's local NED origin is where it was powered on: the vehicle's start.
-  const Vec3 origin = world.State(uav).p_W;
-  vehicle::MavlinkVehicleOptions o;
-  o.autopilot = a;
-  o.target_system = sysid;
-  o.p_W_origin = origin;
-  o.position_allowed = std::move(allowed);
-  o.unix_us_at_zero = 1'767'225'600'000'000ULL;  // signing timestamps from the simulated clock
-  companion_ = std::make_unique<vehicle::MavlinkVehicle>(o);
-  autopilot_ = std::make_unique<vehicle::EmulatedAutopilot>(a, sysid, origin, std::nullopt);
+std::optional<vehicle::Autopilot> AutopilotOf(VehicleLinkKind k) {
+  switch (k) {
+    case VehicleLinkKind::kNative: return std::nullopt;
+    case VehicleLinkKind::kMavlinkPx4: return vehicle::Autopilot::kPx4;
+    case VehicleLinkKind::kMavlinkArduPilot: return vehicle::Autopilot::kArduPilot;
+  }
+  return std::nullopt;
 }
 
-bool InProcessVehicleLink::Cut(double t) const {
+LinkCuts::LinkCuts(const Scenario& s, const std::string& uav) {
+  for (const FaultConfig& f : s.faults)
+    if (f.kind == FaultKind::kVehicleLinkLoss && f.uav == uav) cuts_.push_back(f);
+}
+
+bool LinkCuts::Cut(double t) const {
   for (const FaultConfig& f : cuts_)
     if (t >= f.at && (!f.until || t < *f.until)) return true;
   return false;
 }
 
+// ---------------------------------------------------------------- the simulator's end
+
+SimulatedAutopilot::SimulatedAutopilot(vehicle::Autopilot a, const std::string& uav, std::uint8_t sysid,
+                                       const sim::World& world, std::optional<mavlink::SigningKey> key)
+    : uav_(uav), autopilot_(a, sysid, world.State(uav).p_W, key) {}
+
+std::vector<std::uint8_t> SimulatedAutopilot::Publish(const sim::World& world, double t) {
+  return autopilot_.Publish(t, world.State(uav_));
+}
+
+void SimulatedAutopilot::Receive(std::span<const std::uint8_t> bytes, double t) { autopilot_.Receive(bytes, t); }
+
+void SimulatedAutopilot::Apply(sim::World& world, bool extend_arm, double t) {
+  VehicleCommand physics = autopilot_.Update(t, world.State(uav_));
+  physics.extend_arm = extend_arm;
+  world.SetCommand(uav_, physics);
+}
+
+// ---------------------------------------------------------------- the companion's end
+
+vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,
+                                                std::function<bool(const Vec3&)> allowed,
+                                                std::optional<mavlink::SigningKey> key) {
+  vehicle::MavlinkVehicleOptions o;
+  o.autopilot = a;
+  o.target_system = sysid;
+  o.p_W_origin = p_W_origin;
+  o.position_allowed = std::move(allowed);
+  o.key = key;
+  o.unix_us_at_zero = 1'767'225'600'000'000ULL;
+  return o;
+}
+
+VehicleState CompanionState(const vehicle::MavlinkVehicle& c, double t, const VehicleState& device) {
+  VehicleState s = c.State(t);
+  s.link_ok = c.Health(t) == vehicle::LinkHealth::kOk;
+  s.arm_extended = device.arm_extended;
+  s.limit_switch = device.limit_switch;
+  return s;
+}
+
+nlohmann::json MavlinkLinkStats(std::uint64_t uplink_bytes, const vehicle::EmulatedAutopilot& a,
+                                std::uint64_t bad_frames, double duration_s) {
+  const double d = std::max(duration_s, 1e-9);
+  const auto& st = a.stats();
+  return {{"uplink_bytes_per_s", static_cast<double>(uplink_bytes) / d},
+          {"downlink_bytes_per_s", static_cast<double>(st.bytes_out) / d},
+          {"setpoints", st.setpoints},
+          {"commands", st.commands},
+          {"refusals", st.refusals},
+          {"offboard_losses", st.offboard_losses},
+          {"guided_timeouts", st.guided_timeouts},
+          {"bad_frames", bad_frames + a.parser_stats().bad_checksum}};
+}
+
+RemoteMavlinkVehicle::RemoteMavlinkVehicle(std::unique_ptr<vehicle::ByteLink> link, const Vec3& p_W_origin,
+                                           std::function<bool(const Vec3&)> allowed,
+                                           std::optional<mavlink::SigningKey> key)
+    : link_(std::move(link)), p_W_origin_(p_W_origin), allowed_(std::move(allowed)), key_(key) {}
+
+void RemoteMavlinkVehicle::MeetTheAutopilot(std::span<const std::uint8_t> bytes) {
+  early_.insert(early_.end(), bytes.begin(), bytes.end());
+  std::vector<mavlink::Frame> frames;
+  sniffer_.Feed(bytes, frames);
+  for (const mavlink::Frame& f : frames) {
+    const std::optional<mavlink::Heartbeat> hb = mavlink::Decode<mavlink::Heartbeat>(f);
+    if (!hb || f.compid != mavlink::kMavCompIdAutopilot1) continue;
+    std::optional<vehicle::Autopilot> a;
+    if (hb->autopilot == mavlink::kMavAutopilotPx4) a = vehicle::Autopilot::kPx4;
+    if (hb->autopilot == mavlink::kMavAutopilotArdupilotmega) a = vehicle::Autopilot::kArduPilot;
+    if (!a) continue;  // a ground station, a gimbal: not the autopilot this end flies
+    companion_.emplace(CompanionOptions(*a, f.sysid, p_W_origin_, allowed_, key_));
+    return;
+  }
+}
+
+VehicleState RemoteMavlinkVehicle::Read(double t, const VehicleState& device, std::optional<std::uint64_t> total,
+                                        double timeout_s) {
+  std::vector<std::uint8_t> bytes;
+  if (total) {
+    if (!link_->ReceiveUntil(bytes, *total, timeout_s))
+      throw std::runtime_error("vehicle link " + link_->Describe() + ": the simulator sent " + std::to_string(*total) +
+                               " bytes, " + std::to_string(link_->bytes_received()) + " arrived in " +
+                               std::to_string(timeout_s) +
+                               " s (does --vehicle name the port the simulator serves this vehicle on?)");
+  } else {
+    link_->Receive(bytes, 0);
+  }
+  if (!companion_) {
+    MeetTheAutopilot(bytes);
+    if (companion_) companion_->Receive(early_, t);
+  } else {
+    companion_->Receive(bytes, t);
+  }
+  if (companion_) return CompanionState(*companion_, t, device);
+  VehicleState never_heard;
+  never_heard.p_W = p_W_origin_;
+  never_heard.link_ok = false;
+  never_heard.stamp = t;
+  never_heard.arm_extended = device.arm_extended;
+  never_heard.limit_switch = device.limit_switch;
+  return never_heard;
+}
+
+void RemoteMavlinkVehicle::Write(const VehicleCommand& cmd, double t) {
+  if (!companion_) return;  // no autopilot heard: no one to address
+  link_->Send(companion_->Command(cmd, t));
+}
+
+// ---------------------------------------------------------------- both ends in one process
+
+InProcessVehicleLink::InProcessVehicleLink(VehicleLinkKind kind, const std::string& uav, std::uint8_t sysid,
+                                           const sim::World& world, std::function<bool(const Vec3&)> allowed)
+    : kind_(kind), uav_(uav), cuts_(world.scenario(), uav) {
+  last_native_ = world.State(uav);
+  const std::optional<vehicle::Autopilot> a = AutopilotOf(kind);
+  if (!a) return;
+  autopilot_ = std::make_unique<SimulatedAutopilot>(*a, uav, sysid, world, std::nullopt);
+  companion_ = std::make_unique<vehicle::MavlinkVehicle>(
+      CompanionOptions(*a, sysid, world.State(uav).p_W, std::move(allowed), std::nullopt));
+}
+
 VehicleState InProcessVehicleLink::Read(const sim::World& world, double t) {
   const VehicleState physical = world.State(uav_);
   if (kind_ == VehicleLinkKind::kNative) {
-    if (!Cut(t)) return last_native_ = physical;
+    if (!cuts_.Cut(t)) return last_native_ = physical;
     VehicleState stale = last_native_;
     stale.link_ok = false;
     return stale;
   }
-  const auto frames = autopilot_->Publish(t, physical);
-  if (!Cut(t)) companion_->Receive(frames, t);
-  VehicleState s = companion_->State(t);
-  s.link_ok = companion_->Health(t) == vehicle::LinkHealth::kOk;
-  s.arm_extended = physical.arm_extended;  // the device's way, not the autopilot's
-  s.limit_switch = physical.limit_switch;
-  return s;
+  const auto frames = autopilot_->Publish(world, t);
+  if (!cuts_.Cut(t)) companion_->Receive(frames, t);
+  return CompanionState(*companion_, t, physical);
 }
 
 void InProcessVehicleLink::Write(sim::World& world, const VehicleCommand& cmd, double t) {
   if (kind_ == VehicleLinkKind::kNative) {
-    if (!Cut(t)) world.SetCommand(uav_, cmd);
+    if (!cuts_.Cut(t)) world.SetCommand(uav_, cmd);
     return;
   }
   const auto frames = companion_->Command(cmd, t);
-  if (!Cut(t)) autopilot_->Receive(frames, t);
-  VehicleCommand physics = autopilot_->Update(t, world.State(uav_));
-  physics.extend_arm = cmd.extend_arm;
-  world.SetCommand(uav_, physics);
+  if (!cuts_.Cut(t)) autopilot_->Receive(frames, t);
+  autopilot_->Apply(world, cmd.extend_arm, t);
 }
 
 nlohmann::json InProcessVehicleLink::Stats(double duration_s) const {
   if (kind_ == VehicleLinkKind::kNative) return nullptr;
-  const double d = std::max(duration_s, 1e-9);
-  const auto& a = autopilot_->stats();
-  return {{"uplink_bytes_per_s", static_cast<double>(companion_->bytes_sent()) / d},
-          {"downlink_bytes_per_s", static_cast<double>(a.bytes_out) / d},
-          {"setpoints", a.setpoints},
-          {"commands", a.commands},
-          {"refusals", a.refusals},
-          {"offboard_losses", a.offboard_losses},
-          {"guided_timeouts", a.guided_timeouts},
-          {"bad_frames", companion_->parser_stats().bad_checksum + autopilot_->parser_stats().bad_checksum}};
+  return MavlinkLinkStats(companion_->bytes_sent(), autopilot_->autopilot(), companion_->parser_stats().bad_checksum,
+                          duration_s);
 }
 
 }  // namespace interceptor

@@ -1,6 +1,10 @@
-// How an agent reaches its simulated vehicle inside one process: straight to the world (native),
-// or over MAVLink 2 to an emulated PX4 or ArduPilot (vehicle/emulated_autopilot) that flies the
-// world's vehicle, every frame encoded, checksummed and parsed as on a real link.
+// How an agent reaches its vehicle: straight to the simulated world (native), or over MAVLink 2
+// to an autopilot: an emulated PX4 or ArduPilot (vehicle/emulated_autopilot) that flies the
+// world's vehicle (SimulatedAutopilot), or whatever answers at the agent's --vehicle URL
+// (RemoteMavlinkVehicle), every frame encoded, checksummed and parsed as on a real link.
+// InProcessVehicleLink joins the two MAVLink ends inside one process (`interceptor run`); in
+// distributed mode the simulator serves a SimulatedAutopilot per vehicle over UDP and each agent
+// process flies a RemoteMavlinkVehicle (app/distributed.cc).
 //
 //   native             VehicleState from sim::World, the agent's VehicleCommand onto it
 //   mavlink-px4        MavlinkVehicle <-> bytes <-> EmulatedAutopilot(PX4) -> the world
@@ -22,6 +26,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +34,7 @@
 
 #include "core/vehicle.h"
 #include "sim/world.h"
+#include "vehicle/byte_link.h"
 #include "vehicle/emulated_autopilot.h"
 #include "vehicle/mavlink_vehicle.h"
 
@@ -38,6 +44,77 @@ enum class VehicleLinkKind { kNative, kMavlinkPx4, kMavlinkArduPilot };
 const char* ToString(VehicleLinkKind k);
 // Throws InputError naming `who` for anything but native, mavlink-px4, mavlink-ardupilot.
 VehicleLinkKind ParseVehicleLinkKind(const std::string& text, const std::string& who);
+// The autopilot a MAVLink link kind emulates (nullopt: native).
+std::optional<vehicle::Autopilot> AutopilotOf(VehicleLinkKind k);
+
+// A vehicle's vehicle_link_loss faults from the scenario: when its link to the autopilot is cut.
+class LinkCuts {
+ public:
+  LinkCuts(const Scenario& s, const std::string& uav);
+  bool Cut(double t) const;
+
+ private:
+  std::vector<FaultConfig> cuts_;
+};
+
+// The simulator's end of a vehicle flown over MAVLink: the emulated autopilot on the simulated
+// clock, flying the world's vehicle. Its local NED origin is where the vehicle was at
+// construction (where an autopilot is powered on).
+class SimulatedAutopilot {
+ public:
+  SimulatedAutopilot(vehicle::Autopilot a, const std::string& uav, std::uint8_t sysid, const sim::World& world,
+                     std::optional<mavlink::SigningKey> key);
+  // The frames due now.
+  std::vector<std::uint8_t> Publish(const sim::World& world, double t);
+  void Receive(std::span<const std::uint8_t> bytes, double t);
+  // The autopilot's command onto the physics; the arm as the agent asked it (device I/O).
+  void Apply(sim::World& world, bool extend_arm, double t);
+  const vehicle::EmulatedAutopilot& autopilot() const { return autopilot_; }
+
+ private:
+  std::string uav_;
+  vehicle::EmulatedAutopilot autopilot_;
+};
+
+// The companion's options for a vehicle whose autopilot's origin lies at p_W_origin; signing
+// timestamps run from the simulated clock's zero at 2026-01-01 (a lockstep is repeatable).
+vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,
+                                                std::function<bool(const Vec3&)> allowed,
+                                                std::optional<mavlink::SigningKey> key);
+// What the agent sees: the autopilot's report through the companion, its link's health, and the
+// manipulator's own sensors (`device`: arm out, the basket's switch).
+VehicleState CompanionState(const vehicle::MavlinkVehicle& c, double t, const VehicleState& device);
+// A MAVLink link's figures for the summary: bytes each way per simulated second, the autopilot's
+// counts, and the frames refused for a bad checksum at the ends this process holds.
+nlohmann::json MavlinkLinkStats(std::uint64_t uplink_bytes, const vehicle::EmulatedAutopilot& a,
+                                std::uint64_t bad_frames, double duration_s);
+
+// An agent process's vehicle over a MAVLink transport (its --vehicle URL). The autopilot and its
+// system id are learned from its first HEARTBEAT (MAV_AUTOPILOT_PX4 or _ARDUPILOTMEGA, from the
+// autopilot's component); until then the state is never heard and nothing is sent.
+class RemoteMavlinkVehicle {
+ public:
+  RemoteMavlinkVehicle(std::unique_ptr<vehicle::ByteLink> link, const Vec3& p_W_origin,
+                       std::function<bool(const Vec3&)> allowed, std::optional<mavlink::SigningKey> key);
+  // Takes what has arrived: until the link has received `total` bytes when a lockstep states
+  // the count (throws std::runtime_error when they do not come within timeout_s), else what is
+  // there now; then the state as of t.
+  VehicleState Read(double t, const VehicleState& device, std::optional<std::uint64_t> total, double timeout_s);
+  void Write(const VehicleCommand& cmd, double t);
+  const vehicle::ByteLink& link() const { return *link_; }
+  const vehicle::MavlinkVehicle* companion() const { return companion_ ? &*companion_ : nullptr; }
+
+ private:
+  void MeetTheAutopilot(std::span<const std::uint8_t> bytes);
+
+  std::unique_ptr<vehicle::ByteLink> link_;
+  Vec3 p_W_origin_;
+  std::function<bool(const Vec3&)> allowed_;
+  std::optional<mavlink::SigningKey> key_;
+  mavlink::Parser sniffer_;  // until the first HEARTBEAT
+  std::vector<std::uint8_t> early_;
+  std::optional<vehicle::MavlinkVehicle> companion_;
+};
 
 class InProcessVehicleLink {
  public:
@@ -52,14 +129,12 @@ class InProcessVehicleLink {
   nlohmann::json Stats(double duration_s) const;
 
  private:
-  bool Cut(double t) const;
-
   VehicleLinkKind kind_;
   std::string uav_;
-  std::vector<FaultConfig> cuts_;  // this vehicle's vehicle_link_loss faults
-  VehicleState last_native_;       // what a cut native link keeps showing
+  LinkCuts cuts_;
+  VehicleState last_native_;  // what a cut native link keeps showing
   std::unique_ptr<vehicle::MavlinkVehicle> companion_;
-  std::unique_ptr<vehicle::EmulatedAutopilot> autopilot_;
+  std::unique_ptr<SimulatedAutopilot> autopilot_;
 };
 
 }  // namespace interceptor

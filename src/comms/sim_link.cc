@@ -104,6 +104,8 @@ void SimServerLink::PublishFeed(const VehicleFeedMsg& f) {
   s.limit_switch = f.state.limit_switch;
   s.dead = f.state.dead;
   s.images = f.images;
+  s.vehicle_bytes = f.vehicle_bytes;
+  s.link_ok = f.state.link_ok;
   for (const Detections& d : f.percepts) h.percepts.push_back(dds::ToDds(d, h));
   s.percepts._maximum = s.percepts._length = static_cast<uint32_t>(h.percepts.size());
   s.percepts._buffer = h.percepts.data();
@@ -140,6 +142,7 @@ std::vector<SetpointMsg> SimServerLink::TakeSetpoints(double timeout_s) {
       m.cmd.takeoff_altitude = s.takeoff_altitude;
       m.cmd.extend_arm = s.extend_arm;
       m.task = static_cast<TaskKind>(s.task);
+      m.vehicle_bytes = s.vehicle_bytes;
       out.push_back(std::move(m));
     });
   };
@@ -210,6 +213,8 @@ std::optional<VehicleFeedMsg> AgentLink::WaitFeed(double timeout_s) {
       f.state.limit_switch = s.limit_switch;
       f.state.dead = s.dead;
       f.images = s.images;
+      f.vehicle_bytes = s.vehicle_bytes;
+      f.state.link_ok = s.link_ok;
       for (uint32_t k = 0; k < s.percepts._length; ++k)
         f.percepts.push_back(dds::FromDds(s.percepts._buffer[k], f.uav));
       i.feeds.push_back(std::move(f));
@@ -271,6 +276,7 @@ void AgentLink::PublishSetpoint(const SetpointMsg& m) {
   s.takeoff_altitude = m.cmd.takeoff_altitude;
   s.extend_arm = m.cmd.extend_arm;
   s.task = static_cast<uint8_t>(m.task);
+  s.vehicle_bytes = m.vehicle_bytes;
   dds::Check(dds_write(impl_->setpoint_writer.get(), &s), "write setpoint");
 }
 

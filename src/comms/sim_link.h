@@ -37,6 +37,10 @@ struct VehicleFeedMsg {
   VehicleState state;
   std::vector<Detections> percepts;  // oracle: this step's new detections, per camera
   int images = 0;                    // camera mode: frames for this step published on the image topic
+  // Over MAVLink (sim --serve --vehicles mavlink-*): the bytes this UAV's autopilot has sent the
+  // agent's --vehicle port in all, this step's included; the agent reads its link until they are
+  // there, so the lockstep holds across the two channels. 0: the simulator serves no MAVLink.
+  std::uint64_t vehicle_bytes = 0;
 };
 
 struct ImageMsg {
@@ -53,6 +57,7 @@ struct SetpointMsg {
   std::uint64_t step = 0;  // 0: hello, before the first step
   VehicleCommand cmd;
   TaskKind task = TaskKind::kIdle;  // what the agent runs (which cameras the simulator renders)
+  std::uint64_t vehicle_bytes = 0;  // over MAVLink: the bytes the agent has sent its vehicle in all
 };
 
 // The simulator's end.

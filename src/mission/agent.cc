@@ -140,7 +140,7 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
   }
   ReadInbox(t, s, inbox, out);
   WatchMaster(t, s, out);
-  if (WatchVehicleLink(s, out)) {
+  if (WatchVehicleLink(t, s, out)) {
     // A stale state commands nothing: hold where the autopilot is, the task paused, until the
     // link is back (tests/integration/mission_test.cc, Mission.AVehicleLinkCutFor5sHoldsThenGoesOn).
     VehicleCommand hold;
@@ -200,10 +200,12 @@ void Agent::WatchMaster(double t, const VehicleState& s, Outputs& out) {
   if (!MasterAlive(t) && started_) ActWithoutMaster(t, s, out);
 }
 
-bool Agent::WatchVehicleLink(const VehicleState& s, Outputs& out) {
+bool Agent::WatchVehicleLink(double t, const VehicleState& s, Outputs& out) {
   if (s.link_ok == !vehicle_link_lost_) return vehicle_link_lost_;
   vehicle_link_lost_ = !s.link_ok;
-  out.events.push_back({vehicle_link_lost_ ? MissionEvent::kVehicleLinkLost : MissionEvent::kVehicleLinkBack, ""});
+  const MissionEvent e = vehicle_link_lost_ ? MissionEvent::kVehicleLinkLost : MissionEvent::kVehicleLinkBack;
+  out.events.push_back({e, ""});
+  Report(e, t, out);
   return vehicle_link_lost_;
 }
 

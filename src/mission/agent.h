@@ -84,8 +84,9 @@ class Agent {
   // The stages of one Step, in order.
   void ReadInbox(double t, const VehicleState& s, const std::vector<Envelope>& inbox, Outputs& out);
   void WatchMaster(double t, const VehicleState& s, Outputs& out);
-  // True while the vehicle's state is stale (VehicleState::link_ok false): the agent then holds.
-  bool WatchVehicleLink(const VehicleState& s, Outputs& out);
+  // True while the vehicle's state is stale (VehicleState::link_ok false): the agent then holds
+  // and tells the master (which gives its work to another after Master::kVehicleLinkGrace).
+  bool WatchVehicleLink(double t, const VehicleState& s, Outputs& out);
   void Perceive(double t, const VehicleState& s, const Percepts& p, Outputs& out);
   void Supervise(double t, const VehicleState& s, std::optional<double> basket_since, Outputs& out);
   TaskOutput RunTask(const TaskContext& ctx, Outputs& out);

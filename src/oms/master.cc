@@ -89,9 +89,11 @@ void Master::OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<st
     case MissionEvent::kMasterLost:
     case MissionEvent::kMasterBack:
     case MissionEvent::kPathFitGood:
-    case MissionEvent::kPathFit:
+    case MissionEvent::kPathFit: return;  // the agent's own business (pops count through their points, in Step)
     case MissionEvent::kVehicleLinkLost:
-    case MissionEvent::kVehicleLinkBack: return;  // the agent's own business (pops count through their points, in Step)
+      if (!m.link_lost_since) m.link_lost_since = st.stamp;
+      return;
+    case MissionEvent::kVehicleLinkBack: OnVehicleLinkBack(st.uav, t, out); return;
   }
 }
 
@@ -183,6 +185,7 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
   if (popped_.count() >= static_cast<int>(scenario_.balloons.positions.size()))
     BalloonsDone("all balloons popped", t, out);
   WatchHeartbeats(t, out);
+  WatchVehicleLinks(t, out);
   // Fail-safe: land everyone before the time runs out.
   if (!landing_all_ && t > scenario_.duration - kLandReserve) LandEveryone("fail-safe: mission time", t, out);
   if (!last_heartbeat_ || t - *last_heartbeat_ >= kHeartbeatEvery) {
@@ -232,23 +235,57 @@ void Master::WatchHeartbeats(double t, std::vector<std::pair<std::string, Messag
     if (m.failed || m.done || !m.heard || t - *m.heard < kHeartbeatTimeout) continue;
     m.failed = true;
     log_.push_back({t, id, TaskKind::kIdle, "heartbeat lost: failed while on " + std::string(ToString(m.task))});
-    Reallocate(id, m.task, t, out);
+    Reallocate(id, m.task, "reallocated from failed " + id, t, out);
   }
+}
+
+// A vehicle holding without its autopilot link (Agent::WatchVehicleLink) for kVehicleLinkGrace:
+// its work goes to another, as a failed one's would (Master.AVehicleLinkLostGivesItsWorkToAnother).
+void Master::WatchVehicleLinks(double t, std::vector<std::pair<std::string, Message>>& out) {
+  for (auto& [id, m] : members_) {
+    if (!m.link_lost_since || m.link_reallocated || m.failed || m.done || t - *m.link_lost_since < kVehicleLinkGrace)
+      continue;
+    // Standing by, taking off or landing, it holds no work another could take.
+    if (m.task != TaskKind::kTrack && m.task != TaskKind::kGrab && m.task != TaskKind::kExploreGrab &&
+        m.task != TaskKind::kExplorePop && m.task != TaskKind::kPop)
+      continue;
+    m.link_reallocated = true;
+    log_.push_back({t, id, m.task, "vehicle link lost: its work goes to another"});
+    Reallocate(id, m.task, "reallocated from " + id + " (vehicle link lost)", t, out);
+  }
+}
+
+// The link is back: a vehicle whose work went to another takes what does not clash with it (the
+// grabber stands by, or goes on to the balloons once the ball is taken; a popper pops beside
+// whoever took its balloons, sharing their tally).
+void Master::OnVehicleLinkBack(const std::string& uav, double t, std::vector<std::pair<std::string, Message>>& out) {
+  Member& m = members_[uav];
+  m.link_lost_since.reset();
+  if (!m.link_reallocated) return;
+  m.link_reallocated = false;
+  if (m.failed || m.done || landing_all_) return;
+  const bool grab_side = m.task == TaskKind::kTrack || m.task == TaskKind::kGrab || m.task == TaskKind::kExploreGrab;
+  const bool pop_side = m.task == TaskKind::kExplorePop || m.task == TaskKind::kPop;
+  if (!grab_side && !pop_side) return;
+  TaskKind next = balloons_done_ ? TaskKind::kLand : TaskKind::kExplorePop;
+  if (grab_side && !ball_grabbed_ && !ball_gone_) next = TaskKind::kGrabStandby;
+  Assign(uav, next, "vehicle link back: its work went to another", t, out);
 }
 
 // A failed grabber's search or grab goes to the other grabber; a failed popper's balloons to
 // the first vehicle free for them (done with the ball, or standing by).
-void Master::Reallocate(const std::string& failed, TaskKind lost, double t,
+void Master::Reallocate(const std::string& failed, TaskKind lost, const std::string& reason, double t,
                         std::vector<std::pair<std::string, Message>>& out) {
   const std::string other = OtherGrabber(failed);
   if ((lost == TaskKind::kTrack || lost == TaskKind::kGrab || lost == TaskKind::kExploreGrab ||
        lost == TaskKind::kGrabStandby) &&
-      !ball_grabbed_ && !other.empty())
-    Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, "reallocated from failed " + failed, t, out);
+      !ball_grabbed_ && !other.empty() && !members_[other].link_reallocated)
+    Assign(other, path_known_ ? TaskKind::kGrab : TaskKind::kExploreGrab, reason, t, out);
   if ((lost != TaskKind::kExplorePop && lost != TaskKind::kPop) || balloons_done_) return;
   for (auto& [oid, om] : members_)
-    if (!om.failed && !om.done && oid != failed && (ball_grabbed_ || om.task == TaskKind::kGrabStandby)) {
-      Assign(oid, TaskKind::kExplorePop, "reallocated from failed " + failed, t, out);
+    if (!om.failed && !om.done && !om.link_reallocated && oid != failed &&
+        (ball_grabbed_ || om.task == TaskKind::kGrabStandby)) {
+      Assign(oid, TaskKind::kExplorePop, reason, t, out);
       break;
     }
 }

@@ -8,7 +8,7 @@
 // dynamic ones on events (a detection makes one grabber track and the other stand by; a path
 // estimate starts the grab; a lost ball hands over to the other grabber; a grab frees the other
 // grabber for the balloons), monitors every UAV's heartbeat and reallocates a dead vehicle's
-// task, and applies the fail-safes (everyone lands before the time runs out). A master started
+// task (and, after kVehicleLinkGrace, the task of one whose autopilot link is lost), and applies the fail-safes (everyone lands before the time runs out). A master started
 // in mid-mission (a restart after a crash) rebuilds its view from each agent's last task status
 // (the DDS bus keeps it, transient local): tasks, assignment numbers, grab and balloon progress.
 #pragma once
@@ -45,6 +45,9 @@ class Master {
   static constexpr double kHeartbeatTimeout = 3.0;  // [s] a UAV unheard this long has failed
   static constexpr double kLandReserve = 90.0;      // [s]
   static constexpr double kHistorySlack = 0.5;      // [s] a status older than the master's start by this is history
+  // [s] a vehicle whose agent has reported its autopilot link lost this long has its work given
+  // to another (Reallocate); when the link is back it takes work that does not clash with that.
+  static constexpr double kVehicleLinkGrace = 1.0;
 
  private:
   struct Member {
@@ -55,6 +58,8 @@ class Master {
     bool failed = false;
     bool done = false;  // landed after its work
     bool balloons_said_done = false;
+    std::optional<double> link_lost_since;  // [s] its agent said its vehicle link is lost
+    bool link_reallocated = false;          // ... and its work went to another
     UavStateMsg state;
   };
   void OnBallDetected(const std::string& uav, const std::string& other, double t,
@@ -72,7 +77,10 @@ class Master {
   bool History(const TaskStatusMsg& st) const;
   void ReadInbox(double t, const std::vector<Envelope>& inbox);
   void WatchHeartbeats(double t, std::vector<std::pair<std::string, Message>>& out);
-  void Reallocate(const std::string& failed, TaskKind lost, double t,
+  void WatchVehicleLinks(double t, std::vector<std::pair<std::string, Message>>& out);
+  void OnVehicleLinkBack(const std::string& uav, double t, std::vector<std::pair<std::string, Message>>& out);
+  // `reason` as the new holder's allocation says it.
+  void Reallocate(const std::string& failed, TaskKind lost, const std::string& reason, double t,
                   std::vector<std::pair<std::string, Message>>& out);
   std::string OtherGrabber(const std::string& uav) const;
   // Every balloon is popped: whoever is on balloons lands.

@@ -118,7 +118,8 @@ UdpLink::UdpLink(const UdpLinkOptions& o) : impl_(std::make_unique<Impl>()) {
   i.local_port = ntohs(local.sin_port);
   if (!o.peer_host.empty()) {
     i.peer = Resolve(o.peer_host, o.peer_port);
-    i.have_peer = i.fixed_peer = true;
+    i.have_peer = true;
+    i.fixed_peer = !o.follow_sender;
   }
 }
 

@@ -2,8 +2,8 @@
 // parser resynchronises on whatever a transport splits or loses).
 //
 //   UdpLink     one socket; bound (udpin: where the autopilot sends) and/or given a peer (udp: where
-//               to send first). Without a fixed peer it answers whoever sent last, as MAVLink's
-//               routers do; what is sent before anyone is heard is dropped (counted). A Send is one
+//               to send first). Without a peer, or told to follow the sender, it answers whoever
+//               sent last, as MAVLink's routers do; what is sent before anyone is heard is dropped (counted). A Send is one
 //               datagram (larger ones are split at kMaxDatagram).
 //   SerialLink  a tty in raw mode, 8N1, no flow control, at a standard baud rate.
 //
@@ -48,6 +48,7 @@ struct UdpLinkOptions {
   int bind_port = 0;
   std::string peer_host;  // empty: answer whoever sent last
   int peer_port = 0;
+  bool follow_sender = false;  // with a peer: once another sends, answer it instead (an autopilot's port)
 };
 
 class UdpLink final : public ByteLink {

@@ -34,10 +34,14 @@ endif()
 
 # A link the runner does not know exits 2 and names the choices.
 expect_run(2 ARGS run --vehicles mavlink-betaflight --out ${OUT}/badlink STDERR_MATCH "native, mavlink-px4 or mavlink-ardupilot")
+expect_run(2 ARGS sim --serve --vehicles mavlink-betaflight --wait 1 --out ${OUT}/badserve STDERR_MATCH "mavlink-ardupilot")
+# A vehicle URL the agent cannot fly exits 2 before it joins anything, naming the forms it takes.
+expect_run(2 ARGS agent --uav uav1 --vehicle udp://127.0.0.1:14540 STDERR_MATCH "mavlink:udpin://HOST:PORT")
+expect_run(2 ARGS agent --uav uav1 --vehicle px4:dds:px4_1 --domain 97 STDERR_MATCH "PX4's DDS topics are not flown")
 
 # Every command has --help.
 foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim" "perception" "perception eval"
-        "perception train-color" "run" "campaign")
+        "perception train-color" "run" "campaign" "agent" "master")
   separate_arguments(words UNIX_COMMAND "${cmd}")
   expect_run(0 ARGS ${words} --help STDOUT_MATCH "Usage")
 endforeach()

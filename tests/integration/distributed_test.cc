@@ -98,7 +98,35 @@ class DistributedTest : public ::testing::Test {
     domain_ = std::to_string(10 + static_cast<int>(std::hash<std::string>()(info->name()) % 80));
     procs_ = std::make_unique<Processes>(dir_);
   }
-  std::vector<std::string> Common() const { return {"--seed", "4", "--domain", domain_}; }
+  std::vector<std::string> Common() const {
+    std::vector<std::string> a = {"--seed", "4", "--domain", domain_};
+    if (!scenario_.empty()) a.insert(a.end(), {"--scenario", scenario_});
+    return a;
+  }
+  // Each test its own UDP ports, as its own domain.
+  int MavlinkPort() const { return 20000 + 100 * std::stoi(domain_); }
+  // Every vehicle behind an emulated autopilot over MAVLink 2 on UDP (sim --serve --vehicles),
+  // each link signed with its own key when `signed_links`.
+  void OverMavlink(const std::string& vehicles, bool signed_links = false) {
+    vehicles_ = vehicles;
+    if (!signed_links) return;
+    keys_ = dir_ + "/keys";
+    std::filesystem::create_directories(keys_);
+    for (int u = 1; u <= 3; ++u) {
+      std::ofstream key(keys_ + "/uav" + std::to_string(u) + ".key");
+      for (int i = 0; i < 32; ++i) key << "0123456789abcdef"[(u * 7 + i * 5) % 16] << "0123456789abcdef"[(i * 3) % 16];
+    }
+  }
+  // The default scenario with `faults` in its place.
+  void WithFaults(const std::string& faults) {
+    std::ifstream in(std::string(INTERCEPTOR_SOURCE_DIR) + "/config/challenge1.yaml");
+    std::string yaml(std::istreambuf_iterator<char>(in), {});
+    const std::string none = "faults: []";
+    ASSERT_NE(yaml.find(none), std::string::npos);
+    yaml.replace(yaml.find(none), none.size(), "faults: " + faults);
+    scenario_ = dir_ + "/scenario.yaml";
+    std::ofstream(scenario_) << yaml;
+  }
   void StartMaster(const std::string& name = "master") {
     auto a = Common();
     a.insert(a.begin(), "master");
@@ -107,13 +135,20 @@ class DistributedTest : public ::testing::Test {
   // speed: the simulator's pace in simulated seconds per wall second (0: as fast as it goes).
   void StartAll(double speed = 0) {
     StartMaster();
-    for (const char* u : {"uav1", "uav2", "uav3"}) {
+    int index = 0;
+    for (const std::string u : {"uav1", "uav2", "uav3"}) {
       auto a = Common();
       a.insert(a.begin(), {"agent", "--uav", u});
+      if (vehicles_ != "native")
+        a.insert(a.end(), {"--vehicle", "mavlink:udpin://127.0.0.1:" + std::to_string(MavlinkPort() + index)});
+      if (!keys_.empty()) a.insert(a.end(), {"--vehicle-key", keys_ + "/" + u + ".key"});
       procs_->Start(u, a);
+      ++index;
     }
     auto a = Common();
-    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run", "--speed", std::to_string(speed)});
+    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run", "--speed", std::to_string(speed),
+                         "--vehicles", vehicles_, "--mavlink-port", std::to_string(MavlinkPort())});
+    if (!keys_.empty()) a.insert(a.end(), {"--vehicle-keys", keys_});
     procs_->Start("sim", a);
   }
   // The simulated time the run has reached, from its events (flushed every simulated second).
@@ -189,6 +224,7 @@ class DistributedTest : public ::testing::Test {
     return out;
   }
   std::string dir_, domain_;
+  std::string vehicles_ = "native", keys_, scenario_;
   std::unique_ptr<Processes> procs_;
 };
 
@@ -207,6 +243,74 @@ TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
   EXPECT_FALSE(Events("allocation").empty());
   EXPECT_GT(Events("task_switch").size(), 10u);
   for (const char* p : {"master", "uav1", "uav2", "uav3"}) EXPECT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
+}
+
+// The link's own account: every vehicle's MAVLink clean, set-points streamed, and the bytes a
+// vehicle costs each way.
+void ExpectCleanMavlink(const nlohmann::json& s, const std::string& kind) {
+  ASSERT_EQ(s["vehicle_link"]["kind"], kind) << s.dump(1);
+  for (const char* uav : {"uav1", "uav2", "uav3"}) {
+    const auto& l = s["vehicle_link"][uav];
+    EXPECT_EQ(l["bad_frames"], 0) << uav;
+    EXPECT_EQ(l["refusals"], 0) << uav;
+    EXPECT_GT(l["setpoints"].get<int>(), 1000) << uav;
+    std::printf("%s %s: %.0f B/s up, %.0f B/s down (simulated time)\n", kind.c_str(), uav,
+                l["uplink_bytes_per_s"].get<double>(), l["downlink_bytes_per_s"].get<double>());
+  }
+}
+
+// The whole mission with each vehicle behind an emulated PX4 over MAVLink 2 on UDP (each agent
+// listening on its port, as on PX4 SITL's 14540 + instance); and behind ArduPilot, every link signed.
+TEST_F(DistributedTest, TheMissionCompletesOverMavlinkToPx4) {
+  OverMavlink("mavlink-px4");
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  ExpectCleanMavlink(s, "mavlink-px4");
+}
+
+TEST_F(DistributedTest, TheMissionCompletesOverSignedMavlinkToArduPilot) {
+  OverMavlink("mavlink-ardupilot", /*signed_links=*/true);
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  ExpectCleanMavlink(s, "mavlink-ardupilot");
+}
+
+// uav3's link to its PX4 cut for 5 s while it pops: its agent holds and says so, the master gives
+// its balloons to another a second later, and takes it back into the work when the link is back;
+// the mission completes and nothing collides.
+TEST_F(DistributedTest, AVehicleLinkCutFor5sHoldsTheMasterReallocatesNothingCollides) {
+  WithFaults("[{at_s: 30, until_s: 35, kind: vehicle_link_loss, uav: uav3}]");
+  OverMavlink("mavlink-px4");
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  double lost = -1, back = -1, reallocated = -1, reassigned = -1;
+  for (const auto& e : Events("vehicle_link_lost"))
+    if (e["uav"] == "uav3") lost = e["t"].get<double>();
+  for (const auto& e : Events("vehicle_link_back"))
+    if (e["uav"] == "uav3") back = e["t"].get<double>();
+  for (const auto& a : Events("allocation")) {
+    if (a["reason"] == "reallocated from uav3 (vehicle link lost)") reallocated = a["t"].get<double>();
+    if (a["uav"] == "uav3" && a["reason"] == "vehicle link back: its work went to another")
+      reassigned = a["t"].get<double>();
+  }
+  EXPECT_GE(lost, 30.0);
+  EXPECT_LE(lost, 30.5);
+  EXPECT_GE(back, 35.0);
+  EXPECT_LE(back, 35.5);
+  EXPECT_GT(reallocated, lost) << procs_->Log("master");
+  EXPECT_LT(reallocated, lost + 2.0);
+  EXPECT_GE(reassigned, back);
+  EXPECT_EQ(s["vehicle_link"]["uav3"]["offboard_losses"], 1);  // PX4's own failsafe held it
+  std::printf("uav3's link cut 30-35 s: held at %.2f s, its balloons reallocated at %.2f s, back at %.2f s\n", lost,
+              reallocated, back);
 }
 
 TEST_F(DistributedTest, AfterTheMasterIsKilledTheAgentsCompleteTheirRoles) {

@@ -6,6 +6,7 @@
 
 #include "app/runner.h"
 #include "core/scenario.h"
+#include "oms/master.h"
 
 namespace interceptor {
 namespace {
@@ -88,8 +89,10 @@ TEST(Mission, OverMavlinkToPx4AndArduPilotTheMissionCompletes) {
 }
 
 // One vehicle's link to its autopilot cut for 5 s mid-task: the agent holds while its state is
-// stale (PX4 itself holds 1 s after the last set-point), then goes on; the mission completes and
-// nothing collides. Natively the same cut freezes the agent's state and drops its commands.
+// stale (PX4 itself holds 1 s after the last set-point) and says so; a second later the master
+// gives its balloons to another, and when the link is back it pops beside that one; the mission
+// completes and nothing collides. Natively the same cut freezes the agent's state and drops its
+// commands.
 TEST(Mission, AVehicleLinkCutFor5sHoldsThenGoesOn) {
   for (VehicleLinkKind k : {VehicleLinkKind::kMavlinkPx4, VehicleLinkKind::kNative}) {
     SCOPED_TRACE(ToString(k));
@@ -105,12 +108,19 @@ TEST(Mission, AVehicleLinkCutFor5sHoldsThenGoesOn) {
     const nlohmann::json r = Fly(s, name, Over(k));
     EXPECT_TRUE(r["mission_complete"].get<bool>()) << r.dump(2);
     ExpectSafe(r);
-    double lost = -1, back = -1;
+    double lost = -1, back = -1, reallocated = -1, reassigned = -1;
     for (const auto& e : Events(name)) {
+      if (e["kind"] == "allocation" && e["reason"] == "reallocated from uav3 (vehicle link lost)")
+        reallocated = e["t"].get<double>();
       if (e["uav"] != "uav3") continue;
       if (e["kind"] == "vehicle_link_lost") lost = e["t"].get<double>();
       if (e["kind"] == "vehicle_link_back") back = e["t"].get<double>();
+      if (e["kind"] == "allocation" && e["reason"] == "vehicle link back: its work went to another")
+        reassigned = e["t"].get<double>();
     }
+    EXPECT_NEAR(reallocated, lost + Master::kVehicleLinkGrace, 0.25);
+    EXPECT_GE(reassigned, back);
+    EXPECT_LE(reassigned, back + 0.25);
     EXPECT_GE(lost, 30.0);
     EXPECT_LE(lost, 30.3);  // the state 0.2 s old over MAVLink; at once natively
     EXPECT_GE(back, 35.0);

@@ -111,5 +111,80 @@ TEST(Master, LandAllSendsEveryoneDownAndAssignsNothingElseAfter) {
   for (const char* uav : {"uav1", "uav2", "uav3"}) EXPECT_EQ(m.TaskOf(uav), TaskKind::kLand) << uav;
 }
 
+// A step at which every vehicle is heard (its heartbeat), with `inbox` besides.
+std::vector<std::pair<std::string, Message>> Step(Master& m, double t, std::vector<Envelope> inbox) {
+  for (const char* uav : {"uav1", "uav2", "uav3"}) inbox.push_back({uav, "", t, HeartbeatMsg{uav, t}});
+  return m.Step(t, inbox);
+}
+
+// Three vehicles up and at work: uav1 tracks the ball, uav2 stands by, uav3 pops.
+Master AtWork(const Scenario& s) {
+  Master m(s);
+  Step(m, 1.0,
+       {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+        Status("uav2", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+        Status("uav3", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0)});
+  Step(m, 5.0,
+       {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0),
+        Status("uav2", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0),
+        Status("uav3", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0)});
+  Step(m, 6.0, {Status("uav1", TaskKind::kExploreGrab, MissionEvent::kBallDetected, 1, 6.0)});
+  return m;
+}
+
+TEST(Master, AVehicleLinkLostGivesItsWorkToAnotherAfterTheGraceAndTakesOtherWorkWhenBack) {
+  const Scenario s = LoadDefaultScenario();
+  Master m = AtWork(s);
+  ASSERT_EQ(m.TaskOf("uav1"), TaskKind::kTrack);
+  ASSERT_EQ(m.TaskOf("uav2"), TaskKind::kGrabStandby);
+  ASSERT_EQ(m.TaskOf("uav3"), TaskKind::kExplorePop);
+
+  // The popper's link: its balloons go to the grabber standing by, once the grace is over.
+  EXPECT_TRUE(
+      Assignments(Step(m, 10.0, {Status("uav3", TaskKind::kExplorePop, MissionEvent::kVehicleLinkLost, 1, 10.0)}))
+          .empty());
+  EXPECT_TRUE(Assignments(Step(m, 10.8, {})).empty());
+  const auto popper_lost = Assignments(Step(m, 11.0, {}));
+  ASSERT_EQ(popper_lost.size(), 1u);
+  EXPECT_EQ(popper_lost[0].uav, "uav2");
+  EXPECT_EQ(popper_lost[0].task, TaskKind::kExplorePop);
+  EXPECT_EQ(popper_lost[0].reason, "reallocated from uav3 (vehicle link lost)");
+  // Back: it pops beside uav2 (they share the tally), nothing taken from anyone.
+  const auto popper_back =
+      Assignments(Step(m, 15.0, {Status("uav3", TaskKind::kExplorePop, MissionEvent::kVehicleLinkBack, 1, 15.0)}));
+  ASSERT_EQ(popper_back.size(), 1u);
+  EXPECT_EQ(popper_back[0].uav, "uav3");
+  EXPECT_EQ(popper_back[0].task, TaskKind::kExplorePop);
+
+  // The tracker's link: the other grabber searches for the ball; back, the first stands by.
+  Step(m, 20.0, {Status("uav1", TaskKind::kTrack, MissionEvent::kVehicleLinkLost, 2, 20.0)});
+  const auto tracker_lost = Assignments(Step(m, 21.0, {}));
+  ASSERT_EQ(tracker_lost.size(), 1u);
+  EXPECT_EQ(tracker_lost[0].uav, "uav2");
+  EXPECT_EQ(tracker_lost[0].task, TaskKind::kExploreGrab);
+  const auto tracker_back =
+      Assignments(Step(m, 25.0, {Status("uav1", TaskKind::kTrack, MissionEvent::kVehicleLinkBack, 2, 25.0)}));
+  ASSERT_EQ(tracker_back.size(), 1u);
+  EXPECT_EQ(tracker_back[0].uav, "uav1");
+  EXPECT_EQ(tracker_back[0].task, TaskKind::kGrabStandby);
+}
+
+TEST(Master, ALinkLostBrieflyOrWhileStandingByMovesNoWork) {
+  const Scenario s = LoadDefaultScenario();
+  Master m = AtWork(s);
+  Step(m, 10.0, {Status("uav3", TaskKind::kExplorePop, MissionEvent::kVehicleLinkLost, 1, 10.0)});
+  EXPECT_TRUE(
+      Assignments(Step(m, 10.6, {Status("uav3", TaskKind::kExplorePop, MissionEvent::kVehicleLinkBack, 1, 10.6)}))
+          .empty());
+  EXPECT_TRUE(Assignments(Step(m, 12.0, {})).empty());
+  Step(m, 13.0, {Status("uav2", TaskKind::kGrabStandby, MissionEvent::kVehicleLinkLost, 1, 13.0)});
+  EXPECT_TRUE(Assignments(Step(m, 16.0, {})).empty());
+  EXPECT_TRUE(
+      Assignments(Step(m, 17.0, {Status("uav2", TaskKind::kGrabStandby, MissionEvent::kVehicleLinkBack, 1, 17.0)}))
+          .empty());
+  EXPECT_EQ(m.TaskOf("uav1"), TaskKind::kTrack);
+  EXPECT_EQ(m.TaskOf("uav3"), TaskKind::kExplorePop);
+}
+
 }  // namespace
 }  // namespace interceptor

@@ -35,6 +35,23 @@ TEST(UdpLink, AListenerAnswersWhoeverSpokeAndDropsWhatItSaysBefore) {
   EXPECT_EQ(listener.bytes_sent(), 7u);
 }
 
+TEST(UdpLink, AnAutopilotsPortSendsToItsPeerUntilAnotherSpeaks) {
+  UdpLink first({"127.0.0.1", 0, "", 0});
+  UdpLink second({"127.0.0.1", 0, "", 0});
+  UdpLink autopilot({"127.0.0.1", 0, "127.0.0.1", first.local_port(), /*follow_sender=*/true});
+  autopilot.Send(Bytes(3));
+  std::vector<std::uint8_t> got;
+  ASSERT_TRUE(first.ReceiveUntil(got, 3, 2.0));
+  second.Send(Bytes(1));  // nothing: `second` has heard no one
+  UdpLink caller({"", 0, "127.0.0.1", autopilot.local_port()});
+  caller.Send(Bytes(2));
+  ASSERT_TRUE(autopilot.ReceiveUntil(got, 2, 2.0));
+  autopilot.Send(Bytes(4));
+  got.clear();
+  ASSERT_TRUE(caller.ReceiveUntil(got, 4, 2.0));
+  EXPECT_EQ(first.Receive(got, 0.02), 0u);
+}
+
 TEST(UdpLink, ALargeSendArrivesWholeInDatagramsAndNothingMoreComes) {
   UdpLink listener({"127.0.0.1", 0, "", 0});
   UdpLink caller({"", 0, "127.0.0.1", listener.local_port()});
