@@ -29,6 +29,7 @@ TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-tidy clang-format
   slurmctld slurmd slurm-client munge jq
+  rosidl-tools python3-rosidl python3-catkin-pkg python3-empy
 )
 # Node.js and npm for the test oracles: Debian's packages where no node is on the PATH already
 # (a machine with another Node.js build keeps it; Debian's npm would conflict with its bundled one).

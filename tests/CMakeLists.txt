@@ -108,3 +108,12 @@ interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc inte
 interceptor_test(endpoint_test vehicle/endpoint_test.cc interceptor::vehicle)
 interceptor_test(byte_link_test vehicle/byte_link_test.cc interceptor::vehicle)
 target_include_directories(emulated_autopilot_test PRIVATE ${PROJECT_SOURCE_DIR})
+
+# ros2/interceptor_msgs against src/comms/idl/interceptor_msgs.idl: generated from it, and read
+# back by ROS 2's rosidl_adapter (label oracle; skipped, 77, where rosidl is missing).
+add_executable(idl_to_ros2 ${PROJECT_SOURCE_DIR}/tools/idl_to_ros2/idl_to_ros2.cc)
+interceptor_warnings(idl_to_ros2)
+set_target_properties(idl_to_ros2 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME ros2_msgs_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2_msgs_test.sh $<TARGET_FILE:idl_to_ros2>
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs)
+set_tests_properties(ros2_msgs_test PROPERTIES LABELS oracle SKIP_RETURN_CODE 77 TIMEOUT 120)
