@@ -1,5 +1,8 @@
 // interceptor master, interceptor agent --uav ID (and `sim --serve`, in cmd_sim.cc): the
 // distributed mode's processes.
+#include <cstdlib>
+#include <iostream>
+
 #include "app/commands.h"
 #include "app/distributed.h"
 #include "core/error.h"
@@ -12,7 +15,8 @@ struct ProcessCliOptions {
   std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model, vehicle = "sim", vehicle_key;
   long long seed = -1;
   double duration = -1;
-  bool no_sac = false;
+  bool no_sac = false, land_all = false;
+  double wait_s = 10;
   DdsOptions dds;
 };
 
@@ -39,7 +43,18 @@ void RegisterDistributedCommands(CLI::App& app) {
   CLI::App* master =
       app.add_subcommand("master", "Distributed mode: the master of the Operation Management System, over DDS");
   AddCommon(master, *m);
-  master->callback([m] { RunMasterProcess(LoadFor(*m), {m->dds}); });
+  master->add_flag("--land-all", m->land_all,
+                   "do not run a master: order the one running on the domain to land every vehicle now, whatever "
+                   "its task (as kill -USR1 to it does); exit 0 once it acknowledged, 1 if none did within --wait");
+  master->add_option("--wait", m->wait_s, "--land-all: seconds to wait for the master")->capture_default_str();
+  master->callback([m] {
+    if (!m->land_all) return RunMasterProcess(LoadFor(*m), {m->dds});
+    if (!SendLandAll({m->dds}, m->wait_s)) {
+      std::cerr << "master --land-all: no master acknowledged the order within " << m->wait_s << " s\n";
+      std::exit(1);
+    }
+    std::cout << "master --land-all: the master has the order\n";
+  });
 
   auto a = std::make_shared<ProcessCliOptions>();
   CLI::App* agent = app.add_subcommand("agent", "Distributed mode: one UAV's onboard loop, over DDS");

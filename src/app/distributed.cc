@@ -11,6 +11,8 @@
 #include <set>
 #include <thread>
 
+#include <unistd.h>
+
 #include "app/lockstep.h"
 #include "app/mission_record.h"
 #include "app/report.h"
@@ -506,6 +508,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   auto domain = Join(o.dds, "master");
   DdsBus bus({domain, false});
   ClockLink clock(domain);
+  OperatorLink orders(domain, OperatorLink::End::kMaster);
   Master master(s);
   bus.Publish("master", "", HeartbeatMsg{"master", 0}, 0);  // present (liveliness) before the first step
   std::optional<double> last_step;                          // [s] simulated
@@ -525,8 +528,12 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     if (last_step && c->t - *last_step < kMasterDt - 1e-9) continue;
     last_step = c->t;
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);
-    if (g_land_all.exchange(false))
-      for (auto& [to, msg] : master.LandAll(c->t, "operator: land all (SIGUSR1)")) bus.Publish("master", to, msg, c->t);
+    std::vector<std::string> land_all;
+    if (g_land_all.exchange(false)) land_all.push_back("operator: land all (SIGUSR1)");
+    for (const auto& [order, sender] : orders.Take())
+      if (order == OperatorOrder::kLandAll) land_all.push_back("operator: land all (" + sender + ")");
+    for (const std::string& why : land_all)
+      for (auto& [to, msg] : master.LandAll(c->t, why)) bus.Publish("master", to, msg, c->t);
     for (; logged < master.log().size(); ++logged) {
       const Allocation& a = master.log()[logged];
       PrintJsonLine({{"t", OnTheClock(a.t)},
@@ -536,6 +543,12 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
                      {"reason", a.reason}});
     }
   }
+}
+
+bool SendLandAll(const MasterProcessOptions& o, double wait_s) {
+  auto domain = Join(o.dds, "operator");
+  OperatorLink link(domain, OperatorLink::End::kOperator, "master --land-all, pid " + std::to_string(getpid()));
+  return link.Send(OperatorOrder::kLandAll, wait_s);
 }
 
 }  // namespace interceptor

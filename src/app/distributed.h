@@ -46,7 +46,7 @@ struct AgentProcessOptions {
   std::string uav_model;
   GrabStrategy strategy = GrabStrategy::kStandoff;
   bool adaptive_control = true;
-  double sim_timeout_s = 30;  // [s] wall without a feed after the start: the simulator is gone
+  double sim_timeout_s = 30;    // [s] wall without a feed after the start: the simulator is gone
   std::string vehicle = "sim";  // where the vehicle is: a URL (vehicle/endpoint.h)
   std::string vehicle_key;      // a MAVLink signing key file (empty: unsigned)
 };
@@ -60,5 +60,8 @@ struct MasterProcessOptions {
 nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o);
 void RunAgentProcess(const Scenario& s, const AgentProcessOptions& o);
 void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o);
+// `interceptor master --land-all`: the order to the master running on the domain; false when no
+// master acknowledged it within wait_s.
+bool SendLandAll(const MasterProcessOptions& o, double wait_s);
 
 }  // namespace interceptor

@@ -16,12 +16,14 @@ using ClockT = interceptor_msgs_msg_dds__SimClock_;
 using FeedT = interceptor_msgs_msg_dds__VehicleFeed_;
 using ImageT = interceptor_msgs_msg_dds__Image_;
 using SetpointT = interceptor_msgs_msg_dds__Setpoint_;
+using OrderT = interceptor_msgs_msg_dds__OperatorOrder_;
 
 constexpr double kLease = 0.5;  // [s] an agent's setpoint writer: the simulator stops waiting for a dead one
 constexpr int kFeedDepth = 4;
 constexpr int kImageDepth = 8;
 const char* kClockTopic = "rt/interceptor/sim/clock";
 const char* kSetpointTopic = "rt/interceptor/sim/setpoint";
+const char* kOrderTopic = "rt/interceptor/operator/order";
 std::string FeedTopic(const std::string& uav) { return "rt/" + uav + "/sim/feed"; }
 std::string ImageTopic(const std::string& uav) { return "rt/" + uav + "/sim/image"; }
 
@@ -41,6 +43,7 @@ const dds::QosSpec kFeedQos{true, false, kFeedDepth, 0, ""};
 const dds::QosSpec kImageQos{true, false, kImageDepth, 0, ""};
 const dds::QosSpec kSetpointWriterQos{true, false, 0, kLease, ""};
 const dds::QosSpec kSetpointReaderQos{true, false, 0, 0, ""};
+const dds::QosSpec kOrderQos{true, false, 8, 0, ""};
 
 SimClockMsg FromDds(const ClockT& c) { return {c.step, c.t, c.done}; }
 
@@ -316,6 +319,58 @@ std::optional<SimClockMsg> ClockLink::WaitClock(double timeout_s) {
     impl_->wait->Wait(timeout_s);
     take();
   }
+  return out;
+}
+
+// --- an operator's orders ---
+
+struct OperatorLink::Impl {
+  std::shared_ptr<DdsDomain> domain;
+  std::string sender;
+  dds::Entity topic, writer, reader;
+};
+
+OperatorLink::OperatorLink(std::shared_ptr<DdsDomain> domain, End end, const std::string& sender)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& i = *impl_;
+  i.domain = std::move(domain);
+  i.sender = sender;
+  const dds_entity_t pp = i.domain->participant();
+  i.topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__OperatorOrder__desc, kOrderTopic));
+  if (end == End::kOperator)
+    i.writer = dds::Entity(Writer(pp, i.topic.get(), kOrderQos, sender));
+  else
+    i.reader = dds::Entity(Reader(pp, i.topic.get(), kOrderQos));
+}
+
+OperatorLink::~OperatorLink() = default;
+
+bool OperatorLink::Send(OperatorOrder order, double wait_s) {
+  Impl& i = *impl_;
+  if (!i.writer.get()) throw std::logic_error("OperatorLink: the master's end sends nothing");
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  dds_publication_matched_status_t matched{};
+  while (dds_get_publication_matched_status(i.writer.get(), &matched) == DDS_RETCODE_OK && matched.current_count == 0) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    dds_sleepfor(DDS_MSECS(20));
+  }
+  OrderT o{};
+  o.sender = dds::Str(i.sender);
+  o.order = static_cast<std::uint8_t>(order);
+  o.stamp = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  dds::Check(dds_write(i.writer.get(), &o), "write operator order");
+  const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+  return dds_wait_for_acks(i.writer.get(), static_cast<dds_duration_t>(std::max(left, 0.5) * 1e9)) == DDS_RETCODE_OK;
+}
+
+std::vector<std::pair<OperatorOrder, std::string>> OperatorLink::Take() {
+  Impl& i = *impl_;
+  std::vector<std::pair<OperatorOrder, std::string>> out;
+  if (!i.reader.get()) return out;
+  dds::TakeEach<OrderT>(i.reader.get(), [&](const OrderT& o, const dds_sample_info_t&) {
+    if (o.order == static_cast<std::uint8_t>(OperatorOrder::kLandAll))
+      out.emplace_back(OperatorOrder::kLandAll, dds::FromDds(o.sender));
+  });
   return out;
 }
 

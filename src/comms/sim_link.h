@@ -8,6 +8,9 @@
 //   rt/<uav>/sim/feed            VehicleFeed_  reliable, keep last   the simulator -> that agent
 //   rt/<uav>/sim/image           Image_        reliable, keep last   the simulator -> that agent
 //   rt/interceptor/sim/setpoint  Setpoint_     reliable, keep all, liveliness 0.5 s   agents -> the simulator
+//
+// And an operator's orders to the master (OperatorLink):
+//   rt/interceptor/operator/order  OperatorOrder_  reliable, volatile, keep last 8  `master --land-all` -> master
 #pragma once
 
 #include <cstdint>
@@ -103,6 +106,26 @@ class ClockLink {
   ~ClockLink();
   // The newest clock, waiting up to timeout_s for one newer than the last returned.
   std::optional<SimClockMsg> WaitClock(double timeout_s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// An operator's orders to the running master (`interceptor master --land-all`).
+enum class OperatorOrder : std::uint8_t { kLandAll = 1 };
+
+class OperatorLink {
+ public:
+  enum class End { kOperator, kMaster };
+  // The operator's end writes (as `sender`), the master's reads, from construction on.
+  OperatorLink(std::shared_ptr<DdsDomain> domain, End end, const std::string& sender = "");
+  ~OperatorLink();
+  // The operator's end: waits up to wait_s for a master to hear (its reader matched), sends the
+  // order and waits for the master's acknowledgement. False when no master heard it in time.
+  bool Send(OperatorOrder order, double wait_s);
+  // The master's end: the orders received since the last call, with who sent each.
+  std::vector<std::pair<OperatorOrder, std::string>> Take();
 
  private:
   struct Impl;

@@ -35,6 +35,8 @@ endif()
 # A link the runner does not know exits 2 and names the choices.
 expect_run(2 ARGS run --vehicles mavlink-betaflight --out ${OUT}/badlink STDERR_MATCH "native, mavlink-px4 or mavlink-ardupilot")
 expect_run(2 ARGS sim --serve --vehicles mavlink-betaflight --wait 1 --out ${OUT}/badserve STDERR_MATCH "mavlink-ardupilot")
+# An order with no master to hear it says so and exits 1.
+expect_run(1 ARGS master --land-all --wait 1 --domain 96 STDERR_MATCH "no master acknowledged")
 # A vehicle URL the agent cannot fly exits 2 before it joins anything, naming the forms it takes.
 expect_run(2 ARGS agent --uav uav1 --vehicle udp://127.0.0.1:14540 STDERR_MATCH "mavlink:udpin://HOST:PORT")
 expect_run(2 ARGS agent --uav uav1 --vehicle px4:dds:px4_1 --domain 97 STDERR_MATCH "PX4's DDS topics are not flown")

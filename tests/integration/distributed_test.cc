@@ -223,6 +223,7 @@ class DistributedTest : public ::testing::Test {
     }
     return out;
   }
+  void LandsEveryVehicleOnTheOrder(const std::function<void()>& order, const std::string& reason);
   std::string dir_, domain_;
   std::string vehicles_ = "native", keys_, scenario_;
   std::unique_ptr<Processes> procs_;
@@ -368,16 +369,18 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   ExpectAGrabDecidedTheBall(s);
 }
 
-TEST_F(DistributedTest, SigusrToTheMasterLandsEveryVehicleNow) {
+// An operator's land-all at 30 s simulated, given by `order`: every vehicle lands soon after,
+// in the zone, and nothing but landings is assigned once the order is in.
+void DistributedTest::LandsEveryVehicleOnTheOrder(const std::function<void()>& order, const std::string& reason) {
   StartAll();
   WaitForSimTime(30);
   const double order_t = SimTime();
-  procs_->Signal("master", SIGUSR1);
+  order();
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
   std::set<std::string> ordered;
   for (const auto& a : Events("allocation")) {
-    if (a["reason"] == "operator: land all (SIGUSR1)") ordered.insert(a["uav"].get<std::string>());
+    if (a["reason"].get<std::string>().find(reason) != std::string::npos) ordered.insert(a["uav"].get<std::string>());
     if (a["t"].get<double>() > order_t + 2) {
       EXPECT_EQ(a["task"], "land") << a.dump();
     }
@@ -386,6 +389,23 @@ TEST_F(DistributedTest, SigusrToTheMasterLandsEveryVehicleNow) {
   EXPECT_EQ(s["landed_in_zone"].get<int>(), 3) << s.dump(1);
   for (const char* k : {"uav_collisions", "crashes", "net_contacts"}) EXPECT_EQ(s["safety"][k].get<int>(), 0) << k;
   EXPECT_LT(s["sim_time_s"].get<double>(), order_t + 60) << "not landed soon after the order";
+}
+
+TEST_F(DistributedTest, SigusrToTheMasterLandsEveryVehicleNow) {
+  LandsEveryVehicleOnTheOrder([&] { procs_->Signal("master", SIGUSR1); }, "operator: land all (SIGUSR1)");
+}
+
+// `interceptor master --land-all`: a process of its own on the domain gives the order over DDS,
+// and exits 0 once the master has acknowledged it.
+TEST_F(DistributedTest, MasterLandAllLandsEveryVehicleNow) {
+  LandsEveryVehicleOnTheOrder(
+      [&] {
+        auto a = Common();
+        a.insert(a.begin(), {"master", "--land-all", "--wait", "20"});
+        procs_->Start("operator", a);
+        EXPECT_EQ(procs_->Wait("operator", 30), 0) << procs_->Log("operator");
+      },
+      "operator: land all (master --land-all, pid ");
 }
 
 TEST_F(DistributedTest, ARestartedMasterRebuildsItsViewFromTheAgentsAndContinues) {
