@@ -106,6 +106,11 @@ interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc intercepto
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
 interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc interceptor::vehicle)
 interceptor_test(endpoint_test vehicle/endpoint_test.cc interceptor::vehicle)
+# interceptor vehicle check|hover against interceptor sim --vehicles mavlink-*, on the wall clock
+# (label distributed: real processes and ports; about 15 s).
+add_test(NAME vehicle_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/vehicle_cli_test.sh $<TARGET_FILE:interceptor>
+         ${CMAKE_CURRENT_BINARY_DIR}/vehicle_cli)
+set_tests_properties(vehicle_cli_test PROPERTIES LABELS distributed TIMEOUT 120)
 interceptor_test(byte_link_test vehicle/byte_link_test.cc interceptor::vehicle)
 target_include_directories(emulated_autopilot_test PRIVATE ${PROJECT_SOURCE_DIR})
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -135,10 +136,12 @@ void Serve(Scenario scenario, const SimCliOptions& o) {
 // The scripted flight with its snapshots and labelled dataset.
 class ScriptedFlight {
  public:
-  ScriptedFlight(const Scenario& scenario, const SimCliOptions& o) : o_(o), world_(scenario) {}
+  ScriptedFlight(const Scenario& scenario, const SimCliOptions& o);
   void Run();
 
  private:
+  void Pilot();       // this tick's commands: the script's, or the served autopilots'
+  void Serve();       // the served autopilots' frames, after the tick
   bool ExportMjcf();  // false: nothing more to do
   void MakeRenderer();
   void Snapshots();
@@ -155,7 +158,35 @@ class ScriptedFlight {
   int frames_ = 0;
   std::vector<sim::SimEvent> events_;
   sim::RenderedFrame frame_;
+  std::vector<std::unique_ptr<ServedMavlinkVehicle>> served_;  // --vehicles mavlink-*: by scenario order
 };
+
+ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o) : o_(o), world_(scenario) {
+  const std::optional<vehicle::Autopilot> a = AutopilotOf(ParseVehicleLinkKind(o.vehicles, "sim"));
+  if (!a) return;
+  for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
+    const std::string& id = world_.uav_ids()[i];
+    std::optional<mavlink::SigningKey> key;
+    if (!o.vehicle_keys.empty()) key = mavlink::ReadSigningKeyFile(o.vehicle_keys + "/" + id + ".key", 0);
+    served_.push_back(std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), o.mavlink_port, world_, key));
+  }
+}
+
+void ScriptedFlight::Pilot() {
+  for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
+    const std::string& id = world_.uav_ids()[i];
+    if (served_.empty()) {
+      world_.SetCommand(id, ScriptedCommand(o_.script, world_, id, static_cast<int>(i)));
+      continue;
+    }
+    served_[i]->Receive(std::nullopt, 0, world_.time(), false);
+    served_[i]->Apply(world_, false, world_.time());
+  }
+}
+
+void ScriptedFlight::Serve() {
+  for (const auto& v : served_) v->Publish(world_, world_.time(), false);
+}
 
 void ScriptedFlight::Run() {
   if (!ExportMjcf()) return;
@@ -166,11 +197,11 @@ void ScriptedFlight::Run() {
   if (!o_.dataset.empty()) index_.open(o_.dataset + "/index.jsonl");
   const auto wall0 = std::chrono::steady_clock::now();
   while (world_.time() < o_.duration - 1e-9) {
-    for (size_t i = 0; i < world_.uav_ids().size(); ++i) {
-      const std::string& id = world_.uav_ids()[i];
-      world_.SetCommand(id, ScriptedCommand(o_.script, world_, id, static_cast<int>(i)));
-    }
+    Pilot();
     world_.Advance(kControlDt);
+    Serve();
+    // Served autopilots keep the wall clock: their companions' time-outs are real.
+    if (!served_.empty()) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(world_.time()));
     clock_.Reset(SecondsToMicros(world_.time()));
     for (auto& e : world_.TakeEvents()) events_.push_back(e);
     if (o_.snapshot_every > 0 && clock_.Due(o_.snapshot_every, last_snap_)) Snapshots();
@@ -227,11 +258,16 @@ void ScriptedFlight::DatasetFrames() {
 }
 
 void ScriptedFlight::Summary(double wall) const {
-  const nlohmann::json summary = {{"sim_time_s", OnTheClock(world_.time())},
-                                  {"wall_time_s", wall},
-                                  {"real_time_factor", world_.time() / std::max(wall, 1e-9)},
-                                  {"frames_written", frames_},
-                                  {"events", events_.size()}};
+  nlohmann::json summary = {{"sim_time_s", OnTheClock(world_.time())},
+                            {"wall_time_s", wall},
+                            {"real_time_factor", world_.time() / std::max(wall, 1e-9)},
+                            {"frames_written", frames_},
+                            {"events", events_.size()}};
+  if (!served_.empty()) {
+    summary["vehicle_link"] = {{"kind", o_.vehicles}};
+    for (std::size_t i = 0; i < served_.size(); ++i)
+      summary["vehicle_link"][world_.uav_ids()[i]] = served_[i]->Stats(world_.time());
+  }
   if (o_.json) {
     std::cout << summary.dump(2) << "\n";
     return;
@@ -281,17 +317,19 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
   s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
   s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")->capture_default_str();
-  s->add_option("--vehicles", o->vehicles,
-                "--serve: native (over the feed), or each vehicle behind an emulated autopilot over MAVLink 2 on UDP: "
-                "mavlink-px4, mavlink-ardupilot")
+  s->add_option(
+       "--vehicles", o->vehicles,
+       "native (--serve: over the feed; else the --script flies), or each vehicle behind an emulated autopilot over "
+       "MAVLink 2 on UDP: mavlink-px4, mavlink-ardupilot (without --serve: at the wall clock's pace, for any "
+       "companion: interceptor vehicle, MAVSDK, QGroundControl)")
       ->capture_default_str();
   s->add_option("--mavlink-port", o->mavlink_port,
-                "--serve --vehicles mavlink-*: vehicle i (from 0) talks to its agent on 127.0.0.1 at this port + i, "
+                "--vehicles mavlink-*: vehicle i (from 0) talks to its companion on 127.0.0.1 at this port + i, "
                 "from this port + 40 + i")
       ->check(CLI::Range(1024, 65000))
       ->capture_default_str();
   s->add_option("--vehicle-keys", o->vehicle_keys,
-                "--serve --vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
+                "--vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
   s->callback([o, s] {
     o->duration_set = s->count("--duration") > 0;
     RunSim(*o);

@@ -13,5 +13,6 @@ void RegisterRunCommands(CLI::App& app);
 void RegisterCampaignCommands(CLI::App& app);
 void RegisterPerceptionCommands(CLI::App& app);
 void RegisterDistributedCommands(CLI::App& app);
+void RegisterVehicleCommands(CLI::App& app);
 
 }  // namespace interceptor

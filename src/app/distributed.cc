@@ -93,11 +93,6 @@ class SimServer {
   void ApplySetpoint(const SetpointMsg& sp);
   nlohmann::json Summary(double wall_s);
 
-  // A vehicle served over MAVLink: its emulated autopilot and the UDP port it talks from.
-  struct ServedVehicle {
-    std::unique_ptr<SimulatedAutopilot> autopilot;
-    std::unique_ptr<vehicle::UdpLink> link;
-  };
   void ServeOverMavlink();
 
   const Scenario& s_;
@@ -114,7 +109,7 @@ class SimServer {
   nlohmann::json losses_ = nlohmann::json::array();
   std::uint64_t step_ = 0;
   long feeds_ = 0, images_ = 0;
-  std::map<std::string, ServedVehicle> served_;
+  std::map<std::string, std::unique_ptr<ServedMavlinkVehicle>> served_;
   std::map<std::string, LinkCuts> cuts_;          // the scenario's vehicle_link_loss faults
   std::map<std::string, VehicleState> last_fed_;  // a native vehicle's state before its link was cut
 };
@@ -147,13 +142,8 @@ void SimServer::ServeOverMavlink() {
     const std::string& id = ids_[i];
     std::optional<mavlink::SigningKey> key;
     if (!o_.vehicle_keys.empty()) key = mavlink::ReadSigningKeyFile(o_.vehicle_keys + "/" + id + ".key", 0);
-    const int port = o_.mavlink_port + static_cast<int>(i);
-    ServedVehicle v;
-    v.autopilot =
-        std::make_unique<SimulatedAutopilot>(*a, id, static_cast<std::uint8_t>(i + 1), lockstep_.world(), key);
-    v.link = std::make_unique<vehicle::UdpLink>(
-        vehicle::UdpLinkOptions{"127.0.0.1", port + 40, "127.0.0.1", port, /*follow_sender=*/true});
-    served_.emplace(id, std::move(v));
+    served_.emplace(id, std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), o_.mavlink_port,
+                                                               lockstep_.world(), key));
   }
 }
 
@@ -210,9 +200,7 @@ void SimServer::PublishFeed(double t, const std::string& id) {
   f.state = lockstep_.world().State(id);  // over MAVLink the agent takes only its origin and the arm's sensors
   const bool cut = cuts_.at(id).Cut(t);   // a cut link: the frames are lost; natively the state is stale
   if (auto it = served_.find(id); it != served_.end()) {
-    const std::vector<std::uint8_t> frames = it->second.autopilot->Publish(lockstep_.world(), t);
-    if (!cut) it->second.link->Send(frames);
-    f.vehicle_bytes = it->second.link->bytes_sent();
+    f.vehicle_bytes = it->second->Publish(lockstep_.world(), t, cut);
   } else if (cut) {
     const VehicleState now = f.state;
     f.state = last_fed_.count(id) ? last_fed_[id] : now;
@@ -271,13 +259,11 @@ void SimServer::ApplySetpoint(const SetpointMsg& sp) {
     if (!cut && !world.State(sp.uav).dead) world.SetCommand(sp.uav, sp.cmd);
     return;
   }
-  ServedVehicle& v = it->second;
-  std::vector<std::uint8_t> bytes;
-  if (!v.link->ReceiveUntil(bytes, sp.vehicle_bytes, o_.step_timeout_s))
-    return Lose(sp.uav, "its MAVLink frames did not arrive (" + std::to_string(v.link->bytes_received()) + " of " +
+  ServedMavlinkVehicle& v = *it->second;
+  if (!v.Receive(sp.vehicle_bytes, o_.step_timeout_s, world.time(), cut))
+    return Lose(sp.uav, "its MAVLink frames did not arrive (" + std::to_string(v.link().bytes_received()) + " of " +
                             std::to_string(sp.vehicle_bytes) + " bytes)");
-  if (!cut) v.autopilot->Receive(bytes, world.time());
-  if (!world.State(sp.uav).dead) v.autopilot->Apply(world, sp.cmd.extend_arm, world.time());
+  if (!world.State(sp.uav).dead) v.Apply(world, sp.cmd.extend_arm, world.time());
 }
 
 // What the agents and the master said, for the record.
@@ -326,10 +312,7 @@ nlohmann::json SimServer::Summary(double wall_s) {
                             {"agents_lost", losses_},
                             {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
   summary["vehicle_link"] = {{"kind", ToString(o_.vehicles)}};
-  for (const auto& [id, v] : served_) {
-    summary["vehicle_link"][id] = MavlinkLinkStats(v.link->bytes_received(), v.autopilot->autopilot(), 0, world.time());
-    summary["vehicle_link"][id]["port"] = v.link->local_port();
-  }
+  for (const auto& [id, v] : served_) summary["vehicle_link"][id] = v->Stats(world.time());
   if (o_.perception == PerceptionMode::kCamera)
     summary["camera"] = {
         {"frames", images_},

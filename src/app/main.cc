@@ -24,6 +24,7 @@ int Run(int argc, char** argv) {
   interceptor::RegisterCampaignCommands(app);
   interceptor::RegisterPerceptionCommands(app);
   interceptor::RegisterDistributedCommands(app);
+  interceptor::RegisterVehicleCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

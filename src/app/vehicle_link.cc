@@ -59,6 +59,35 @@ void SimulatedAutopilot::Apply(sim::World& world, bool extend_arm, double t) {
   world.SetCommand(uav_, physics);
 }
 
+ServedMavlinkVehicle::ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index, int base_port,
+                                           const sim::World& world, std::optional<mavlink::SigningKey> key)
+    : autopilot_(a, uav, static_cast<std::uint8_t>(index + 1), world, key),
+      link_(vehicle::UdpLinkOptions{"127.0.0.1", base_port + 40 + index, "127.0.0.1", base_port + index,
+                                    /*follow_sender=*/true}) {}
+
+std::uint64_t ServedMavlinkVehicle::Publish(const sim::World& world, double t, bool cut) {
+  const std::vector<std::uint8_t> frames = autopilot_.Publish(world, t);
+  if (!cut) link_.Send(frames);
+  return link_.bytes_sent();
+}
+
+bool ServedMavlinkVehicle::Receive(std::optional<std::uint64_t> total, double timeout_s, double t, bool cut) {
+  std::vector<std::uint8_t> bytes;
+  if (total) {
+    if (!link_.ReceiveUntil(bytes, *total, timeout_s)) return false;
+  } else {
+    link_.Receive(bytes, 0);
+  }
+  if (!cut) autopilot_.Receive(bytes, t);
+  return true;
+}
+
+nlohmann::json ServedMavlinkVehicle::Stats(double duration_s) const {
+  nlohmann::json j = MavlinkLinkStats(link_.bytes_received(), autopilot_.autopilot(), 0, duration_s);
+  j["port"] = link_.local_port();
+  return j;
+}
+
 // ---------------------------------------------------------------- the companion's end
 
 vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,
@@ -98,8 +127,12 @@ nlohmann::json MavlinkLinkStats(std::uint64_t uplink_bytes, const vehicle::Emula
 
 RemoteMavlinkVehicle::RemoteMavlinkVehicle(std::unique_ptr<vehicle::ByteLink> link, const Vec3& p_W_origin,
                                            std::function<bool(const Vec3&)> allowed,
-                                           std::optional<mavlink::SigningKey> key)
-    : link_(std::move(link)), p_W_origin_(p_W_origin), allowed_(std::move(allowed)), key_(key) {}
+                                           std::optional<mavlink::SigningKey> key, std::uint64_t unix_us_at_zero)
+    : link_(std::move(link)),
+      p_W_origin_(p_W_origin),
+      allowed_(std::move(allowed)),
+      key_(key),
+      unix_us_at_zero_(unix_us_at_zero) {}
 
 void RemoteMavlinkVehicle::MeetTheAutopilot(std::span<const std::uint8_t> bytes) {
   early_.insert(early_.end(), bytes.begin(), bytes.end());
@@ -112,7 +145,9 @@ void RemoteMavlinkVehicle::MeetTheAutopilot(std::span<const std::uint8_t> bytes)
     if (hb->autopilot == mavlink::kMavAutopilotPx4) a = vehicle::Autopilot::kPx4;
     if (hb->autopilot == mavlink::kMavAutopilotArdupilotmega) a = vehicle::Autopilot::kArduPilot;
     if (!a) continue;  // a ground station, a gimbal: not the autopilot this end flies
-    companion_.emplace(CompanionOptions(*a, f.sysid, p_W_origin_, allowed_, key_));
+    vehicle::MavlinkVehicleOptions o = CompanionOptions(*a, f.sysid, p_W_origin_, allowed_, key_);
+    if (unix_us_at_zero_ > 0) o.unix_us_at_zero = unix_us_at_zero_;
+    companion_.emplace(o);
     return;
   }
 }

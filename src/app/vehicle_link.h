@@ -76,6 +76,28 @@ class SimulatedAutopilot {
   vehicle::EmulatedAutopilot autopilot_;
 };
 
+// A vehicle the simulator serves over MAVLink 2 on UDP, on 127.0.0.1: vehicle `index` of the
+// scenario (from 0, system id index + 1) talks from base_port + 40 + index to base_port + index,
+// where its companion listens (PX4 SITL's layout: the offboard link of instance i is sent to
+// 14540 + i); it answers whoever speaks to it last.
+class ServedMavlinkVehicle {
+ public:
+  ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index, int base_port, const sim::World& world,
+                       std::optional<mavlink::SigningKey> key);
+  // Sends the frames due now, unless the link is cut; returns the bytes sent in all.
+  std::uint64_t Publish(const sim::World& world, double t, bool cut);
+  // Takes what the companion sent: all `total` bytes when a lockstep states the count (false
+  // when they did not come within timeout_s), else what is there now; lost while cut.
+  bool Receive(std::optional<std::uint64_t> total, double timeout_s, double t, bool cut);
+  void Apply(sim::World& world, bool extend_arm, double t) { autopilot_.Apply(world, extend_arm, t); }
+  const vehicle::UdpLink& link() const { return link_; }
+  nlohmann::json Stats(double duration_s) const;
+
+ private:
+  SimulatedAutopilot autopilot_;
+  vehicle::UdpLink link_;
+};
+
 // The companion's options for a vehicle whose autopilot's origin lies at p_W_origin; signing
 // timestamps run from the simulated clock's zero at 2026-01-01 (a lockstep is repeatable).
 vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,
@@ -94,8 +116,11 @@ nlohmann::json MavlinkLinkStats(std::uint64_t uplink_bytes, const vehicle::Emula
 // autopilot's component); until then the state is never heard and nothing is sent.
 class RemoteMavlinkVehicle {
  public:
+  // unix_us_at_zero: the Unix time [us] at t = 0 for signing timestamps (0: the lockstep's fixed
+  // epoch, CompanionOptions).
   RemoteMavlinkVehicle(std::unique_ptr<vehicle::ByteLink> link, const Vec3& p_W_origin,
-                       std::function<bool(const Vec3&)> allowed, std::optional<mavlink::SigningKey> key);
+                       std::function<bool(const Vec3&)> allowed, std::optional<mavlink::SigningKey> key,
+                       std::uint64_t unix_us_at_zero = 0);
   // Takes what has arrived: until the link has received `total` bytes when a lockstep states
   // the count (throws std::runtime_error when they do not come within timeout_s), else what is
   // there now; then the state as of t.
@@ -111,6 +136,7 @@ class RemoteMavlinkVehicle {
   Vec3 p_W_origin_;
   std::function<bool(const Vec3&)> allowed_;
   std::optional<mavlink::SigningKey> key_;
+  std::uint64_t unix_us_at_zero_ = 0;
   mavlink::Parser sniffer_;  // until the first HEARTBEAT
   std::vector<std::uint8_t> early_;
   std::optional<vehicle::MavlinkVehicle> companion_;

@@ -86,6 +86,7 @@ class MavlinkVehicle {
   // The state as of now (position dead-reckoned from the last LOCAL_POSITION_NED).
   VehicleState State(double now_s) const;
   const AutopilotReport& report() const { return report_; }
+  const MavlinkVehicleOptions& options() const { return o_; }
   LinkHealth Health(double now_s) const;
   // Why this end does not arm now (empty: it may).
   std::string ArmRefusal(double now_s) const;

@@ -35,6 +35,9 @@ endif()
 # A link the runner does not know exits 2 and names the choices.
 expect_run(2 ARGS run --vehicles mavlink-betaflight --out ${OUT}/badlink STDERR_MATCH "native, mavlink-px4 or mavlink-ardupilot")
 expect_run(2 ARGS sim --serve --vehicles mavlink-betaflight --wait 1 --out ${OUT}/badserve STDERR_MATCH "mavlink-ardupilot")
+# A vehicle command without a MAVLink endpoint exits 2; one that hears no autopilot exits 1.
+expect_run(2 ARGS vehicle check --vehicle sim STDERR_MATCH "must be a MAVLink endpoint")
+expect_run(1 ARGS vehicle check --vehicle mavlink:udpin://127.0.0.1:31740 --timeout 0.5 STDERR_MATCH "no autopilot")
 # An order with no master to hear it says so and exits 1.
 expect_run(1 ARGS master --land-all --wait 1 --domain 96 STDERR_MATCH "no master acknowledged")
 # A vehicle URL the agent cannot fly exits 2 before it joins anything, naming the forms it takes.
@@ -43,7 +46,7 @@ expect_run(2 ARGS agent --uav uav1 --vehicle px4:dds:px4_1 --domain 97 STDERR_MA
 
 # Every command has --help.
 foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim" "perception" "perception eval"
-        "perception train-color" "run" "campaign" "agent" "master")
+        "perception train-color" "run" "campaign" "agent" "master" "vehicle check" "vehicle hover")
   separate_arguments(words UNIX_COMMAND "${cmd}")
   expect_run(0 ARGS ${words} --help STDOUT_MATCH "Usage")
 endforeach()
