@@ -21,8 +21,9 @@ namespace interceptor {
 namespace {
 
 using WallClock = std::chrono::steady_clock;
-constexpr double kTick = 0.02;              // [s] the agents' control step
-constexpr double kAltitudeTolerance = 0.2;  // [m] taken off: this close to the asked altitude (the companion climbs to 0.15)
+constexpr double kTick = 0.02;  // [s] the agents' control step
+constexpr double kAltitudeTolerance =
+    0.2;  // [m] taken off: this close to the asked altitude (the companion climbs to 0.15)
 
 struct VehicleCliOptions {
   std::string vehicle, key;
