@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "app/campaign_stats.h"
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/randomize.h"
 #include "app/runner.h"
@@ -342,11 +343,14 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->add_option("--runs", o->runs, "number of missions")->capture_default_str()->check(CLI::Range(1, 100000));
   c->add_option("--scenario", o->scenario, "base scenario (default: the embedded challenge1)");
   c->add_flag("--randomize", o->randomize, "draw each mission's scenario around the base one from its seed");
-  c->add_option("--seed", o->seed, "seed of mission 0 (mission i uses seed + i)")->capture_default_str();
+  c->add_option("--seed", o->seed, "seed of mission 0 (mission i uses seed + i)")
+      ->capture_default_str()
+      ->check(SeedCheck());
   c->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
   c->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
       ->capture_default_str();
-  c->add_option("--duration", o->duration, "override each mission's duration [s] (the landing reserve stays)");
+  c->add_option("--duration", o->duration, "override each mission's duration [s] (the landing reserve stays)")
+      ->check(DurationCheck());
   c->add_option("--vehicles", o->vehicles, "native, mavlink-px4 or mavlink-ardupilot (see run --help)")
       ->capture_default_str();
   c->add_option("--jobs", o->jobs, "parallel processes")->capture_default_str()->check(CLI::Range(1, 256));

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/distributed.h"
 #include "core/error.h"
@@ -30,8 +31,8 @@ Scenario LoadFor(const ProcessCliOptions& o) {
 void AddCommon(CLI::App* c, ProcessCliOptions& o) {
   c->add_option("--scenario", o.scenario,
                 "scenario YAML (default: the embedded challenge1); the same for every process");
-  c->add_option("--seed", o.seed, "override the scenario's seed");
-  c->add_option("--duration", o.duration, "override the scenario's duration [s]");
+  c->add_option("--seed", o.seed, "override the scenario's seed")->check(SeedCheck());
+  c->add_option("--duration", o.duration, "override the scenario's duration [s]")->check(DurationCheck());
   c->add_option("--domain", o.dds.domain, "DDS domain id (default: the configuration's, else 0)");
   c->add_option("--dds-config", o.dds.config,
                 "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/runner.h"
 #include "core/error.h"
@@ -47,8 +48,8 @@ void RegisterRunCommands(CLI::App& app) {
   r->add_option("--perception", o->perception, "camera or oracle")->capture_default_str();
   r->add_option("--guidance", o->guidance, "pursuit (the paper's Algorithm 2) or standoff (ours)")
       ->capture_default_str();
-  r->add_option("--seed", o->seed, "override the scenario's seed");
-  r->add_option("--duration", o->duration, "override the scenario's duration [s]");
+  r->add_option("--seed", o->seed, "override the scenario's seed")->check(SeedCheck());
+  r->add_option("--duration", o->duration, "override the scenario's duration [s]")->check(DurationCheck());
   r->add_option(
       "--uav-model", o->uav_model,
       "camera mode: detect UAVs with this YOLO model through OpenCV DNN (darknet .cfg with its .weights beside it, or .onnx)");

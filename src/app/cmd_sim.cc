@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/distributed.h"
 #include "app/runner.h"
@@ -304,7 +305,7 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--export-mjcf", o->export_mjcf, "write the world as MJCF (with --duration 0: and stop)");
   s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")->capture_default_str();
   s->add_flag("--json", o->json, "print a JSON summary on stdout");
-  s->add_option("--seed", o->seed, "override the scenario's seed");
+  s->add_option("--seed", o->seed, "override the scenario's seed")->check(SeedCheck());
   s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
   s->add_flag("--serve", o->serve,
               "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");

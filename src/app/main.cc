@@ -15,7 +15,9 @@ int Run(int argc, char** argv) {
                "interceptor"};
   app.require_subcommand(1);
   std::string log_level = "warn";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.parse_complete_callback([&] { interceptor::InitLogging(log_level); });
   interceptor::RegisterConfigCommands(app);
   interceptor::RegisterDesignCommands(app);

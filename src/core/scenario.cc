@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -740,7 +741,11 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& sour
   if (yaml.size() > kMaxInputBytes) throw InputError(source_name + ":1:1: (top level): file is larger than 1 MiB");
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
+    if (documents.size() > 1)
+      throw InputError(source_name + ":1:1: (top level): " + std::to_string(documents.size()) +
+                       " YAML documents; a scenario is one (no second '---')");
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (yaml): syntax error: " << e.msg;
@@ -785,7 +790,17 @@ void ValidateScenario(Scenario& s, const std::string& source_name) {
   }
 }
 
+// Only a regular file of at most kMaxInputBytes is read: a FIFO would block, a device never end
+// (tests/app/cli_test.cmake: config check on a FIFO, /dev/zero, a directory).
 Scenario LoadScenarioFromFile(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw InputError(path + ":1:1: (file): cannot open the file");
+  if (std::filesystem::is_directory(st)) throw InputError(path + ":1:1: (file): a directory, not a scenario file");
+  if (!std::filesystem::is_regular_file(st))
+    throw InputError(path + ":1:1: (file): not a regular file (a FIFO, a socket or a device): refused");
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxInputBytes)
+    throw InputError(path + ":1:1: (file): " + std::to_string(size) + " bytes: a scenario is at most 1 MiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ":1:1: (file): cannot open the file");
   std::ostringstream os;

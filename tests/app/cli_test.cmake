@@ -38,6 +38,26 @@ expect_run(2 ARGS sim --serve --vehicles mavlink-betaflight --wait 1 --out ${OUT
 # A vehicle command without a MAVLink endpoint exits 2; one that hears no autopilot exits 1.
 expect_run(2 ARGS vehicle check --vehicle sim STDERR_MATCH "must be a MAVLink endpoint")
 expect_run(1 ARGS vehicle check --vehicle mavlink:udpin://127.0.0.1:31740 --timeout 0.5 STDERR_MATCH "no autopilot")
+# Options are never silently ignored or wrapped: each bad value exits 2 naming what is wrong.
+foreach(bad -5 0 nan inf 1e9 abc)
+  expect_run(2 ARGS run --duration ${bad} --out ${OUT}/baddur STDERR_MATCH "duration")
+endforeach()
+expect_run(2 ARGS run --seed -1 --out ${OUT}/badseed STDERR_MATCH "seed")
+expect_run(2 ARGS run --seed 9007199254740993 --out ${OUT}/badseed STDERR_MATCH "seed")
+expect_run(2 ARGS campaign --seed -5 --runs 1 --out ${OUT}/badcseed STDERR_MATCH "seed")
+expect_run(2 ARGS campaign --duration nan --runs 1 --out ${OUT}/badcdur STDERR_MATCH "duration")
+expect_run(2 ARGS agent --uav uav1 --duration 0 STDERR_MATCH "duration")
+expect_run(2 ARGS --log-level bogus config show STDERR_MATCH "log-level")
+# The loader reads a regular file of at most 1 MiB, one YAML document: a directory, a device, a
+# FIFO (which would block) and a second document are refused at once.
+expect_run(2 ARGS config check ${OUT} STDERR_MATCH "a directory, not a scenario file")
+expect_run(2 ARGS config check /dev/zero STDERR_MATCH "not a regular file")
+execute_process(COMMAND mkfifo ${OUT}/scenario.fifo)
+expect_run(2 ARGS config check ${OUT}/scenario.fifo STDERR_MATCH "not a regular file")
+file(REMOVE ${OUT}/scenario.fifo)
+file(READ ${SRC}/config/challenge1.yaml one_document)
+file(WRITE ${OUT}/two_documents.yaml "${one_document}\n---\nname: another\n")
+expect_run(2 ARGS config check ${OUT}/two_documents.yaml STDERR_MATCH "2 YAML documents")
 # An order with no master to hear it says so and exits 1.
 expect_run(1 ARGS master --land-all --wait 1 --domain 96 STDERR_MATCH "no master acknowledged")
 # A vehicle URL the agent cannot fly exits 2 before it joins anything, naming the forms it takes.
