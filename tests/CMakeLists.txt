@@ -106,6 +106,11 @@ interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc intercepto
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
 interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc interceptor::vehicle)
 interceptor_test(endpoint_test vehicle/endpoint_test.cc interceptor::vehicle)
+# The run folder: --out checked at once, a held folder refused, SIGINT writes the summary, the
+# report and a checkpoint; --resume finishes (label closed_loop: a real mission, seconds).
+add_test(NAME run_folder_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder_test.sh $<TARGET_FILE:interceptor>
+         ${CMAKE_CURRENT_BINARY_DIR}/run_folder)
+set_tests_properties(run_folder_test PROPERTIES LABELS closed_loop TIMEOUT 300)
 # interceptor vehicle check|hover against interceptor sim --vehicles mavlink-*, on the wall clock
 # (label distributed: real processes and ports; about 15 s).
 add_test(NAME vehicle_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/vehicle_cli_test.sh $<TARGET_FILE:interceptor>

@@ -1,10 +1,14 @@
 // interceptor run: one whole mission.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "app/run_folder.h"
 #include "app/runner.h"
 #include "core/error.h"
 #include "core/scenario.h"
@@ -20,6 +24,23 @@ struct RunCliOptions {
   double duration = -1;
   bool json = false, no_sac = false;
 };
+// SIGINT or SIGTERM: stop at the next tick and write what a finished run writes; the handler is
+// reset by its first delivery, so a second signal stops the process at once.
+std::atomic<bool> g_interrupt{false};
+}  // namespace
+extern "C" {
+static void OnInterrupt(int /*signal*/) { g_interrupt = true; }
+}
+namespace {
+void StopOnSignals() {
+  struct sigaction a {};
+  a.sa_handler = OnInterrupt;
+  a.sa_flags = SA_RESETHAND;
+  sigemptyset(&a.sa_mask);
+  sigaction(SIGINT, &a, nullptr);
+  sigaction(SIGTERM, &a, nullptr);
+}
+constexpr int kInterruptedExit = 130;  // as a shell reports a process stopped by SIGINT
 }  // namespace
 
 void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std::string& out) {
@@ -96,17 +117,26 @@ void RegisterRunCommands(CLI::App& app) {
     ro.vehicles = ParseVehicleLinkKind(o->vehicles, "run");
     if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
     ro.progress = !o->json;
+    ro.interrupt = &g_interrupt;
+    const RunFolder folder(o->out, "run");
+    StopOnSignals();
     const nlohmann::json summary = RunMission(s, ro);
     if (summary.is_null()) {
       std::printf("stopped at %.1f s as asked (--abort-at); continue with: interceptor run --resume %s\n", o->abort_at,
                   o->out.c_str());
       return;
     }
-    if (o->json) {
+    if (o->json)
       std::cout << summary.dump(2) << "\n";
-      return;
+    else
+      PrintRunSummary(s, summary, o->out);
+    if (summary.contains("interrupted_at_s")) {
+      std::fprintf(
+          stderr,
+          "interrupted at %.2f s: summary, report and checkpoint written; continue with: interceptor run --resume %s\n",
+          summary["interrupted_at_s"].get<double>(), o->out.c_str());
+      std::exit(kInterruptedExit);
     }
-    PrintRunSummary(s, summary, o->out);
   });
 }
 

@@ -51,7 +51,7 @@ class MissionRun {
   void StepAgent(double t, Vehicle& v);
   void StepMaster(double t);
   void CheckReplay(double t) const;
-  void Checkpoint(double t);
+  void Checkpoint(double t, bool now = false);  // now: whatever the time since the last
   bool Done(double t) const;
 
   nlohmann::json Summary() const;
@@ -69,6 +69,7 @@ class MissionRun {
   std::vector<Vehicle> vehicles_;
   std::optional<double> last_master_;  // [s] the master's last step
   double last_checkpoint_ = 0;
+  std::optional<double> interrupted_at_;  // [s] RunOptions::interrupt stopped the run here
   double perceive_s_ = 0;
 };
 
@@ -115,9 +116,14 @@ nlohmann::json MissionRun::Fly() {
     record_.OnStep(lockstep_.world(), o_.progress);
     StepMaster(t);
     CheckReplay(t);
-    Checkpoint(t);
+    const bool interrupted = o_.interrupt && o_.interrupt->load();
+    Checkpoint(t, interrupted);
     if (o_.abort_at > 0 && t >= o_.abort_at - 1e-9)
       return nlohmann::json();  // a simulated crash: nothing more is written
+    if (interrupted) {
+      interrupted_at_ = t;
+      break;
+    }
     if (Done(t)) break;
   }
   record_.EndProgress(o_.progress);
@@ -170,9 +176,9 @@ void MissionRun::CheckReplay(double t) const {
 }
 
 // The checkpoint: enough to restart after the process is killed (see RunOptions::resume).
-void MissionRun::Checkpoint(double t) {
-  if (o_.out_dir.empty() || t - last_checkpoint_ < o_.checkpoint_every - 1e-9 || t <= resume_t_.value_or(-1) + 1e-9)
-    return;
+void MissionRun::Checkpoint(double t, bool now) {
+  if (o_.out_dir.empty() || t <= resume_t_.value_or(-1) + 1e-9) return;
+  if (!now && t - last_checkpoint_ < o_.checkpoint_every - 1e-9) return;
   last_checkpoint_ = t;
   record_.Flush();
   nlohmann::json c = {
@@ -212,6 +218,7 @@ nlohmann::json MissionRun::Summary() const {
   nlohmann::json summary =
       record_.Summary(lockstep_.world(), ToString(o_.perception), ToString(o_.strategy), std::move(beliefs));
   if (resume_t_) summary["resumed_from_s"] = *resume_t_;
+  if (interrupted_at_) summary["interrupted_at_s"] = OnTheClock(*interrupted_at_);
   if (o_.perception == PerceptionMode::kCamera) {
     const long n = lockstep_.frames();
     const double per_frame_ms = n ? 1000.0 / static_cast<double>(n) : 0.0;

@@ -7,6 +7,7 @@
 // It writes the run folder (summary.json, events.jsonl, telemetry.csv) and returns the summary.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -45,6 +46,9 @@ struct RunOptions {
   // [s] end the mission here, summary and all, as if its time were up (a benchmark's fixed
   // stretch of the real mission: a shorter scenario duration would move its fail-safes too).
   double stop_at = -1;
+  // Set (by a signal handler) to stop at the next tick: the checkpoint, the summary (with
+  // "interrupted": the simulated time) and the report are written as at the end.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 // Runs the scenario; throws InputError for options it cannot honour.

@@ -735,17 +735,49 @@ void CheckGeometry(Reader& r, Scenario& s) {
 
 }  // namespace
 
+namespace {
+// The line (from 1) where a second YAML document starts, or 0: a `---` line after content, or
+// content after a `...` line. (yaml-cpp's LoadAll would tell too, but loops for ever on some
+// inputs, e.g. a lone ",": fuzz/scenario_fuzz.cc.)
+int SecondDocumentLine(const std::string& yaml) {
+  bool content = false, ended = false;
+  int n = 0;
+  std::istringstream in(yaml);
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    const auto marker = [&](const char* m) {
+      return line.rfind(m, 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    };
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    const bool blank = first == std::string::npos || line[first] == '#';
+    if (marker("---")) {
+      if (content || ended) return n;
+      const std::size_t rest = line.find_first_not_of(" \t\r", 3);
+      content = rest != std::string::npos && line[rest] != '#';
+      continue;
+    }
+    if (marker("...")) {
+      ended = content;
+      continue;
+    }
+    if (blank || line[0] == '%') continue;  // comments, directives
+    if (ended) return n;
+    content = true;
+  }
+  return 0;
+}
+}  // namespace
+
 Scenario LoadScenarioFromString(const std::string& yaml, const std::string& source_name) {
   Reader r(source_name);
   Scenario s;
   if (yaml.size() > kMaxInputBytes) throw InputError(source_name + ":1:1: (top level): file is larger than 1 MiB");
   YAML::Node root;
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.size() > 1)
-      throw InputError(source_name + ":1:1: (top level): " + std::to_string(documents.size()) +
-                       " YAML documents; a scenario is one (no second '---')");
-    if (!documents.empty()) root = documents.front();
+    if (const int line = SecondDocumentLine(yaml); line > 0)
+      throw InputError(source_name + ":" + std::to_string(line) +
+                       ":1: (top level): a second YAML document; a scenario is one (no second '---')");
+    root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (yaml): syntax error: " << e.msg;

@@ -57,7 +57,7 @@ expect_run(2 ARGS config check ${OUT}/scenario.fifo STDERR_MATCH "not a regular 
 file(REMOVE ${OUT}/scenario.fifo)
 file(READ ${SRC}/config/challenge1.yaml one_document)
 file(WRITE ${OUT}/two_documents.yaml "${one_document}\n---\nname: another\n")
-expect_run(2 ARGS config check ${OUT}/two_documents.yaml STDERR_MATCH "2 YAML documents")
+expect_run(2 ARGS config check ${OUT}/two_documents.yaml STDERR_MATCH "a second YAML document")
 # An order with no master to hear it says so and exits 1.
 expect_run(1 ARGS master --land-all --wait 1 --domain 96 STDERR_MATCH "no master acknowledged")
 # A vehicle URL the agent cannot fly exits 2 before it joins anything, naming the forms it takes.

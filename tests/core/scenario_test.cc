@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <regex>
 #include <string>
 
@@ -62,6 +64,26 @@ TEST(Scenario, MinimalFileTakesDefaults) {
   EXPECT_EQ(s.uavs.size(), 2u);
   EXPECT_EQ(s.arena.size, Vec3(100, 60, 20));
   EXPECT_EQ(s.target.path.shape, PathShape::kLemniscate);
+}
+
+// One document: a leading `---` is fine, a second document is refused at its line, and inputs
+// on which yaml-cpp's LoadAll never returns (a lone ",") end in an ordinary error.
+TEST(Scenario, ASecondYamlDocumentIsRefusedAtItsLine) {
+  const std::string one = ScenarioToYaml(LoadDefaultScenario());
+  EXPECT_NO_THROW(LoadScenarioFromString("---\n" + one, "lead.yaml"));
+  EXPECT_NO_THROW(LoadScenarioFromString(one + "...\n# the end\n", "end.yaml"));
+  const int lines = static_cast<int>(std::count(one.begin(), one.end(), '\n'));
+  for (const std::string& second : {std::string("---\nname: another\n"), std::string("...\nname: another\n")}) {
+    try {
+      LoadScenarioFromString(one + second, "two.yaml");
+      FAIL() << "a second document was taken";
+    } catch (const InputError& e) {
+      const std::string at = "two.yaml:" + std::to_string(lines + (second[0] == '-' ? 1 : 2)) + ":1:";
+      EXPECT_NE(std::string(e.what()).find(at), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(LoadScenarioFromString(",", "comma.yaml"), InputError);
 }
 
 TEST(Scenario, ShowRoundTrips) {
