@@ -42,8 +42,13 @@ struct CampaignOptions {
   bool resume = false;   // keep the finished missions already in `out`
 };
 
+// Mission i of a campaign flies seed + i.
+std::uint64_t MissionSeed(const CampaignOptions& o, int index) {
+  return static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(index);
+}
+
 nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index) {
-  const std::uint64_t seed = static_cast<std::uint64_t>(o.seed) + static_cast<std::uint64_t>(index);
+  const std::uint64_t seed = MissionSeed(o, index);
   Scenario s = o.randomize ? RandomizeScenario(base, seed) : base;
   s.seed = seed;
   if (o.duration > 0) s.duration = o.duration;
@@ -60,10 +65,14 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   return r;
 }
 
-void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& runs, const nlohmann::json& meta) {
+// campaign.json (the aggregate of `runs`, `meta`, and the failed missions, when any), runs.csv
+// and runs.jsonl.
+void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& runs, const nlohmann::json& meta,
+                  const std::vector<nlohmann::json>& failed = {}) {
   std::filesystem::create_directories(out);
   nlohmann::json c = AggregateCampaign(runs);
   for (auto& [k, v] : meta.items()) c[k] = v;
+  if (!failed.empty()) c["failed_missions"] = failed;
   std::ofstream(out + "/campaign.json") << c.dump(2) << "\n";
   std::ofstream csv(out + "/runs.csv");
   csv << "index,seed,guidance,captured,capture_time_s,speed_at_capture_mps,balloons_popped,balloons_total,"
@@ -135,8 +144,9 @@ nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
 
 // The records already on disk in `out`: the finished missions of earlier attempts, kept in
 // .done.jsonl. A job file's last line, cut short by a kill, does not parse and is dropped: that
-// mission runs again.
-std::vector<nlohmann::json> CollectFinished(const std::string& out) {
+// mission runs again. A mission that failed ({"index", "seed", "failed": why}) goes to `failed`
+// and is not kept: a resume flies it again.
+std::vector<nlohmann::json> CollectFinished(const std::string& out, std::vector<nlohmann::json>* failed = nullptr) {
   std::vector<nlohmann::json> runs;
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(out)) {
@@ -150,7 +160,11 @@ std::vector<nlohmann::json> CollectFinished(const std::string& out) {
     std::ifstream in(f);
     for (std::string line; std::getline(in, line);) {
       nlohmann::json r = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-      if (r.is_discarded() || !r.is_object() || !r.contains("index")) continue;
+      if (r.is_discarded() || !r.is_object() || !r.contains("index") || !r["index"].is_number_integer()) continue;
+      if (r.contains("failed")) {
+        if (failed) failed->push_back(std::move(r));
+        continue;
+      }
       if (seen.insert(r["index"].get<int>()).second) runs.push_back(std::move(r));
     }
   }
@@ -167,8 +181,11 @@ std::vector<nlohmann::json> CollectFinished(const std::string& out) {
 }
 
 // Each of `jobs` processes runs every jobs-th mission of `todo` into its own file; a worker dies
-// with the campaign (PR_SET_PDEATHSIG), so a killed campaign leaves no mission running.
-bool RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<int>& todo, int jobs) {
+// with the campaign (PR_SET_PDEATHSIG), so a killed campaign leaves no mission running. A mission
+// that throws is recorded as failed and its worker goes on. Returns, per worker, why it ended
+// abnormally (empty: it finished).
+std::vector<std::string> RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<int>& todo,
+                                 int jobs) {
   std::vector<pid_t> pids;
   const pid_t parent = getpid();
   for (int j = 0; j < jobs; ++j) {
@@ -182,21 +199,36 @@ bool RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<i
         try {
           f << RunOne(base, o, todo[m]).dump() << "\n" << std::flush;
         } catch (const std::exception& e) {
-          std::fprintf(stderr, "run %d failed: %s\n", todo[m], e.what());
-          _exit(1);
+          std::fprintf(stderr, "campaign: mission %d failed: %s\n", todo[m], e.what());
+          f << nlohmann::json{{"index", todo[m]}, {"seed", MissionSeed(o, todo[m])}, {"failed", e.what()}}.dump()
+            << "\n"
+            << std::flush;
         }
       }
-      _exit(0);
+      _exit(f ? 0 : 1);
     }
     pids.push_back(pid);
   }
-  bool ok = true;
-  for (pid_t pid : pids) {
+  std::vector<std::string> ended(pids.size());
+  for (size_t j = 0; j < pids.size(); ++j) {
     int status = 0;
-    waitpid(pid, &status, 0);
-    ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    waitpid(pids[j], &status, 0);
+    if (WIFSIGNALED(status))
+      ended[j] = "its worker process was killed (signal " + std::to_string(WTERMSIG(status)) + ")";
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+      ended[j] = "its worker process exited with " + std::to_string(WEXITSTATUS(status));
   }
-  return ok;
+  return ended;
+}
+
+// The missions of `todo` that a worker which ended abnormally did not record, as failures.
+void AddUnrecorded(const CampaignOptions& o, const std::vector<int>& todo, const std::vector<std::string>& ended,
+                   const std::set<int>& recorded, std::vector<nlohmann::json>& failed) {
+  for (size_t m = 0; m < todo.size(); ++m) {
+    const std::string& why = ended[m % ended.size()];
+    if (!why.empty() && !recorded.count(todo[m]))
+      failed.push_back({{"index", todo[m]}, {"seed", MissionSeed(o, todo[m])}, {"failed", why}});
+  }
 }
 
 Scenario BaseScenario(const CampaignOptions& o) {
@@ -232,11 +264,16 @@ void RunCampaign(const CampaignOptions& o) {
   for (int i : mine)
     if (!finished.count(i)) todo.push_back(i);
   const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(todo.size())));
-  const bool ok = todo.empty() || RunJobs(base, o, todo, jobs);
-  for (auto& r : CollectFinished(o.out))
+  const std::vector<std::string> ended = todo.empty() ? std::vector<std::string>() : RunJobs(base, o, todo, jobs);
+  std::vector<nlohmann::json> failed;
+  for (auto& r : CollectFinished(o.out, &failed))
     if (!finished.count(r["index"].get<int>())) runs.push_back(std::move(r));
-  if (!ok) throw std::runtime_error("a campaign job failed (finished missions kept: campaign --resume " + o.out + ")");
+  std::set<int> recorded;
+  for (const auto& r : runs) recorded.insert(r["index"].get<int>());
+  for (const auto& f : failed) recorded.insert(f["index"].get<int>());
+  if (!ended.empty()) AddUnrecorded(o, todo, ended, recorded, failed);
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  std::sort(failed.begin(), failed.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   // The whole campaign's elapsed time, and the CPU time of its jobs (waited for above).
   rusage children{};
   getrusage(RUSAGE_CHILDREN, &children);
@@ -258,8 +295,18 @@ void RunCampaign(const CampaignOptions& o) {
                 {"seed", o.seed},
                 {"shard", o.shard},
                 {"scenario", base.name},
-                {"duration_s", o.duration > 0 ? o.duration : base.duration}});
-  std::filesystem::remove(o.out + "/.done.jsonl");
+                {"duration_s", o.duration > 0 ? o.duration : base.duration}},
+               failed);
+  if (failed.empty()) {
+    std::filesystem::remove(o.out + "/.done.jsonl");
+    return;
+  }
+  // The finished missions stay in .done.jsonl: a resume flies only the failed ones.
+  std::fprintf(
+      stderr,
+      "campaign: %zu of %zu missions failed (campaign.json: failed_missions); the %zu finished are in %s/runs.jsonl; campaign --resume %s flies the failed ones again\n",
+      failed.size(), mine.size(), runs.size(), o.out.c_str(), o.out.c_str());
+  std::exit(1);
 }
 
 // A killed campaign's folder: its options as it saved them, and the same binary.

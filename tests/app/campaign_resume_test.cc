@@ -107,6 +107,54 @@ TEST(CampaignResume, AfterAKill9TheFinishedMissionsAreKeptAndTheRestRun) {
   fs::remove_all(root);
 }
 
+// The worker processes of a campaign (its children), by pid.
+std::vector<pid_t> Children(pid_t parent) {
+  std::ifstream in("/proc/" + std::to_string(parent) + "/task/" + std::to_string(parent) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t p = 0; in >> p;) out.push_back(p);
+  return out;
+}
+
+TEST(CampaignFailure, AWorkerKilledCostsOnlyItsMissionsAndResumeFliesThem) {
+  const std::string root = (fs::temp_directory_path() / "interceptor_failure").string();
+  fs::remove_all(root);
+  const std::string dir = root + "/c";
+  // GIVEN a campaign one of whose two workers is killed once two missions are on disk
+  const pid_t pid = Spawn(CampaignArgs(dir, 10));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (FinishedLines(dir) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const std::vector<pid_t> workers = Children(pid);
+  ASSERT_EQ(workers.size(), 2u) << "the campaign ended before the kill";
+  ASSERT_EQ(kill(workers[0], SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  // THEN the campaign ends with status 1, its finished missions in runs.jsonl and the rest of
+  // the killed worker's listed as failed, with why
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const auto finished = Records(dir);
+  std::ifstream cj(dir + "/campaign.json");
+  ASSERT_TRUE(cj.good());
+  const nlohmann::json c = nlohmann::json::parse(cj);
+  ASSERT_TRUE(c.contains("failed_missions")) << c.dump(1).substr(0, 500);
+  const auto& failed = c["failed_missions"];
+  EXPECT_GE(finished.size(), 2u);
+  EXPECT_EQ(finished.size() + failed.size(), 10u);
+  for (const auto& f : failed) {
+    EXPECT_NE(f["failed"].get<std::string>().find("signal 9"), std::string::npos) << f.dump();
+    EXPECT_EQ(f["seed"].get<int>(), 40 + f["index"].get<int>());
+  }
+  // AND a resume flies only those, to the whole campaign
+  ASSERT_EQ(RunToEnd({kBin, "campaign", "--resume", dir, "--jobs", "2"}), 0);
+  EXPECT_EQ(Records(dir).size(), 10u);
+  std::ifstream cj2(dir + "/campaign.json");
+  const nlohmann::json c2 = nlohmann::json::parse(cj2);
+  EXPECT_FALSE(c2.contains("failed_missions"));
+  EXPECT_EQ(c2["elapsed"]["resumed_with_finished"].get<size_t>(), finished.size());
+  fs::remove_all(root);
+}
+
 TEST(CampaignMerge, RefusesShardsOfOtherOptionsAndTheSameShardTwice) {
   const std::string root = (fs::temp_directory_path() / "interceptor_merge").string();
   fs::remove_all(root);
