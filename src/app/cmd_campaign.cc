@@ -356,17 +356,45 @@ void CheckSameCampaign(const std::string& first_dir, const nlohmann::json& first
   }
 }
 
+// A shard's runs.jsonl, every line a mission record (an object with its integer index and
+// seed): anything else is refused with the file and line.
+std::vector<nlohmann::json> ReadShardRuns(const std::string& dir) {
+  const std::string path = dir + "/runs.jsonl";
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(path + ": " + (std::filesystem::exists(path) ? "not a file" : "cannot open") + " (is " + dir +
+                     " a campaign folder?)");
+  std::ifstream f(path);
+  std::vector<nlohmann::json> runs;
+  int n = 0;
+  for (std::string line; std::getline(f, line);) {
+    ++n;
+    if (line.empty()) continue;
+    nlohmann::json r = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (r.is_discarded() || !r.is_object() || !r.contains("index") || !r["index"].is_number_integer() ||
+        !r.contains("seed") || !r["seed"].is_number_integer() || !r.contains("ball") || !r.contains("balloons"))
+      throw InputError(path + ":" + std::to_string(n) + ": not a mission record");
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
 void Merge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::error_code ec;
+  for (const std::string& d : dirs)
+    if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, d, ec))
+      throw InputError("campaign merge: --out " + out + " is one of the shards it reads");
   std::vector<nlohmann::json> runs;
   nlohmann::json meta, first;
   for (const std::string& d : dirs) {
-    std::ifstream f(d + "/runs.jsonl");
-    if (!f) throw InputError(d + "/runs.jsonl: cannot open (is it a campaign folder?)");
-    for (std::string line; std::getline(f, line);)
-      if (!line.empty()) runs.push_back(nlohmann::json::parse(line));
-    std::ifstream cj(d + "/campaign.json");
-    if (!cj) throw InputError(d + "/campaign.json: cannot open (an unfinished shard? campaign --resume " + d + ")");
-    const nlohmann::json c = nlohmann::json::parse(cj);
+    for (auto& r : ReadShardRuns(d)) runs.push_back(std::move(r));
+    const std::string cj_path = d + "/campaign.json";
+    std::ifstream cj(cj_path);
+    if (!cj) throw InputError(cj_path + ": cannot open (an unfinished shard? campaign --resume " + d + ")");
+    const nlohmann::json c = nlohmann::json::parse(cj, nullptr, /*allow_exceptions=*/false);
+    if (c.is_discarded() || !c.is_object()) throw InputError(cj_path + ": not a campaign summary");
+    if (c.contains("failed_missions"))
+      throw InputError("campaign merge: " + d + " has " + std::to_string(c["failed_missions"].size()) +
+                       " failed missions: campaign --resume " + d + " first");
     for (const char* key : {"guidance", "vehicles", "perception", "randomize", "seed", "scenario", "duration_s"})
       if (c.contains(key)) meta[key] = c[key];
     CheckSameCampaign(dirs.front(), first, d, c);

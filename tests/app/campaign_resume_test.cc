@@ -167,6 +167,15 @@ TEST(CampaignMerge, RefusesShardsOfOtherOptionsAndTheSameShardTwice) {
   EXPECT_EQ(Records(root + "/ab").size(), 4u);
   EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/c", "--out", root + "/ac"}), 2);
   EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/a", "--out", root + "/aa"}), 2);
+  // An output that is one of its inputs, a record that is not one, a runs.jsonl that is a folder.
+  EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/b", "--out", root + "/a"}), 2);
+  fs::copy(root + "/b", root + "/b_empty_record", fs::copy_options::recursive);
+  std::ofstream(root + "/b_empty_record/runs.jsonl", std::ios::app) << "{}\n";
+  EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/b_empty_record", "--out", root + "/x"}), 2);
+  fs::create_directories(root + "/b_folder");
+  fs::copy(root + "/b/campaign.json", root + "/b_folder/campaign.json");
+  fs::create_directories(root + "/b_folder/runs.jsonl");
+  EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/b_folder", "--out", root + "/y"}), 2);
   fs::remove_all(root);
 }
 
