@@ -99,6 +99,7 @@ void RegisterRunCommands(CLI::App& app) {
         o->no_sac = !c.at("options").at("adaptive_control").get<bool>();
         o->uav_model = c.at("options").at("uav_model");
         o->vehicles = c.at("options").value("vehicles", "native");
+        for (const char* key : {"t", "events_lines", "telemetry_lines", "agents"}) c.at(key);  // all there, or refused
         o->out = o->resume;
       } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not a checkpoint: " + e.what());

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "core/clock.h"
+#include "core/error.h"
 #include "mission/mission_config.h"
 
 namespace interceptor {
@@ -15,34 +16,49 @@ constexpr double kVehicleHalf = 0.6;     // [m] breach: the vehicle's footprint 
 constexpr double kProgressEvery = 0.25;  // [s] wall time between progress-bar redraws
 }  // namespace
 
-void LineLog::Open(const std::string& path, long keep_lines) {
+namespace {
+std::uint64_t Fnv1a(std::uint64_t h, const std::string& bytes) {
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+}  // namespace
+
+void LineLog::Open(const std::string& path, const LineLogMark& keep) {
   if (path.empty()) return;
-  if (keep_lines >= 0) {
-    std::ifstream in(path);
-    std::string kept, line;
-    for (long n = 0; n < keep_lines && std::getline(in, line); ++n) kept += line + "\n";
-    in.close();
-    std::ofstream(path, std::ios::trunc) << kept;
-    file_.open(path, std::ios::app);
-    suppress_ = keep_lines;
-  } else {
+  if (keep.lines < 0) {
     file_.open(path, std::ios::trunc);
+    return;
   }
+  std::ifstream in(path);
+  std::string kept, line;
+  long n = 0;
+  for (; n < keep.lines && std::getline(in, line); ++n) kept += line + "\n";
+  in.close();
+  const std::uint64_t digest = Fnv1a(0xcbf29ce484222325ULL, kept);
+  if (n < keep.lines || (keep.bytes && *keep.bytes != kept.size()) || (keep.digest && *keep.digest != digest))
+    throw InputError(path + ": not the file its checkpoint saw (" + std::to_string(n) + " of its " +
+                     std::to_string(keep.lines) + " lines" + (n == keep.lines ? ", other contents" : "") +
+                     "): the run folder was changed, it cannot resume");
+  std::ofstream(path, std::ios::trunc) << kept;
+  file_.open(path, std::ios::app);
+  suppress_ = keep.lines;
 }
 
 void LineLog::Write(const std::string& line) {
   ++lines_;
+  bytes_ += line.size();
+  digest_ = Fnv1a(digest_, line);
   if (!file_) return;
   if (lines_ <= suppress_) return;  // already on disk from before the restart
   file_ << line;
 }
 
-MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, long keep_event_lines,
-                             long keep_telemetry_lines)
+MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, const LineLogMark& keep_events,
+                             const LineLogMark& keep_telemetry)
     : s_(s), wall0_(std::chrono::steady_clock::now()), cpu0_s_(ProcessCpuSeconds()) {
   const auto path = [&](const char* name) { return out_dir.empty() ? std::string() : out_dir + "/" + name; };
-  events_.Open(path("events.jsonl"), keep_event_lines);
-  telemetry_.Open(path("telemetry.csv"), keep_telemetry_lines);
+  events_.Open(path("events.jsonl"), keep_events);
+  telemetry_.Open(path("telemetry.csv"), keep_telemetry);
   telemetry_.Write(std::string("t,id,x,y,z,vx,vy,vz,yaw,task\n"));
   for (const UavConfig& u : s.uavs) uavs_[u.id];
 }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,31 +26,43 @@ namespace interceptor {
 inline constexpr double kControlDt = 0.02;  // [s] 50 Hz agents
 inline constexpr double kMasterDt = 0.2;    // [s] the master
 
+// What a checkpoint says of a line log: its first `lines` lines, `bytes` long, with FNV-1a 64
+// `digest` (absent in checkpoints that predate it: then only the line count is checked).
+struct LineLogMark {
+  long lines = -1;  // -1: not a resume
+  std::optional<std::uint64_t> bytes, digest;
+};
+
 // A line-per-record file of the run folder. On a resume it keeps the lines the checkpoint
-// counted (a killed process may have written more, or half a line) and appends after them;
-// while the runner replays up to the checkpoint, lines are counted, not written.
+// counted (a killed process may have written more, or half a line) and appends after them,
+// after checking that those lines are the ones the checkpoint saw (InputError otherwise: the
+// folder was changed since); while the runner replays up to the checkpoint, lines are counted,
+// not written. Every counted line goes into the running length and digest (mark()).
 class LineLog {
  public:
-  void Open(const std::string& path, long keep_lines);
+  void Open(const std::string& path, const LineLogMark& keep);
   void Write(const std::string& line);
   void Write(const nlohmann::json& j) { Write(j.dump() + "\n"); }
   void Flush() {
     if (file_) file_.flush();
   }
   long lines() const { return lines_; }
+  LineLogMark mark() const { return {lines_, bytes_, digest_}; }
   bool open() const { return static_cast<bool>(file_); }
 
  private:
   std::ofstream file_;
   long lines_ = 0;
   long suppress_ = 0;
+  std::uint64_t bytes_ = 0;
+  std::uint64_t digest_ = 0xcbf29ce484222325ULL;  // FNV-1a 64's offset basis
 };
 
 class MissionRecord {
  public:
-  // out_dir empty: nothing is written. keep_*_lines >= 0: a resume (see LineLog).
-  MissionRecord(const Scenario& s, const std::string& out_dir, long keep_event_lines = -1,
-                long keep_telemetry_lines = -1);
+  // out_dir empty: nothing is written. Marks with lines >= 0: a resume (see LineLog).
+  MissionRecord(const Scenario& s, const std::string& out_dir, const LineLogMark& keep_events = {},
+                const LineLogMark& keep_telemetry = {});
 
   // The simulator's events of this step (grabs, pops, landings, contacts).
   void OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events);
@@ -74,6 +87,8 @@ class MissionRecord {
   }
   long event_lines() const { return events_.lines(); }
   long telemetry_lines() const { return telemetry_.lines(); }
+  LineLogMark events_mark() const { return events_.mark(); }
+  LineLogMark telemetry_mark() const { return telemetry_.mark(); }
   int popped() const { return popped_; }
   bool captured() const { return captured_; }
   int task_switches() const { return switches_; }

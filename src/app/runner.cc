@@ -20,6 +20,16 @@ namespace interceptor {
 
 namespace {
 
+// A line log's mark in a checkpoint (`name`_lines, and _bytes and _fnv1a where it has them).
+LineLogMark ResumeMark(const std::optional<nlohmann::json>& checkpoint, const std::string& name) {
+  if (!checkpoint) return {};
+  LineLogMark m;
+  m.lines = checkpoint->at(name + "_lines").get<long>();
+  if (checkpoint->contains(name + "_bytes")) m.bytes = checkpoint->at(name + "_bytes").get<std::uint64_t>();
+  if (checkpoint->contains(name + "_fnv1a")) m.digest = checkpoint->at(name + "_fnv1a").get<std::uint64_t>();
+  return m;
+}
+
 constexpr int kPathSamples = 400;  // points drawn of a fitted path
 
 nlohmann::json SnapshotJson(const AgentSnapshot& a) {
@@ -86,9 +96,8 @@ InProcessBusOptions MissionRun::BusOptions(const Scenario& s, const RunOptions& 
 MissionRun::MissionRun(const Scenario& s, const RunOptions& o)
     : s_(s),
       o_(o),
-      resume_t_(o.resume ? std::optional<double>((*o.resume)["t"].get<double>()) : std::nullopt),
-      record_(s, o.out_dir, o.resume ? (*o.resume)["events_lines"].get<long>() : -1,
-              o.resume ? (*o.resume)["telemetry_lines"].get<long>() : -1),
+      resume_t_(o.resume ? std::optional<double>(o.resume->at("t").get<double>()) : std::nullopt),
+      record_(s, o.out_dir, ResumeMark(o.resume, "events"), ResumeMark(o.resume, "telemetry")),
       lockstep_(s, o.perception, "run"),
       bus_(BusOptions(s, o), s.seed),
       master_(s) {
@@ -168,7 +177,7 @@ void MissionRun::StepMaster(double t) {
 // At the checkpoint's time of a resumed run: every agent's state must be the one saved.
 void MissionRun::CheckReplay(double t) const {
   if (!resume_t_ || !(t > *resume_t_ - 1e-9 && t < *resume_t_ + kControlDt / 2)) return;
-  for (const auto& saved : (*o_.resume)["agents"])
+  for (const auto& saved : o_.resume->at("agents"))
     for (const Vehicle& v : vehicles_)
       if (saved["uav"] == v.id && SnapshotJson(v.agent->Snapshot()) != saved["state"])
         throw std::runtime_error("resume: the replayed state of " + v.id + " differs from the checkpoint's (" +
@@ -185,6 +194,10 @@ void MissionRun::Checkpoint(double t, bool now) {
       {"t", t},
       {"events_lines", record_.event_lines()},
       {"telemetry_lines", record_.telemetry_lines()},
+      {"events_bytes", *record_.events_mark().bytes},
+      {"events_fnv1a", *record_.events_mark().digest},
+      {"telemetry_bytes", *record_.telemetry_mark().bytes},
+      {"telemetry_fnv1a", *record_.telemetry_mark().digest},
       {"scenario_yaml", ScenarioToYaml(s_)},
       {"options",
        {{"perception", ToString(o_.perception)},

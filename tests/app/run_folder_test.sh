@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The run folder: a bad --out fails before anything flies, a folder another run holds is
-# refused, and SIGINT stops a run at its next tick with its summary (interrupted_at_s), report
-# and checkpoint written, from which --resume finishes the mission. Processes are stopped by pid.
+# refused, SIGINT stops a run at its next tick with its summary (interrupted_at_s), report
+# and checkpoint written, from which --resume finishes the mission, and a folder changed since
+# its checkpoint is not resumed. Processes are stopped by pid.
 # Usage: run_folder_test.sh INTERCEPTOR WORK_DIR
 set -euo pipefail
 bin=$1 work=$2
@@ -43,3 +44,25 @@ jq -e --argjson at "$at" '(.t - $at) | fabs < 0.001' "$work/int/checkpoint.json"
 jq -e '(has("interrupted_at_s") | not) and .mission_complete' "$work/int/summary.json" > /dev/null ||
   fail "the resumed run did not complete the mission"
 echo "interrupted at $at s, resumed and completed"
+
+# A folder changed since its checkpoint is not resumed: a run stopped dead at 30 s (as a kill
+# leaves it), then its events deleted, or the checkpoint's line count edited, or a key of the
+# checkpoint removed: each refused, exit 2, the file named.
+"$bin" run --perception oracle --seed 4 --out "$work/dead" --abort-at 30 > /dev/null
+for damage in deleted edited keyless; do
+  rm -rf "$work/d_$damage" && cp -r "$work/dead" "$work/d_$damage"
+  case $damage in
+    deleted)
+      rm "$work/d_$damage/events.jsonl"
+      pattern="events.jsonl: not the file its checkpoint saw" ;;
+    edited)
+      jq '.events_lines -= 3' "$work/dead/checkpoint.json" > "$work/d_$damage/checkpoint.json"
+      pattern="events.jsonl: not the file its checkpoint saw" ;;
+    keyless)
+      jq 'del(.agents)' "$work/dead/checkpoint.json" > "$work/d_$damage/checkpoint.json"
+      pattern="not a checkpoint" ;;
+  esac
+  expect_exit 2 "$pattern" run --resume "$work/d_$damage"
+done
+"$bin" run --resume "$work/dead" > /dev/null  # the undamaged one resumes
+echo "damaged folders refused"
