@@ -106,6 +106,14 @@ interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc intercepto
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
 interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc interceptor::vehicle)
 interceptor_test(endpoint_test vehicle/endpoint_test.cc interceptor::vehicle)
+# The hostile scenario files of tests/app/hostile/, a FIFO and /dev/zero, against the binary
+# (label closed_loop: it measures the plain binary's CPU time and memory, not a sanitized one's).
+set(INTERCEPTOR_TEST_LABEL closed_loop)
+interceptor_test(hostile_scenarios_test app/hostile_scenarios_test.cc)
+unset(INTERCEPTOR_TEST_LABEL)
+target_compile_definitions(hostile_scenarios_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>")
+add_dependencies(hostile_scenarios_test interceptor)
 # The run folder: --out checked at once, a held folder refused, SIGINT writes the summary, the
 # report and a checkpoint; --resume finishes (label closed_loop: a real mission, seconds).
 add_test(NAME run_folder_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder_test.sh $<TARGET_FILE:interceptor>

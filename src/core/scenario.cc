@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -101,7 +102,14 @@ class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
+  // At most kMaxErrors are kept (a file that repeats one mistake thousands of times, through
+  // aliases, reports the first and how many more; tests/core/scenario_test.cc).
+  static constexpr std::size_t kMaxErrors = 50;
   void Error(Location loc, const std::string& path, const std::string& what) {
+    if (errors_.size() >= kMaxErrors) {
+      ++more_;
+      return;
+    }
     if (loc.line == 0) loc = LocationFor(path);
     std::ostringstream os;
     os << source_ << ":" << std::max(loc.line, 1) << ":" << std::max(loc.column, 1) << ": "
@@ -126,10 +134,18 @@ class Reader {
   }
 
   const std::vector<std::string>& errors() const { return errors_; }
+  // All the errors as one message, the ones not kept counted at its end.
+  std::string Message() const {
+    std::string msg;
+    for (const auto& e : errors_) msg += (msg.empty() ? "" : "\n") + e;
+    if (more_ > 0) msg += "\n... and " + std::to_string(more_) + " more errors";
+    return msg;
+  }
 
  private:
   std::string source_;
   std::vector<std::string> errors_;
+  std::size_t more_ = 0;
   std::map<std::string, Location> locations_;
 };
 
@@ -406,6 +422,9 @@ void ReadBalloons(Reader& r, MapReader m, BalloonsConfig& b) {
       r.Error(LocationOf(pos), ppath, "give either positions_m or random: true, not both");
     } else if (!pos.IsSequence()) {
       r.Error(LocationOf(pos), ppath, "expected a list of [x, y] positions");
+    } else if (pos.size() > static_cast<size_t>(kMaxBalloons)) {  // before any pairwise check
+      r.Error(LocationOf(pos), ppath,
+              std::to_string(pos.size()) + " positions: at most " + std::to_string(kMaxBalloons) + " balloons");
     } else {
       b.positions.clear();
       for (size_t i = 0; i < pos.size(); ++i) {
@@ -594,18 +613,26 @@ void ReadVehicle(MapReader m, VehicleConfig& v) {
   m.Finish();
 }
 
+bool IsIdentifier(const std::string& id) {
+  if (id.empty() || id.size() > 32 || !std::isalpha(static_cast<unsigned char>(id[0]))) return false;
+  return std::all_of(id.begin(), id.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
 void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
   uavs.clear();
   top.List("uavs", true, [&](MapReader& u, size_t) {
     UavConfig c;
-    u.String("id", c.id, true);
+    if (u.String("id", c.id, true) && !IsIdentifier(c.id))
+      r.Error(Join(u.path(), "id"),
+              "a UAV id is a letter, then up to 31 letters, digits or _ (it names files, "
+              "columns, topics and model bodies)");
     std::string role;
     if (u.Choice("role", role, {"grabber", "popper"}, true))
       c.role = role == "grabber" ? UavRole::kGrabber : UavRole::kPopper;
     u.Vector<2>("start_m", c.start, -kMaxDistance, kMaxDistance, true);
     uavs.push_back(c);
   });
-  (void)r;
 }
 
 void ReadFaults(MapReader& top, std::vector<FaultConfig>& faults) {
@@ -804,22 +831,14 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& sour
   top.Finish();
   if (r.errors().empty()) CheckGeometry(r, s);
 
-  if (!r.errors().empty()) {
-    std::string msg;
-    for (const auto& e : r.errors()) msg += (msg.empty() ? "" : "\n") + e;
-    throw InputError(msg);
-  }
+  if (!r.errors().empty()) throw InputError(r.Message());
   return s;
 }
 
 void ValidateScenario(Scenario& s, const std::string& source_name) {
   Reader r(source_name);
   CheckGeometry(r, s);
-  if (!r.errors().empty()) {
-    std::string msg;
-    for (const auto& e : r.errors()) msg += (msg.empty() ? "" : "\n") + e;
-    throw InputError(msg);
-  }
+  if (!r.errors().empty()) throw InputError(r.Message());
 }
 
 // Only a regular file of at most kMaxInputBytes is read: a FIFO would block, a device never end
