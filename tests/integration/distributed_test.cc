@@ -95,8 +95,16 @@ class DistributedTest : public ::testing::Test {
     const std::string src =
         std::getenv("INTERCEPTOR_SOURCE_DIR") ? std::getenv("INTERCEPTOR_SOURCE_DIR") : INTERCEPTOR_SOURCE_DIR;
     setenv("CYCLONEDDS_URI", ("file://" + src + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
-    domain_ = std::to_string(10 + static_cast<int>(std::hash<std::string>()(info->name()) % 80));
+    domain_ = std::to_string(10 + IndexInSuite(info));
     procs_ = std::make_unique<Processes>(dir_);
+  }
+  // Each test its own domain (and ports): its place in the suite, the same in every process
+  // ctest starts for one test; a hash of the name gave two tests run side by side one domain.
+  static int IndexInSuite(const ::testing::TestInfo* info) {
+    const ::testing::TestSuite* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    for (int i = 0; i < suite->total_test_count(); ++i)
+      if (suite->GetTestInfo(i) == info) return i;
+    return 79;
   }
   std::vector<std::string> Common() const {
     std::vector<std::string> a = {"--seed", "4", "--domain", domain_};
