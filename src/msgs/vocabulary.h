@@ -37,8 +37,8 @@ enum class MissionEvent {
   kPathFitGood,      // the agent's path fit turned good (the record only)
   kPathFit,          // the agent refitted the ball's path (the record only, with the fit's figures)
   kPassGivenUp,      // a head-on pass judged bad a second out and dodged (the grab goes on)
-  kVehicleLinkLost,  // the vehicle's state went stale: the agent holds (the record only)
-  kVehicleLinkBack,  // fresh again: the task goes on (the record only)
+  kVehicleLinkLost,  // the vehicle's state went stale: the agent holds; the master moves its work (kVehicleLinkGrace)
+  kVehicleLinkBack,  // fresh again: the task goes on, or the master assigns work that does not clash
 };
 inline constexpr MissionEvent kLastMissionEvent = MissionEvent::kVehicleLinkBack;
 
