@@ -2,6 +2,9 @@
 BUILD      ?= build
 ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
+# Compiles and links take one more job than there are cores (the link's I/O overlaps a compile);
+# tests run one per core.
+BUILD_JOBS ?= $(shell echo $$(( $$(nproc) + 1 )))
 SCENARIO   ?=
 RUN_ARGS   ?=
 
@@ -23,12 +26,12 @@ $(BUILD)/CMakeCache.txt:
 	  -DINTERCEPTOR_BUILD_FUZZ=OFF
 
 binary: deps $(BUILD)/CMakeCache.txt
-	cmake --build $(BUILD) -j $(JOBS) --target interceptor
+	cmake --build $(BUILD) -j $(BUILD_JOBS) --target interceptor
 
-# Everything: the binary, the test programs, the benchmarks and the fuzz target.
+# The binary, the test programs and the fuzz target (the benchmarks are `make bench`'s).
 build: deps-test $(BUILD)/CMakeCache.txt
 	cmake -S . -B $(BUILD) -DINTERCEPTOR_BUILD_TESTS=ON -DINTERCEPTOR_BUILD_BENCH=ON -DINTERCEPTOR_BUILD_FUZZ=ON
-	cmake --build $(BUILD) -j $(JOBS)
+	cmake --build $(BUILD) -j $(BUILD_JOBS)
 
 # The default mission (the embedded challenge1 scenario): three interceptors, the ball and five
 # balloons, with the camera pipeline in the loop; run folder (report.html included) in runs/latest.
@@ -48,7 +51,7 @@ $(ASAN_BUILD)/CMakeCache.txt:
 	  -DINTERCEPTOR_SANITIZE=ON -DINTERCEPTOR_BUILD_BENCH=OFF -DINTERCEPTOR_BUILD_FUZZ=OFF
 
 test-asan: deps-test $(ASAN_BUILD)/CMakeCache.txt
-	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cmake --build $(ASAN_BUILD) -j $(BUILD_JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed|slurm' --timeout 900
 
@@ -58,6 +61,7 @@ lint: deps-test
 
 # Google Benchmark programs, then the long closed-loop campaigns (ctest label `long`).
 bench: build
+	cmake --build $(BUILD) -j $(BUILD_JOBS) --target benchmarks
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done
 	cd $(BUILD) && ctest --output-on-failure -L long --timeout 3600
 

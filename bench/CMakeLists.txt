@@ -1,6 +1,9 @@
-# One Google Benchmark program per hot path. `make bench` runs them all.
+# One Google Benchmark program per hot path. `make bench` builds (target `benchmarks`) and runs
+# them all; the default build leaves them out, so that `make test` stays inside CI's time.
+add_custom_target(benchmarks)
 function(interceptor_bench name source)
-  add_executable(${name} ${source})
+  add_executable(${name} EXCLUDE_FROM_ALL ${source})
+  add_dependencies(benchmarks ${name})
   target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark benchmark::benchmark_main)
   interceptor_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
