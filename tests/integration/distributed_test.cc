@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <spawn.h>
@@ -377,26 +378,33 @@ TEST_F(DistributedTest, AfterAnAgentIsKilledTheMasterReallocatesItsTask) {
   ExpectAGrabDecidedTheBall(s);
 }
 
-// An operator's land-all at 30 s simulated, given by `order`: every vehicle lands soon after,
-// in the zone, and nothing but landings is assigned once the order is in.
+// An operator's land-all given by `order` at 30 s simulated or later (a process that gives it
+// must first join the domain, and a fast simulator flies on meanwhile): every vehicle lands soon
+// after the master takes it, in the zone, and nothing but landings is assigned from then on.
 void DistributedTest::LandsEveryVehicleOnTheOrder(const std::function<void()>& order, const std::string& reason) {
   StartAll();
   WaitForSimTime(30);
-  const double order_t = SimTime();
+  const double asked_t = SimTime();
   order();
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
   std::set<std::string> ordered;
+  double taken_t = std::numeric_limits<double>::infinity();  // the master's first landing on the order
+  for (const auto& a : Events("allocation"))
+    if (a["reason"].get<std::string>().find(reason) != std::string::npos) {
+      ordered.insert(a["uav"].get<std::string>());
+      taken_t = std::min(taken_t, a["t"].get<double>());
+    }
+  ASSERT_FALSE(ordered.empty()) << procs_->Log("master");
+  EXPECT_GE(taken_t, asked_t);
   for (const auto& a : Events("allocation")) {
-    if (a["reason"].get<std::string>().find(reason) != std::string::npos) ordered.insert(a["uav"].get<std::string>());
-    if (a["t"].get<double>() > order_t + 2) {
+    if (a["t"].get<double>() > taken_t) {
       EXPECT_EQ(a["task"], "land") << a.dump();
     }
   }
-  EXPECT_FALSE(ordered.empty()) << procs_->Log("master");
   EXPECT_EQ(s["landed_in_zone"].get<int>(), 3) << s.dump(1);
   for (const char* k : {"uav_collisions", "crashes", "net_contacts"}) EXPECT_EQ(s["safety"][k].get<int>(), 0) << k;
-  EXPECT_LT(s["sim_time_s"].get<double>(), order_t + 60) << "not landed soon after the order";
+  EXPECT_LT(s["sim_time_s"].get<double>(), taken_t + 60) << "not landed soon after the order";
 }
 
 TEST_F(DistributedTest, SigusrToTheMasterLandsEveryVehicleNow) {
