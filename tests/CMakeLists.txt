@@ -4,6 +4,7 @@ interceptor_test(figure_eight_test core/figure_eight_test.cc interceptor::core)
 interceptor_test(scenario_test core/scenario_test.cc interceptor::core)
 interceptor_test(clock_rng_test core/clock_rng_test.cc interceptor::core)
 interceptor_test(polyline_test core/polyline_test.cc interceptor::core)
+interceptor_test(file_io_test core/file_io_test.cc interceptor::core)
 interceptor_test(collision_cone_test guidance/collision_cone_test.cc interceptor::guidance)
 interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor::guidance)
 
@@ -119,6 +120,11 @@ add_dependencies(hostile_scenarios_test interceptor)
 add_test(NAME run_folder_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder_test.sh $<TARGET_FILE:interceptor>
          ${CMAKE_CURRENT_BINARY_DIR}/run_folder)
 set_tests_properties(run_folder_test PROPERTIES LABELS closed_loop TIMEOUT 300)
+# A run on a disk that fills up (a file-size limit): exit 1 naming the file, the last good
+# checkpoint resumable (label closed_loop: four 20 s missions, about 4 s).
+add_test(NAME full_disk_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/full_disk_test.sh $<TARGET_FILE:interceptor>
+         ${CMAKE_CURRENT_BINARY_DIR}/full_disk)
+set_tests_properties(full_disk_test PROPERTIES LABELS closed_loop TIMEOUT 120)
 # interceptor vehicle check|hover against interceptor sim --vehicles mavlink-*, on the wall clock
 # (label distributed: real processes and ports; about 15 s).
 add_test(NAME vehicle_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/vehicle_cli_test.sh $<TARGET_FILE:interceptor>

@@ -22,6 +22,7 @@
 #include "app/randomize.h"
 #include "app/runner.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/rng.h"
 #include "core/scenario.h"
 #include "core/stats.h"
@@ -73,8 +74,8 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   nlohmann::json c = AggregateCampaign(runs);
   for (auto& [k, v] : meta.items()) c[k] = v;
   if (!failed.empty()) c["failed_missions"] = failed;
-  std::ofstream(out + "/campaign.json") << c.dump(2) << "\n";
-  std::ofstream csv(out + "/runs.csv");
+  ReplaceFile(out + "/campaign.json", c.dump(2) + "\n");
+  std::ostringstream csv;
   csv << "index,seed,guidance,captured,capture_time_s,speed_at_capture_mps,balloons_popped,balloons_total,"
          "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m,"
          "failures\n";
@@ -95,8 +96,10 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
     }
     csv << failures << "\n";
   }
-  std::ofstream lines(out + "/runs.jsonl");
-  for (const auto& r : runs) lines << r.dump() << "\n";
+  ReplaceFile(out + "/runs.csv", csv.str());
+  std::string lines;
+  for (const auto& r : runs) lines += r.dump() + "\n";
+  ReplaceFile(out + "/runs.jsonl", lines);
   std::cout << c.dump(2) << "\n";
 }
 
@@ -142,12 +145,8 @@ nlohmann::json Identity(const CampaignOptions& o, const Scenario& base) {
   return identity;
 }
 
-// The records already on disk in `out`: the finished missions of earlier attempts, kept in
-// .done.jsonl. A job file's last line, cut short by a kill, does not parse and is dropped: that
-// mission runs again. A mission that failed ({"index", "seed", "failed": why}) goes to `failed`
-// and is not kept: a resume flies it again.
-std::vector<nlohmann::json> CollectFinished(const std::string& out, std::vector<nlohmann::json>* failed = nullptr) {
-  std::vector<nlohmann::json> runs;
+// The hidden files in `out` that hold finished missions: .done.jsonl and the workers' .jobN.jsonl.
+std::vector<std::filesystem::path> MissionFiles(const std::string& out) {
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(out)) {
     const std::string name = e.path().filename().string();
@@ -155,6 +154,15 @@ std::vector<nlohmann::json> CollectFinished(const std::string& out, std::vector<
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The finished missions those files record, each index once. A job file's last line, cut short
+// by a kill, does not parse and is dropped: that mission runs again. A mission that failed
+// ({"index", "seed", "failed": why}) goes to `failed` and is not kept: a resume flies it again.
+std::vector<nlohmann::json> ReadFinished(const std::vector<std::filesystem::path>& files,
+                                         std::vector<nlohmann::json>* failed) {
+  std::vector<nlohmann::json> runs;
   std::set<int> seen;
   for (const auto& f : files) {
     std::ifstream in(f);
@@ -168,16 +176,31 @@ std::vector<nlohmann::json> CollectFinished(const std::string& out, std::vector<
       if (seen.insert(r["index"].get<int>()).second) runs.push_back(std::move(r));
     }
   }
-  const std::string tmp = out + "/.done.jsonl.tmp";
-  {
-    std::ofstream done(tmp);
-    for (const auto& r : runs) done << r.dump() << "\n";
-    if (!done.flush()) throw std::runtime_error(tmp + ": cannot write");
-  }
-  std::filesystem::rename(tmp, out + "/.done.jsonl");
+  return runs;
+}
+
+// The records already on disk in `out`, the finished missions of earlier attempts, gathered
+// into .done.jsonl (written whole before the job files go).
+std::vector<nlohmann::json> CollectFinished(const std::string& out, std::vector<nlohmann::json>* failed = nullptr) {
+  const std::vector<std::filesystem::path> files = MissionFiles(out);
+  std::vector<nlohmann::json> runs = ReadFinished(files, failed);
+  std::string done;
+  for (const auto& r : runs) done += r.dump() + "\n";
+  ReplaceFile(out + "/.done.jsonl", done);
   for (const auto& f : files)
     if (f.filename() != ".done.jsonl") std::filesystem::remove(f);
   return runs;
+}
+
+// A new campaign into `out` starts afresh, unless `out` holds the finished missions of one that
+// did not end (killed, interrupted, or with failed missions): those are never thrown away
+// unasked. Tested by CampaignResume.AfterAKill9TheFinishedMissionsAreKeptAndTheRestRun.
+void RefuseToDropFinished(const std::string& out) {
+  const size_t n = ReadFinished(MissionFiles(out), nullptr).size();
+  if (n == 0) return;
+  throw InputError("campaign: " + out + " holds " + std::to_string(n) +
+                   " finished missions of a campaign that did not end: `interceptor campaign --resume " + out +
+                   "` goes on with them; remove the folder to start over");
 }
 
 // Each of `jobs` processes runs every jobs-th mission of `todo` into its own file; a worker dies
@@ -194,18 +217,25 @@ std::vector<std::string> RunJobs(const Scenario& base, const CampaignOptions& o,
     if (pid == 0) {
       prctl(PR_SET_PDEATHSIG, SIGKILL);
       if (getppid() != parent) _exit(1);  // the campaign died before the line above
-      std::ofstream f(o.out + "/.job" + std::to_string(j) + ".jsonl");
-      for (size_t m = static_cast<size_t>(j); m < todo.size(); m += static_cast<size_t>(jobs)) {
-        try {
-          f << RunOne(base, o, todo[m]).dump() << "\n" << std::flush;
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "campaign: mission %d failed: %s\n", todo[m], e.what());
-          f << nlohmann::json{{"index", todo[m]}, {"seed", MissionSeed(o, todo[m])}, {"failed", e.what()}}.dump()
-            << "\n"
-            << std::flush;
+      try {
+        OutFile f(o.out + "/.job" + std::to_string(j) + ".jsonl", OutFile::Mode::kTruncate);
+        for (size_t m = static_cast<size_t>(j); m < todo.size(); m += static_cast<size_t>(jobs)) {
+          nlohmann::json line;
+          try {
+            line = RunOne(base, o, todo[m]);
+          } catch (const std::exception& e) {
+            std::fprintf(stderr, "campaign: mission %d failed: %s\n", todo[m], e.what());
+            line = {{"index", todo[m]}, {"seed", MissionSeed(o, todo[m])}, {"failed", e.what()}};
+          }
+          f.Write(line.dump() + "\n");
+          f.Flush();  // a finished mission is on disk before the next begins
         }
+        f.Close();
+      } catch (const IoError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        _exit(1);
       }
-      _exit(f ? 0 : 1);
+      _exit(0);
     }
     pids.push_back(pid);
   }
@@ -254,9 +284,10 @@ void RunCampaign(const CampaignOptions& o) {
   if (o.resume) {
     runs = CollectFinished(o.out);
   } else {
+    RefuseToDropFinished(o.out);
     for (const auto& e : std::filesystem::directory_iterator(o.out))
       if (e.path().extension() == ".jsonl" && e.path().filename().string()[0] == '.') std::filesystem::remove(e.path());
-    std::ofstream(id_path) << identity.dump(2) << "\n";
+    WriteFile(id_path, identity.dump(2) + "\n");
   }
   std::set<int> finished;
   for (const auto& r : runs) finished.insert(r["index"].get<int>());

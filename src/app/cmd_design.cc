@@ -72,7 +72,7 @@ void Sweep(const DesignOptions& o) {
                          3};
   plot.series = {head, tail, paper};
   std::string err;
-  if (!WriteLinePlotPng(plot, o.sweep, &err)) throw std::runtime_error(err);
+  if (!WriteLinePlotPng(plot, o.sweep, &err)) throw IoError(err);
   std::cout << "wrote " << o.sweep << "\n";
 }
 

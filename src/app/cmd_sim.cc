@@ -17,6 +17,7 @@
 #include "app/randomize.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/scenario.h"
 #include "sim/oracle.h"
 #include "sim/renderer.h"
@@ -80,6 +81,13 @@ cv::Mat ToBgr(const sim::Image& img) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   return bgr;
+}
+
+// A PNG encoded in memory and written checked (core/file_io.h): a full disk is an error.
+void WritePng(const std::string& path, const cv::Mat& bgr) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", bgr, png)) throw std::runtime_error(path + ": OpenCV could not encode the PNG");
+  WriteFile(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 nlohmann::json LabelJson(const Detections& truth, const sim::World& w) {
@@ -153,7 +161,7 @@ class ScriptedFlight {
   sim::World world_;
   std::unique_ptr<sim::Renderer> renderer_;
   std::string snap_dir_;
-  std::ofstream index_;
+  OutFile index_;
   std::int64_t last_snap_ = -1, last_data_ = -1;
   SimClock clock_;
   int frames_ = 0;
@@ -195,7 +203,7 @@ void ScriptedFlight::Run() {
   snap_dir_ = o_.out.empty() ? "sim-snapshots" : o_.out;
   if (o_.snapshot_every > 0) std::filesystem::create_directories(snap_dir_);
   if (!o_.dataset.empty()) std::filesystem::create_directories(o_.dataset + "/frames");
-  if (!o_.dataset.empty()) index_.open(o_.dataset + "/index.jsonl");
+  if (!o_.dataset.empty()) index_.Open(o_.dataset + "/index.jsonl", OutFile::Mode::kTruncate);
   const auto wall0 = std::chrono::steady_clock::now();
   while (world_.time() < o_.duration - 1e-9) {
     Pilot();
@@ -208,14 +216,13 @@ void ScriptedFlight::Run() {
     if (o_.snapshot_every > 0 && clock_.Due(o_.snapshot_every, last_snap_)) Snapshots();
     if (!o_.dataset.empty() && world_.time() > 4.0 && clock_.Due(o_.dataset_every, last_data_)) DatasetFrames();
   }
+  index_.Close();
   Summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
 }
 
 bool ScriptedFlight::ExportMjcf() {
   if (o_.export_mjcf.empty()) return true;
-  std::ofstream f(o_.export_mjcf);
-  if (!f) throw InputError(o_.export_mjcf + ": cannot write");
-  f << world_.mjcf();
+  WriteFile(o_.export_mjcf, world_.mjcf());
   std::cout << "wrote " << o_.export_mjcf << "\n";
   return o_.duration > 0;
 }
@@ -237,7 +244,7 @@ void ScriptedFlight::Snapshots() {
       char name[128];
       std::snprintf(name, sizeof name, "%s/%08.3f_%s_%s.png", snap_dir_.c_str(), world_.time(), id.c_str(),
                     sim::ToString(k));
-      cv::imwrite(name, ToBgr(frame_.image));
+      WritePng(name, ToBgr(frame_.image));
       ++frames_;
     }
 }
@@ -249,11 +256,11 @@ void ScriptedFlight::DatasetFrames() {
     const Detections truth = sim::OraclePerception::Truth(world_, id, sim::CameraKind::kHand);
     char stem[128];
     std::snprintf(stem, sizeof stem, "%06d_%s_hand", frames_, id.c_str());
-    cv::imwrite(o_.dataset + "/frames/" + stem + ".png", ToBgr(frame_.image));
+    WritePng(o_.dataset + "/frames/" + stem + ".png", ToBgr(frame_.image));
     nlohmann::json label = LabelJson(truth, world_);
     label["image"] = std::string("frames/") + stem + ".png";
-    std::ofstream(o_.dataset + "/frames/" + stem + ".json") << label.dump(1) << "\n";
-    index_ << label.dump() << "\n";
+    WriteFile(o_.dataset + "/frames/" + stem + ".json", label.dump(1) + "\n");
+    index_.Write(label.dump() + "\n");
     ++frames_;
   }
 }

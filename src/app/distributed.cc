@@ -20,6 +20,7 @@
 #include "comms/sim_link.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
@@ -318,8 +319,8 @@ nlohmann::json SimServer::Summary(double wall_s) {
         {"frames", images_},
         {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0}};
   if (!o_.out_dir.empty()) {
-    record_.Flush();
-    std::ofstream(o_.out_dir + "/summary.json") << summary.dump(2) << "\n";
+    record_.Close();
+    ReplaceFile(o_.out_dir + "/summary.json", summary.dump(2) + "\n");
     WriteRunReport(o_.out_dir, s_, {});
   }
   return summary;

@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   } catch (const interceptor::InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
+  } catch (const interceptor::IoError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return 1;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <unistd.h>
 
 #include "core/clock.h"
@@ -26,7 +27,7 @@ std::uint64_t Fnv1a(std::uint64_t h, const std::string& bytes) {
 void LineLog::Open(const std::string& path, const LineLogMark& keep) {
   if (path.empty()) return;
   if (keep.lines < 0) {
-    file_.open(path, std::ios::trunc);
+    file_.Open(path, OutFile::Mode::kTruncate);
     return;
   }
   std::ifstream in(path);
@@ -39,8 +40,8 @@ void LineLog::Open(const std::string& path, const LineLogMark& keep) {
     throw InputError(path + ": not the file its checkpoint saw (" + std::to_string(n) + " of its " +
                      std::to_string(keep.lines) + " lines" + (n == keep.lines ? ", other contents" : "") +
                      "): the run folder was changed, it cannot resume");
-  std::ofstream(path, std::ios::trunc) << kept;
-  file_.open(path, std::ios::app);
+  ReplaceFile(path, kept);  // whole or not at all: the checkpoint must still match it
+  file_.Open(path, OutFile::Mode::kAppend);
   suppress_ = keep.lines;
 }
 
@@ -48,9 +49,9 @@ void LineLog::Write(const std::string& line) {
   ++lines_;
   bytes_ += line.size();
   digest_ = Fnv1a(digest_, line);
-  if (!file_) return;
+  if (!file_.is_open()) return;
   if (lines_ <= suppress_) return;  // already on disk from before the restart
-  file_ << line;
+  file_.Write(line);
 }
 
 MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, const LineLogMark& keep_events,

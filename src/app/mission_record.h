@@ -6,7 +6,6 @@
 #pragma once
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <cstdint>
 #include <optional>
@@ -16,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/failure_taxonomy.h"
+#include "core/file_io.h"
 #include "msgs/messages.h"
 #include "core/scenario.h"
 #include "sim/world.h"
@@ -37,21 +37,22 @@ struct LineLogMark {
 // counted (a killed process may have written more, or half a line) and appends after them,
 // after checking that those lines are the ones the checkpoint saw (InputError otherwise: the
 // folder was changed since); while the runner replays up to the checkpoint, lines are counted,
-// not written. Every counted line goes into the running length and digest (mark()).
+// not written. Every counted line goes into the running length and digest (mark()). A write the
+// system refuses throws IoError (core/file_io.h).
 class LineLog {
  public:
   void Open(const std::string& path, const LineLogMark& keep);
   void Write(const std::string& line);
   void Write(const nlohmann::json& j) { Write(j.dump() + "\n"); }
-  void Flush() {
-    if (file_) file_.flush();
-  }
+  void Flush() { file_.Flush(); }
+  // The file finished: IoError if its last bytes could not be written.
+  void Close() { file_.Close(); }
   long lines() const { return lines_; }
   LineLogMark mark() const { return {lines_, bytes_, digest_}; }
-  bool open() const { return static_cast<bool>(file_); }
+  bool open() const { return file_.is_open(); }
 
  private:
-  std::ofstream file_;
+  OutFile file_;
   long lines_ = 0;
   long suppress_ = 0;
   std::uint64_t bytes_ = 0;
@@ -84,6 +85,10 @@ class MissionRecord {
   void Flush() {
     events_.Flush();
     telemetry_.Flush();
+  }
+  void Close() {
+    events_.Close();
+    telemetry_.Close();
   }
   long event_lines() const { return events_.lines(); }
   long telemetry_lines() const { return telemetry_.lines(); }

@@ -4,7 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -107,6 +108,17 @@ void SeriesAndLegend(const LinePlot& plot) {
   }
 }
 
+// A whole PNG ends in its IEND chunk: length 0, "IEND", and that chunk's CRC.
+bool EndsInPngTrailer(const std::string& path) {
+  static constexpr unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in || in.tellg() < static_cast<std::streamoff>(sizeof kIend)) return false;
+  in.seekg(-static_cast<std::streamoff>(sizeof kIend), std::ios::end);
+  unsigned char tail[sizeof kIend] = {};
+  in.read(reinterpret_cast<char*>(tail), sizeof tail);
+  return in && std::equal(std::begin(tail), std::end(tail), std::begin(kIend));
+}
+
 }  // namespace
 
 bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string* error) {
@@ -125,9 +137,8 @@ bool WriteLinePlotPng(const LinePlot& plot, const std::string& path, std::string
   pllab(plot.x_label.c_str(), plot.y_label.c_str(), plot.title.c_str());
   SeriesAndLegend(plot);
   plend();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) {
-    if (error) *error = "PLplot wrote no file at " + path;
+  if (!EndsInPngTrailer(path)) {
+    if (error) *error = path + ": PLplot's PNG is missing or not whole (a full disk?)";
     return false;
   }
   return true;

@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/plot.h"
+#include "core/error.h"
 #include "core/figure_eight.h"
+#include "core/file_io.h"
 #include "core/log.h"
 #include "core/units.h"
 
@@ -140,10 +142,8 @@ class RunReport {
   void Save(const LinePlot& p, const std::string& name) {
     std::string error;
     const std::string path = dir_ + "/plots/" + name;
-    if (WriteLinePlotPng(p, path, &error))
-      written_.push_back(path);
-    else
-      Log().warn("report: {} not drawn: {}", name, error);
+    if (!WriteLinePlotPng(p, path, &error)) throw IoError(error);
+    written_.push_back(path);
   }
   void Trajectories();
   void Timeline();
@@ -324,7 +324,7 @@ void RunReport::HtmlPage() {
     std::ifstream in(dir_ + "/summary.json");
     if (in) summary = nlohmann::json::parse(in, nullptr, false);
   }
-  std::ofstream html(dir_ + "/report.html");
+  std::ostringstream html;
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>interceptor run: " << Html(s_.name)
        << "</title><style>body{font-family:sans-serif;max-width:1150px;margin:2em auto;color:#222}"
           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
@@ -367,6 +367,7 @@ void RunReport::HtmlPage() {
          << "</td><td>" << Html(rest.dump()) << "</td></tr>\n";
   }
   html << "</table></details></body></html>\n";
+  ReplaceFile(dir_ + "/report.html", html.str());
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "comms/bus.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
@@ -136,8 +137,9 @@ nlohmann::json MissionRun::Fly() {
     if (Done(t)) break;
   }
   record_.EndProgress(o_.progress);
+  record_.Close();
   const nlohmann::json summary = Summary();
-  if (!o_.out_dir.empty()) std::ofstream(PathOf("summary.json")) << summary.dump(2) << "\n";
+  if (!o_.out_dir.empty()) ReplaceFile(PathOf("summary.json"), summary.dump(2) + "\n");
   if (!o_.out_dir.empty() && o_.report) Report();
   return summary;
 }
@@ -210,9 +212,7 @@ void MissionRun::Checkpoint(double t, bool now) {
   c["agents"] = nlohmann::json::array();
   for (const Vehicle& v : vehicles_)
     c["agents"].push_back({{"uav", v.id}, {"state", SnapshotJson(v.agent->Snapshot())}});
-  const std::string tmp = PathOf("checkpoint.json.tmp");
-  std::ofstream(tmp) << c.dump(1) << "\n";
-  std::filesystem::rename(tmp, PathOf("checkpoint.json"));
+  ReplaceFile(PathOf("checkpoint.json"), c.dump(1) + "\n");
 }
 
 // Done: every vehicle that flew is down again after its work.

@@ -68,7 +68,10 @@ constexpr double kMaxDistance = 10000;      // [m] bound on any length in a scen
 constexpr double kMaxDuration = 24 * 3600;  // [s]
 constexpr double kMaxSpeed = 50;            // [m/s] target and wind speeds
 constexpr int kMaxBalloons = 50;
-constexpr int kMaxUavs = 16;
+constexpr std::size_t kMaxUavs = 16;
+constexpr size_t kMaxFaults = 200;
+constexpr size_t kMaxSpeedSegments = 100;
+constexpr size_t kMaxStringChars = 128;  // a name or an id: it titles reports and names files
 constexpr double kUavFootprint = 1.2;             // [m] the challenge's size limit on the ground
 constexpr double kRandomBalloonSeparation = 4.0;  // [m] between randomly placed balloons
 constexpr double kRandomBalloonWallMargin = 3.0;  // [m] from the net
@@ -100,7 +103,36 @@ Location LocationOf(const YAML::Node& node) {
 
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  // `text`: the YAML itself, for what only the characters tell (QuoteLeftOpen).
+  explicit Reader(std::string source, std::string_view text = {}) : source_(std::move(source)), text_(text) {}
+
+  // A scalar at `loc` that opens a quote and does not close it on its line. yaml-cpp lets a quote
+  // left open run on to the end of the file, taking in every line after it (a scenario's strings
+  // are one line each; tests/core/scenario_test.cc, "unterminated quote").
+  bool QuoteLeftOpen(Location loc) const {
+    if (loc.line < 1 || loc.column < 1) return false;
+    std::size_t at = 0;
+    for (int line = 1; line < loc.line; ++line) {
+      at = text_.find('\n', at);
+      if (at == std::string_view::npos) return false;
+      ++at;
+    }
+    at += static_cast<std::size_t>(loc.column - 1);
+    if (at >= text_.size() || (text_[at] != '"' && text_[at] != '\'')) return false;
+    const char quote = text_[at];
+    for (std::size_t i = at + 1; i < text_.size() && text_[i] != '\n'; ++i) {
+      if (quote == '"' && text_[i] == '\\') {
+        ++i;  // an escaped character
+      } else if (text_[i] == quote) {
+        if (quote == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') {
+          ++i;  // '' is a single quote inside single quotes
+        } else {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
 
   // At most kMaxErrors are kept (a file that repeats one mistake thousands of times, through
   // aliases, reports the first and how many more; tests/core/scenario_test.cc).
@@ -144,6 +176,7 @@ class Reader {
 
  private:
   std::string source_;
+  std::string_view text_;
   std::vector<std::string> errors_;
   std::size_t more_ = 0;
   std::map<std::string, Location> locations_;
@@ -243,6 +276,16 @@ class MapReader {
       r_.Error(LocationOf(n), Join(path_, key), "expected a non-empty string");
       return false;
     }
+    if (r_.QuoteLeftOpen(LocationOf(n))) {
+      r_.Error(LocationOf(n), Join(path_, key), "a quote left open: its string runs on to the end of the file");
+      return false;
+    }
+    if (n.Scalar().size() > kMaxStringChars) {
+      r_.Error(LocationOf(n), Join(path_, key),
+               "at most " + std::to_string(kMaxStringChars) + " characters (this has " +
+                   std::to_string(n.Scalar().size()) + ")");
+      return false;
+    }
     out = n.Scalar();
     return true;
   }
@@ -309,14 +352,20 @@ class MapReader {
     return MapReader(r_, Child(key, required), Join(path_, key));
   }
 
-  // A list of mappings; calls f(MapReader&, index) for each.
-  template <class F>
-  void List(const std::string& key, bool required, F f) {
+  // A list of at most `max_items` maps, each given to f; a longer one is refused unread, so that
+  // no count of aliased items costs more than its error (tests/app/hostile/).
+  template <typename F>
+  void List(const std::string& key, bool required, std::size_t max_items, F f) {
     const YAML::Node n = Child(key, required);
     if (!n.IsDefined() || n.IsNull()) return;
     const std::string p = Join(path_, key);
     if (!n.IsSequence()) {
       r_.Error(LocationOf(n), p, "expected a list");
+      return;
+    }
+    if (n.size() > max_items) {
+      r_.Error(LocationOf(n), p,
+               "at most " + std::to_string(max_items) + " items (this list has " + std::to_string(n.size()) + ")");
       return;
     }
     for (size_t i = 0; i < n.size(); ++i) {
@@ -386,7 +435,7 @@ void ReadTarget(Reader& r, MapReader m, TargetConfig& t) {
 
   if (m.Child("speed_schedule", false).IsDefined()) {
     std::vector<SpeedSegment> schedule;
-    m.List("speed_schedule", false, [&](MapReader& s, size_t) {
+    m.List("speed_schedule", false, kMaxSpeedSegments, [&](MapReader& s, size_t) {
       SpeedSegment seg;
       s.Number("until_s", seg.until, 0, kMaxDuration, true);
       s.Number("speed_mps", seg.speed, 0.1, kMaxSpeed, true);
@@ -571,8 +620,8 @@ void ReadWind(MapReader m, WindConfig& w) {
 
 void ReadCamera(MapReader m, CameraConfig& c) {
   long long w = c.width, h = c.height;
-  if (m.Integer("width_px", w, 16, 4096)) c.width = static_cast<int>(w);
-  if (m.Integer("height_px", h, 16, 4096)) c.height = static_cast<int>(h);
+  if (m.Integer("width_px", w, 16, kMaxCameraPx)) c.width = static_cast<int>(w);
+  if (m.Integer("height_px", h, 16, kMaxCameraPx)) c.height = static_cast<int>(h);
   m.Angle("hfov_deg", c.hfov, 5, 170);
   m.Number("rate_hz", c.rate, 0.1, 240);
   m.Angle("tilt_deg", c.tilt_down, -90, 90);
@@ -621,7 +670,7 @@ bool IsIdentifier(const std::string& id) {
 
 void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
   uavs.clear();
-  top.List("uavs", true, [&](MapReader& u, size_t) {
+  top.List("uavs", true, kMaxUavs, [&](MapReader& u, size_t) {
     UavConfig c;
     if (u.String("id", c.id, true) && !IsIdentifier(c.id))
       r.Error(Join(u.path(), "id"),
@@ -637,7 +686,7 @@ void ReadUavs(Reader& r, MapReader& top, std::vector<UavConfig>& uavs) {
 
 void ReadFaults(MapReader& top, std::vector<FaultConfig>& faults) {
   faults.clear();
-  top.List("faults", false, [&](MapReader& f, size_t) {
+  top.List("faults", false, kMaxFaults, [&](MapReader& f, size_t) {
     FaultConfig c;
     f.Number("at_s", c.at, 0, kMaxDuration, true);
     double until = 0;
@@ -722,7 +771,7 @@ void CheckBalloons(Reader& r, Scenario& s) {
 // UAVs: unique ids, inside the take-off zone, not on top of each other.
 void CheckUavs(Reader& r, const Scenario& s) {
   if (s.uavs.empty()) r.Error("uavs", "at least one UAV is needed");
-  if (static_cast<int>(s.uavs.size()) > kMaxUavs) r.Error("uavs", "at most " + std::to_string(kMaxUavs) + " UAVs");
+  if (s.uavs.size() > kMaxUavs) r.Error("uavs", "at most " + std::to_string(kMaxUavs) + " UAVs");
   for (size_t i = 0; i < s.uavs.size(); ++i) {
     const UavConfig& u = s.uavs[i];
     if (u.id.empty()) continue;
@@ -796,7 +845,7 @@ int SecondDocumentLine(const std::string& yaml) {
 }  // namespace
 
 Scenario LoadScenarioFromString(const std::string& yaml, const std::string& source_name) {
-  Reader r(source_name);
+  Reader r(source_name, yaml);
   Scenario s;
   if (yaml.size() > kMaxInputBytes) throw InputError(source_name + ":1:1: (top level): file is larger than 1 MiB");
   YAML::Node root;

@@ -85,6 +85,11 @@ struct FaultConfig {
   FaultKind kind = FaultKind::kDead;
 };
 
+// The largest camera image the loader accepts, each side [px]. The simulator sizes its offscreen
+// buffer to the scenario's largest camera (sim::World), and tests/sim/render_test.cc renders
+// one frame of this size.
+inline constexpr int kMaxCameraPx = 4096;
+
 struct CameraConfig {
   int width = 640;       // [px]
   int height = 480;      // [px]

@@ -139,10 +139,21 @@ struct World::Uav {
   Vec3 load_v_prev_W = Vec3::Zero();  // the velocity a step ago, for the load's inertial force
 };
 
+namespace {
+// The offscreen buffer's size: the widest and the tallest of the scenario's cameras.
+Eigen::Vector2i LargestCamera(const Scenario& s) {
+  Eigen::Vector2i px(1, 1);
+  for (const CameraConfig* c : {&s.cameras.hand, &s.cameras.gimbal, &s.cameras.down})
+    px = px.cwiseMax(Eigen::Vector2i(c->width, c->height));
+  return px;
+}
+}  // namespace
+
 World::World(const Scenario& scenario, const SimOptions& options)
     : scenario_(scenario),
       options_(options),
-      mjcf_(BuildMjcf(scenario, MjcfOptions{options.physics_dt, options.render_net, 1280, 720})),
+      mjcf_(BuildMjcf(scenario, MjcfOptions{options.physics_dt, options.render_net, LargestCamera(scenario).x(),
+                                            LargestCamera(scenario).y()})),
       model_(std::make_unique<MujocoModel>(mjcf_)),
       path_(scenario.target.path),
       X_WA_(scenario.arena.X_WA()),

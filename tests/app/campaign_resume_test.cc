@@ -90,6 +90,9 @@ TEST(CampaignResume, AfterAKill9TheFinishedMissionsAreKeptAndTheRestRun) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_EQ(FinishedLines(killed), on_disk);
   ASSERT_LT(on_disk, 10) << "the campaign ended before the kill";
+  // ... which a new campaign into the same folder refuses to throw away
+  EXPECT_EQ(RunToEnd(CampaignArgs(killed, 10)), 2);
+  EXPECT_EQ(FinishedLines(killed), on_disk);
   // ... and a mission's record cut off half-way, as a kill in the middle of a write leaves it
   std::ofstream(killed + "/.job1.jsonl", std::ios::app) << "{\"ball\":{\"captured\":tr";
   // WHEN it resumes

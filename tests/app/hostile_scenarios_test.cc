@@ -29,7 +29,9 @@ struct Outcome {
 };
 
 Outcome Check(const std::string& file) {
-  const std::string err_path = (fs::temp_directory_path() / "interceptor_hostile.err").string();
+  // Each test process its own file: ctest runs this binary's tests side by side.
+  const std::string err_path =
+      (fs::temp_directory_path() / ("interceptor_hostile_" + std::to_string(getpid()) + ".err")).string();
   const pid_t pid = fork();
   if (pid == 0) {
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -49,6 +51,7 @@ Outcome Check(const std::string& file) {
   o.max_rss_kb = ru.ru_maxrss;
   std::ifstream in(err_path);
   o.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err_path);
   return o;
 }
 
@@ -70,7 +73,8 @@ TEST(HostileScenarios, EachIsRefusedWithinASecondAndAHundredMegabytes) {
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 4u);
   for (const std::string& f : files) ExpectRefusedCheaply(f);
-  const std::string fifo = (fs::temp_directory_path() / "interceptor_hostile.fifo").string();
+  const std::string fifo =
+      (fs::temp_directory_path() / ("interceptor_hostile_" + std::to_string(getpid()) + ".fifo")).string();
   fs::remove(fifo);
   ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
   ExpectRefusedCheaply(fifo);
@@ -79,9 +83,9 @@ TEST(HostileScenarios, EachIsRefusedWithinASecondAndAHundredMegabytes) {
 }
 
 TEST(HostileScenarios, ARepeatedMistakeIsReportedFiftyTimesAndCounted) {
-  const Outcome o = Check(std::string(INTERCEPTOR_SOURCE_DIR) + "/tests/app/hostile/alias_1000_bad_faults.yaml");
+  const Outcome o = Check(std::string(INTERCEPTOR_SOURCE_DIR) + "/tests/app/hostile/alias_150_bad_faults.yaml");
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 51);
-  EXPECT_NE(o.err.find("... and 950 more errors"), std::string::npos) << o.err.substr(o.err.size() - 200);
+  EXPECT_NE(o.err.find("... and 100 more errors"), std::string::npos) << o.err.substr(o.err.size() - 200);
 }
 
 }  // namespace

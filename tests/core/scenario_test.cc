@@ -193,6 +193,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"randomize: whole path", "randomize: {target.path: [1, 2]}\n" + M,
                 R"(randomize\.target\.path: expected keep)"},
         BadCase{"not a mapping", "- 1\n- 2\n", R"(\(top-level\): expected a mapping)"},
+        BadCase{"unterminated quote", "name: \"challenge\n" + M, R"(s\.yaml:1:7: name: a quote left open: its string runs on to the end of the file)"},
+        BadCase{"long name", "name: " + std::string(129, 'n') + "\n" + M,
+                R"(s\.yaml:1:7: name: at most 128 characters \(this has 129\))"},
+        BadCase{"too many faults", "faults: [" + [] {
+                  std::string f;
+                  for (int i = 0; i < 201; ++i) f += std::string(i ? ", " : "") + "{at_s: 5, kind: comm_loss}";
+                  return f;
+                }() + "]\n" + M,
+                R"(s\.yaml:1:\d+: faults: at most 200 items \(this list has 201\))"},
+        BadCase{"too many speed segments", "target: {speed_schedule: [" + [] {
+                  std::string f;
+                  for (int i = 0; i < 101; ++i)
+                    f += std::string(i ? ", " : "") + "{until_s: " + std::to_string(i + 1) + ", speed_mps: 3}";
+                  return f;
+                }() + "]}\n" + M,
+                R"(target\.speed_schedule: at most 100 items \(this list has 101\))"},
         BadCase{"empty", "", R"(the scenario is empty)"},
         BadCase{"deep nesting", std::string(5000, '[') + "\n", R"(\(yaml\): syntax error)"}));
 
@@ -220,6 +236,22 @@ TEST(Scenario, ReportsEveryProblemNotJustTheFirst) {
   const std::string msg = ErrorOf("duraton_s: 1\nseed: -4\n" + M);
   EXPECT_NE(msg.find("duraton_s"), std::string::npos);
   EXPECT_NE(msg.find("seed"), std::string::npos);
+}
+
+// `run --resume` reloads the resolved scenario from the checkpoint through the same loader and
+// its 1 MiB limit: every cap at its largest (name, ids, UAVs, faults, speed segments,
+// balloons) still resolves to a file far below it, so whatever `run` accepts, a resume does.
+TEST(Scenario, TheLargestScenarioTheCapsAllowResolvesUnderTheResumeLimit) {
+  Scenario s = LoadDefaultScenario();
+  s.name = std::string(128, 'n');
+  s.uavs.resize(16);
+  for (size_t i = 0; i < s.uavs.size(); ++i) s.uavs[i].id = "u" + std::string(29, 'x') + std::to_string(10 + i);
+  s.faults.assign(200, FaultConfig{1.5, 2.5, s.uavs[0].id, FaultKind::kCommLoss});
+  s.target.speed_schedule.clear();
+  for (int i = 0; i < 100; ++i) s.target.speed_schedule.push_back({1.0 + i, 3.25});
+  s.balloons.positions.assign(50, Vec2(12.345678, -23.456789));
+  const std::string yaml = ScenarioToYaml(s);
+  EXPECT_LT(yaml.size(), (1u << 20) / 10) << yaml.size();
 }
 
 TEST(Scenario, MissingFileIsAnInputError) { EXPECT_THROW(LoadScenarioFromFile("/nonexistent/x.yaml"), InputError); }

@@ -81,6 +81,23 @@ TEST_F(RenderTest, FramesCarryCaptureTimePoseAndIntrinsics) {
   EXPECT_NEAR((f.X_WC.p - world_->CameraPose("uav2", CameraKind::kGimbal).p).norm(), 0, 1e-12);
 }
 
+// The loader's largest camera (kMaxCameraPx on each side) renders: the offscreen buffer follows
+// the scenario's cameras.
+TEST(Render, TheLargestCameraTheLoaderAcceptsRenders) {
+  Scenario s = LoadDefaultScenario();
+  s.cameras.hand.width = s.cameras.hand.height = kMaxCameraPx;
+  World world(s);
+  world.Advance(0.1);
+  std::string error;
+  const std::unique_ptr<Renderer> r = Renderer::Create(world, GlBackend::kAuto, &error);
+  ASSERT_TRUE(r) << error;
+  RenderedFrame f;
+  r->Render(world.uav_ids()[0], CameraKind::kHand, f);
+  EXPECT_EQ(f.image.width, kMaxCameraPx);
+  EXPECT_EQ(f.image.height, kMaxCameraPx);
+  EXPECT_EQ(f.image.rgb.size(), 3u * kMaxCameraPx * kMaxCameraPx);
+}
+
 TEST(Oracle, SeesTheBallFromTheHandCameraAndNotThroughTheGround) {
   Scenario s = LoadDefaultScenario();
   s.target.speed_schedule = {{900, 0.1}};

@@ -1,4 +1,4 @@
-# A hostile scenario (tests/app/hostile_scenarios_test.cc): one bad fault repeated 1,000 times: the first 50 errors and a count
+# A hostile scenario (tests/app/hostile_scenarios_test.cc): one bad fault repeated 1,000 times: refused by the count cap of 200, unread
 # MBZIRC 2020 Challenge 1, as the paper's Table 1 and its simulated arena (Section 7) give it.
 # Positions are in the arena frame: x along the arena's length, y along its width, z up,
 # origin on the ground at the centre. Angles in degrees.
