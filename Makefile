@@ -53,7 +53,7 @@ $(ASAN_BUILD)/CMakeCache.txt:
 test-asan: deps-test $(ASAN_BUILD)/CMakeCache.txt
 	cmake --build $(ASAN_BUILD) -j $(BUILD_JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed|slurm' --timeout 900
+	  ctest --output-on-failure -j $(JOBS) -LE 'fuzz|long|closed_loop|gl|distributed|slurm|cli' --timeout 900
 
 # clang-tidy over src/ (.clang-tidy: bugprone checks, function size and cognitive complexity).
 lint: deps-test

@@ -120,6 +120,11 @@ add_dependencies(hostile_scenarios_test interceptor)
 add_test(NAME run_folder_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder_test.sh $<TARGET_FILE:interceptor>
          ${CMAKE_CURRENT_BINARY_DIR}/run_folder)
 set_tests_properties(run_folder_test PROPERTIES LABELS closed_loop TIMEOUT 300)
+# Every command walked with a table of bad inputs: exit 2 and one line each (label cli: the
+# binary started about 70 times, which the ASan build is spared).
+add_test(NAME bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input_test.sh $<TARGET_FILE:interceptor>
+         ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
+set_tests_properties(bad_input_test PROPERTIES LABELS cli TIMEOUT 300)
 # A run on a disk that fills up (a file-size limit): exit 1 naming the file, the last good
 # checkpoint resumable (label closed_loop: four 20 s missions, about 4 s).
 add_test(NAME full_disk_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/full_disk_test.sh $<TARGET_FILE:interceptor>

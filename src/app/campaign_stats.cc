@@ -25,7 +25,7 @@ nlohmann::json FailureTaxonomy(const std::vector<nlohmann::json>& runs) {
   std::map<std::string, int> knock_parts, late_work;
   int failed = 0;
   for (const auto& r : runs) {
-    const auto seed = r["seed"].get<std::uint64_t>();
+    const auto seed = r.at("seed").get<std::uint64_t>();
     const nlohmann::json fs = r.value("failures", nlohmann::json::array());
     failed += !fs.empty();
     for (const auto& f : fs) {
@@ -34,14 +34,14 @@ nlohmann::json FailureTaxonomy(const std::vector<nlohmann::json>& runs) {
       k["runs"] = k["runs"].get<int>() + 1;
       k["seeds"].push_back(seed);
     }
-    if (const auto& ko = r["ball"].value("knocked_off", nlohmann::json()); !ko.is_null()) {
+    if (const auto& ko = r.at("ball").value("knocked_off", nlohmann::json()); !ko.is_null()) {
       nlohmann::json entry = ko;
       entry["seed"] = seed;
       knock_offs.push_back(entry);
-      ++knock_parts[ko["part"].get<std::string>()];
+      ++knock_parts[ko.at("part").get<std::string>()];
     }
-    for (const auto& b : r["balloons"].value("standing", nlohmann::json::array())) {
-      nlohmann::json& w = standing[b["why"].get<std::string>()];
+    for (const auto& b : r.at("balloons").value("standing", nlohmann::json::array())) {
+      nlohmann::json& w = standing[b.at("why").get<std::string>()];
       if (w.is_null()) w = {{"balloons", 0}, {"seeds", nlohmann::json::array()}};
       w["balloons"] = w["balloons"].get<int>() + 1;
       w["seeds"].push_back(seed);
@@ -99,33 +99,33 @@ nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs) {
   std::map<std::string, int> by_part;
   int contacts = 0, through_mouth = 0;
   for (const auto& r : runs) {
-    for (const auto& k : r["ball"].value("contacts", nlohmann::json::array())) {
+    for (const auto& k : r.at("ball").value("contacts", nlohmann::json::array())) {
       ++contacts;
-      const std::string part = k["part"].get<std::string>();
+      const std::string part = k.at("part").get<std::string>();
       ++by_part[part];
       through_mouth += part == "basket_back" || part == "basket_bottom";
-      off_axis.push_back(k["off_axis_m"].get<double>());
+      off_axis.push_back(k.at("off_axis_m").get<double>());
     }
-    const bool cap = r["ball"]["captured"].get<bool>();
+    const bool cap = r.at("ball").at("captured").get<bool>();
     captured += cap;
-    all_balloons += r["balloons"]["popped"].get<int>() >= r["balloons"]["total"].get<int>();
-    const bool done = r["mission_complete"].get<bool>();
+    all_balloons += r.at("balloons").at("popped").get<int>() >= r.at("balloons").at("total").get<int>();
+    const bool done = r.at("mission_complete").get<bool>();
     complete += done;
-    if (done) times.push_back(r["sim_time_s"].get<double>());
-    coll += r["safety"]["uav_collisions"].get<int>();
-    breach += r["safety"]["geofence_breaches"].get<int>();
-    net += r["safety"]["net_contacts"].get<int>();
-    crash += r["safety"]["crashes"].get<int>();
-    if (r["safety"]["min_separation_m"].get<double>() > 0)
-      min_sep = std::min(min_sep, r["safety"]["min_separation_m"].get<double>());
+    if (done) times.push_back(r.at("sim_time_s").get<double>());
+    coll += r.at("safety").at("uav_collisions").get<int>();
+    breach += r.at("safety").at("geofence_breaches").get<int>();
+    net += r.at("safety").at("net_contacts").get<int>();
+    crash += r.at("safety").at("crashes").get<int>();
+    if (r.at("safety").at("min_separation_m").get<double>() > 0)
+      min_sep = std::min(min_sep, r.at("safety").at("min_separation_m").get<double>());
     // Capture by speed phase: a phase counts the runs whose ball was still free when it began.
     double phase_start = 0;
-    for (const auto& seg : r["speed_schedule"]) {
-      const double until = seg[0].get<double>(), speed = seg[1].get<double>();
+    for (const auto& seg : r.at("speed_schedule")) {
+      const double until = seg.at(0).get<double>(), speed = seg.at(1).get<double>();
       char key[16];
       std::snprintf(key, sizeof key, "%.0f", speed);
-      const double t_cap = cap ? r["ball"]["capture_time_s"].get<double>() : 1e18;
-      if (t_cap >= phase_start && phase_start < r["sim_time_s"].get<double>()) {
+      const double t_cap = cap ? r.at("ball").at("capture_time_s").get<double>() : 1e18;
+      if (t_cap >= phase_start && phase_start < r.at("sim_time_s").get<double>()) {
         by_speed[key].first++;
         if (t_cap < until) by_speed[key].second++;
       }
@@ -155,6 +155,20 @@ nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs) {
                         {"off_axis_p90_m", PercentileOr0(off_axis, 0.9)},
                         {"by_part", by_part}};
   return c;
+}
+
+std::string MissionRecordProblem(const nlohmann::json& record) {
+  if (!record.is_object()) return "not a JSON object";
+  try {
+    record.at("index").get<int>();
+    record.at("guidance").get<std::string>();
+    record.at("ball").at("target_speed_at_capture_mps").get<double>();
+    record.at("landed_in_zone").get<int>();
+    AggregateCampaign({record});
+  } catch (const nlohmann::json::exception& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace interceptor

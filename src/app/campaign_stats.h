@@ -4,13 +4,21 @@
 // and the missions the time fail-safe ended. Pure: tests/app/campaign_stats_test.cc.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace interceptor {
 
+// Every key of a record is read checked (json::at): a record without one throws
+// nlohmann::json::exception, never reads past what is there.
 nlohmann::json AggregateCampaign(const std::vector<nlohmann::json>& runs);
+
+// Empty when `record` is a mission record that campaign.json and runs.csv can be made from;
+// otherwise what is missing or of the wrong type. A campaign's own job files and a merge's
+// shards are read through it (tests/app/campaign_stats_test.cc).
+std::string MissionRecordProblem(const nlohmann::json& record);
 
 // The missions' simulated, wall and CPU time summed, the real-time factors of the sums (simulated
 // over wall, simulated over CPU: per core), and the missions' median factors. Records without a

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -12,10 +13,13 @@ namespace interceptor {
 // A seed: an integer in [0, 2^53], the range a run record (JSON) keeps exactly and a resume reads.
 inline CLI::Validator SeedCheck() { return CLI::Range(0LL, 1LL << 53); }
 
-// A mission's duration: finite seconds above 0 and at most a day (NaN, 0 and negative refused).
-inline CLI::Validator DurationCheck() {
+// A number of seconds: finite, above 0 and at most `max_s` (NaN, 0 and negative refused).
+inline CLI::Validator SecondsCheck(double max_s, const std::string& what = "a time") {
+  char max_text[32];
+  std::snprintf(max_text, sizeof max_text, "%g", max_s);
+  const std::string limit = max_text;
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [max_s, what, limit](std::string& text) -> std::string {
         double v = 0;
         try {
           std::size_t used = 0;
@@ -24,11 +28,14 @@ inline CLI::Validator DurationCheck() {
         } catch (const std::exception&) {
           return "not a number of seconds: " + text;
         }
-        if (!std::isfinite(v) || v <= 0 || v > 86400)
-          return "a duration is above 0 and at most 86400 s (a day), not " + text;
+        if (!std::isfinite(v) || v <= 0 || v > max_s)
+          return what + " is above 0 and at most " + limit + " s, not " + text;
         return "";
       },
-      "SECONDS in (0, 86400]");
+      "SECONDS in (0, " + limit + "]");
 }
+
+// A mission's duration: above 0 and at most a day.
+inline CLI::Validator DurationCheck() { return SecondsCheck(86400, "a duration"); }
 
 }  // namespace interceptor

@@ -80,15 +80,15 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
          "landed_in_zone,mission_complete,sim_time_s,uav_collisions,geofence_breaches,net_contacts,crashes,min_separation_m,"
          "failures\n";
   for (const auto& r : runs) {
-    const bool cap = r["ball"]["captured"].get<bool>();
-    csv << r["index"].get<int>() << "," << r["seed"].get<std::uint64_t>() << "," << r["guidance"].get<std::string>()
-        << "," << cap << "," << (cap ? r["ball"]["capture_time_s"].get<double>() : -1) << ","
-        << r["ball"]["target_speed_at_capture_mps"].get<double>() << "," << r["balloons"]["popped"].get<int>() << ","
-        << r["balloons"]["total"].get<int>() << "," << r["landed_in_zone"].get<int>() << ","
-        << r["mission_complete"].get<bool>() << "," << r["sim_time_s"].get<double>() << ","
-        << r["safety"]["uav_collisions"].get<int>() << "," << r["safety"]["geofence_breaches"].get<int>() << ","
-        << r["safety"]["net_contacts"].get<int>() << "," << r["safety"]["crashes"].get<int>() << ","
-        << r["safety"]["min_separation_m"].get<double>() << ",";
+    const bool cap = r.at("ball").at("captured").get<bool>();
+    csv << r.at("index").get<int>() << "," << r.at("seed").get<std::uint64_t>() << "," << r.at("guidance").get<std::string>()
+        << "," << cap << "," << (cap ? r.at("ball").at("capture_time_s").get<double>() : -1) << ","
+        << r.at("ball").at("target_speed_at_capture_mps").get<double>() << "," << r.at("balloons").at("popped").get<int>() << ","
+        << r.at("balloons").at("total").get<int>() << "," << r.at("landed_in_zone").get<int>() << ","
+        << r.at("mission_complete").get<bool>() << "," << r.at("sim_time_s").get<double>() << ","
+        << r.at("safety").at("uav_collisions").get<int>() << "," << r.at("safety").at("geofence_breaches").get<int>() << ","
+        << r.at("safety").at("net_contacts").get<int>() << "," << r.at("safety").at("crashes").get<int>() << ","
+        << r.at("safety").at("min_separation_m").get<double>() << ",";
     std::string failures;
     for (const auto& f : r.value("failures", nlohmann::json::array())) {
       if (!failures.empty()) failures += ';';
@@ -158,7 +158,7 @@ std::vector<std::filesystem::path> MissionFiles(const std::string& out) {
 }
 
 // The finished missions those files record, each index once. A job file's last line, cut short
-// by a kill, does not parse and is dropped: that mission runs again. A mission that failed
+// by a kill, does not parse (or lacks keys) and is dropped: that mission runs again. A mission that failed
 // ({"index", "seed", "failed": why}) goes to `failed` and is not kept: a resume flies it again.
 std::vector<nlohmann::json> ReadFinished(const std::vector<std::filesystem::path>& files,
                                          std::vector<nlohmann::json>* failed) {
@@ -173,6 +173,7 @@ std::vector<nlohmann::json> ReadFinished(const std::vector<std::filesystem::path
         if (failed) failed->push_back(std::move(r));
         continue;
       }
+      if (!MissionRecordProblem(r).empty()) continue;  // not whole: flown again
       if (seen.insert(r["index"].get<int>()).second) runs.push_back(std::move(r));
     }
   }
@@ -274,6 +275,7 @@ void RunCampaign(const CampaignOptions& o) {
   GrabStrategy g;
   if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
   ParseVehicleLinkKind(o.vehicles, "campaign");
+  ParsePerceptionMode(o.perception, "campaign");
   std::vector<int> mine;
   for (int i = 0; i < o.runs; ++i)
     if (i % n == k - 1) mine.push_back(i);
@@ -344,27 +346,33 @@ void RunCampaign(const CampaignOptions& o) {
 void ResumeCampaign(const std::string& dir, int jobs) {
   std::ifstream in(dir + "/.campaign-options.json");
   if (!in) throw InputError(dir + "/.campaign-options.json: cannot open (not a campaign folder)");
-  const nlohmann::json saved = nlohmann::json::parse(in);
-  const nlohmann::json& so = saved["options"];
+  const nlohmann::json saved = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   CampaignOptions o;
-  o.runs = so["runs"].get<int>();
-  o.seed = so["seed"].get<long long>();
-  o.randomize = so["randomize"].get<bool>();
-  o.perception = so["perception"].get<std::string>();
-  o.guidance = so["guidance"].get<std::string>();
-  o.duration = so["duration_s"].get<double>();
-  o.shard = so["shard"].get<std::string>();
-  o.scenario = so["scenario_file"].get<std::string>();
-  o.keep_runs = so["keep_runs"].get<bool>();
-  o.vehicles = so.value("vehicles", "native");
+  nlohmann::json so, binary;
+  try {
+    so = saved.at("options");
+    binary = saved.at("binary");
+    o.runs = so.at("runs").get<int>();
+    o.seed = so.at("seed").get<long long>();
+    o.randomize = so.at("randomize").get<bool>();
+    o.perception = so.at("perception").get<std::string>();
+    o.guidance = so.at("guidance").get<std::string>();
+    o.duration = so.at("duration_s").get<double>();
+    o.shard = so.at("shard").get<std::string>();
+    o.scenario = so.at("scenario_file").get<std::string>();
+    o.keep_runs = so.at("keep_runs").get<bool>();
+    o.vehicles = so.value("vehicles", "native");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(dir + "/.campaign-options.json: not a campaign's options: " + e.what());
+  }
   o.out = dir;
   o.jobs = jobs;
   o.resume = true;
   const nlohmann::json now = Identity(o, BaseScenario(o));
-  if (now["binary"] != saved["binary"])
-    throw InputError("campaign --resume " + dir + ": started by another binary (" + saved["binary"].get<std::string>() +
-                     ", this one is " + now["binary"].get<std::string>() + ")");
-  if (now["options"] != so)
+  if (now.at("binary") != binary)
+    throw InputError("campaign --resume " + dir + ": started by another binary (" + binary.dump() + ", this one is " +
+                     now.at("binary").dump() + ")");
+  if (now.at("options") != so)
     throw InputError("campaign --resume " + dir + ": its scenario file changed since the campaign began");
   RunCampaign(o);
 }
@@ -374,21 +382,27 @@ void ResumeCampaign(const std::string& dir, int jobs) {
 void CheckSameCampaign(const std::string& first_dir, const nlohmann::json& first, const std::string& dir,
                        const nlohmann::json& c) {
   if (first.is_null() || !first.contains("identity") || !c.contains("identity")) return;
-  const nlohmann::json &a = first["identity"], &b = c["identity"];
-  if (a["binary"] != b["binary"])
+  const nlohmann::json &a = first.at("identity"), &b = c.at("identity");
+  const nlohmann::json none;
+  const auto field = [&](const nlohmann::json& id, const char* key) -> const nlohmann::json& {
+    return id.is_object() && id.contains(key) ? id.at(key) : none;
+  };
+  if (field(a, "binary") != field(b, "binary"))
     throw InputError("campaign merge: " + dir + " was flown by another binary than " + first_dir + " (" +
-                     b["binary"].get<std::string>() + " vs " + a["binary"].get<std::string>() + ")");
-  for (const auto& [key, value] : a["options"].items()) {
+                     field(b, "binary").dump() + " vs " + field(a, "binary").dump() + ")");
+  const nlohmann::json &ao = field(a, "options"), &bo = field(b, "options");
+  if (!ao.is_object()) return;
+  for (const auto& [key, value] : ao.items()) {
     if (key == "shard" || key == "keep_runs") continue;
-    if (!b["options"].contains(key) || b["options"][key] != value)
-      throw InputError("campaign merge: " + dir + " has " + key + " = " +
-                       (b["options"].contains(key) ? b["options"][key].dump() : "nothing") + ", " + first_dir +
-                       " has " + value.dump());
+    const nlohmann::json& theirs = field(bo, key.c_str());
+    if (theirs != value)
+      throw InputError("campaign merge: " + dir + " has " + key + " = " + (theirs.is_null() ? "nothing" : theirs.dump()) +
+                       ", " + first_dir + " has " + value.dump());
   }
 }
 
-// A shard's runs.jsonl, every line a mission record (an object with its integer index and
-// seed): anything else is refused with the file and line.
+// A shard's runs.jsonl, every line a mission record (MissionRecordProblem, with an integer index
+// and seed): anything else is refused with the file, the line and what is wrong.
 std::vector<nlohmann::json> ReadShardRuns(const std::string& dir) {
   const std::string path = dir + "/runs.jsonl";
   if (!std::filesystem::is_regular_file(path))
@@ -401,9 +415,11 @@ std::vector<nlohmann::json> ReadShardRuns(const std::string& dir) {
     ++n;
     if (line.empty()) continue;
     nlohmann::json r = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (r.is_discarded() || !r.is_object() || !r.contains("index") || !r["index"].is_number_integer() ||
-        !r.contains("seed") || !r["seed"].is_number_integer() || !r.contains("ball") || !r.contains("balloons"))
-      throw InputError(path + ":" + std::to_string(n) + ": not a mission record");
+    if (r.is_discarded()) throw InputError(path + ":" + std::to_string(n) + ": not a mission record: not JSON");
+    if (const std::string why = MissionRecordProblem(r); !why.empty())
+      throw InputError(path + ":" + std::to_string(n) + ": not a mission record: " + why);
+    if (!r.at("index").is_number_integer() || !r.at("seed").is_number_integer())
+      throw InputError(path + ":" + std::to_string(n) + ": not a mission record: index and seed must be integers");
     runs.push_back(std::move(r));
   }
   return runs;
@@ -424,10 +440,10 @@ void Merge(const std::vector<std::string>& dirs, const std::string& out) {
     const nlohmann::json c = nlohmann::json::parse(cj, nullptr, /*allow_exceptions=*/false);
     if (c.is_discarded() || !c.is_object()) throw InputError(cj_path + ": not a campaign summary");
     if (c.contains("failed_missions"))
-      throw InputError("campaign merge: " + d + " has " + std::to_string(c["failed_missions"].size()) +
+      throw InputError("campaign merge: " + d + " has " + std::to_string(c.at("failed_missions").size()) +
                        " failed missions: campaign --resume " + d + " first");
     for (const char* key : {"guidance", "vehicles", "perception", "randomize", "seed", "scenario", "duration_s"})
-      if (c.contains(key)) meta[key] = c[key];
+      if (c.contains(key)) meta[key] = c.at(key);
     CheckSameCampaign(dirs.front(), first, d, c);
     if (d == dirs.front()) first = c;
   }

@@ -47,7 +47,9 @@ void RegisterDistributedCommands(CLI::App& app) {
   master->add_flag("--land-all", m->land_all,
                    "do not run a master: order the one running on the domain to land every vehicle now, whatever "
                    "its task (as kill -USR1 to it does); exit 0 once it acknowledged, 1 if none did within --wait");
-  master->add_option("--wait", m->wait_s, "--land-all: seconds to wait for the master")->capture_default_str();
+  master->add_option("--wait", m->wait_s, "--land-all: seconds to wait for the master")
+      ->capture_default_str()
+      ->check(SecondsCheck(3600, "a wait"));
   master->callback([m] {
     if (!m->land_all) return RunMasterProcess(LoadFor(*m), {m->dds});
     if (!SendLandAll({m->dds}, m->wait_s)) {

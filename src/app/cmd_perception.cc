@@ -548,7 +548,9 @@ void RegisterPerceptionCommands(CLI::App& app) {
   ev->add_option("--dataset", e->dataset, "a dataset folder written by `interceptor sim --dataset`")->required();
   ev->add_option("--ball-model", e->ball_model, "ball colour model (default: the built-in one)");
   ev->add_option("--balloon-model", e->balloon_model, "balloon colour model (default: the built-in one)");
-  ev->add_option("--uav-detector", e->uav_detector, "classical or dnn")->capture_default_str();
+  ev->add_option("--uav-detector", e->uav_detector, "classical or dnn")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"classical", "dnn"}));
   ev->add_option("--uav-model", e->uav_model, "for dnn: a darknet .cfg (weights beside it) or an .onnx");
   ev->add_flag("--json", e->json_out, "print the metrics as JSON");
   ev->add_option("--overlay", e->overlay,

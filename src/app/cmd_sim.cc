@@ -170,16 +170,10 @@ class ScriptedFlight {
   std::vector<std::unique_ptr<ServedMavlinkVehicle>> served_;  // --vehicles mavlink-*: by scenario order
 };
 
-ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o) : o_(o), world_(scenario) {
-  const std::optional<vehicle::Autopilot> a = AutopilotOf(ParseVehicleLinkKind(o.vehicles, "sim"));
-  if (!a) return;
-  for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
-    const std::string& id = world_.uav_ids()[i];
-    std::optional<mavlink::SigningKey> key;
-    if (!o.vehicle_keys.empty()) key = mavlink::ReadSigningKeyFile(o.vehicle_keys + "/" + id + ".key", 0);
-    served_.push_back(std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), o.mavlink_port, world_, key));
-  }
-}
+ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o)
+    : o_(o),
+      world_(scenario),
+      served_(ServeFleet(ParseVehicleLinkKind(o.vehicles, "sim"), world_, o.mavlink_port, o.vehicle_keys)) {}
 
 void ScriptedFlight::Pilot() {
   for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
@@ -308,9 +302,13 @@ void RegisterSimCommands(CLI::App& app) {
       ->check(CLI::Range(0.0, 3600.0));
   s->add_option("--out", o->out, "folder for snapshots (default sim-snapshots)");
   s->add_option("--dataset", o->dataset, "write a labelled dataset of hand-camera frames to this folder");
-  s->add_option("--dataset-every", o->dataset_every, "seconds between dataset frames")->capture_default_str();
+  s->add_option("--dataset-every", o->dataset_every, "seconds between dataset frames")
+      ->capture_default_str()
+      ->check(SecondsCheck(3600, "a frame interval"));
   s->add_option("--export-mjcf", o->export_mjcf, "write the world as MJCF (with --duration 0: and stop)");
-  s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")->capture_default_str();
+  s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
   s->add_flag("--json", o->json, "print a JSON summary on stdout");
   s->add_option("--seed", o->seed, "override the scenario's seed")->check(SeedCheck());
   s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
@@ -324,7 +322,9 @@ void RegisterSimCommands(CLI::App& app) {
       ->excludes("--realtime");
   s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
   s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
-  s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")->capture_default_str();
+  s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")
+      ->capture_default_str()
+      ->check(SecondsCheck(3600, "a wait"));
   s->add_option(
        "--vehicles", o->vehicles,
        "native (--serve: over the feed; else the --script flies), or each vehicle behind an emulated autopilot over "

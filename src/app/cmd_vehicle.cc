@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/vehicle_link.h"
 #include "core/error.h"
@@ -164,7 +165,9 @@ void RegisterVehicleCommands(CLI::App& app) {
                   "mavlink:udpin://HOST:PORT, mavlink:udp://HOST:PORT or mavlink:serial:DEV:BAUD")
         ->required();
     c->add_option("--vehicle-key", o->key, "a MAVLink 2 signing key file (64 hex digits)");
-    c->add_option("--timeout", o->timeout_s, "seconds to wait for each stage")->capture_default_str();
+    c->add_option("--timeout", o->timeout_s, "seconds to wait for each stage")
+        ->capture_default_str()
+        ->check(SecondsCheck(3600, "a time-out"));
   };
   CLI::App* check =
       v->add_subcommand("check", "wait for the autopilot; print its mode, state and whether it would arm");

@@ -137,15 +137,9 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
 
 // Each vehicle's autopilot and port (ServeOptions::vehicles), bound before any agent says hello.
 void SimServer::ServeOverMavlink() {
-  const std::optional<vehicle::Autopilot> a = AutopilotOf(o_.vehicles);
-  if (!a) return;
-  for (std::size_t i = 0; i < ids_.size(); ++i) {
-    const std::string& id = ids_[i];
-    std::optional<mavlink::SigningKey> key;
-    if (!o_.vehicle_keys.empty()) key = mavlink::ReadSigningKeyFile(o_.vehicle_keys + "/" + id + ".key", 0);
-    served_.emplace(id, std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), o_.mavlink_port,
-                                                               lockstep_.world(), key));
-  }
+  std::vector<std::unique_ptr<ServedMavlinkVehicle>> fleet =
+      ServeFleet(o_.vehicles, lockstep_.world(), o_.mavlink_port, o_.vehicle_keys);
+  for (std::size_t i = 0; i < fleet.size(); ++i) served_.emplace(lockstep_.world().uav_ids()[i], std::move(fleet[i]));
 }
 
 nlohmann::json SimServer::Serve() {
@@ -345,6 +339,7 @@ class AgentProcess {
   std::unique_ptr<Agent> agent_;
   std::shared_ptr<Geofence> fence_;
   vehicle::VehicleEndpoint endpoint_;
+  std::optional<mavlink::SigningKey> vehicle_key_;  // read before the domain is joined: a bad file exits 2 at once
   std::unique_ptr<vehicle::ByteLink> vehicle_link_;  // until the first feed gives the vehicle's origin
   std::unique_ptr<RemoteMavlinkVehicle> vehicle_;
   CameraRig rig_;
@@ -354,18 +349,28 @@ class AgentProcess {
   std::optional<VehicleFeedMsg> feed_;
 };
 
+namespace {
+// The agent's --vehicle, refused before the domain is joined if this build cannot fly it.
+vehicle::VehicleEndpoint FlownEndpoint(const std::string& url) {
+  vehicle::VehicleEndpoint e = vehicle::ParseVehicleEndpoint(url);
+  if (e.kind == vehicle::EndpointKind::kPx4Dds)
+    throw InputError("agent: " + url +
+                     ": PX4's DDS topics are not flown by this build; use mavlink:udp://, "
+                     "mavlink:udpin:// or mavlink:serial: (PX4 speaks MAVLink 2 too)");
+  return e;
+}
+}  // namespace
+
 AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
     : o_(o),
       agent_(MakeAgent(s, o.uav, o.strategy, o.adaptive_control)),
       fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
-      endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
+      endpoint_(FlownEndpoint(o.vehicle)),
+      vehicle_key_(o.vehicle_key.empty() ? std::nullopt
+                                         : std::optional(mavlink::ReadSigningKeyFile(o.vehicle_key, 0))),
       domain_(Join(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav) {
-  if (endpoint_.kind == vehicle::EndpointKind::kPx4Dds)
-    throw InputError("agent: " + o.vehicle +
-                     ": PX4's DDS topics are not flown by this build; use mavlink:udp://, "
-                     "mavlink:udpin:// or mavlink:serial: (PX4 speaks MAVLink 2 too)");
   if (endpoint_.IsMavlink()) vehicle_link_ = vehicle::OpenByteLink(endpoint_);  // listening before the hello
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
 }
@@ -431,11 +436,10 @@ VehicleState AgentProcess::ReadVehicle(const VehicleFeedMsg& feed) {
                      " but the simulator serves its vehicles natively (sim --serve --vehicles mavlink-px4 or "
                      "mavlink-ardupilot)");
   if (!vehicle_) {
-    std::optional<mavlink::SigningKey> key;
-    if (!o_.vehicle_key.empty()) key = mavlink::ReadSigningKeyFile(o_.vehicle_key, 0);
     const auto fence = fence_;
     vehicle_ = std::make_unique<RemoteMavlinkVehicle>(
-        std::move(vehicle_link_), feed.state.p_W, [fence](const Vec3& p_W) { return fence->Contains(p_W); }, key);
+        std::move(vehicle_link_), feed.state.p_W, [fence](const Vec3& p_W) { return fence->Contains(p_W); },
+        vehicle_key_);
   }
   return vehicle_->Read(feed.t, feed.state, feed.vehicle_bytes, o_.sim_timeout_s);
 }

@@ -10,6 +10,29 @@
 
 namespace {
 
+// Bad input is one line: what is wrong, and the command whose --help tells more
+// (tests/app/bad_input_test.sh walks every command with a table of bad inputs).
+std::string OneLineFailure(const CLI::App* app, const CLI::Error& e) {
+  std::string command = app->get_name();
+  const CLI::App* deepest = app;
+  for (const CLI::App* sub = app; sub;) {
+    const std::vector<const CLI::App*> parsed = sub->get_subcommands([](const CLI::App* a) { return a->parsed(); });
+    sub = parsed.empty() ? nullptr : parsed.front();
+    if (sub) command += " " + sub->get_name(), deepest = sub;
+  }
+  std::string what = e.what();
+  // A word where a subcommand must come: name it, and the ones there are.
+  if (const std::vector<std::string> rest = deepest->remaining();
+      !rest.empty() && rest.front().rfind('-', 0) != 0 && !deepest->get_subcommands({}).empty()) {
+    what = "no command '" + rest.front() + "'; the commands are";
+    for (const CLI::App* sub : deepest->get_subcommands({})) what += " " + sub->get_name();
+  }
+  while (!what.empty() && (what.back() == '\n' || what.back() == ' ')) what.pop_back();
+  for (char& c : what)
+    if (c == '\n') c = ' ';
+  return command + ": " + what + " (" + command + " --help lists the options)\n";
+}
+
 int Run(int argc, char** argv) {
   CLI::App app{"interceptor: find, track and intercept aerial targets with a team of UAVs (MBZIRC 2020 Challenge 1)",
                "interceptor"};
@@ -19,6 +42,7 @@ int Run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.parse_complete_callback([&] { interceptor::InitLogging(log_level); });
+  app.failure_message(OneLineFailure);
   interceptor::RegisterConfigCommands(app);
   interceptor::RegisterDesignCommands(app);
   interceptor::RegisterSimCommands(app);

@@ -65,6 +65,20 @@ ServedMavlinkVehicle::ServedMavlinkVehicle(vehicle::Autopilot a, const std::stri
       link_(vehicle::UdpLinkOptions{"127.0.0.1", base_port + 40 + index, "127.0.0.1", base_port + index,
                                     /*follow_sender=*/true}) {}
 
+std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind kind, const sim::World& world,
+                                                              int base_port, const std::string& keys_dir) {
+  std::vector<std::unique_ptr<ServedMavlinkVehicle>> fleet;
+  const std::optional<vehicle::Autopilot> a = AutopilotOf(kind);
+  if (!a) return fleet;
+  for (std::size_t i = 0; i < world.uav_ids().size(); ++i) {
+    const std::string& id = world.uav_ids()[i];
+    std::optional<mavlink::SigningKey> key;
+    if (!keys_dir.empty()) key = mavlink::ReadSigningKeyFile(keys_dir + "/" + id + ".key", 0);
+    fleet.push_back(std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), base_port, world, key));
+  }
+  return fleet;
+}
+
 std::uint64_t ServedMavlinkVehicle::Publish(const sim::World& world, double t, bool cut) {
   const std::vector<std::uint8_t> frames = autopilot_.Publish(world, t);
   if (!cut) link_.Send(frames);

@@ -98,6 +98,12 @@ class ServedMavlinkVehicle {
   vehicle::UdpLink link_;
 };
 
+// The scenario's vehicles served over MAVLink, in scenario order, when `kind` has an autopilot
+// (none natively): vehicle i on base_port + 40 + i, signed with KEYS_DIR/<uav>.key when
+// keys_dir is set. The simulator's one way to serve a fleet, lockstep or wall clock.
+std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind kind, const sim::World& world,
+                                                              int base_port, const std::string& keys_dir);
+
 // The companion's options for a vehicle whose autopilot's origin lies at p_W_origin; signing
 // timestamps run from the simulated clock's zero at 2026-01-01 (a lockstep is repeatable).
 vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,

@@ -142,11 +142,11 @@ class Reader {
       ++more_;
       return;
     }
-    if (loc.line == 0) loc = LocationFor(path);
-    std::ostringstream os;
-    os << source_ << ":" << std::max(loc.line, 1) << ":" << std::max(loc.column, 1) << ": "
-       << (path.empty() ? "(top-level)" : path) << ": " << what;
-    errors_.push_back(os.str());
+    errors_.push_back(Line(loc, path, what));
+  }
+  // An error after which nothing else the file says can be trusted: the only one reported.
+  [[noreturn]] void Fatal(Location loc, const std::string& path, const std::string& what) {
+    throw InputError(Line(loc, path, what));
   }
   void Error(const std::string& path, const std::string& what) { Error(Location{}, path, what); }
 
@@ -175,6 +175,13 @@ class Reader {
   }
 
  private:
+  std::string Line(Location loc, const std::string& path, const std::string& what) const {
+    if (loc.line == 0) loc = LocationFor(path);
+    std::ostringstream os;
+    os << source_ << ":" << std::max(loc.line, 1) << ":" << std::max(loc.column, 1) << ": "
+       << (path.empty() ? "(top-level)" : path) << ": " << what;
+    return os.str();
+  }
   std::string source_;
   std::string_view text_;
   std::vector<std::string> errors_;
@@ -276,10 +283,8 @@ class MapReader {
       r_.Error(LocationOf(n), Join(path_, key), "expected a non-empty string");
       return false;
     }
-    if (r_.QuoteLeftOpen(LocationOf(n))) {
-      r_.Error(LocationOf(n), Join(path_, key), "a quote left open: its string runs on to the end of the file");
-      return false;
-    }
+    if (r_.QuoteLeftOpen(LocationOf(n)))  // the rest of the file is inside the string
+      r_.Fatal(LocationOf(n), Join(path_, key), "a quote left open: its string runs on to the end of the file");
     if (n.Scalar().size() > kMaxStringChars) {
       r_.Error(LocationOf(n), Join(path_, key),
                "at most " + std::to_string(kMaxStringChars) + " characters (this has " +

@@ -175,6 +175,11 @@ TEST(CampaignMerge, RefusesShardsOfOtherOptionsAndTheSameShardTwice) {
   fs::copy(root + "/b", root + "/b_empty_record", fs::copy_options::recursive);
   std::ofstream(root + "/b_empty_record/runs.jsonl", std::ios::app) << "{}\n";
   EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/b_empty_record", "--out", root + "/x"}), 2);
+  // A record with the keys the old check asked for but not the figures (read past, before).
+  fs::copy(root + "/b", root + "/b_thin_record", fs::copy_options::recursive);
+  std::ofstream(root + "/b_thin_record/runs.jsonl", std::ios::app)
+      << "{\"index\": 9, \"seed\": 49, \"ball\": {}, \"balloons\": {}}\n";
+  EXPECT_EQ(RunToEnd({kBin, "campaign", "merge", root + "/a", root + "/b_thin_record", "--out", root + "/z"}), 2);
   fs::create_directories(root + "/b_folder");
   fs::copy(root + "/b/campaign.json", root + "/b_folder/campaign.json");
   fs::create_directories(root + "/b_folder/runs.jsonl");

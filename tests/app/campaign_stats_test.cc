@@ -52,6 +52,28 @@ TEST(CampaignStats, RatesTimesAndTheFailureTaxonomy) {
   EXPECT_EQ(f["time_failsafe"]["by_task"]["explore_grab"], 2);
 }
 
+// A record is read checked: whatever key is missing or mistyped is named, never read past.
+TEST(CampaignStats, AMissionRecordWithoutAKeyIsNamedNotRead) {
+  nlohmann::json whole = Mission(1, true, 5, 100, nlohmann::json::array());
+  whole["guidance"] = "standoff";
+  whole["landed_in_zone"] = 3;
+  whole["ball"]["target_speed_at_capture_mps"] = 3.0;
+  EXPECT_EQ(MissionRecordProblem(whole), "");
+  EXPECT_NE(MissionRecordProblem(nlohmann::json::object()), "");
+  EXPECT_NE(MissionRecordProblem(nlohmann::json::array()), "");
+  for (const char* pointer : {"/seed", "/ball/captured", "/ball/capture_time_s", "/balloons/total", "/safety/crashes",
+                              "/speed_schedule", "/guidance", "/landed_in_zone", "/mission_complete"}) {
+    nlohmann::json r = whole;
+    const nlohmann::json::json_pointer p(pointer);
+    r[p.parent_pointer()].erase(p.back());
+    EXPECT_NE(MissionRecordProblem(r), "") << pointer;
+  }
+  nlohmann::json mistyped = whole;
+  mistyped["ball"]["captured"] = "yes";
+  EXPECT_NE(MissionRecordProblem(mistyped).find("type must be boolean"), std::string::npos)
+      << MissionRecordProblem(mistyped);
+}
+
 TEST(CampaignStats, AnEmptyCampaignReportsZeros) {
   const nlohmann::json c = AggregateCampaign({});
   EXPECT_EQ(c["runs"], 0);
