@@ -81,14 +81,16 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
          "failures\n";
   for (const auto& r : runs) {
     const bool cap = r.at("ball").at("captured").get<bool>();
-    csv << r.at("index").get<int>() << "," << r.at("seed").get<std::uint64_t>() << "," << r.at("guidance").get<std::string>()
-        << "," << cap << "," << (cap ? r.at("ball").at("capture_time_s").get<double>() : -1) << ","
-        << r.at("ball").at("target_speed_at_capture_mps").get<double>() << "," << r.at("balloons").at("popped").get<int>() << ","
-        << r.at("balloons").at("total").get<int>() << "," << r.at("landed_in_zone").get<int>() << ","
-        << r.at("mission_complete").get<bool>() << "," << r.at("sim_time_s").get<double>() << ","
-        << r.at("safety").at("uav_collisions").get<int>() << "," << r.at("safety").at("geofence_breaches").get<int>() << ","
-        << r.at("safety").at("net_contacts").get<int>() << "," << r.at("safety").at("crashes").get<int>() << ","
-        << r.at("safety").at("min_separation_m").get<double>() << ",";
+    csv << r.at("index").get<int>() << "," << r.at("seed").get<std::uint64_t>() << ","
+        << r.at("guidance").get<std::string>() << "," << cap << ","
+        << (cap ? r.at("ball").at("capture_time_s").get<double>() : -1) << ","
+        << r.at("ball").at("target_speed_at_capture_mps").get<double>() << ","
+        << r.at("balloons").at("popped").get<int>() << "," << r.at("balloons").at("total").get<int>() << ","
+        << r.at("landed_in_zone").get<int>() << "," << r.at("mission_complete").get<bool>() << ","
+        << r.at("sim_time_s").get<double>() << "," << r.at("safety").at("uav_collisions").get<int>() << ","
+        << r.at("safety").at("geofence_breaches").get<int>() << "," << r.at("safety").at("net_contacts").get<int>()
+        << "," << r.at("safety").at("crashes").get<int>() << "," << r.at("safety").at("min_separation_m").get<double>()
+        << ",";
     std::string failures;
     for (const auto& f : r.value("failures", nlohmann::json::array())) {
       if (!failures.empty()) failures += ';';
@@ -396,8 +398,8 @@ void CheckSameCampaign(const std::string& first_dir, const nlohmann::json& first
     if (key == "shard" || key == "keep_runs") continue;
     const nlohmann::json& theirs = field(bo, key.c_str());
     if (theirs != value)
-      throw InputError("campaign merge: " + dir + " has " + key + " = " + (theirs.is_null() ? "nothing" : theirs.dump()) +
-                       ", " + first_dir + " has " + value.dump());
+      throw InputError("campaign merge: " + dir + " has " + key + " = " +
+                       (theirs.is_null() ? "nothing" : theirs.dump()) + ", " + first_dir + " has " + value.dump());
   }
 }
 

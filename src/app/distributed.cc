@@ -339,7 +339,7 @@ class AgentProcess {
   std::unique_ptr<Agent> agent_;
   std::shared_ptr<Geofence> fence_;
   vehicle::VehicleEndpoint endpoint_;
-  std::optional<mavlink::SigningKey> vehicle_key_;  // read before the domain is joined: a bad file exits 2 at once
+  std::optional<mavlink::SigningKey> vehicle_key_;   // read before the domain is joined: a bad file exits 2 at once
   std::unique_ptr<vehicle::ByteLink> vehicle_link_;  // until the first feed gives the vehicle's origin
   std::unique_ptr<RemoteMavlinkVehicle> vehicle_;
   CameraRig rig_;
@@ -366,8 +366,7 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       agent_(MakeAgent(s, o.uav, o.strategy, o.adaptive_control)),
       fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
       endpoint_(FlownEndpoint(o.vehicle)),
-      vehicle_key_(o.vehicle_key.empty() ? std::nullopt
-                                         : std::optional(mavlink::ReadSigningKeyFile(o.vehicle_key, 0))),
+      vehicle_key_(o.vehicle_key.empty() ? std::nullopt : std::optional(mavlink::ReadSigningKeyFile(o.vehicle_key, 0))),
       domain_(Join(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav) {

@@ -23,8 +23,8 @@ std::string Slurp(const std::string& path) {
 }
 
 std::string TempDir(const char* name) {
-  const std::string d = std::filesystem::temp_directory_path() / (std::string("file_io_test_") + name + "_" +
-                                                                   std::to_string(::getpid()));
+  const std::string d =
+      std::filesystem::temp_directory_path() / (std::string("file_io_test_") + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

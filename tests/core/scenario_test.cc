@@ -193,21 +193,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"randomize: whole path", "randomize: {target.path: [1, 2]}\n" + M,
                 R"(randomize\.target\.path: expected keep)"},
         BadCase{"not a mapping", "- 1\n- 2\n", R"(\(top-level\): expected a mapping)"},
-        BadCase{"unterminated quote", "name: \"challenge\n" + M, R"(s\.yaml:1:7: name: a quote left open: its string runs on to the end of the file)"},
+        BadCase{"unterminated quote", "name: \"challenge\n" + M,
+                R"(s\.yaml:1:7: name: a quote left open: its string runs on to the end of the file)"},
         BadCase{"long name", "name: " + std::string(129, 'n') + "\n" + M,
                 R"(s\.yaml:1:7: name: at most 128 characters \(this has 129\))"},
-        BadCase{"too many faults", "faults: [" + [] {
-                  std::string f;
-                  for (int i = 0; i < 201; ++i) f += std::string(i ? ", " : "") + "{at_s: 5, kind: comm_loss}";
-                  return f;
-                }() + "]\n" + M,
+        BadCase{"too many faults",
+                "faults: [" +
+                    [] {
+                      std::string f;
+                      for (int i = 0; i < 201; ++i) f += std::string(i ? ", " : "") + "{at_s: 5, kind: comm_loss}";
+                      return f;
+                    }() +
+                    "]\n" + M,
                 R"(s\.yaml:1:\d+: faults: at most 200 items \(this list has 201\))"},
-        BadCase{"too many speed segments", "target: {speed_schedule: [" + [] {
-                  std::string f;
-                  for (int i = 0; i < 101; ++i)
-                    f += std::string(i ? ", " : "") + "{until_s: " + std::to_string(i + 1) + ", speed_mps: 3}";
-                  return f;
-                }() + "]}\n" + M,
+        BadCase{"too many speed segments",
+                "target: {speed_schedule: [" +
+                    [] {
+                      std::string f;
+                      for (int i = 0; i < 101; ++i)
+                        f += std::string(i ? ", " : "") + "{until_s: " + std::to_string(i + 1) + ", speed_mps: 3}";
+                      return f;
+                    }() +
+                    "]}\n" + M,
                 R"(target\.speed_schedule: at most 100 items \(this list has 101\))"},
         BadCase{"empty", "", R"(the scenario is empty)"},
         BadCase{"deep nesting", std::string(5000, '[') + "\n", R"(\(yaml\): syntax error)"}));
