@@ -17,7 +17,7 @@ fi
 rm -f /tmp/lint-format.$$
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=OFF -DINTERCEPTOR_BUILD_TESTS=OFF \
   -DINTERCEPTOR_BUILD_BENCH=OFF -DINTERCEPTOR_BUILD_FUZZ=OFF > /dev/null
-cmake --build "$BUILD" --target interceptor_msgs_idl_generate > /dev/null  # the IDL's generated header
+cmake --build "$BUILD" --target interceptor_msgs_idl_generate px4_msgs_idl_generate > /dev/null  # the IDLs' generated headers
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 git ls-files 'src/*.cc' | xargs -P "$JOBS" -n 4 clang-tidy -p "$BUILD" --quiet > "$out/tidy.txt" 2> "$out/stderr.txt" || true
