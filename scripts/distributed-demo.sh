@@ -4,7 +4,8 @@
 # (e.g. --seed 4 --domain 7; a scenario file through SCENARIO=FILE; PERCEPTION=camera to send
 # the agents frames instead of detections; VEHICLES=mavlink-px4 or mavlink-ardupilot to fly every
 # vehicle through an emulated autopilot over MAVLink 2 on UDP, from MAVLINK_PORT (14540) up, signed
-# when KEYS=DIR holds a <uav>.key per vehicle). The run folder is OUT_DIR/run; each process's
+# when KEYS=DIR holds a <uav>.key per vehicle; VEHICLES=px4-dds for an emulated PX4 on its DDS
+# topics, vehicle i as PX4 instance i). The run folder is OUT_DIR/run; each process's
 # output OUT_DIR/*.log.
 set -euo pipefail
 out=${1:?usage: $0 OUT_DIR [args]}
@@ -18,14 +19,17 @@ uavs=$("$bin" config show ${SCENARIO:-} | sed -n 's/^ *- *{id: *\([A-Za-z0-9_]*\
 vehicles=${VEHICLES:-native}
 port=${MAVLINK_PORT:-14540}
 sim_vehicle_args=(--vehicles "$vehicles")
-[ "$vehicles" != native ] && sim_vehicle_args+=(--mavlink-port "$port")
+[[ "$vehicles" == mavlink-* ]] && sim_vehicle_args+=(--mavlink-port "$port")
 [ -n "${KEYS:-}" ] && sim_vehicle_args+=(--vehicle-keys "$KEYS")
 pids=()
 "$bin" master "$@" > "$out/master.log" 2>&1 & pids+=($!)
 i=0
 for u in $uavs; do
   agent_vehicle_args=()
-  if [ "$vehicles" != native ]; then
+  if [ "$vehicles" = px4-dds ]; then  # PX4 instance i: namespace px4_i, none for the first
+    agent_vehicle_args=(--vehicle px4:dds)
+    [ "$i" -gt 0 ] && agent_vehicle_args=(--vehicle "px4:dds:px4_$i")
+  elif [ "$vehicles" != native ]; then
     agent_vehicle_args=(--vehicle "mavlink:udpin://127.0.0.1:$((port + i))")
     [ -n "${KEYS:-}" ] && agent_vehicle_args+=(--vehicle-key "$KEYS/$u.key")
   fi

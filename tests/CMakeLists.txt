@@ -105,9 +105,12 @@ add_test(NAME node_mavlink_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/node
 set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
 interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc interceptor::vehicle)
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mavlink_vehicle_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interceptor_test(emulated_autopilot_test vehicle/emulated_autopilot_test.cc interceptor::vehicle)
 interceptor_test(endpoint_test vehicle/endpoint_test.cc interceptor::vehicle)
 interceptor_test(px4_dds_test vehicle/px4_dds_test.cc interceptor::vehicle)
+interceptor_test(px4_dds_link_test vehicle/px4_dds_link_test.cc interceptor::vehicle)
+target_compile_definitions(px4_dds_link_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The hostile scenario files of tests/app/hostile/, a FIFO and /dev/zero, against the binary
 # (label closed_loop: it measures the plain binary's CPU time and memory, not a sanitized one's).
 set(INTERCEPTOR_TEST_LABEL closed_loop)

@@ -56,7 +56,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   RunOptions ro;
   ro.perception = ParsePerceptionMode(o.perception, "campaign");
   ParseGrabStrategy(o.guidance, ro.strategy);
-  ro.vehicles = ParseVehicleLinkKind(o.vehicles, "campaign");
+  ro.vehicles = ParseInProcessVehicleLinkKind(o.vehicles, "campaign");
   ro.report = false;  // a campaign's runs keep their data files; plots would cost more than the missions
   if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);
   nlohmann::json r = RunMission(s, ro);
@@ -276,7 +276,7 @@ void RunCampaign(const CampaignOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   GrabStrategy g;
   if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");
-  ParseVehicleLinkKind(o.vehicles, "campaign");
+  ParseInProcessVehicleLinkKind(o.vehicles, "campaign");
   ParsePerceptionMode(o.perception, "campaign");
   std::vector<int> mine;
   for (int i = 0; i < o.runs; ++i)

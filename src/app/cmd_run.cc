@@ -115,7 +115,7 @@ void RegisterRunCommands(CLI::App& app) {
     ro.uav_model = o->uav_model;
     ro.adaptive_control = !o->no_sac;
     ro.abort_at = o->abort_at;
-    ro.vehicles = ParseVehicleLinkKind(o->vehicles, "run");
+    ro.vehicles = ParseInProcessVehicleLinkKind(o->vehicles, "run");
     if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
     ro.progress = !o->json;
     ro.interrupt = &g_interrupt;

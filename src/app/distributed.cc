@@ -20,6 +20,7 @@
 #include "comms/sim_link.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "vehicle/px4_dds_link.h"
 #include "core/file_io.h"
 #include "guidance/geofence.h"
 #include "mission/agent.h"
@@ -138,7 +139,7 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
 // Each vehicle's autopilot and port (ServeOptions::vehicles), bound before any agent says hello.
 void SimServer::ServeOverMavlink() {
   std::vector<std::unique_ptr<ServedMavlinkVehicle>> fleet =
-      ServeFleet(o_.vehicles, lockstep_.world(), o_.mavlink_port, o_.vehicle_keys);
+      ServeFleet(o_.vehicles, lockstep_.world(), o_.mavlink_port, o_.vehicle_keys, domain_->participant());
   for (std::size_t i = 0; i < fleet.size(); ++i) served_.emplace(lockstep_.world().uav_ids()[i], std::move(fleet[i]));
 }
 
@@ -350,14 +351,13 @@ class AgentProcess {
 };
 
 namespace {
-// The agent's --vehicle, refused before the domain is joined if this build cannot fly it.
-vehicle::VehicleEndpoint FlownEndpoint(const std::string& url) {
-  vehicle::VehicleEndpoint e = vehicle::ParseVehicleEndpoint(url);
-  if (e.kind == vehicle::EndpointKind::kPx4Dds)
-    throw InputError("agent: " + url +
-                     ": PX4's DDS topics are not flown by this build; use mavlink:udp://, "
-                     "mavlink:udpin:// or mavlink:serial: (PX4 speaks MAVLink 2 too)");
-  return e;
+// The agent's --vehicle-key, read before the domain is joined: a bad file exits 2 at once.
+std::optional<mavlink::SigningKey> SigningKeyFor(const AgentProcessOptions& o, const vehicle::VehicleEndpoint& e) {
+  if (o.vehicle_key.empty()) return std::nullopt;
+  if (!e.IsMavlink())
+    throw InputError("agent: --vehicle-key signs MAVLink 2; " + o.vehicle +
+                     " carries none (PX4's DDS topics are secured by DDS Security, the domain's configuration)");
+  return mavlink::ReadSigningKeyFile(o.vehicle_key, 0);
 }
 }  // namespace
 
@@ -365,12 +365,17 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
     : o_(o),
       agent_(MakeAgent(s, o.uav, o.strategy, o.adaptive_control)),
       fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
-      endpoint_(FlownEndpoint(o.vehicle)),
-      vehicle_key_(o.vehicle_key.empty() ? std::nullopt : std::optional(mavlink::ReadSigningKeyFile(o.vehicle_key, 0))),
+      endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
+      vehicle_key_(SigningKeyFor(o, endpoint_)),
       domain_(Join(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav) {
-  if (endpoint_.IsMavlink()) vehicle_link_ = vehicle::OpenByteLink(endpoint_);  // listening before the hello
+  // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
+  if (endpoint_.IsMavlink()) vehicle_link_ = vehicle::OpenByteLink(endpoint_);
+  if (endpoint_.kind == vehicle::EndpointKind::kPx4Dds)
+    vehicle_link_ =
+        std::make_unique<vehicle::Px4DdsLink>(domain_->participant(), endpoint_.ns, vehicle::Px4DdsSide::kCompanion,
+                                              vehicle::px4::SystemIdOfNamespace(endpoint_.ns));
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
 }
 
@@ -422,18 +427,18 @@ PerceptSet AgentProcess::Perceive(VehicleFeedMsg& feed) {
 // says how many bytes it sent; the first feed places the autopilot's origin, where the vehicle
 // rests at power-on).
 VehicleState AgentProcess::ReadVehicle(const VehicleFeedMsg& feed) {
-  const bool sim_mavlink = feed.vehicle_bytes > 0;
-  if (!endpoint_.IsMavlink()) {
-    if (sim_mavlink)
+  const bool sim_autopilot = feed.vehicle_bytes > 0;
+  if (!vehicle_link_ && !vehicle_) {
+    if (sim_autopilot)
       throw InputError("agent: the simulator serves " + o_.uav +
-                       " over MAVLink: start the agent with --vehicle mavlink:udpin://127.0.0.1:PORT "
-                       "(sim --serve --mavlink-port, plus the vehicle's index)");
+                       " through an autopilot: start the agent with --vehicle mavlink:udpin://127.0.0.1:PORT "
+                       "(sim --serve --mavlink-port, plus the vehicle's index) or px4:dds[:px4_N]");
     return feed.state;
   }
-  if (!sim_mavlink)
+  if (!sim_autopilot)
     throw InputError("agent: --vehicle " + o_.vehicle +
-                     " but the simulator serves its vehicles natively (sim --serve --vehicles mavlink-px4 or "
-                     "mavlink-ardupilot)");
+                     " but the simulator serves its vehicles natively (sim --serve --vehicles mavlink-px4, "
+                     "mavlink-ardupilot or px4-dds)");
   if (!vehicle_) {
     const auto fence = fence_;
     vehicle_ = std::make_unique<RemoteMavlinkVehicle>(

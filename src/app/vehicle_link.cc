@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "vehicle/px4_dds_link.h"
 
 namespace interceptor {
 
@@ -11,14 +12,25 @@ const char* ToString(VehicleLinkKind k) {
     case VehicleLinkKind::kNative: return "native";
     case VehicleLinkKind::kMavlinkPx4: return "mavlink-px4";
     case VehicleLinkKind::kMavlinkArduPilot: return "mavlink-ardupilot";
+    case VehicleLinkKind::kPx4Dds: return "px4-dds";
   }
   return "?";
 }
 
 VehicleLinkKind ParseVehicleLinkKind(const std::string& text, const std::string& who) {
-  for (VehicleLinkKind k : {VehicleLinkKind::kNative, VehicleLinkKind::kMavlinkPx4, VehicleLinkKind::kMavlinkArduPilot})
+  for (VehicleLinkKind k : {VehicleLinkKind::kNative, VehicleLinkKind::kMavlinkPx4, VehicleLinkKind::kMavlinkArduPilot,
+                            VehicleLinkKind::kPx4Dds})
     if (text == ToString(k)) return k;
-  throw InputError(who + ": --vehicles must be native, mavlink-px4 or mavlink-ardupilot (not " + text + ")");
+  throw InputError(who + ": --vehicles must be native, mavlink-px4, mavlink-ardupilot or px4-dds (not " + text + ")");
+}
+
+VehicleLinkKind ParseInProcessVehicleLinkKind(const std::string& text, const std::string& who) {
+  const VehicleLinkKind k = ParseVehicleLinkKind(text, who);
+  if (k == VehicleLinkKind::kPx4Dds)
+    throw InputError(who +
+                     ": --vehicles px4-dds flies over a DDS domain: interceptor sim --serve --vehicles px4-dds, "
+                     "and each agent with --vehicle px4:dds[:px4_N]");
+  return k;
 }
 
 std::optional<vehicle::Autopilot> AutopilotOf(VehicleLinkKind k) {
@@ -26,6 +38,7 @@ std::optional<vehicle::Autopilot> AutopilotOf(VehicleLinkKind k) {
     case VehicleLinkKind::kNative: return std::nullopt;
     case VehicleLinkKind::kMavlinkPx4: return vehicle::Autopilot::kPx4;
     case VehicleLinkKind::kMavlinkArduPilot: return vehicle::Autopilot::kArduPilot;
+    case VehicleLinkKind::kPx4Dds: return vehicle::Autopilot::kPx4;
   }
   return std::nullopt;
 }
@@ -62,16 +75,31 @@ void SimulatedAutopilot::Apply(sim::World& world, bool extend_arm, double t) {
 ServedMavlinkVehicle::ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index, int base_port,
                                            const sim::World& world, std::optional<mavlink::SigningKey> key)
     : autopilot_(a, uav, static_cast<std::uint8_t>(index + 1), world, key),
-      link_(vehicle::UdpLinkOptions{"127.0.0.1", base_port + 40 + index, "127.0.0.1", base_port + index,
-                                    /*follow_sender=*/true}) {}
+      link_(std::make_unique<vehicle::UdpLink>(vehicle::UdpLinkOptions{"127.0.0.1", base_port + 40 + index, "127.0.0.1",
+                                                                       base_port + index, /*follow_sender=*/true})) {}
+
+ServedMavlinkVehicle::ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index,
+                                           const sim::World& world, std::unique_ptr<vehicle::ByteLink> link)
+    : autopilot_(a, uav, static_cast<std::uint8_t>(index + 1), world, std::nullopt), link_(std::move(link)) {}
 
 std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind kind, const sim::World& world,
-                                                              int base_port, const std::string& keys_dir) {
+                                                              int base_port, const std::string& keys_dir,
+                                                              int participant) {
   std::vector<std::unique_ptr<ServedMavlinkVehicle>> fleet;
   const std::optional<vehicle::Autopilot> a = AutopilotOf(kind);
   if (!a) return fleet;
   for (std::size_t i = 0; i < world.uav_ids().size(); ++i) {
     const std::string& id = world.uav_ids()[i];
+    if (kind == VehicleLinkKind::kPx4Dds) {
+      if (participant <= 0) throw InputError("--vehicles px4-dds is served on a DDS domain: sim --serve");
+      const int instance = static_cast<int>(i);
+      fleet.push_back(std::make_unique<ServedMavlinkVehicle>(
+          *a, id, instance, world,
+          std::make_unique<vehicle::Px4DdsLink>(participant, vehicle::px4::NamespaceOfInstance(instance),
+                                                vehicle::Px4DdsSide::kAutopilot,
+                                                static_cast<std::uint8_t>(instance + 1))));
+      continue;
+    }
     std::optional<mavlink::SigningKey> key;
     if (!keys_dir.empty()) key = mavlink::ReadSigningKeyFile(keys_dir + "/" + id + ".key", 0);
     fleet.push_back(std::make_unique<ServedMavlinkVehicle>(*a, id, static_cast<int>(i), base_port, world, key));
@@ -81,24 +109,27 @@ std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind ki
 
 std::uint64_t ServedMavlinkVehicle::Publish(const sim::World& world, double t, bool cut) {
   const std::vector<std::uint8_t> frames = autopilot_.Publish(world, t);
-  if (!cut) link_.Send(frames);
-  return link_.bytes_sent();
+  if (!cut) link_->Send(frames);
+  return link_->bytes_sent();
 }
 
 bool ServedMavlinkVehicle::Receive(std::optional<std::uint64_t> total, double timeout_s, double t, bool cut) {
   std::vector<std::uint8_t> bytes;
   if (total) {
-    if (!link_.ReceiveUntil(bytes, *total, timeout_s)) return false;
+    if (!link_->ReceiveUntil(bytes, *total, timeout_s)) return false;
   } else {
-    link_.Receive(bytes, 0);
+    link_->Receive(bytes, 0);
   }
   if (!cut) autopilot_.Receive(bytes, t);
   return true;
 }
 
 nlohmann::json ServedMavlinkVehicle::Stats(double duration_s) const {
-  nlohmann::json j = MavlinkLinkStats(link_.bytes_received(), autopilot_.autopilot(), 0, duration_s);
-  j["port"] = link_.local_port();
+  nlohmann::json j = MavlinkLinkStats(link_->bytes_received(), autopilot_.autopilot(), 0, duration_s);
+  if (const auto* udp = dynamic_cast<const vehicle::UdpLink*>(link_.get()))
+    j["port"] = udp->local_port();
+  else
+    j["link"] = link_->Describe();
   return j;
 }
 

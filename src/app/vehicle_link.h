@@ -40,10 +40,14 @@
 
 namespace interceptor {
 
-enum class VehicleLinkKind { kNative, kMavlinkPx4, kMavlinkArduPilot };
+// How the simulator's vehicles are reached: natively, over MAVLink 2 to an emulated PX4 or
+// ArduPilot, or over PX4's DDS topics to an emulated PX4 (distributed only: it needs a domain).
+enum class VehicleLinkKind { kNative, kMavlinkPx4, kMavlinkArduPilot, kPx4Dds };
 const char* ToString(VehicleLinkKind k);
 // Throws InputError naming `who` for anything but native, mavlink-px4, mavlink-ardupilot.
 VehicleLinkKind ParseVehicleLinkKind(const std::string& text, const std::string& who);
+// The kinds a process flies alone (run, campaign): px4-dds needs the processes on a domain.
+VehicleLinkKind ParseInProcessVehicleLinkKind(const std::string& text, const std::string& who);
 // The autopilot a MAVLink link kind emulates (nullopt: native).
 std::optional<vehicle::Autopilot> AutopilotOf(VehicleLinkKind k);
 
@@ -84,25 +88,30 @@ class ServedMavlinkVehicle {
  public:
   ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index, int base_port, const sim::World& world,
                        std::optional<mavlink::SigningKey> key);
+  // Over another transport (PX4's DDS topics): system id index + 1.
+  ServedMavlinkVehicle(vehicle::Autopilot a, const std::string& uav, int index, const sim::World& world,
+                       std::unique_ptr<vehicle::ByteLink> link);
   // Sends the frames due now, unless the link is cut; returns the bytes sent in all.
   std::uint64_t Publish(const sim::World& world, double t, bool cut);
   // Takes what the companion sent: all `total` bytes when a lockstep states the count (false
   // when they did not come within timeout_s), else what is there now; lost while cut.
   bool Receive(std::optional<std::uint64_t> total, double timeout_s, double t, bool cut);
   void Apply(sim::World& world, bool extend_arm, double t) { autopilot_.Apply(world, extend_arm, t); }
-  const vehicle::UdpLink& link() const { return link_; }
+  const vehicle::ByteLink& link() const { return *link_; }
   nlohmann::json Stats(double duration_s) const;
 
  private:
   SimulatedAutopilot autopilot_;
-  vehicle::UdpLink link_;
+  std::unique_ptr<vehicle::ByteLink> link_;
 };
 
-// The scenario's vehicles served over MAVLink, in scenario order, when `kind` has an autopilot
-// (none natively): vehicle i on base_port + 40 + i, signed with KEYS_DIR/<uav>.key when
-// keys_dir is set. The simulator's one way to serve a fleet, lockstep or wall clock.
+// The scenario's vehicles served, in scenario order, when `kind` has an autopilot (none
+// natively): over MAVLink, vehicle i on base_port + 40 + i, signed with KEYS_DIR/<uav>.key when
+// keys_dir is set; over PX4's DDS topics, vehicle i as PX4 instance i on `participant`'s domain
+// (namespace px4_i, none for the first). The simulator's one way to serve a fleet.
 std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind kind, const sim::World& world,
-                                                              int base_port, const std::string& keys_dir);
+                                                              int base_port, const std::string& keys_dir,
+                                                              int participant = 0);
 
 // The companion's options for a vehicle whose autopilot's origin lies at p_W_origin; signing
 // timestamps run from the simulated clock's zero at 2026-01-01 (a lockstep is repeatable).

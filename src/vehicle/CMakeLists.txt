@@ -9,6 +9,6 @@ target_link_libraries(px4_msgs_c PRIVATE px4_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(px4_msgs_c SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 interceptor_library(vehicle
   SOURCES autopilot_modes.cc byte_link.cc emulated_autopilot.cc endpoint.cc mavlink_frame.cc mavlink_messages.cc
-    mavlink_vehicle.cc px4_dds.cc
+    mavlink_vehicle.cc px4_dds.cc px4_dds_link.cc
   PUBLIC_DEPS interceptor::core px4_msgs_c
   PRIVATE_DEPS OpenSSL::Crypto)

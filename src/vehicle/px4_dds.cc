@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 namespace interceptor::vehicle::px4 {
 
@@ -25,6 +26,19 @@ const char* Path(Topic t) {
 
 std::uint32_t Ms(std::uint64_t t_us) { return static_cast<std::uint32_t>(t_us / 1000); }
 }  // namespace
+
+std::uint8_t SystemIdOfNamespace(const std::string& ns) {
+  constexpr std::string_view kPrefix = "px4_";
+  if (!ns.starts_with(kPrefix) || ns.size() == kPrefix.size() || ns.size() > kPrefix.size() + 3) return 1;
+  int n = 0;
+  for (char c : ns.substr(kPrefix.size())) {
+    if (c < '0' || c > '9') return 1;
+    n = n * 10 + (c - '0');
+  }
+  return n < 255 ? static_cast<std::uint8_t>(n + 1) : 1;
+}
+
+std::string NamespaceOfInstance(int instance) { return instance == 0 ? "" : "px4_" + std::to_string(instance); }
 
 bool ToAutopilot(Topic t) {
   switch (t) {

@@ -46,6 +46,11 @@ inline constexpr std::array<Topic, 7> kTopics = {
     Topic::kOffboardControlMode, Topic::kTrajectorySetpoint, Topic::kVehicleCommand,     Topic::kVehicleCommandAck,
     Topic::kVehicleOdometry,     Topic::kVehicleStatus,      Topic::kVehicleLandDetected};
 
+// PX4's multi-vehicle convention: instance N (from 0) has system id N + 1 and DDS namespace
+// "px4_N", instance 0 none. The system id a namespace stands for (1 for none or another name).
+std::uint8_t SystemIdOfNamespace(const std::string& ns);
+std::string NamespaceOfInstance(int instance);
+
 // Which way a topic goes: to the autopilot (fmu/in) or from it (fmu/out).
 bool ToAutopilot(Topic t);
 // The DDS topic as ROS 2 names it: "rt/" + the namespace of a multi-vehicle set-up ("px4_1/";

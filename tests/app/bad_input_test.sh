@@ -50,7 +50,7 @@ run: --seed: Value -1 not in range|run --seed -1
 run: --seed: Value 9007199254740993 not in range|run --seed 9007199254740993
 run: --perception must be camera or oracle|run --perception lidar --out W/r
 run: --guidance must be pursuit or standoff|run --guidance ram --out W/r
-native, mavlink-px4 or mavlink-ardupilot|run --vehicles mavlink-betaflight --out W/r
+native, mavlink-px4, mavlink-ardupilot or px4-dds|run --vehicles mavlink-betaflight --out W/r
 a_file is a file, not a folder|run --out W/a_file
 W/nowhere/checkpoint.json: no checkpoint to resume from|run --resume W/nowhere
 W/missing.yaml:1:1: \(file\): cannot open the file|run --scenario W/missing.yaml --out W/r
@@ -75,7 +75,9 @@ master: --wait: a wait is above 0 and at most 3600 s, not -1|master --land-all -
 agent: --uav is required|agent
 agent: --duration: a duration is above 0 and at most 86400 s, not 0|agent --uav uav1 --duration 0
 mavlink:udpin://HOST:PORT|agent --uav uav1 --vehicle udp://127.0.0.1:14540
-PX4's DDS topics are not flown|agent --uav uav1 --vehicle px4:dds:px4_1 --domain 97
+--vehicle-key signs MAVLink 2; px4:dds:px4_1 carries none|agent --uav uav1 --vehicle px4:dds:px4_1 --vehicle-key W/bad.key --domain 97
+run: --vehicles px4-dds flies over a DDS domain|run --vehicles px4-dds --out W/r
+--vehicles px4-dds is served on a DDS domain: sim --serve|sim --vehicles px4-dds --duration 1
 agent: --uav uav9 is not in the scenario|agent --uav uav9
 agent: --perception must be camera or oracle|agent --uav uav1 --perception lidar
 vehicle endpoint tcp://127.0.0.1:1: unknown scheme|agent --uav uav1 --vehicle tcp://127.0.0.1:1

@@ -148,7 +148,9 @@ class DistributedTest : public ::testing::Test {
     for (const std::string u : {"uav1", "uav2", "uav3"}) {
       auto a = Common();
       a.insert(a.begin(), {"agent", "--uav", u});
-      if (vehicles_ != "native")
+      if (vehicles_ == "px4-dds")  // PX4 instance `index`: namespace px4_<index>, none for the first
+        a.insert(a.end(), {"--vehicle", index == 0 ? "px4:dds" : "px4:dds:px4_" + std::to_string(index)});
+      else if (vehicles_ != "native")
         a.insert(a.end(), {"--vehicle", "mavlink:udpin://127.0.0.1:" + std::to_string(MavlinkPort() + index)});
       if (!keys_.empty()) a.insert(a.end(), {"--vehicle-key", keys_ + "/" + u + ".key"});
       procs_->Start(u, a);
@@ -233,6 +235,7 @@ class DistributedTest : public ::testing::Test {
     return out;
   }
   void LandsEveryVehicleOnTheOrder(const std::function<void()>& order, const std::string& reason);
+  void FliesTheMissionThroughAutopilots(const std::string& kind, bool signed_links = false);
   std::string dir_, domain_;
   std::string vehicles_ = "native", keys_, scenario_;
   std::unique_ptr<Processes> procs_;
@@ -257,6 +260,20 @@ TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
 
 // The link's own account: every vehicle's MAVLink clean, set-points streamed, and the bytes a
 // vehicle costs each way.
+void ExpectCleanMavlink(const nlohmann::json& s, const std::string& kind);
+
+// The whole mission, every vehicle behind an emulated autopilot of `kind`: complete up to the
+// grab's aim, no agent lost, every link clean.
+void DistributedTest::FliesTheMissionThroughAutopilots(const std::string& kind, bool signed_links) {
+  OverMavlink(kind, signed_links);
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  ExpectCleanMavlink(s, kind);
+}
+
 void ExpectCleanMavlink(const nlohmann::json& s, const std::string& kind) {
   ASSERT_EQ(s["vehicle_link"]["kind"], kind) << s.dump(1);
   for (const char* uav : {"uav1", "uav2", "uav3"}) {
@@ -271,24 +288,14 @@ void ExpectCleanMavlink(const nlohmann::json& s, const std::string& kind) {
 
 // The whole mission with each vehicle behind an emulated PX4 over MAVLink 2 on UDP (each agent
 // listening on its port, as on PX4 SITL's 14540 + instance); and behind ArduPilot, every link signed.
-TEST_F(DistributedTest, TheMissionCompletesOverMavlinkToPx4) {
-  OverMavlink("mavlink-px4");
-  StartAll();
-  const nlohmann::json s = FinishAndSummary();
-  ASSERT_FALSE(s.is_null());
-  ExpectTheMissionFlownUpToTheGrabsAim(s);
-  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
-  ExpectCleanMavlink(s, "mavlink-px4");
-}
+TEST_F(DistributedTest, TheMissionCompletesOverMavlinkToPx4) { FliesTheMissionThroughAutopilots("mavlink-px4"); }
+
+// The whole mission with each vehicle an emulated PX4 on its DDS topics (rt/[px4_N/]fmu/...),
+// the agents' companions on the fleet's domain.
+TEST_F(DistributedTest, TheMissionCompletesOverPx4DdsTopics) { FliesTheMissionThroughAutopilots("px4-dds"); }
 
 TEST_F(DistributedTest, TheMissionCompletesOverSignedMavlinkToArduPilot) {
-  OverMavlink("mavlink-ardupilot", /*signed_links=*/true);
-  StartAll();
-  const nlohmann::json s = FinishAndSummary();
-  ASSERT_FALSE(s.is_null());
-  ExpectTheMissionFlownUpToTheGrabsAim(s);
-  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
-  ExpectCleanMavlink(s, "mavlink-ardupilot");
+  FliesTheMissionThroughAutopilots("mavlink-ardupilot", /*signed_links=*/true);
 }
 
 // uav3's link to its PX4 cut for 5 s while it pops: its agent holds and says so, the master gives

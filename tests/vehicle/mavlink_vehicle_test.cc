@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <poll.h>
 #include <pty.h>
 #include <unistd.h>
 
 #include "tests/vehicle/vehicle_bench.h"
 #include "vehicle/byte_link.h"
+#include "vehicle/px4_dds_link.h"
 
 namespace interceptor::vehicle {
 namespace {
@@ -158,6 +160,30 @@ void FliesAWholeFlightOverUdp(Autopilot a) {
   EXPECT_EQ(companion_end.bytes_sent() + companion_end.bytes_dropped(), b.companion.bytes_sent());
 }
 TEST(MavlinkVehicle, FliesAWholeFlightOverUdpOnPx4) { FliesAWholeFlightOverUdp(Autopilot::kPx4); }
+
+// The whole flight on PX4 over its DDS topics on loopback (two participants of one domain): the
+// companion's state machine and PX4's rules as over MAVLink, the wire PX4's.
+TEST(MavlinkVehicle, FliesAWholeFlightOverPx4DdsTopics) {
+  setenv("CYCLONEDDS_URI",
+         ("file://" + std::string(INTERCEPTOR_SOURCE_DIR) + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
+  const dds_entity_t companion_pp = dds_create_participant(232, nullptr, nullptr);
+  const dds_entity_t autopilot_pp = dds_create_participant(232, nullptr, nullptr);
+  ASSERT_GT(companion_pp, 0);
+  ASSERT_GT(autopilot_pp, 0);
+  {
+    Px4DdsLink companion_end(companion_pp, "", Px4DdsSide::kCompanion, 1);
+    Px4DdsLink autopilot_end(autopilot_pp, "", Px4DdsSide::kAutopilot, 1);
+    dds_sleepfor(DDS_MSECS(300));  // discovery
+    Bench b(Autopilot::kPx4, kStart);
+    b.down_pipe = Through(autopilot_end, companion_end);
+    b.up_pipe = Through(companion_end, autopilot_end);
+    FliesAWholeFlight(b, Autopilot::kPx4);
+    EXPECT_EQ(companion_end.bytes_received(), autopilot_end.bytes_sent());
+    EXPECT_EQ(autopilot_end.bytes_received(), companion_end.bytes_sent());
+  }
+  dds_delete(companion_pp);
+  dds_delete(autopilot_pp);
+}
 TEST(MavlinkVehicle, FliesAWholeFlightOverUdpOnArduPilot) { FliesAWholeFlightOverUdp(Autopilot::kArduPilot); }
 
 // A pseudo-terminal's controlling side as a ByteLink: the autopilot's end of the serial line.

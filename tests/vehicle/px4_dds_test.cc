@@ -36,6 +36,17 @@ TEST(Px4Dds, TopicsAreNamedAsPx4AndRos2NameThem) {
   EXPECT_EQ(in, 3);
 }
 
+// PX4's multi-vehicle convention: instance N is system N + 1 under px4_N, instance 0 has none.
+TEST(Px4Dds, InstancesAreNamespacedAndNumberedAsPx4Does) {
+  EXPECT_EQ(NamespaceOfInstance(0), "");
+  EXPECT_EQ(NamespaceOfInstance(2), "px4_2");
+  EXPECT_EQ(SystemIdOfNamespace(""), 1);
+  EXPECT_EQ(SystemIdOfNamespace("px4_1"), 2);
+  EXPECT_EQ(SystemIdOfNamespace("px4_12"), 13);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(SystemIdOfNamespace(NamespaceOfInstance(i)), i + 1);
+  for (const char* other : {"px4_", "px4_x", "drone7", "px4_9999"}) EXPECT_EQ(SystemIdOfNamespace(other), 1) << other;
+}
+
 // DDS matches a writer to a reader only when the writer offers at least what the reader asks:
 // reliable >= best effort, transient local >= volatile.
 bool Compatible(const Qos& writer, const Qos& reader) {
