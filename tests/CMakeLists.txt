@@ -134,7 +134,7 @@ set_tests_properties(bad_input_test PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME full_disk_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/full_disk_test.sh $<TARGET_FILE:interceptor>
          ${CMAKE_CURRENT_BINARY_DIR}/full_disk)
 set_tests_properties(full_disk_test PROPERTIES LABELS closed_loop TIMEOUT 120)
-# interceptor vehicle check|hover against interceptor sim --vehicles mavlink-*, on the wall clock
+# interceptor vehicle check|hover against interceptor sim --vehicles mavlink-*|px4-dds, on the wall clock
 # (label distributed: real processes and ports; about 15 s).
 add_test(NAME vehicle_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/vehicle_cli_test.sh $<TARGET_FILE:interceptor>
          ${CMAKE_CURRENT_BINARY_DIR}/vehicle_cli)

@@ -13,6 +13,9 @@ namespace interceptor {
 // A seed: an integer in [0, 2^53], the range a run record (JSON) keeps exactly and a resume reads.
 inline CLI::Validator SeedCheck() { return CLI::Range(0LL, 1LL << 53); }
 
+// A DDS domain id: 0 to 232, the ids whose RTPS ports (7400 + 250 x id + offsets) fit in 16 bits.
+inline CLI::Validator DomainCheck() { return CLI::Range(0, 232); }
+
 // A number of seconds: finite, above 0 and at most `max_s` (NaN, 0 and negative refused).
 inline CLI::Validator SecondsCheck(double max_s, const std::string& what = "a time") {
   char max_text[32];

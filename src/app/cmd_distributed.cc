@@ -33,7 +33,7 @@ void AddCommon(CLI::App* c, ProcessCliOptions& o) {
                 "scenario YAML (default: the embedded challenge1); the same for every process");
   c->add_option("--seed", o.seed, "override the scenario's seed")->check(SeedCheck());
   c->add_option("--duration", o.duration, "override the scenario's duration [s]")->check(DurationCheck());
-  c->add_option("--domain", o.dds.domain, "DDS domain id (default: the configuration's, else 0)");
+  c->add_option("--domain", o.dds.domain, "DDS domain id (default: the configuration's, else 0)")->check(DomainCheck());
   c->add_option("--dds-config", o.dds.config,
                 "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");
 }

@@ -100,6 +100,8 @@ void RegisterRunCommands(CLI::App& app) {
         o->uav_model = c.at("options").at("uav_model");
         o->vehicles = c.at("options").value("vehicles", "native");
         for (const char* key : {"t", "events_lines", "telemetry_lines", "agents"}) c.at(key);  // all there, or refused
+        for (const auto& agent : c.at("agents"))
+          for (const char* key : {"uav", "state"}) agent.at(key);
         o->out = o->resume;
       } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not a checkpoint: " + e.what());

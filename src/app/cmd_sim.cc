@@ -15,6 +15,7 @@
 #include "app/distributed.h"
 #include "app/runner.h"
 #include "app/randomize.h"
+#include "comms/dds_domain.h"
 #include "core/clock.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -167,13 +168,16 @@ class ScriptedFlight {
   int frames_ = 0;
   std::vector<sim::SimEvent> events_;
   sim::RenderedFrame frame_;
-  std::vector<std::unique_ptr<ServedMavlinkVehicle>> served_;  // --vehicles mavlink-*: by scenario order
+  std::shared_ptr<DdsDomain> domain_;                          // --vehicles px4-dds: PX4's topics are on it
+  std::vector<std::unique_ptr<ServedMavlinkVehicle>> served_;  // --vehicles other than native: by scenario order
 };
 
 ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o)
     : o_(o),
       world_(scenario),
-      served_(ServeFleet(ParseVehicleLinkKind(o.vehicles, "sim"), world_, o.mavlink_port, o.vehicle_keys)) {}
+      domain_(ParseVehicleLinkKind(o.vehicles, "sim") == VehicleLinkKind::kPx4Dds ? JoinDomain(o.dds, "sim") : nullptr),
+      served_(ServeFleet(ParseVehicleLinkKind(o.vehicles, "sim"), world_, o.mavlink_port, o.vehicle_keys,
+                         domain_ ? domain_->participant() : 0)) {}
 
 void ScriptedFlight::Pilot() {
   for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
@@ -320,16 +324,19 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--speed", o->speed, "--serve: pace simulated time to this many times the wall clock (0: unpaced)")
       ->check(CLI::Range(0.0, 1000.0))
       ->excludes("--realtime");
-  s->add_option("--domain", o->dds.domain, "--serve: DDS domain id (default: the configuration's, else 0)");
-  s->add_option("--dds-config", o->dds.config, "--serve: Cyclone DDS XML configuration");
+  s->add_option("--domain", o->dds.domain,
+                "--serve or --vehicles px4-dds: DDS domain id (default: the configuration's, else 0)")
+      ->check(DomainCheck());
+  s->add_option("--dds-config", o->dds.config, "--serve or --vehicles px4-dds: Cyclone DDS XML configuration");
   s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")
       ->capture_default_str()
       ->check(SecondsCheck(3600, "a wait"));
   s->add_option(
        "--vehicles", o->vehicles,
        "native (--serve: over the feed; else the --script flies), or each vehicle behind an emulated autopilot over "
-       "MAVLink 2 on UDP: mavlink-px4, mavlink-ardupilot (without --serve: at the wall clock's pace, for any "
-       "companion: interceptor vehicle, MAVSDK, QGroundControl)")
+       "MAVLink 2 on UDP: mavlink-px4, mavlink-ardupilot, or over PX4's DDS topics: px4-dds (vehicle i as PX4 "
+       "instance i); without --serve at the wall clock's pace, for any companion: interceptor vehicle, MAVSDK, "
+       "QGroundControl, a ROS 2 node")
       ->capture_default_str();
   s->add_option("--mavlink-port", o->mavlink_port,
                 "--vehicles mavlink-*: vehicle i (from 0) talks to its companion on 127.0.0.1 at this port + i, "

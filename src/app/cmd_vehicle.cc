@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_checks.h"
+#include "app/distributed.h"
 #include "app/commands.h"
 #include "app/vehicle_link.h"
+#include "comms/dds_domain.h"
 #include "core/error.h"
 #include "core/frames.h"
 #include "vehicle/endpoint.h"
@@ -29,6 +31,7 @@ constexpr double kAltitudeTolerance =
 struct VehicleCliOptions {
   std::string vehicle, key;
   double timeout_s = 30, altitude = 3, seconds = 5;
+  DdsOptions dds;  // px4:dds: the domain PX4's topics are on
 };
 
 // The companion on the wall clock: one tick reads what came, sends the command, and waits for
@@ -37,7 +40,8 @@ class WallClockVehicle {
  public:
   explicit WallClockVehicle(const VehicleCliOptions& o)
       : endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
-        vehicle_(Open(endpoint_), Vec3::Zero(), nullptr,
+        domain_(endpoint_.kind == vehicle::EndpointKind::kPx4Dds ? JoinDomain(o.dds, "vehicle") : nullptr),
+        vehicle_(Open(endpoint_, domain_), Vec3::Zero(), nullptr,
                  o.key.empty() ? std::nullopt : std::optional(mavlink::ReadSigningKeyFile(o.key, 0)), UnixUsNow()),
         t0_(WallClock::now()) {}
 
@@ -62,13 +66,14 @@ class WallClockVehicle {
   std::string url() const { return vehicle::ToString(endpoint_); }
 
  private:
-  static std::unique_ptr<vehicle::ByteLink> Open(const vehicle::VehicleEndpoint& e) {
-    if (!e.IsMavlink())
+  static std::unique_ptr<vehicle::ByteLink> Open(const vehicle::VehicleEndpoint& e,
+                                                 const std::shared_ptr<DdsDomain>& domain) {
+    if (e.kind == vehicle::EndpointKind::kSim)
       throw InputError(
-          "vehicle: --vehicle must be a MAVLink endpoint (mavlink:udpin://, "
-          "mavlink:udp://, mavlink:serial:), not " +
+          "vehicle: --vehicle must be an autopilot's endpoint (mavlink:udpin://, "
+          "mavlink:udp://, mavlink:serial:, px4:dds[:NS]), not " +
           vehicle::ToString(e));
-    return vehicle::OpenByteLink(e);
+    return OpenCompanionLink(e, domain ? domain->participant() : 0);
   }
   static std::uint64_t UnixUsNow() {
     return static_cast<std::uint64_t>(
@@ -77,6 +82,7 @@ class WallClockVehicle {
   }
 
   vehicle::VehicleEndpoint endpoint_;
+  std::shared_ptr<DdsDomain> domain_;  // px4:dds only
   RemoteMavlinkVehicle vehicle_;
   WallClock::time_point t0_;
   long ticks_ = 0;
@@ -158,12 +164,16 @@ int Hover(const VehicleCliOptions& o) {
 
 void RegisterVehicleCommands(CLI::App& app) {
   auto o = std::make_shared<VehicleCliOptions>();
-  CLI::App* v = app.add_subcommand("vehicle", "One vehicle over MAVLink 2 on the wall clock: check it, or hover it");
+  CLI::App* v = app.add_subcommand(
+      "vehicle", "One vehicle over MAVLink 2 or PX4's DDS topics on the wall clock: check it, or hover it");
   v->require_subcommand(1);
   const auto common = [&](CLI::App* c) {
     c->add_option("--vehicle", o->vehicle,
-                  "mavlink:udpin://HOST:PORT, mavlink:udp://HOST:PORT or mavlink:serial:DEV:BAUD")
+                  "mavlink:udpin://HOST:PORT, mavlink:udp://HOST:PORT, mavlink:serial:DEV:BAUD or px4:dds[:NS]")
         ->required();
+    c->add_option("--domain", o->dds.domain, "px4:dds: the DDS domain id (default: the configuration's, else 0)")
+        ->check(DomainCheck());
+    c->add_option("--dds-config", o->dds.config, "px4:dds: a Cyclone DDS XML configuration");
     c->add_option("--vehicle-key", o->key, "a MAVLink 2 signing key file (64 hex digits)");
     c->add_option("--timeout", o->timeout_s, "seconds to wait for each stage")
         ->capture_default_str()

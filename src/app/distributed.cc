@@ -20,13 +20,21 @@
 #include "comms/sim_link.h"
 #include "core/clock.h"
 #include "core/error.h"
-#include "vehicle/px4_dds_link.h"
 #include "core/file_io.h"
 #include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
 
 namespace interceptor {
+
+std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& node) {
+  if (!o.config.empty()) {
+    if (!std::filesystem::exists(o.config)) throw InputError(o.config + ": no such DDS configuration");
+    const std::string uri = "file://" + std::filesystem::absolute(o.config).string();
+    setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  }
+  return std::make_shared<DdsDomain>(o.domain, node);
+}
 
 namespace {
 
@@ -37,15 +45,6 @@ constexpr double kPoll = 0.05;       // [s] wall
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double EpochSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-std::shared_ptr<DdsDomain> Join(const DdsOptions& o, const std::string& node) {
-  if (!o.config.empty()) {
-    if (!std::filesystem::exists(o.config)) throw InputError(o.config + ": no such DDS configuration");
-    const std::string uri = "file://" + std::filesystem::absolute(o.config).string();
-    setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-  }
-  return std::make_shared<DdsDomain>(o.domain, node);
 }
 
 void PrintJsonLine(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
@@ -127,7 +126,7 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
       o_(o),
       ids_(UavIds(s)),
       lockstep_(s, o.perception, "sim --serve"),
-      domain_(Join(o.dds, "sim")),
+      domain_(JoinDomain(o.dds, "sim")),
       link_(domain_, ids_),
       bus_({domain_, /*monitor=*/true}),
       record_(s, o.out_dir),
@@ -367,15 +366,11 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
       endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
       vehicle_key_(SigningKeyFor(o, endpoint_)),
-      domain_(Join(o.dds, o.uav)),
+      domain_(JoinDomain(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav) {
   // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
-  if (endpoint_.IsMavlink()) vehicle_link_ = vehicle::OpenByteLink(endpoint_);
-  if (endpoint_.kind == vehicle::EndpointKind::kPx4Dds)
-    vehicle_link_ =
-        std::make_unique<vehicle::Px4DdsLink>(domain_->participant(), endpoint_.ns, vehicle::Px4DdsSide::kCompanion,
-                                              vehicle::px4::SystemIdOfNamespace(endpoint_.ns));
+  vehicle_link_ = OpenCompanionLink(endpoint_, domain_->participant());
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
 }
 
@@ -497,7 +492,7 @@ static void OnLandAllSignal(int /*signal*/) { g_land_all = true; }
 
 void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   std::signal(SIGUSR1, OnLandAllSignal);
-  auto domain = Join(o.dds, "master");
+  auto domain = JoinDomain(o.dds, "master");
   DdsBus bus({domain, false});
   ClockLink clock(domain);
   OperatorLink orders(domain, OperatorLink::End::kMaster);
@@ -538,7 +533,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
 }
 
 bool SendLandAll(const MasterProcessOptions& o, double wait_s) {
-  auto domain = Join(o.dds, "operator");
+  auto domain = JoinDomain(o.dds, "operator");
   OperatorLink link(domain, OperatorLink::End::kOperator, "master --land-all, pid " + std::to_string(getpid()));
   return link.Send(OperatorOrder::kLandAll, wait_s);
 }

@@ -6,6 +6,7 @@
 // answers with its setpoint.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,10 @@ struct DdsOptions {
   int domain = -1;     // -1: the configuration's (0 without one)
   std::string config;  // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
 };
+
+class DdsDomain;
+// This process on the domain `o` names, as `node` (o.config, when set, is the Cyclone XML).
+std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& node);
 
 struct ServeOptions {
   DdsOptions dds;

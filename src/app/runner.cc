@@ -181,9 +181,9 @@ void MissionRun::CheckReplay(double t) const {
   if (!resume_t_ || !(t > *resume_t_ - 1e-9 && t < *resume_t_ + kControlDt / 2)) return;
   for (const auto& saved : o_.resume->at("agents"))
     for (const Vehicle& v : vehicles_)
-      if (saved["uav"] == v.id && SnapshotJson(v.agent->Snapshot()) != saved["state"])
+      if (saved.at("uav") == v.id && SnapshotJson(v.agent->Snapshot()) != saved.at("state"))
         throw std::runtime_error("resume: the replayed state of " + v.id + " differs from the checkpoint's (" +
-                                 SnapshotJson(v.agent->Snapshot()).dump() + " vs " + saved["state"].dump() + ")");
+                                 SnapshotJson(v.agent->Snapshot()).dump() + " vs " + saved.at("state").dump() + ")");
 }
 
 // The checkpoint: enough to restart after the process is killed (see RunOptions::resume).

@@ -135,6 +135,14 @@ nlohmann::json ServedMavlinkVehicle::Stats(double duration_s) const {
 
 // ---------------------------------------------------------------- the companion's end
 
+std::unique_ptr<vehicle::ByteLink> OpenCompanionLink(const vehicle::VehicleEndpoint& e, int participant) {
+  if (e.IsMavlink()) return vehicle::OpenByteLink(e);
+  if (e.kind != vehicle::EndpointKind::kPx4Dds) return nullptr;
+  INTERCEPTOR_CHECK(participant > 0, "px4:dds needs the process on a DDS domain");
+  return std::make_unique<vehicle::Px4DdsLink>(participant, e.ns, vehicle::Px4DdsSide::kCompanion,
+                                               vehicle::px4::SystemIdOfNamespace(e.ns));
+}
+
 vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,
                                                 std::function<bool(const Vec3&)> allowed,
                                                 std::optional<mavlink::SigningKey> key) {

@@ -113,6 +113,11 @@ std::vector<std::unique_ptr<ServedMavlinkVehicle>> ServeFleet(VehicleLinkKind ki
                                                               int base_port, const std::string& keys_dir,
                                                               int participant = 0);
 
+// The companion's link to the vehicle a URL names: a socket or a serial line for mavlink:*, PX4's
+// topics on `participant`'s domain for px4:dds[:NS] (the system id PX4's convention gives NS);
+// nullptr for sim.
+std::unique_ptr<vehicle::ByteLink> OpenCompanionLink(const vehicle::VehicleEndpoint& e, int participant);
+
 // The companion's options for a vehicle whose autopilot's origin lies at p_W_origin; signing
 // timestamps run from the simulated clock's zero at 2026-01-01 (a lockstep is repeatable).
 vehicle::MavlinkVehicleOptions CompanionOptions(vehicle::Autopilot a, std::uint8_t sysid, const Vec3& p_W_origin,

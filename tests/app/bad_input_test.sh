@@ -73,17 +73,18 @@ perception eval: --uav-detector: magic not in \{classical,dnn\}|perception eval 
 --duration: a duration is above 0 and at most 86400 s, not 0|master --duration 0
 master: --wait: a wait is above 0 and at most 3600 s, not -1|master --land-all --wait -1
 agent: --uav is required|agent
+agent: --domain: Value 235 not in range 0 to 232|agent --uav uav1 --domain 235
+vehicle check: --domain: Value 300 not in range 0 to 232|vehicle check --vehicle px4:dds --domain 300
 agent: --duration: a duration is above 0 and at most 86400 s, not 0|agent --uav uav1 --duration 0
 mavlink:udpin://HOST:PORT|agent --uav uav1 --vehicle udp://127.0.0.1:14540
 --vehicle-key signs MAVLink 2; px4:dds:px4_1 carries none|agent --uav uav1 --vehicle px4:dds:px4_1 --vehicle-key W/bad.key --domain 97
 run: --vehicles px4-dds flies over a DDS domain|run --vehicles px4-dds --out W/r
---vehicles px4-dds is served on a DDS domain: sim --serve|sim --vehicles px4-dds --duration 1
 agent: --uav uav9 is not in the scenario|agent --uav uav9
 agent: --perception must be camera or oracle|agent --uav uav1 --perception lidar
 vehicle endpoint tcp://127.0.0.1:1: unknown scheme|agent --uav uav1 --vehicle tcp://127.0.0.1:1
 W/missing.key|agent --uav uav1 --vehicle mavlink:udpin://127.0.0.1:31750 --vehicle-key W/missing.key
 vehicle check: --vehicle is required|vehicle check
-must be a MAVLink endpoint|vehicle check --vehicle sim
+must be an autopilot's endpoint|vehicle check --vehicle sim
 vehicle endpoint mavlink:udp://127.0.0.1:99999: bad port '99999'|vehicle hover --vehicle mavlink:udp://127.0.0.1:99999
 W/bad.key|vehicle check --vehicle mavlink:udpin://127.0.0.1:31751 --vehicle-key W/bad.key
 vehicle hover: --altitude: Value 0 not in range|vehicle hover --vehicle mavlink:udpin://127.0.0.1:31752 --altitude 0

@@ -47,9 +47,9 @@ echo "interrupted at $at s, resumed and completed"
 
 # A folder changed since its checkpoint is not resumed: a run stopped dead at 30 s (as a kill
 # leaves it), then its events deleted, or the checkpoint's line count edited, or a key of the
-# checkpoint removed: each refused, exit 2, the file named.
+# checkpoint or of an agent's record in it removed: each refused, exit 2, the file named.
 "$bin" run --perception oracle --seed 4 --out "$work/dead" --abort-at 30 > /dev/null
-for damage in deleted edited keyless; do
+for damage in deleted edited keyless stateless; do
   rm -rf "$work/d_$damage" && cp -r "$work/dead" "$work/d_$damage"
   case $damage in
     deleted)
@@ -60,6 +60,9 @@ for damage in deleted edited keyless; do
       pattern="events.jsonl: not the file its checkpoint saw" ;;
     keyless)
       jq 'del(.agents)' "$work/dead/checkpoint.json" > "$work/d_$damage/checkpoint.json"
+      pattern="not a checkpoint" ;;
+    stateless)  # an agent's record without its state (read past its end, before)
+      jq 'del(.agents[1].state)' "$work/dead/checkpoint.json" > "$work/d_$damage/checkpoint.json"
       pattern="not a checkpoint" ;;
   esac
   expect_exit 2 "$pattern" run --resume "$work/d_$damage"

@@ -166,8 +166,8 @@ TEST(MavlinkVehicle, FliesAWholeFlightOverUdpOnPx4) { FliesAWholeFlightOverUdp(A
 TEST(MavlinkVehicle, FliesAWholeFlightOverPx4DdsTopics) {
   setenv("CYCLONEDDS_URI",
          ("file://" + std::string(INTERCEPTOR_SOURCE_DIR) + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
-  const dds_entity_t companion_pp = dds_create_participant(232, nullptr, nullptr);
-  const dds_entity_t autopilot_pp = dds_create_participant(232, nullptr, nullptr);
+  const dds_entity_t companion_pp = dds_create_participant(202, nullptr, nullptr);
+  const dds_entity_t autopilot_pp = dds_create_participant(202, nullptr, nullptr);
   ASSERT_GT(companion_pp, 0);
   ASSERT_GT(autopilot_pp, 0);
   {

@@ -26,8 +26,8 @@ class Px4DdsLinkTest : public ::testing::Test {
            ("file://" + std::string(INTERCEPTOR_SOURCE_DIR) + "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
   }
   void SetUp() override {
-    // Domains 230 and up, one a test: none of the other suites' (comms 100-199, distributed 10 + index).
-    const int domain = 230 + Offset();
+    // Domains 200 and up, one a test: none of the other suites' (comms 100-199, distributed 10 + index).
+    const int domain = 200 + Offset();
     companion_pp_ = dds_create_participant(domain, nullptr, nullptr);
     autopilot_pp_ = dds_create_participant(domain, nullptr, nullptr);
     ASSERT_GT(companion_pp_, 0);
