@@ -17,3 +17,4 @@ target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 interceptor_bench(mission_bench mission_bench.cc app_lib)
 interceptor_bench(vehicle_bench vehicle_bench.cc interceptor::vehicle)
 target_include_directories(vehicle_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(vehicle_bench PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

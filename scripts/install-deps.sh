@@ -30,6 +30,7 @@ TEST_PACKAGES=(
   clang libclang-rt-14-dev clang-tidy clang-format
   slurmctld slurmd slurm-client munge jq
   rosidl-tools python3-rosidl python3-catkin-pkg python3-empy
+  libfastrtps-dev fastddsgen
 )
 # Node.js and npm for the test oracles: Debian's packages where no node is on the PATH already
 # (a machine with another Node.js build keeps it; Debian's npm would conflict with its bundled one).
