@@ -77,6 +77,7 @@ std::string PathFitParams::Validate() const {
   if (max_iterations < 1 || max_damping_raises < 1) return "max_iterations and max_damping_raises must be at least 1";
   if (!(good_rms > 0) || !(good_coverage >= 0 && good_coverage <= 1))
     return "good_rms must be positive, good_coverage in [0, 1]";
+  if (!(good_min_width >= 0)) return "good_min_width must be at least 0";
   if (!(cost_tolerance >= 0) || !(step_tolerance >= 0)) return "the tolerances must not be negative";
   return "";
 }
@@ -208,7 +209,8 @@ PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, con
   fit.params.width = 2 * std::abs(q(4));
   fit.params.orientation = EulerZYXFromRotation(R);
   fit.coverage = Coverage(shape, q, pts);
-  fit.good = fit.rms < params.good_rms && fit.coverage > params.good_coverage;
+  fit.good = fit.rms < params.good_rms && fit.coverage > params.good_coverage &&
+             fit.params.width >= params.good_min_width;
   return fit;
 }
 

@@ -31,6 +31,10 @@ struct PathFitParams {
   double good_rms = 1.2;       // [m] residual below which the fit is usable (it includes the
                                //     measurement noise; the curve itself is far better)
   double good_coverage = 0.8;  // share of the curve that has data near it
+  // [m] an eight narrower than this is the curve folded along a straight stretch of data (both
+  // legs on it, so it is covered and close), not a path the target flies: seed 70016 fitted a
+  // racetrack 1.7 m wide at rms 0.22 m, coverage 0.95, to 6 s of a 19 m wide one
+  double good_min_width = 5.0;
   int min_points = 60;
   int max_iterations = 60;
   int max_damping_raises = 8;    // raisings of the damping within one iteration
@@ -45,7 +49,7 @@ struct PathFit {
   double rms = 0;            // [m] distance of the points to the fitted curve
   double coverage = 0;       // [0, 1]
   int points = 0;
-  bool good = false;  // rms and coverage good enough to use
+  bool good = false;  // rms, coverage and width good enough to use
 };
 
 PathFit FitFigureEight(const std::vector<Vec3>& points_W, const PathFitParams& params = {});

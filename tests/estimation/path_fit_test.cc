@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/units.h"
@@ -101,6 +104,45 @@ TEST(PathFit, DegenerateInputAndInvalidOptionsSaySo) {
   const PathFit refused = FitFigureEightShape(line, PathShape::kLemniscate, bad);
   EXPECT_EQ(refused.summary.termination, SolverTermination::kInvalidOptions);
   EXPECT_EQ(refused.summary.message, bad.Validate());
+}
+
+}  // namespace
+}  // namespace interceptor
+
+namespace interceptor {
+namespace {
+
+// Six seconds of the ball on a straight leg fit an eight folded along them (both legs on the
+// data, so it is close and covered) as well as any: such a fit is not good, whatever its
+// residual and coverage. Seed 70016 planned its grabs on a racetrack 1.7 m wide fitted to the
+// first 19 m of a 19 m wide one, and met the ball from behind.
+TEST(PathFit, AnEightFoldedAlongAStraightStretchIsNotGood) {
+  const FigureEightPath truth({PathShape::kRacetrack, Vec3(5.4, 0.4, 8.7), 51.7, 18.65, {DegToRad(12.3), 0, 0}});
+  constexpr double kSpeed = 3.2, kSeconds = 6.0;
+  double start = 0, flattest = 1e9;
+  for (double s = 0; s < truth.length(); s += 1.0) {
+    double turn = 0;
+    for (double a = s; a < s + kSpeed * kSeconds; a += 1.0)
+      turn += std::acos(
+          std::clamp(truth.Tangent(std::fmod(a, truth.length())).dot(truth.Tangent(std::fmod(a + 1.0, truth.length()))),
+                     -1.0, 1.0));
+    if (turn < flattest) flattest = turn, start = s;
+  }
+  std::mt19937_64 gen(70016);
+  std::normal_distribution<double> noise(0, 0.1);
+  std::vector<Vec3> pts;
+  for (double t = 0; t < kSeconds; t += 0.1)
+    pts.push_back(truth.Position(std::fmod(start + kSpeed * t, truth.length())) +
+                  Vec3(noise(gen), noise(gen), noise(gen)));
+  const PathFit fit = FitFigureEight(pts);
+  ASSERT_TRUE(fit.summary.usable()) << fit.summary.message;
+  std::printf("fit to a straight stretch: %s %.1f x %.1f m, residual %.2f m, coverage %.2f\n",
+              ToString(fit.params.shape), fit.params.length, fit.params.width, fit.rms, fit.coverage);
+  // Close and covered: the width alone tells the fold.
+  EXPECT_LT(fit.rms, PathFitParams{}.good_rms);
+  EXPECT_GT(fit.coverage, PathFitParams{}.good_coverage);
+  EXPECT_LT(fit.params.width, PathFitParams{}.good_min_width);
+  EXPECT_FALSE(fit.good);
 }
 
 }  // namespace
