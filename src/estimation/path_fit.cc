@@ -209,8 +209,8 @@ PathFit FitFigureEightShape(const std::vector<Vec3>& pts_W, PathShape shape, con
   fit.params.width = 2 * std::abs(q(4));
   fit.params.orientation = EulerZYXFromRotation(R);
   fit.coverage = Coverage(shape, q, pts);
-  fit.good = fit.rms < params.good_rms && fit.coverage > params.good_coverage &&
-             fit.params.width >= params.good_min_width;
+  fit.good =
+      fit.rms < params.good_rms && fit.coverage > params.good_coverage && fit.params.width >= params.good_min_width;
   return fit;
 }
 
