@@ -168,6 +168,7 @@ class ScriptedFlight {
   int frames_ = 0;
   std::vector<sim::SimEvent> events_;
   sim::RenderedFrame frame_;
+  VehicleLinkKind vehicles_;                                   // --vehicles
   std::shared_ptr<DdsDomain> domain_;                          // --vehicles px4-dds: PX4's topics are on it
   std::vector<std::unique_ptr<ServedMavlinkVehicle>> served_;  // --vehicles other than native: by scenario order
 };
@@ -175,9 +176,9 @@ class ScriptedFlight {
 ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o)
     : o_(o),
       world_(scenario),
-      domain_(ParseVehicleLinkKind(o.vehicles, "sim") == VehicleLinkKind::kPx4Dds ? JoinDomain(o.dds, "sim") : nullptr),
-      served_(ServeFleet(ParseVehicleLinkKind(o.vehicles, "sim"), world_, o.mavlink_port, o.vehicle_keys,
-                         domain_ ? domain_->participant() : 0)) {}
+      vehicles_(ParseVehicleLinkKind(o.vehicles, "sim")),
+      domain_(vehicles_ == VehicleLinkKind::kPx4Dds ? JoinDomain(o.dds, "sim") : nullptr),
+      served_(ServeFleet(vehicles_, world_, o.mavlink_port, o.vehicle_keys, domain_ ? domain_->participant() : 0)) {}
 
 void ScriptedFlight::Pilot() {
   for (std::size_t i = 0; i < world_.uav_ids().size(); ++i) {
