@@ -287,7 +287,7 @@ std::vector<Neighbour> Agent::Obstacles(double t, const VehicleState& s) const {
     nbrs.push_back({"target", team_ball_->p_W + (t - team_ball_->stamp) * team_ball_->v_W + Vec3(0, 0, cfg_.tether / 2),
                     team_ball_->v_W, kTargetPriority});
   Vec3 drone_W, drone_v_W;
-  if (grabbed_ && grabbed_at_ && t - *grabbed_at_ < kDroneAfterGrabFor && PredictBall(know_, t, drone_W, drone_v_W))
+  if (grabbed_ && grabbed_at_ && t - *grabbed_at_ < kDroneAfterGrabFor && PredictDrone(know_, t, drone_W, drone_v_W))
     nbrs.push_back({"target", drone_W + Vec3(0, 0, cfg_.tether), drone_v_W, kTargetPriority});
   if (know_.intruder.Fresh(t, kTargetObstacleFor))
     nbrs.push_back({"intruder", know_.intruder.position(), know_.intruder.velocity(), kTargetPriority});

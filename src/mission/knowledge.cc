@@ -25,6 +25,9 @@ constexpr int kRestartAfterRejected = 3;    // ball measurements in a row gated 
 constexpr double kDefaultSpeedGuess = 3.0;  // [m/s] a new filter's speed, with no estimate
 constexpr double kOnPath = 3.0;             // [m] a ball this near the fitted path is on it ...
 constexpr double kPathHeadingSigma = 0.5;   // [rad] ... heading the path's way (the nearest leg may be the other)
+// [m] a ball this far from the vehicle's centre is clear of its basket (the ball in the basket:
+// 0.5 m): tests/mission/knowledge_test.cc, DroneEstimate.IsTheBallsLastStateClearOfTheBasket
+constexpr double kClearOfVehicle = 1.5;
 }  // namespace
 
 void IntruderTrack::Absorb(const Detections& d, const std::vector<Vec3>& teammates_W) {
@@ -69,7 +72,7 @@ namespace {
 // One ball detection into the EKF (out-of-sequence frames left out, a filter that keeps gating
 // the ball out restarted), the phase round the fitted path, the low-ball watch and the fit's
 // track. True when it was fused.
-bool AbsorbBall(Knowledge& k, const Detections& d, const Detection& det) {
+bool AbsorbBall(Knowledge& k, const Detections& d, const Detection& det, const Vec3& p_uav) {
   const PositionMeasurement z = PositionFromPixel(det.center_px, det.range, d.K, d.X_WC, kPixelSigma, kRangeSigma);
   if (k.ball_ekf.initialised() && (!k.last_ball_seen || d.t_capture - *k.last_ball_seen > kReacquireAfter))
     k.ball_ekf = TargetEkf();
@@ -94,6 +97,8 @@ bool AbsorbBall(Knowledge& k, const Detections& d, const Detection& det) {
   k.ball_rejected_in_row = fused ? 0 : k.ball_rejected_in_row + 1;
   if (!fused) return false;
   k.last_ball_seen = d.t_capture;
+  if ((k.ball_ekf.position() - p_uav).norm() > kClearOfVehicle)
+    k.ball_clear = BallFix{k.ball_ekf.state(), k.ball_ekf_t, k.ball_speed_estimate};
   if (k.path) {
     const Vec3 v = k.ball_ekf.velocity();
     k.ball_phase.Update(*k.path, z.p_W, v, k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v.norm(), d.t_capture);
@@ -170,7 +175,7 @@ void AbsorbDetections(Knowledge& k, const Detections& d, const Vec3& p_uav, bool
   bool ball = false;  // the frame's first ball that was fused
   for (const Detection& det : d.items) {
     if (det.cls == DetectionClass::kBall && det.range > 0 && det.range < kMaxBallRange && !ball)
-      ball = AbsorbBall(k, d, det);
+      ball = AbsorbBall(k, d, det, p_uav);
     if (det.cls == DetectionClass::kBalloon && det.range > 0 && det.range < kMaxBalloonRange)
       AbsorbBalloon(k, d, det, p_uav, prior);
   }
@@ -214,11 +219,19 @@ bool MarkPoppedByTeam(Knowledge& k, const Vec3& p_W) {
   return true;
 }
 
-bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
-  if (!k.ball_ekf.initialised()) return false;
-  const double dt = std::max(0.0, t - k.ball_ekf_t);
+namespace {
+
+// The way round the fitted path at arc length s of a ball moving at v_W: BallDirectionOnPath's.
+double DirectionOnPath(const Knowledge& k, double s, const Vec3& v_W) {
+  if (k.ball_phase.direction() != 0) return k.ball_phase.direction();
+  return k.path && k.path->Tangent(s).dot(v_W) < 0 ? -1.0 : 1.0;
+}
+
+// PredictBall from the filter as it was at `fix`.
+bool PredictFrom(const Knowledge& k, const BallFix& fix, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
+  const double dt = std::max(0.0, t - fix.t);
   if (dt <= model_horizon) {
-    const TargetEkf::State x = TargetEkf::Propagate(k.ball_ekf.state(), dt);
+    const TargetEkf::State x = TargetEkf::Propagate(fix.x, dt);
     p_W = x.head<3>();
     v_W = TargetEkf::VelocityOf(x);
     return true;
@@ -226,21 +239,29 @@ bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double mode
   if (!k.path || !k.fit.good) return false;
   // From the estimate, by the path's displacement over the arc flown since (the estimate itself,
   // not its nearest point on the path: a ball in a basket is nowhere near the path).
+  const Vec3 p_fix = fix.x.head<3>(), v_fix = TargetEkf::VelocityOf(fix.x);
   double s = 0;
-  k.path->DistanceTo(k.ball_ekf.position(), &s);
-  const Vec3 v_now = k.ball_ekf.velocity();
-  const double direction = BallDirectionOnPath(k, s);
-  const double speed = k.ball_speed_estimate > 0 ? k.ball_speed_estimate : v_now.norm();
+  k.path->DistanceTo(p_fix, &s);
+  const double direction = DirectionOnPath(k, s, v_fix);
+  const double speed = fix.speed > 0 ? fix.speed : v_fix.norm();
   const double s_t = s + direction * speed * dt;
-  p_W = k.ball_ekf.position() + k.path->Position(s_t) - k.path->Position(s);
+  p_W = p_fix + k.path->Position(s_t) - k.path->Position(s);
   v_W = direction * speed * k.path->Tangent(s_t);
   return true;
 }
 
-double BallDirectionOnPath(const Knowledge& k, double s) {
-  if (k.ball_phase.direction() != 0) return k.ball_phase.direction();
-  return k.path && k.path->Tangent(s).dot(k.ball_ekf.velocity()) < 0 ? -1.0 : 1.0;
+}  // namespace
+
+bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
+  if (!k.ball_ekf.initialised()) return false;
+  return PredictFrom(k, BallFix{k.ball_ekf.state(), k.ball_ekf_t, k.ball_speed_estimate}, t, p_W, v_W, model_horizon);
 }
+
+bool PredictDrone(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon) {
+  return k.ball_clear && PredictFrom(k, *k.ball_clear, t, p_W, v_W, model_horizon);
+}
+
+double BallDirectionOnPath(const Knowledge& k, double s) { return DirectionOnPath(k, s, k.ball_ekf.velocity()); }
 
 bool MaybeFitPath(Knowledge& k, double t) {
   if ((k.last_fit && t - *k.last_fit < kFitEvery) || k.ball_track_W.size() < 60 ||

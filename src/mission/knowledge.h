@@ -74,11 +74,21 @@ class IntruderTrack {
   bool valid_ = false;
 };
 
+// The ball filter's state at one time, with the speed round the path estimated then.
+struct BallFix {
+  TargetEkf::State x = TargetEkf::State::Zero();
+  double t = 0;      // [s] the time the state is at
+  double speed = 0;  // [m/s] Knowledge::ball_speed_estimate
+};
+
 struct Knowledge {
   IntruderTrack intruder;
   TargetEkf ball_ekf;
-  double ball_ekf_t = 0;                    // [s] the time the EKF's state is at (while it is initialised)
-  long ball_out_of_sequence = 0;            // ball measurements older than the EKF's state, not fused
+  double ball_ekf_t = 0;          // [s] the time the EKF's state is at (while it is initialised)
+  long ball_out_of_sequence = 0;  // ball measurements older than the EKF's state, not fused
+  // The filter at the latest fused measurement with the ball clear of this vehicle: the ball on
+  // its tether, not in or against this vehicle's basket (where it no longer goes with the drone).
+  std::optional<BallFix> ball_clear;
   std::optional<double> last_ball_seen;     // [s] the latest fused ball measurement
   std::optional<double> ball_low_since;     // [s] since when every ball measurement lies near the ground
   int ball_hits = 0;                        // consecutive frames with the ball
@@ -129,6 +139,12 @@ int BalloonIndex(const Knowledge& k, int id);
 // grab it tells where the drone flies on, the tether above the ball: the drone is seen only
 // while a camera looks at it.
 bool PredictBall(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
+// Where the ball's drone flies at time t, the tether above the point this returns: PredictBall
+// from `ball_clear`, the ball's last state on its tether. After this vehicle's grab the filter
+// has followed the ball into the basket; a ball knocked off its tether and caught after (seed
+// 80162) stood still in the filter while the drone flew on, and the drone predicted over the
+// basket pushed the grabber to the ground for 40 s. False when no state was clear.
+bool PredictDrone(const Knowledge& k, double t, Vec3& p_W, Vec3& v_W, double model_horizon = 5.0);
 // The way the ball goes round the fitted path at arc length s: +1 with increasing arc length, -1
 // against it. The way round from the fit when known, else the filter's velocity there.
 double BallDirectionOnPath(const Knowledge& k, double s);

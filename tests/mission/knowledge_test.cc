@@ -144,6 +144,39 @@ TEST(BallEstimate, IsPredictedAlongThePathOrByTheModelForAFewSeconds) {
   EXPECT_GT(v.dot(path.Tangent(kSpeed * (t_last + 20.0))), 0);
 }
 
+// After a grab the filter follows the ball into the basket; the drone flies on from where the
+// ball last was clear of this vehicle. A ball knocked off its tether stood still in the filter
+// while the drone flew on (seed 80162).
+TEST(DroneEstimate, IsTheBallsLastStateClearOfTheBasket) {
+  FigureEightParams eight;
+  eight.length = 30;
+  eight.width = 10;
+  eight.center = Vec3(0, 0, 10);
+  const FigureEightPath path(eight);
+  constexpr double kSpeed = 3.0;
+  Knowledge k;
+  const Vec3 p_uav_W = path.Position(kSpeed * 6.0) + Vec3(0.5, 0, 0);  // where the ball meets the basket
+  double t = 0;
+  for (; t < 6.0; t += 1.0 / 30) AbsorbDetections(k, BallFrame(t, path.Position(kSpeed * t)), p_uav_W, true);
+  ASSERT_TRUE(k.ball_clear.has_value());
+  const double t_clear = k.ball_clear->t;
+  // In the basket for two seconds: the filter stops there, the fix stays.
+  for (; t < 8.0; t += 1.0 / 30) AbsorbDetections(k, BallFrame(t, p_uav_W + Vec3(-0.5, 0, 0)), p_uav_W, true);
+  EXPECT_EQ(k.ball_clear->t, t_clear);
+  EXPECT_LT(t_clear, 6.0 - 1.0 / kSpeed);
+  Vec3 ball, drone, v;
+  ASSERT_TRUE(PredictBall(k, 9.0, ball, v));
+  EXPECT_LT((ball - p_uav_W).norm(), 1.0);
+  // By the motion model a second and a half on, then along the fitted path.
+  ASSERT_TRUE(PredictDrone(k, 7.5, drone, v));
+  EXPECT_LT((drone - path.Position(kSpeed * 7.5)).norm(), 1.0);
+  k.path.emplace(eight);
+  k.fit.good = true;
+  ASSERT_TRUE(PredictDrone(k, 20.0, drone, v));
+  EXPECT_LT((drone - path.Position(kSpeed * 20.0)).norm(), 1.5);
+  EXPECT_GT(v.dot(path.Tangent(kSpeed * 20.0)), 0.8 * kSpeed);
+}
+
 TEST(BalloonRecords, ATeammatesPopMarksTheNearestRecordOfThatBalloonOnly) {
   Knowledge k;
   BalloonRecord far;  // seen from 20 m: its estimate may be 3.5 m off
