@@ -24,6 +24,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo
   libssl-dev
+  libzstd-dev zlib1g-dev
 )
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev

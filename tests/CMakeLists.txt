@@ -103,6 +103,13 @@ set_target_properties(mavlink_vectors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_test(NAME node_mavlink_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/node_mavlink_test.sh
          $<TARGET_FILE:mavlink_vectors> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/node_mavlink)
 set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
+# MCAP: the writer's layout, and a mission's run.mcap against @mcap/core and @foxglove/schemas
+# (npm, installed by scripts/install-deps.sh --test into tools/oracles).
+interceptor_test(mcap_writer_test record/mcap_writer_test.cc interceptor::record ZLIB::ZLIB)
+interceptor_test(palette_test app/palette_test.cc app_lib)
+add_test(NAME mcap_oracle_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record/mcap_oracle_test.sh
+         $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mcap_oracle)
+set_tests_properties(mcap_oracle_test PROPERTIES LABELS oracle TIMEOUT 300)
 interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc interceptor::vehicle)
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mavlink_vehicle_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -22,7 +22,7 @@ struct RunCliOptions {
   double abort_at = -1;
   long long seed = -1;
   double duration = -1;
-  bool json = false, no_sac = false;
+  bool json = false, no_sac = false, no_mcap = false;
 };
 // SIGINT or SIGTERM: stop at the next tick and write what a finished run writes; the handler is
 // reset by its first delivery, so a second signal stops the process at once.
@@ -80,6 +80,7 @@ void RegisterRunCommands(CLI::App& app) {
       ->capture_default_str();
   r->add_flag("--no-sac", o->no_sac, "fly without the adaptive add-on (Algorithm 4)");
   r->add_flag("--json", o->json, "print summary.json on stdout");
+  r->add_flag("--no-mcap", o->no_mcap, "do not write run.mcap (the log Foxglove and Lichtblick open)");
   r->add_option("--resume", o->resume, "continue the killed run in this folder from its checkpoint.json");
   r->add_option("--abort-at", o->abort_at, "stop dead at this simulated time, as a kill would (for restart tests) [s]");
   r->callback([o] {
@@ -87,38 +88,24 @@ void RegisterRunCommands(CLI::App& app) {
     RunOptions ro;
     if (!o->resume.empty()) {
       // Everything comes from the checkpoint: the scenario as it was resolved, and the options.
-      const std::string file = o->resume + "/checkpoint.json";
-      std::ifstream in(file);
-      if (!in) throw InputError(file + ": no checkpoint to resume from");
-      nlohmann::json c;
-      try {
-        c = nlohmann::json::parse(in);
-        s = LoadScenarioFromString(c.at("scenario_yaml").get<std::string>(), file);
-        o->perception = c.at("options").at("perception");
-        o->guidance = c.at("options").at("guidance");
-        o->no_sac = !c.at("options").at("adaptive_control").get<bool>();
-        o->uav_model = c.at("options").at("uav_model");
-        o->vehicles = c.at("options").value("vehicles", "native");
-        for (const char* key : {"t", "events_lines", "telemetry_lines", "agents"}) c.at(key);  // all there, or refused
-        for (const auto& agent : c.at("agents"))
-          for (const char* key : {"uav", "state"}) agent.at(key);
-        o->out = o->resume;
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(file + ": not a checkpoint: " + e.what());
-      }
-      ro.resume = c;
+      RecordedRun recorded = LoadRecordedRun(o->resume);
+      s = std::move(recorded.scenario);
+      ro = std::move(recorded.options);
+      ro.resume = std::move(recorded.checkpoint);
+      o->out = o->resume;
     } else {
       s = o->scenario.empty() ? LoadDefaultScenario() : LoadScenarioFromFile(o->scenario);
       if (o->seed >= 0) s.seed = static_cast<std::uint64_t>(o->seed);
       if (o->duration > 0) s.duration = o->duration;
+      ro.perception = ParsePerceptionMode(o->perception, "run");
+      ro.uav_model = o->uav_model;
+      ro.adaptive_control = !o->no_sac;
+      ro.vehicles = ParseInProcessVehicleLinkKind(o->vehicles, "run");
+      if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
     }
     ro.out_dir = o->out;
-    ro.perception = ParsePerceptionMode(o->perception, "run");
-    ro.uav_model = o->uav_model;
-    ro.adaptive_control = !o->no_sac;
     ro.abort_at = o->abort_at;
-    ro.vehicles = ParseInProcessVehicleLinkKind(o->vehicles, "run");
-    if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
+    ro.mcap = !o->no_mcap;
     ro.progress = !o->json;
     ro.interrupt = &g_interrupt;
     const RunFolder folder(o->out, "run");

@@ -14,5 +14,6 @@ void RegisterCampaignCommands(CLI::App& app);
 void RegisterPerceptionCommands(CLI::App& app);
 void RegisterDistributedCommands(CLI::App& app);
 void RegisterVehicleCommands(CLI::App& app);
+void RegisterExportCommands(CLI::App& app);
 
 }  // namespace interceptor

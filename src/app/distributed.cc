@@ -215,6 +215,13 @@ void SimServer::PublishFeed(double t, const std::string& id) {
     im.K = c.info.K;
     im.X_WC = c.info.X_WC;
     im.bgr.assign(c.bgr->data, c.bgr->data + c.bgr->total() * c.bgr->elemSize());
+    // run.mcap's frame: the image as the agent gets it; its detections are made in the agent's
+    // process, which this record does not see.
+    if (record_.WantsFrame(id, im.camera, im.t_capture)) {
+      Detections frame;
+      frame.uav = id, frame.camera = im.camera, frame.t_capture = im.t_capture, frame.K = im.K, frame.X_WC = im.X_WC;
+      record_.OnCameraFrame(frame, *c.bgr);
+    }
     link_.PublishImage(im);
     ++f.images, ++images_;
   });

@@ -51,6 +51,7 @@ int Run(int argc, char** argv) {
   interceptor::RegisterPerceptionCommands(app);
   interceptor::RegisterDistributedCommands(app);
   interceptor::RegisterVehicleCommands(app);
+  interceptor::RegisterExportCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

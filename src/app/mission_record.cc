@@ -55,13 +55,19 @@ void LineLog::Write(const std::string& line) {
 }
 
 MissionRecord::MissionRecord(const Scenario& s, const std::string& out_dir, const LineLogMark& keep_events,
-                             const LineLogMark& keep_telemetry)
+                             const LineLogMark& keep_telemetry, bool mcap)
     : s_(s), wall0_(std::chrono::steady_clock::now()), cpu0_s_(ProcessCpuSeconds()) {
   const auto path = [&](const char* name) { return out_dir.empty() ? std::string() : out_dir + "/" + name; };
   events_.Open(path("events.jsonl"), keep_events);
   telemetry_.Open(path("telemetry.csv"), keep_telemetry);
+  if (mcap && !out_dir.empty()) mcap_ = std::make_unique<McapRecord>(s, path("run.mcap"));
   telemetry_.Write(std::string("t,id,x,y,z,vx,vy,vz,yaw,task\n"));
   for (const UavConfig& u : s.uavs) uavs_[u.id];
+}
+
+void MissionRecord::Emit(const nlohmann::json& event) {
+  events_.Write(event);
+  if (mcap_) mcap_->OnEvent(event);
 }
 
 double MissionRecord::wall_s() const {
@@ -97,7 +103,7 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     if (e.kind == "ball_released" || e.kind == "ball_dropped" || e.kind == "ball_contact") j["value"] = e.value;
     if ((e.kind == "ball_released" || e.kind == "ball_contact") && !e.uav.empty()) OnBallTouch(world, e, j);
     if (e.kind == "ball_released" && e.uav.empty()) OnBallReleased(e, 0.0);  // no vehicle had touched it
-    events_.Write(j);
+    Emit(j);
   }
 }
 
@@ -122,12 +128,12 @@ void MissionRecord::OnBallTouch(const sim::World& world, const sim::SimEvent& e,
 void MissionRecord::OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to,
                                  const std::string& reason) {
   ++switches_;
-  events_.Write({{"t", OnTheClock(t)},
-                 {"uav", uav},
-                 {"kind", "task_switch"},
-                 {"from", ToString(from)},
-                 {"to", ToString(to)},
-                 {"reason", reason}});
+  Emit({{"t", OnTheClock(t)},
+        {"uav", uav},
+        {"kind", "task_switch"},
+        {"from", ToString(from)},
+        {"to", ToString(to)},
+        {"reason", reason}});
   if (auto it = uavs_.find(uav); it != uavs_.end()) it->second.task = to;
 }
 
@@ -138,12 +144,11 @@ void MissionRecord::OnAgentEvent(double t, const std::string& uav, MissionEvent 
   if (e == MissionEvent::kTakeoffDone || e == MissionEvent::kLanded) return;
   nlohmann::json j = {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", ToString(e)}};
   if (!detail.empty()) j["detail"] = detail;
-  events_.Write(j);
+  Emit(j);
 }
 
 void MissionRecord::OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason) {
-  events_.Write(
-      {{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
+  Emit({{"t", OnTheClock(t)}, {"uav", uav}, {"kind", "allocation"}, {"task", ToString(task)}, {"reason", reason}});
 }
 
 void MissionRecord::OnBallReleased(const sim::SimEvent& e, double off_axis_m) {
@@ -176,7 +181,7 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
                          std::abs(p_A.y()) > s_.arena.size.y() / 2 - kVehicleHalf || p_A.z() > s_.arena.size.z();
     if (outside && !u.breaching) {
       ++breaches_;
-      events_.Write({{"t", OnTheClock(t)}, {"uav", id}, {"kind", "geofence_breach"}});
+      Emit({{"t", OnTheClock(t)}, {"uav", id}, {"kind", "geofence_breach"}});
     }
     u.breaching = outside;
   }
@@ -202,6 +207,11 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
     std::snprintf(line, sizeof line, "%.2f,ball,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,0,-\n", t, gt.ball.p_W.x(),
                   gt.ball.p_W.y(), gt.ball.p_W.z(), gt.ball.v_W.x(), gt.ball.v_W.y(), gt.ball.v_W.z());
     telemetry_.Write(std::string(line));
+    if (mcap_) {
+      std::map<std::string, TaskKind> tasks;
+      for (const auto& [id, u] : uavs_) tasks[id] = u.task;
+      mcap_->OnStep(world, tasks);
+    }
   }
   if (progress) {
     const double wall = wall_s();

@@ -6,8 +6,9 @@
 #pragma once
 
 #include <chrono>
-#include <map>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/failure_taxonomy.h"
+#include "app/mcap_record.h"
 #include "core/file_io.h"
 #include "msgs/messages.h"
 #include "core/scenario.h"
@@ -61,9 +63,10 @@ class LineLog {
 
 class MissionRecord {
  public:
-  // out_dir empty: nothing is written. Marks with lines >= 0: a resume (see LineLog).
+  // out_dir empty: nothing is written. Marks with lines >= 0: a resume (see LineLog). `mcap`:
+  // run.mcap beside the line logs, written whole on a resume too (the replay passes every step).
   MissionRecord(const Scenario& s, const std::string& out_dir, const LineLogMark& keep_events = {},
-                const LineLogMark& keep_telemetry = {});
+                const LineLogMark& keep_telemetry = {}, bool mcap = true);
 
   // The simulator's events of this step (grabs, pops, landings, contacts).
   void OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events);
@@ -71,7 +74,14 @@ class MissionRecord {
   void OnTaskSwitch(double t, const std::string& uav, TaskKind from, TaskKind to, const std::string& reason);
   void OnAgentEvent(double t, const std::string& uav, MissionEvent event, const std::string& detail = "");
   void OnAllocation(double t, const std::string& uav, TaskKind task, const std::string& reason);
-  void Write(const nlohmann::json& event) { events_.Write(event); }
+  void Write(const nlohmann::json& event) { Emit(event); }
+  // run.mcap's camera frames (app/mcap_record.h): whether one is wanted now, and the frame.
+  bool WantsFrame(const std::string& uav, const std::string& camera, double t) const {
+    return mcap_ && mcap_->FrameDue(uav, camera, t);
+  }
+  void OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
+    if (mcap_) mcap_->OnCameraFrame(d, bgr);
+  }
   // Once per control step, after the agents: breaches, separation, telemetry, progress.
   void OnStep(const sim::World& world, bool progress);
   // Everyone who flew is down again (or dead), and the agents say they are idle.
@@ -89,6 +99,7 @@ class MissionRecord {
   void Close() {
     events_.Close();
     telemetry_.Close();
+    if (mcap_) mcap_->Close();
   }
   long event_lines() const { return events_.lines(); }
   long telemetry_lines() const { return telemetry_.lines(); }
@@ -112,6 +123,7 @@ class MissionRecord {
     TaskKind task = TaskKind::kIdle;
     std::optional<BallTouch> last_ball_contact;  // its latest touch of the hanging ball
   };
+  void Emit(const nlohmann::json& event);  // to events.jsonl and run.mcap
   void OnBallTouch(const sim::World& world, const sim::SimEvent& e, nlohmann::json& j);
   void OnBallReleased(const sim::SimEvent& e, double off_axis_m);
   void CheckTimeFailsafe(double t);
@@ -119,6 +131,7 @@ class MissionRecord {
                               const std::string& guidance, bool complete) const;
   const Scenario& s_;
   LineLog events_, telemetry_;
+  std::unique_ptr<McapRecord> mcap_;
   std::map<std::string, Uav> uavs_;
   int collisions_ = 0, net_contacts_ = 0, crashes_ = 0, breaches_ = 0, switches_ = 0, popped_ = 0;
   bool captured_ = false, dropped_after_grab_ = false, ever_grabbed_ = false;

@@ -98,7 +98,7 @@ MissionRun::MissionRun(const Scenario& s, const RunOptions& o)
     : s_(s),
       o_(o),
       resume_t_(o.resume ? std::optional<double>(o.resume->at("t").get<double>()) : std::nullopt),
-      record_(s, o.out_dir, ResumeMark(o.resume, "events"), ResumeMark(o.resume, "telemetry")),
+      record_(s, o.out_dir, ResumeMark(o.resume, "events"), ResumeMark(o.resume, "telemetry"), o.mcap),
       lockstep_(s, o.perception, "run"),
       bus_(BusOptions(s, o), s.seed),
       master_(s) {
@@ -152,8 +152,10 @@ void MissionRun::StepAgent(double t, Vehicle& v) {
   lockstep_.Sense(v.id, v.agent->task(), [&](const CameraSample& c) {
     if (!c.bgr) return percepts.Put(c.camera, c.oracle);
     const auto t0 = std::chrono::steady_clock::now();
-    if (std::optional<Detections> d = v.rig.Perceive(c.camera, *c.bgr, c.info)) percepts.Put(c.camera, std::move(*d));
+    std::optional<Detections> d = v.rig.Perceive(c.camera, *c.bgr, c.info);
     perceive_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (d && record_.WantsFrame(v.id, d->camera, d->t_capture)) record_.OnCameraFrame(*d, *c.bgr);
+    if (d) percepts.Put(c.camera, std::move(*d));
   });
   const std::vector<Envelope> inbox = bus_.Receive(v.id, t);
   Agent::Outputs out = v.agent->Step(t, kControlDt, st, percepts.View(), inbox);
@@ -267,6 +269,31 @@ void MissionRun::Report() {
 }
 
 }  // namespace
+
+RecordedRun LoadRecordedRun(const std::string& dir) {
+  const std::string file = dir + "/checkpoint.json";
+  std::ifstream in(file);
+  if (!in) throw InputError(file + ": no checkpoint in this run folder");
+  RecordedRun r;
+  try {
+    r.checkpoint = nlohmann::json::parse(in);
+    const nlohmann::json& c = r.checkpoint;
+    r.scenario = LoadScenarioFromString(c.at("scenario_yaml").get<std::string>(), file);
+    const nlohmann::json& o = c.at("options");
+    r.options.perception = ParsePerceptionMode(o.at("perception").get<std::string>(), file);
+    if (!ParseGrabStrategy(o.at("guidance").get<std::string>(), r.options.strategy))
+      throw InputError(file + ": guidance must be pursuit or standoff");
+    r.options.adaptive_control = o.at("adaptive_control").get<bool>();
+    r.options.uav_model = o.at("uav_model").get<std::string>();
+    r.options.vehicles = ParseInProcessVehicleLinkKind(o.value("vehicles", "native"), file);
+    for (const char* key : {"t", "events_lines", "telemetry_lines", "agents"}) c.at(key);  // all there, or refused
+    for (const auto& agent : c.at("agents"))
+      for (const char* key : {"uav", "state"}) agent.at(key);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a checkpoint: " + e.what());
+  }
+  return r;
+}
 
 nlohmann::json RunMission(const Scenario& s, const RunOptions& o) {
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);

@@ -36,6 +36,7 @@ struct RunOptions {
   VehicleLinkKind vehicles = VehicleLinkKind::kNative;
   bool stop_when_done = true;  // end once everyone is down after the work
   bool report = true;          // plots/*.png and report.html (campaigns turn it off)
+  bool mcap = true;            // run.mcap (app/mcap_record.h)
   // Restart after a kill: the run folder's checkpoint.json (written every checkpoint_every
   // simulated seconds). The run is deterministic, so the runner replays it to the checkpoint
   // without writing, checks each agent's mission state against the saved one, and appends to
@@ -50,6 +51,16 @@ struct RunOptions {
   // "interrupted": the simulated time) and the report are written as at the end.
   const std::atomic<bool>* interrupt = nullptr;
 };
+
+// A run folder's checkpoint.json: the scenario as it was resolved and the options it flew
+// with (perception, UAV model, guidance, adaptive control, vehicles), and the checkpoint
+// itself. InputError when the folder has none or it is not one.
+struct RecordedRun {
+  Scenario scenario;
+  RunOptions options;
+  nlohmann::json checkpoint;
+};
+RecordedRun LoadRecordedRun(const std::string& dir);
 
 // Runs the scenario; throws InputError for options it cannot honour.
 nlohmann::json RunMission(const Scenario& scenario, const RunOptions& options);

@@ -52,7 +52,8 @@ run: --perception must be camera or oracle|run --perception lidar --out W/r
 run: --guidance must be pursuit or standoff|run --guidance ram --out W/r
 native, mavlink-px4, mavlink-ardupilot or px4-dds|run --vehicles mavlink-betaflight --out W/r
 a_file is a file, not a folder|run --out W/a_file
-W/nowhere/checkpoint.json: no checkpoint to resume from|run --resume W/nowhere
+W/nowhere/checkpoint.json: no checkpoint in this run folder|run --resume W/nowhere
+W/nowhere/checkpoint.json: no checkpoint in this run folder|export mcap W/nowhere
 W/missing.yaml:1:1: \(file\): cannot open the file|run --scenario W/missing.yaml --out W/r
 campaign: --runs: Value 0 not in range|campaign --runs 0
 campaign: The following arguments were not expected: 1 --bogus|campaign --bogus 1

@@ -9,7 +9,7 @@ set -euo pipefail
 bin=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "full_disk_test: $*" >&2; exit 1; }
-args=(run --perception oracle --seed 4 --duration 20)
+args=(run --perception oracle --seed 4 --duration 20 --no-mcap)
 
 # limited KIB DIR: the run with every file capped at KIB KiB; its exit status.
 limited() {
@@ -37,6 +37,13 @@ jq -e '.sim_time_s > 19' "$work/report/summary.json" > /dev/null || fail "summar
 for p in "$work"/report/plots/*.png; do
   [ "$(tail -c 8 "$p" | od -An -tx1 | tr -d ' \n')" = "49454e44ae426082" ] || fail "$p is not a whole PNG"
 done
+
+# run.mcap (its chunks are written when they fill, and at the end, before the summary): named,
+# and no summary after it.
+args=(run --perception oracle --seed 4 --duration 20)
+expect_failed_write 100 "$work/mcap" run.mcap
+[ ! -e "$work/mcap/summary.json" ] || fail "a summary was written after run.mcap failed"
+args=(run --perception oracle --seed 4 --duration 20 --no-mcap)
 
 # 40 KiB: telemetry.csv fills up mid-mission. The checkpoint is the last good one, and a resume
 # with room flies the mission to the unlimited run's end.
