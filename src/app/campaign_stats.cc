@@ -171,4 +171,35 @@ std::string MissionRecordProblem(const nlohmann::json& record) {
   return "";
 }
 
+std::string ProgressText(int done, int total, int captured, int done_here, double elapsed_s) {
+  char buf[160];
+  int n = std::snprintf(buf, sizeof buf, "%d of %d missions", done, total);
+  if (done > 0)
+    n += std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), ", ball captured %d (%.1f %%)", captured,
+                       100.0 * captured / done);
+  if (done_here > 0 && done < total) {
+    const double left_s = elapsed_s / done_here * (total - done);
+    if (left_s < 90)
+      std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), ", about %.0f s left", left_s);
+    else
+      std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), ", about %.0f min left", left_s / 60);
+  }
+  return buf;
+}
+
+std::string CampaignText(const nlohmann::json& c, const std::string& out) {
+  char buf[512];
+  const auto pct = [&](const char* key) { return 100.0 * c.at(key).get<double>(); };
+  std::snprintf(buf, sizeof buf,
+                "campaign: %d missions: ball captured %.1f %%, all balloons %.1f %%, mission success %.1f %%\n"
+                "  mission time median %.1f s, p90 %.1f s; knock-offs %d; collisions %d, geo-fence breaches %d, "
+                "crashes %d\n  %s/campaign.json (and runs.csv, runs.jsonl)\n",
+                c.at("runs").get<int>(), pct("ball_capture_rate"), pct("all_balloons_rate"),
+                pct("mission_success_rate"), c.at("median_mission_time_s").get<double>(),
+                c.at("p90_mission_time_s").get<double>(),
+                c.at("failure_taxonomy").at("knock_offs").at("runs").get<int>(), c.at("uav_collisions").get<int>(),
+                c.at("geofence_breaches").get<int>(), c.at("crashes").get<int>(), out.c_str());
+  return buf;
+}
+
 }  // namespace interceptor

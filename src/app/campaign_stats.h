@@ -25,4 +25,13 @@ std::string MissionRecordProblem(const nlohmann::json& record);
 // CPU time (older binaries) count for the wall figures only.
 nlohmann::json CampaignTiming(const std::vector<nlohmann::json>& runs);
 
+// What a campaign under way says on stderr: "18 of 60 missions, ball captured 17 (94.4 %), about
+// 42 min left", the time left from the pace so far (none before the first mission of this run).
+// `done_here` of the done were flown in this process's `elapsed_s` (the rest were found finished).
+std::string ProgressText(int done, int total, int captured, int done_here, double elapsed_s);
+
+// The lines a person reads at a campaign's end (without --json): the rates, the times, the
+// safety and the knock-offs, rounded to what they mean, and where campaign.json is.
+std::string CampaignText(const nlohmann::json& campaign, const std::string& out);
+
 }  // namespace interceptor

@@ -41,6 +41,7 @@ struct CampaignOptions {
   int jobs = 1;
   double duration = -1;  // [s] each mission's, overriding the scenario's (<= 0: the scenario's)
   bool resume = false;   // keep the finished missions already in `out`
+  bool json = false;     // campaign.json on stdout; otherwise progress on stderr and a summary
 };
 
 // Mission i of a campaign flies seed + i.
@@ -69,7 +70,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
 // campaign.json (the aggregate of `runs`, `meta`, and the failed missions, when any), runs.csv
 // and runs.jsonl.
 void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& runs, const nlohmann::json& meta,
-                  const std::vector<nlohmann::json>& failed = {}) {
+                  bool json, const std::vector<nlohmann::json>& failed = {}) {
   std::filesystem::create_directories(out);
   nlohmann::json c = AggregateCampaign(runs);
   for (auto& [k, v] : meta.items()) c[k] = v;
@@ -102,7 +103,10 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::string lines;
   for (const auto& r : runs) lines += r.dump() + "\n";
   ReplaceFile(out + "/runs.jsonl", lines);
-  std::cout << c.dump(2) << "\n";
+  if (json)
+    std::cout << c.dump(2) << "\n";
+  else
+    std::cout << CampaignText(c, out);
 }
 
 // FNV-1a (64 bits) of bytes, carried on from `h`: the same on every machine and build.
@@ -206,12 +210,61 @@ void RefuseToDropFinished(const std::string& out) {
                    "` goes on with them; remove the folder to start over");
 }
 
+// The missions the workers have finished so far, and how many of them kept the ball (read from
+// their job files, which get a line per mission).
+std::pair<int, int> FinishedSoFar(const std::string& out, int jobs) {
+  int done = 0, captured = 0;
+  for (int j = 0; j < jobs; ++j) {
+    std::ifstream in(out + "/.job" + std::to_string(j) + ".jsonl");
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json r = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+      if (r.is_discarded()) continue;  // half a line, still being written
+      ++done;
+      captured += r.contains("ball") && r["ball"].value("captured", false);
+    }
+  }
+  return {done, captured};
+}
+
+// Waits for every worker, saying on stderr how far the campaign is (a line redrawn on a terminal,
+// one every 30 s otherwise; nothing with --json). Returns, per worker, why it ended abnormally.
+std::vector<std::string> WaitForJobs(const CampaignOptions& o, const std::vector<pid_t>& pids, int todo, int total) {
+  const bool tty = isatty(fileno(stderr));
+  const double every_s = tty ? 1.0 : 30.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const int before = total - todo;  // found finished (a resume), not flown here
+  std::vector<std::string> ended(pids.size());
+  std::vector<bool> alive(pids.size(), true);
+  double last_print = 0;
+  const auto report = [&](bool last) {
+    const auto [done, captured] = FinishedSoFar(o.out, static_cast<int>(pids.size()));
+    const std::string text = ProgressText(before + done, total, captured, done, elapsed());
+    std::fprintf(stderr, tty ? "\rcampaign: %s   %s" : "campaign: %s\n%s", text.c_str(), tty && last ? "\n" : "");
+  };
+  for (std::size_t running = pids.size(); running > 0;) {
+    for (std::size_t j = 0; j < pids.size(); ++j) {
+      int status = 0;
+      if (!alive[j] || waitpid(pids[j], &status, WNOHANG) != pids[j]) continue;
+      alive[j] = false, --running;
+      if (WIFSIGNALED(status))
+        ended[j] = "its worker process was killed (signal " + std::to_string(WTERMSIG(status)) + ")";
+      if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+        ended[j] = "its worker process exited with " + std::to_string(WEXITSTATUS(status));
+    }
+    if (!o.json && running > 0 && elapsed() - last_print >= every_s) last_print = elapsed(), report(false);
+    if (running > 0) usleep(100000);
+  }
+  if (!o.json) report(true);
+  return ended;
+}
+
 // Each of `jobs` processes runs every jobs-th mission of `todo` into its own file; a worker dies
 // with the campaign (PR_SET_PDEATHSIG), so a killed campaign leaves no mission running. A mission
 // that throws is recorded as failed and its worker goes on. Returns, per worker, why it ended
 // abnormally (empty: it finished).
-std::vector<std::string> RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<int>& todo,
-                                 int jobs) {
+std::vector<std::string> RunJobs(const Scenario& base, const CampaignOptions& o, const std::vector<int>& todo, int jobs,
+                                 int total) {
   std::vector<pid_t> pids;
   const pid_t parent = getpid();
   for (int j = 0; j < jobs; ++j) {
@@ -242,16 +295,7 @@ std::vector<std::string> RunJobs(const Scenario& base, const CampaignOptions& o,
     }
     pids.push_back(pid);
   }
-  std::vector<std::string> ended(pids.size());
-  for (size_t j = 0; j < pids.size(); ++j) {
-    int status = 0;
-    waitpid(pids[j], &status, 0);
-    if (WIFSIGNALED(status))
-      ended[j] = "its worker process was killed (signal " + std::to_string(WTERMSIG(status)) + ")";
-    if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-      ended[j] = "its worker process exited with " + std::to_string(WEXITSTATUS(status));
-  }
-  return ended;
+  return WaitForJobs(o, pids, static_cast<int>(todo.size()), total);
 }
 
 // The missions of `todo` that a worker which ended abnormally did not record, as failures.
@@ -299,7 +343,8 @@ void RunCampaign(const CampaignOptions& o) {
   for (int i : mine)
     if (!finished.count(i)) todo.push_back(i);
   const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(todo.size())));
-  const std::vector<std::string> ended = todo.empty() ? std::vector<std::string>() : RunJobs(base, o, todo, jobs);
+  const std::vector<std::string> ended =
+      todo.empty() ? std::vector<std::string>() : RunJobs(base, o, todo, jobs, static_cast<int>(mine.size()));
   std::vector<nlohmann::json> failed;
   for (auto& r : CollectFinished(o.out, &failed))
     if (!finished.count(r["index"].get<int>())) runs.push_back(std::move(r));
@@ -331,7 +376,7 @@ void RunCampaign(const CampaignOptions& o) {
                 {"shard", o.shard},
                 {"scenario", base.name},
                 {"duration_s", o.duration > 0 ? o.duration : base.duration}},
-               failed);
+               o.json, failed);
   if (failed.empty()) {
     std::filesystem::remove(o.out + "/.done.jsonl");
     return;
@@ -345,7 +390,7 @@ void RunCampaign(const CampaignOptions& o) {
 }
 
 // A killed campaign's folder: its options as it saved them, and the same binary.
-void ResumeCampaign(const std::string& dir, int jobs) {
+void ResumeCampaign(const std::string& dir, int jobs, bool json) {
   std::ifstream in(dir + "/.campaign-options.json");
   if (!in) throw InputError(dir + "/.campaign-options.json: cannot open (not a campaign folder)");
   const nlohmann::json saved = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -369,6 +414,7 @@ void ResumeCampaign(const std::string& dir, int jobs) {
   }
   o.out = dir;
   o.jobs = jobs;
+  o.json = json;
   o.resume = true;
   const nlohmann::json now = Identity(o, BaseScenario(o));
   if (now.at("binary") != binary)
@@ -427,7 +473,7 @@ std::vector<nlohmann::json> ReadShardRuns(const std::string& dir) {
   return runs;
 }
 
-void Merge(const std::vector<std::string>& dirs, const std::string& out) {
+void Merge(const std::vector<std::string>& dirs, const std::string& out, bool json) {
   std::error_code ec;
   for (const std::string& d : dirs)
     if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, d, ec))
@@ -456,7 +502,7 @@ void Merge(const std::vector<std::string>& dirs, const std::string& out) {
                        " is in more than one shard (the same shard given twice?)");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   meta["merged_from"] = dirs;
-  WriteOutputs(out, runs, meta);
+  WriteOutputs(out, runs, meta, json);
 }
 
 }  // namespace
@@ -481,12 +527,15 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->add_option("--shard", o->shard, "run only shard K of N (K/N), for job arrays")->capture_default_str();
   c->add_option("--out", o->out, "campaign folder")->capture_default_str();
   c->add_flag("--keep-runs", o->keep_runs, "keep every mission's run folder under OUT/runs/");
+  c->add_flag("--json", o->json, "print campaign.json on stdout (otherwise: progress on stderr, a summary at the end)");
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>("campaign-merged");
   CLI::App* m = c->add_subcommand("merge", "Join campaign shards into one campaign");
   m->add_option("dirs", *dirs, "shard folders")->required();
   m->add_option("--out", *merge_out, "merged campaign folder")->capture_default_str();
-  m->callback([dirs, merge_out] { Merge(*dirs, *merge_out); });
+  auto merge_json = std::make_shared<bool>(false);
+  m->add_flag("--json", *merge_json, "print the merged campaign.json on stdout");
+  m->callback([dirs, merge_out, merge_json] { Merge(*dirs, *merge_out, *merge_json); });
   auto resume = std::make_shared<std::string>();
   c->add_option("--resume", *resume,
                 "continue the killed campaign in this folder, with its own options: finished missions are kept")
@@ -494,7 +543,7 @@ void RegisterCampaignCommands(CLI::App& app) {
   c->callback([o, c, resume] {
     if (c->got_subcommand("merge")) return;
     if (!resume->empty())
-      ResumeCampaign(*resume, o->jobs);
+      ResumeCampaign(*resume, o->jobs, o->json);
     else
       RunCampaign(*o);
   });

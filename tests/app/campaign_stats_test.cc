@@ -105,5 +105,22 @@ TEST(CampaignStats, TimingSumsTheMissionsAndGivesBothRealTimeFactors) {
   EXPECT_LT(t["median_real_time_factor_cpu"].get<double>(), 40);
 }
 
+// What a person reads: progress with the time left from the pace of the missions flown here,
+// and the end's rates rounded to a tenth of a percent.
+TEST(CampaignStats, ProgressAndSummaryTextsForPeople) {
+  EXPECT_EQ(ProgressText(0, 60, 0, 0, 5), "0 of 60 missions");
+  EXPECT_EQ(ProgressText(18, 60, 17, 18, 18 * 120.0),
+            "18 of 60 missions, ball captured 17 (94.4 %), about 84 min left");
+  EXPECT_EQ(ProgressText(59, 60, 59, 9, 9 * 30.0), "59 of 60 missions, ball captured 59 (100.0 %), about 30 s left");
+  EXPECT_EQ(ProgressText(60, 60, 57, 60, 3600), "60 of 60 missions, ball captured 57 (95.0 %)");
+  std::vector<nlohmann::json> runs = {Mission(1, true, 5, 100, nlohmann::json::array()),
+                                      Mission(2, false, 5, 200, nlohmann::json::array()),
+                                      Mission(3, true, 5, 300, nlohmann::json::array())};
+  const std::string text = CampaignText(AggregateCampaign(runs), "out/c");
+  EXPECT_NE(text.find("campaign: 3 missions: ball captured 66.7 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("out/c/campaign.json"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0.666"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace interceptor
