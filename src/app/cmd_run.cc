@@ -3,11 +3,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "app/failure_taxonomy.h"
 #include "app/run_folder.h"
 #include "app/runner.h"
 #include "core/error.h"
@@ -58,7 +60,10 @@ void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std
   std::printf("  safety: %d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m\n",
               sf["uav_collisions"].get<int>(), sf["geofence_breaches"].get<int>(), sf["net_contacts"].get<int>(),
               sf["crashes"].get<int>(), sf["min_separation_m"].get<double>());
-  std::printf("  run folder: %s\n", out.c_str());
+  for (const std::string& why : WhyIncomplete(summary)) std::printf("  why: %s\n", why.c_str());
+  std::printf("  run folder: %s\n  report: %s/report.html\n", out.c_str(), out.c_str());
+  if (std::filesystem::exists(out + "/run.mcap"))
+    std::printf("  log for Foxglove, Lichtblick, PlotJuggler: %s/run.mcap\n", out.c_str());
 }
 
 void RegisterRunCommands(CLI::App& app) {

@@ -1,5 +1,7 @@
 #include "app/failure_taxonomy.h"
 
+#include <cstdio>
+
 namespace interceptor {
 
 const char* ToString(Failure f) {
@@ -62,6 +64,63 @@ BalloonMiss WhyStanding(const Vec3& p_W, const std::optional<std::vector<Balloon
   if (believed_popped) return BalloonMiss::kBelievedPopped;
   if (given_up) return BalloonMiss::kGivenUp;
   return BalloonMiss::kNotTried;
+}
+
+namespace {
+std::string Joined(const nlohmann::json& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + (n.is_string() ? n.get<std::string>() : n.dump());
+  return out;
+}
+
+std::string BallLine(const std::string& failure, const nlohmann::json& ball) {
+  char buf[200];
+  if (failure == "ball_knocked_off" && ball.contains("knocked_off") && ball["knocked_off"].is_object()) {
+    const nlohmann::json& k = ball["knocked_off"];
+    std::snprintf(buf, sizeof buf,
+                  "the ball was knocked off its tether by %s's %s at %.1f s (%.2f m off the basket's axis)",
+                  k.value("uav", std::string("?")).c_str(), k.value("part", std::string("?")).c_str(),
+                  k.value("t", 0.0), k.value("off_axis_m", 0.0));
+    return buf;
+  }
+  if (failure == "ball_knocked_off") return "the ball was knocked off its tether";
+  if (failure == "ball_dropped_after_grab") return "the ball fell out of the basket after the grab";
+  if (failure == "ball_never_found") return "no vehicle ever saw the ball";
+  if (failure == "ball_never_fitted") return "the ball's path was never fitted well enough to meet it";
+  if (failure == "ball_not_caught") return "the ball was seen but not caught before the mission's time ran out";
+  return "";
+}
+}  // namespace
+
+std::vector<std::string> WhyIncomplete(const nlohmann::json& summary) {
+  std::vector<std::string> lines;
+  if (summary.value("mission_complete", false)) return lines;
+  for (const auto& f : summary.value("failures", nlohmann::json::array())) {
+    const std::string failure = f.get<std::string>();
+    if (std::string ball = BallLine(failure, summary.value("ball", nlohmann::json::object())); !ball.empty()) {
+      lines.push_back(ball);
+    } else if (failure == "balloons_short") {
+      std::string standing;
+      for (const auto& b : summary.at("balloons").value("standing", nlohmann::json::array()))
+        standing +=
+            (standing.empty() ? "" : ", ") + b.at("index").dump() + " (" + b.value("why", std::string("?")) + ")";
+      lines.push_back("balloons still standing: " + standing);
+    } else if (failure == "landed_outside") {
+      lines.push_back("landed outside the zone: " + Joined(summary.value("landed_outside", nlohmann::json::array())));
+    } else if (failure == "not_landed") {
+      lines.push_back("never landed: " + Joined(summary.value("not_landed", nlohmann::json::array())));
+    } else if (failure == "safety_event") {
+      const nlohmann::json& s = summary.at("safety");
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "safety: %d collisions, %d crashes, %d geo-fence breaches, %d net contacts",
+                    s.value("uav_collisions", 0), s.value("crashes", 0), s.value("geofence_breaches", 0),
+                    s.value("net_contacts", 0));
+      lines.push_back(buf);
+    } else if (failure == "over_time") {
+      lines.push_back("the mission ran past its time");
+    }
+  }
+  return lines;
 }
 
 }  // namespace interceptor

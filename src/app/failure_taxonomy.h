@@ -4,8 +4,11 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/frames.h"
 
@@ -62,5 +65,10 @@ inline constexpr int kBelievedSightings = 3;         // a record seen this often
 
 // Why the balloon at p_W stands, from every agent's beliefs; kUnknown without any.
 BalloonMiss WhyStanding(const Vec3& p_W, const std::optional<std::vector<BalloonBelief>>& beliefs);
+
+// Why a mission is incomplete, for people, a line a cause, from its summary.json: who knocked the
+// ball off with what and when, which balloons stand and why, which vehicle did not land in the
+// zone, the safety events. Empty for a complete mission (tests/app/failure_taxonomy_test.cc).
+std::vector<std::string> WhyIncomplete(const nlohmann::json& summary);
 
 }  // namespace interceptor

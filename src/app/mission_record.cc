@@ -253,6 +253,7 @@ nlohmann::json MissionRecord::FailuresJson(const sim::World& world,
                                            const std::optional<std::vector<BalloonBelief>>& beliefs,
                                            const std::string& guidance, bool complete) const {
   MissionFacts f;
+  nlohmann::json j;
   f.ball_found = ball_found_;
   f.path_fitted = path_fitted_;
   f.needs_fit = guidance != ToString(GrabStrategy::kPursuit);
@@ -261,12 +262,15 @@ nlohmann::json MissionRecord::FailuresJson(const sim::World& world,
   f.knocked_off = !release_.is_null() && !(ever_grabbed_ && release_["uav"] == captured_by_);
   f.balloons_popped = popped_;
   f.balloons_total = static_cast<int>(s_.balloons.positions.size());
+  j["landed_outside"] = nlohmann::json::array();
+  j["not_landed"] = nlohmann::json::array();
   for (const auto& [id, u] : uavs_) {
     f.landed_outside += u.landed && !u.landed_in_zone;
     f.not_landed += !u.landed;
+    if (u.landed && !u.landed_in_zone) j["landed_outside"].push_back(id);
+    if (!u.landed) j["not_landed"].push_back(id);
   }
   f.safety_events = collisions_ + crashes_ + breaches_ + net_contacts_;
-  nlohmann::json j;
   j["failures"] = nlohmann::json::array();
   for (Failure x : Failures(f)) j["failures"].push_back(ToString(x));
   if (!complete && j["failures"].empty()) j["failures"].push_back("over_time");
@@ -324,6 +328,8 @@ nlohmann::json MissionRecord::Summary(const sim::World& world, const std::string
   summary["ball"]["release"] = release_;
   summary["balloons"]["standing"] = why["standing"];
   summary["time_failsafe_at_work"] = why["at_work_at_time_failsafe"];
+  summary["landed_outside"] = why["landed_outside"];
+  summary["not_landed"] = why["not_landed"];
   return summary;
 }
 

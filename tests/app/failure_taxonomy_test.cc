@@ -64,5 +64,25 @@ TEST(FailureTaxonomy, WhyABalloonStands) {
   EXPECT_EQ(WhyStanding(p, beliefs), BalloonMiss::kBelievedPopped);
 }
 
+// "mission incomplete" says why, a line a cause, from the summary alone.
+TEST(FailureTaxonomy, WhyAMissionIsIncompleteInWords) {
+  nlohmann::json summary = {
+      {"mission_complete", false},
+      {"failures", {"ball_knocked_off", "balloons_short", "landed_outside", "safety_event"}},
+      {"ball", {{"knocked_off", {{"uav", "uav2"}, {"part", "rotor2"}, {"t", 5.908}, {"off_axis_m", 0.59}}}}},
+      {"balloons", {{"standing", {{{"index", 3}, {"why", "given_up"}}}}}},
+      {"landed_outside", {"uav3"}},
+      {"not_landed", nlohmann::json::array()},
+      {"safety", {{"uav_collisions", 1}, {"crashes", 0}, {"geofence_breaches", 0}, {"net_contacts", 0}}}};
+  const std::vector<std::string> why = WhyIncomplete(summary);
+  ASSERT_EQ(why.size(), 4u);
+  EXPECT_EQ(why[0], "the ball was knocked off its tether by uav2's rotor2 at 5.9 s (0.59 m off the basket's axis)");
+  EXPECT_EQ(why[1], "balloons still standing: 3 (given_up)");
+  EXPECT_EQ(why[2], "landed outside the zone: uav3");
+  EXPECT_EQ(why[3], "safety: 1 collisions, 0 crashes, 0 geo-fence breaches, 0 net contacts");
+  summary["mission_complete"] = true;
+  EXPECT_TRUE(WhyIncomplete(summary).empty());
+}
+
 }  // namespace
 }  // namespace interceptor
