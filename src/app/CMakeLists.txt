@@ -5,6 +5,12 @@ target_link_libraries(app_lib PUBLIC interceptor::core interceptor::comms_dds in
 interceptor_warnings(app_lib)
 interceptor_unity(app_lib)
 
-add_executable(interceptor main.cc)
+# --version names the commit: version.cc is rewritten at every build where the commit changed.
+add_custom_target(interceptor_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/version.cc
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cc)
+add_executable(interceptor main.cc ${CMAKE_CURRENT_BINARY_DIR}/version.cc)
+add_dependencies(interceptor interceptor_version)
 target_link_libraries(interceptor PRIVATE app_lib)
 interceptor_warnings(interceptor)

@@ -8,6 +8,10 @@
 #include "core/error.h"
 #include "core/log.h"
 
+namespace interceptor {
+extern const char kVersion[];  // "interceptor 0.1.0 (commit)": cmake/Version.cmake
+}  // namespace interceptor
+
 namespace {
 
 // Bad input is one line: what is wrong, and the command whose --help tells more
@@ -37,6 +41,7 @@ int Run(int argc, char** argv) {
   CLI::App app{"interceptor: find, track and intercept aerial targets with a team of UAVs (MBZIRC 2020 Challenge 1)",
                "interceptor"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(interceptor::kVersion));
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->capture_default_str()
@@ -57,6 +62,8 @@ int Run(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

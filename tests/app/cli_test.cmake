@@ -40,10 +40,14 @@ expect_run(1 ARGS master --land-all --wait 1 --domain 96 STDERR_MATCH "no master
 
 # Every command has --help.
 foreach(cmd "" "config" "config check" "config show" "design" "design gripper" "sim" "perception" "perception eval"
-        "perception train-color" "run" "campaign" "agent" "master" "vehicle check" "vehicle hover")
+        "perception train-color" "run" "campaign" "agent" "master" "vehicle check" "vehicle hover" "export"
+        "export mcap")
   separate_arguments(words UNIX_COMMAND "${cmd}")
   expect_run(0 ARGS ${words} --help STDOUT_MATCH "Usage")
 endforeach()
+
+# --version names the release and the commit.
+expect_run(0 ARGS --version STDOUT_MATCH "^interceptor [0-9]+\\.[0-9]+\\.[0-9]+ \\(")
 
 # config check: the shipped scenarios pass; a bad one exits 2 naming FILE:LINE:COL: key.
 file(GLOB scenarios ${SRC}/config/*.yaml ${SRC}/config/scenarios/*.yaml)
