@@ -317,6 +317,9 @@ void RunCampaign(const CampaignOptions& o) {
   if (std::sscanf(o.shard.c_str(), "%d/%d", &k, &n) != 2 || n < 1 || k < 1 || k > n)
     throw InputError("campaign: --shard must be K/N with 1 <= K <= N");
   const Scenario base = BaseScenario(o);
+  Scenario timed = base;
+  if (o.duration > 0) timed.duration = o.duration;
+  CheckDurationLeavesWork(timed, "campaign");
   const auto wall0 = std::chrono::steady_clock::now();
   GrabStrategy g;
   if (!ParseGrabStrategy(o.guidance, g)) throw InputError("campaign: --guidance must be pursuit or standoff");

@@ -21,7 +21,7 @@ namespace {
 struct RunCliOptions {
   std::string scenario, out = "runs/latest", perception = "oracle", guidance = "standoff", uav_model, resume;
   std::string vehicles = "native";
-  double abort_at = -1;
+  double abort_at = -1, stop_at = -1;
   long long seed = -1;
   double duration = -1;
   bool json = false, no_sac = false, no_mcap = false;
@@ -88,6 +88,9 @@ void RegisterRunCommands(CLI::App& app) {
   r->add_flag("--no-mcap", o->no_mcap, "do not write run.mcap (the log Foxglove and Lichtblick open)");
   r->add_option("--resume", o->resume, "continue the killed run in this folder from its checkpoint.json");
   r->add_option("--abort-at", o->abort_at, "stop dead at this simulated time, as a kill would (for restart tests) [s]");
+  r->add_option("--stop-at", o->stop_at,
+                "end the mission at this simulated time, summary and report written, as if its time were up [s]")
+      ->check(DurationCheck());
   r->callback([o] {
     Scenario s;
     RunOptions ro;
@@ -107,6 +110,8 @@ void RegisterRunCommands(CLI::App& app) {
       ro.adaptive_control = !o->no_sac;
       ro.vehicles = ParseInProcessVehicleLinkKind(o->vehicles, "run");
       if (!ParseGrabStrategy(o->guidance, ro.strategy)) throw InputError("run: --guidance must be pursuit or standoff");
+      ro.stop_at = o->stop_at;
+      CheckDurationLeavesWork(s, "run");
     }
     ro.out_dir = o->out;
     ro.abort_at = o->abort_at;

@@ -1,6 +1,7 @@
 #include "app/runner.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -208,7 +209,8 @@ void MissionRun::Checkpoint(double t, bool now) {
         {"guidance", ToString(o_.strategy)},
         {"adaptive_control", o_.adaptive_control},
         {"uav_model", o_.uav_model},
-        {"vehicles", ToString(o_.vehicles)}}},
+        {"vehicles", ToString(o_.vehicles)},
+        {"stop_at", o_.stop_at}}},
       {"counts",
        {{"popped", record_.popped()}, {"captured", record_.captured()}, {"task_switches", record_.task_switches()}}}};
   c["agents"] = nlohmann::json::array();
@@ -270,6 +272,17 @@ void MissionRun::Report() {
 
 }  // namespace
 
+void CheckDurationLeavesWork(const Scenario& s, const std::string& who) {
+  const double reserve = MissionConfig().land_reserve;
+  if (s.duration > reserve) return;
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "%s: a duration of %g s leaves no time to work: everyone lands %g s before the end; give more than "
+                "%g s (--stop-at ends a mission early)",
+                who.c_str(), s.duration, reserve, reserve);
+  throw InputError(buf);
+}
+
 RecordedRun LoadRecordedRun(const std::string& dir) {
   const std::string file = dir + "/checkpoint.json";
   std::ifstream in(file);
@@ -286,6 +299,7 @@ RecordedRun LoadRecordedRun(const std::string& dir) {
     r.options.adaptive_control = o.at("adaptive_control").get<bool>();
     r.options.uav_model = o.at("uav_model").get<std::string>();
     r.options.vehicles = ParseInProcessVehicleLinkKind(o.value("vehicles", "native"), file);
+    r.options.stop_at = o.value("stop_at", -1.0);
     for (const char* key : {"t", "events_lines", "telemetry_lines", "agents"}) c.at(key);  // all there, or refused
     for (const auto& agent : c.at("agents"))
       for (const char* key : {"uav", "state"}) agent.at(key);

@@ -62,6 +62,11 @@ struct RecordedRun {
 };
 RecordedRun LoadRecordedRun(const std::string& dir);
 
+// InputError unless the scenario's duration leaves time to work before the landing reserve
+// (MissionConfig::land_reserve: everyone lands that long before the end): a shorter one would
+// never take off. `who` names the command; a mission is ended early with RunOptions::stop_at.
+void CheckDurationLeavesWork(const Scenario& s, const std::string& who);
+
 // Runs the scenario; throws InputError for options it cannot honour.
 nlohmann::json RunMission(const Scenario& scenario, const RunOptions& options);
 

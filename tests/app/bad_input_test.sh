@@ -46,6 +46,8 @@ sim: --dataset-every: a frame interval is above 0 and at most 3600 s, not 0|sim 
 run: --duration: a duration is above 0 and at most 86400 s, not -5|run --duration -5
 run: --duration: not a number of seconds: abc|run --duration abc
 run: --duration: a duration is above 0 and at most 86400 s, not 1e9|run --duration 1e9
+run: a duration of 50 s leaves no time to work|run --duration 50 --out W/r
+campaign: a duration of 90 s leaves no time to work|campaign --duration 90 --runs 1 --out W/c
 run: --seed: Value -1 not in range|run --seed -1
 run: --seed: Value 9007199254740993 not in range|run --seed 9007199254740993
 run: --perception must be camera or oracle|run --perception lidar --out W/r

@@ -9,7 +9,7 @@ set -euo pipefail
 bin=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "full_disk_test: $*" >&2; exit 1; }
-args=(run --perception oracle --seed 4 --duration 20 --no-mcap)
+args=(run --perception oracle --seed 4 --stop-at 20 --no-mcap)
 
 # limited KIB DIR: the run with every file capped at KIB KiB; its exit status.
 limited() {
@@ -27,7 +27,7 @@ expect_failed_write() {  # expect_failed_write KIB DIR FILE
   ! grep -q "MISSION COMPLETE" "$2.out" || fail "capped at $1 KiB: says MISSION COMPLETE"
 }
 
-# The whole run, for comparison (its report.html is ~250 KB, telemetry.csv ~60 KB).
+# The whole run (its first 20 s), for comparison.
 "$bin" "${args[@]}" --out "$work/whole" > /dev/null 2>&1 || fail "the unlimited run failed"
 
 # 100 KiB: everything fits but report.html, which is then absent, not torn; summary.json is whole.
@@ -40,10 +40,10 @@ done
 
 # run.mcap (its chunks are written when they fill, and at the end, before the summary): named,
 # and no summary after it.
-args=(run --perception oracle --seed 4 --duration 20)
+args=(run --perception oracle --seed 4 --stop-at 20)
 expect_failed_write 100 "$work/mcap" run.mcap
 [ ! -e "$work/mcap/summary.json" ] || fail "a summary was written after run.mcap failed"
-args=(run --perception oracle --seed 4 --duration 20 --no-mcap)
+args=(run --perception oracle --seed 4 --stop-at 20 --no-mcap)
 
 # 40 KiB: telemetry.csv fills up mid-mission. The checkpoint is the last good one, and a resume
 # with room flies the mission to the unlimited run's end.

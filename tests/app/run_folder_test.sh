@@ -17,14 +17,14 @@ expect_exit() {  # expect_exit CODE PATTERN ARGS...
 
 # --out a file, or a folder that cannot be made: exit 2 at once, the path named.
 touch "$work/a_file"
-expect_exit 2 "a_file is a file, not a folder" run --out "$work/a_file" --duration 5
-expect_exit 2 "cannot create the folder" run --out /proc/interceptor-run --duration 5
+expect_exit 2 "a_file is a file, not a folder" run --out "$work/a_file"
+expect_exit 2 "cannot create the folder" run --out /proc/interceptor-run
 
 # A folder held by another writer (this shell takes its lock as a run does, flock(2)): refused.
 mkdir -p "$work/held"
 exec {held}> "$work/held/.lock"
 flock -n "$held" || fail "could not take the lock"
-expect_exit 2 "is being written by another run" run --out "$work/held" --duration 5
+expect_exit 2 "is being written by another run" run --out "$work/held"
 exec {held}>&-
 
 # SIGINT in mid-mission: exit 130 with the summary, the report and a checkpoint; then resume.
