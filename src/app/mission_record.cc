@@ -213,23 +213,42 @@ void MissionRecord::OnStep(const sim::World& world, bool progress) {
       mcap_->OnStep(world, tasks);
     }
   }
-  if (progress) {
-    const double wall = wall_s();
-    const bool tty = isatty(fileno(stderr));
-    if (wall - last_progress_wall_ > (tty ? kProgressEvery : 30.0)) {
-      last_progress_wall_ = wall;
-      const int width = 30, filled = static_cast<int>(width * t / s_.duration);
-      std::string bar(static_cast<size_t>(filled), '#');
-      bar.resize(width, '-');
-      std::string tasks;
-      for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + ToString(uavs_.at(c.id).task);
-      std::fprintf(
-          stderr,
-          tty ? "\r[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s   " : "[%s] %5.0f/%0.0f s %5.1fx ball:%s pops:%d%s",
-          bar.c_str(), t, s_.duration, t / std::max(wall, 1e-6), captured_ ? "yes" : "no", popped_, tasks.c_str());
-      if (!tty) std::fprintf(stderr, "\n");
-    }
+  if (progress) PrintProgress(t);
+}
+
+// Where the mission is: the ball, the balloons, then the landings.
+std::string MissionRecord::Phase() const {
+  const int total = static_cast<int>(s_.balloons.positions.size());
+  int down = 0, flown = 0;
+  for (const auto& [id, u] : uavs_) flown += u.took_off, down += u.took_off && u.landed;
+  if (flown > 0 && down == flown && captured_ && popped_ >= total) return "all down";
+  const char* ball = captured_      ? "ball caught"
+                     : !ball_found_ ? "searching"
+                     : path_fitted_ ? "ball's path fitted"
+                                    : "ball found";
+  std::string phase = std::string(ball) + ", " + std::to_string(popped_) + " of " + std::to_string(total) + " balloons";
+  if (down > 0) phase += ", " + std::to_string(down) + " landed";
+  return phase;
+}
+
+// On a terminal a bar over the mission's duration, redrawn; otherwise a line every 30 s of
+// wall time with the mission's phase (missions end long before their duration).
+void MissionRecord::PrintProgress(double t) {
+  const double wall = wall_s();
+  const bool tty = isatty(fileno(stderr));
+  if (wall - last_progress_wall_ <= (tty ? kProgressEvery : 30.0)) return;
+  last_progress_wall_ = wall;
+  std::string tasks;
+  for (const UavConfig& c : s_.uavs) tasks += " " + c.id + ":" + ToString(uavs_.at(c.id).task);
+  if (!tty) {
+    std::fprintf(stderr, "%6.0f s  %.1fx  %s;%s\n", t, t / std::max(wall, 1e-6), Phase().c_str(), tasks.c_str());
+    return;
   }
+  const int width = 30, filled = static_cast<int>(width * t / s_.duration);
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.resize(width, '-');
+  std::fprintf(stderr, "\r[%s] %5.0f/%0.0f s %5.1fx %s;%s   ", bar.c_str(), t, s_.duration, t / std::max(wall, 1e-6),
+               Phase().c_str(), tasks.c_str());
 }
 
 void MissionRecord::EndProgress(bool progress) const {

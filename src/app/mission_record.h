@@ -127,6 +127,8 @@ class MissionRecord {
   void OnBallTouch(const sim::World& world, const sim::SimEvent& e, nlohmann::json& j);
   void OnBallReleased(const sim::SimEvent& e, double off_axis_m);
   void CheckTimeFailsafe(double t);
+  std::string Phase() const;
+  void PrintProgress(double t);
   nlohmann::json FailuresJson(const sim::World& world, const std::optional<std::vector<BalloonBelief>>& beliefs,
                               const std::string& guidance, bool complete) const;
   const Scenario& s_;
