@@ -17,7 +17,8 @@ constexpr double kMetresToMm = 1000.0;
 constexpr double kSweepMinSpeed = 0.5;   // [m/s]
 constexpr double kSweepMaxSpeed = 10.0;  // [m/s] the challenge's fastest target
 constexpr int kSweepSteps = 96;
-constexpr double kPaperGrabberRadius = 0.200;  // [m] Section 4.2's design value
+constexpr double kPaperGrabberRadius = 0.200;   // [m] Section 4.2's design value
+constexpr double kSweepInterceptorSpeed = 2.0;  // [m/s] the head-on curve's, unless given: Section 4.2's example
 
 struct DesignOptions {
   double target_speed = -1, interceptor_speed = -1, misalignment_deg = 5, range = 0.5, target_radius = -1;
@@ -40,8 +41,9 @@ std::string PaperRadiusNote(const GripperDesignInput& in, const GripperDesign& d
   return buf;
 }
 
-void Sweep(const DesignOptions& o) {
-  if (o.interceptor_speed < 0) throw InputError("design gripper --sweep: --interceptor-speed is required (head-on)");
+void Sweep(const DesignOptions& given) {
+  DesignOptions o = given;
+  if (o.interceptor_speed < 0) o.interceptor_speed = kSweepInterceptorSpeed;
   LinePlot plot;
   plot.title = "Least effective gripper radius (collision cone, r0 = " + std::to_string(o.range).substr(0, 4) +
                " m, misalignment " + std::to_string(static_cast<int>(o.misalignment_deg)) + " deg)";
@@ -134,8 +136,11 @@ void RegisterDesignCommands(CLI::App& app) {
   design->require_subcommand(1);
   auto o = std::make_shared<DesignOptions>();
   auto* g = design->add_subcommand("gripper", "Size the end effector by the collision cone (the paper's Section 4.2)");
-  g->add_option("--target-speed", o->target_speed, "target speed [m/s]")->check(CLI::Range(0.0, 100.0));
-  g->add_option("--interceptor-speed", o->interceptor_speed, "interceptor speed [m/s]")->check(CLI::Range(0.0, 100.0));
+  g->add_option("--target-speed", o->target_speed, "target speed [m/s] (not with --sweep, which varies it)")
+      ->check(CLI::Range(0.0, 100.0));
+  g->add_option("--interceptor-speed", o->interceptor_speed,
+                "interceptor speed [m/s] (with --sweep: the head-on curve's, default 2 as in Section 4.2)")
+      ->check(CLI::Range(0.0, 100.0));
   g->add_option("--misalignment-deg", o->misalignment_deg, "velocity misalignment at r0 [deg]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0));

@@ -74,7 +74,7 @@ expect_run(0 ARGS design gripper --target-speed 4 --interceptor-speed 6 --misali
 expect_run(0 ARGS design gripper --interceptor-speed 2 --misalignment-deg 25 --engagement stationary --json
            STDOUT_MATCH "\"v_r_mps\": -1.81")
 file(REMOVE ${OUT}/sweep.png)
-expect_run(0 ARGS design gripper --interceptor-speed 2 --sweep ${OUT}/sweep.png)
+expect_run(0 ARGS design gripper --sweep ${OUT}/sweep.png)  # no other flag needed
 if(NOT EXISTS ${OUT}/sweep.png)
   message(FATAL_ERROR "--sweep wrote no PNG")
 endif()
