@@ -79,7 +79,10 @@ double MissionRecord::cpu_s() const { return ProcessCpuSeconds() - cpu0_s_; }
 void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events) {
   for (const sim::SimEvent& e : events) {
     nlohmann::json j = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"kind", e.kind}};
-    if (!e.other.empty()) j["other"] = e.other;
+    // A fault's kind is named for what it is ("fault": "dead", "camera_blackout"); the other
+    // party of a contact or collision is "other".
+    const bool fault = e.kind == "fault" || e.kind == "fault_cleared";
+    if (!e.other.empty()) j[fault ? "fault" : "other"] = e.other;
     if (e.kind == "pop") {
       j["balloon"] = e.index;
       ++popped_;
