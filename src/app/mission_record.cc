@@ -83,7 +83,7 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     // party of a contact or collision is "other".
     const bool fault = e.kind == "fault" || e.kind == "fault_cleared";
     if (!e.other.empty()) j[fault ? "fault" : "other"] = e.other;
-    if (e.kind == "pop") {
+    if (e.kind == "balloon_burst") {
       j["balloon"] = e.index;
       ++popped_;
       pop_times_.push_back(OnTheClock(e.t));
@@ -95,7 +95,8 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     }
     if (e.kind == "takeoff")
       if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.took_off = true, it->second.landed = false;
-    if (e.kind == "grab" && !captured_) captured_ = true, ever_grabbed_ = true, capture_t_ = e.t, captured_by_ = e.uav;
+    if (e.kind == "ball_in_basket" && !captured_)
+      captured_ = true, ever_grabbed_ = true, capture_t_ = e.t, captured_by_ = e.uav;
     // A ball that bounces out of the basket onto the ground was not caught after all.
     // (The ground under a landed basket touches the ball through it: that is no drop.)
     if (e.kind == "ball_dropped" && captured_ && !world.Truth().ball_in_basket)

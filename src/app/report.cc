@@ -228,7 +228,7 @@ void RunReport::Timeline() {
 void RunReport::GrabEngagement() {
   std::string grabber;
   for (const auto& e : events_)
-    if (e.value("kind", "") == "grab") grabber = e.value("uav", "");
+    if (e.value("kind", "") == "ball_in_basket") grabber = e.value("uav", "");
   if (grabber.empty())
     for (const auto& [id, v] : tel_)
       for (const Sample& a : v)
@@ -302,7 +302,7 @@ void RunReport::Pops() {
   PlotSeries standing{"standing", {}, {}, 3, true}, popped{"popped", {}, {}, 1, true};
   std::set<int> popped_ids;
   for (const auto& e : events_)
-    if (e.value("kind", "") == "pop") popped_ids.insert(e.value("balloon", -1));
+    if (e.value("kind", "") == "balloon_burst") popped_ids.insert(e.value("balloon", -1));
   for (size_t i = 0; i < balloons_W_.size(); ++i)
     (popped_ids.count(static_cast<int>(i)) ? popped : standing).x.push_back(balloons_W_[i].x()),
         (popped_ids.count(static_cast<int>(i)) ? popped : standing).y.push_back(balloons_W_[i].y());

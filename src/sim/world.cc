@@ -573,7 +573,7 @@ void World::OnBalloonTouch(int balloon, int other) {
   const GeomInfo& o = geoms_[static_cast<size_t>(other)];
   if (b < 0 || o.owner < 0 || !o.popper || balloon_popped_[static_cast<size_t>(b)]) return;
   balloon_popped_[static_cast<size_t>(b)] = true;
-  SimEvent e(time(), "pop", uavs_[static_cast<size_t>(o.owner)]->cfg.id);
+  SimEvent e(time(), "balloon_burst", uavs_[static_cast<size_t>(o.owner)]->cfg.id);
   e.index = b;
   Emit(e);
 }
@@ -628,7 +628,7 @@ void World::UpdateSwitches(size_t i) {
     if (u.grab_since < 0) u.grab_since = t;
     if (!u.grab_reported && t - u.grab_since >= kGrabConfirm) {
       u.grab_reported = true;
-      Emit({t, "grab", u.cfg.id});
+      Emit({t, "ball_in_basket", u.cfg.id});
     }
   } else {
     u.grab_since = -1;

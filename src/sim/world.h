@@ -36,7 +36,7 @@ struct SimEvent {
   SimEvent(double t_, std::string kind_, std::string uav_ = "", std::string other_ = "")
       : t(t_), kind(std::move(kind_)), uav(std::move(uav_)), other(std::move(other_)) {}
   double t = 0;          // [s]
-  std::string kind;      // grab, pop, ball_contact, ball_released, ball_dropped, uav_collision,
+  std::string kind;      // ball_in_basket, balloon_burst, ball_contact, ball_released, ball_dropped, uav_collision,
                          // net_contact, crash, landing, takeoff, geofence_breach, fault
   std::string uav;       // the vehicle concerned ("" for none)
   std::string other;     // the other party (a UAV id, "target", a net wall, a fault kind)

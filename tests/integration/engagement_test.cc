@@ -114,7 +114,7 @@ TEST(Engagement, PaperGrabbingEngagementTwoAgainstTwoAndAHalf) {
     }
     w.SetCommand("uav1", FromGuidance(last, w.time()));
     w.Advance(kDt);
-    for (const auto& e : w.TakeEvents()) grabbed |= e.kind == "grab";
+    for (const auto& e : w.TakeEvents()) grabbed |= e.kind == "ball_in_basket";
   }
   std::printf("(b) grabbing at 2.0 vs 2.5 m/s: least LOS distance %.2f m, grabbed %s at %.1f s\n", min_range,
               grabbed ? "yes" : "no", w.time());

@@ -180,8 +180,8 @@ TEST(Mission, Uav2DeadAt65sItsTaskIsReallocated) {
       EXPECT_LT(e["t"].get<double>(), 65 + 3.5);
     }
   EXPECT_EQ(r["balloons"]["popped"], 5) << r.dump(2);
-  EXPECT_TRUE(HasEvent("dead", "grab"));  // the grabbers' work went on (whether the ball stayed in is #5's)
-  EXPECT_EQ(r["landed_in_zone"], 2);      // all but the dead one
+  EXPECT_TRUE(HasEvent("dead", "ball_in_basket"));  // the grabbers' work went on (whether the ball stayed in is #5's)
+  EXPECT_EQ(r["landed_in_zone"], 2);                // all but the dead one
   ExpectSafe(r);
 }
 
@@ -191,7 +191,7 @@ TEST(Mission, LostBallIsHandedOverToTheOtherGrabber) {
   EXPECT_TRUE(HasAllocation("lost_ball", "uav1", "handover: uav2 lost the ball", 40));
   EXPECT_TRUE(HasAllocation("lost_ball", "uav2", "ball lost, other grabber resumes", 40));
   // The chase went on to a grab (the basket keeping the ball is the grab's business, #5).
-  EXPECT_TRUE(HasEvent("lost_ball", "grab")) << r.dump(2);
+  EXPECT_TRUE(HasEvent("lost_ball", "ball_in_basket")) << r.dump(2);
   ExpectSafe(r);
 }
 
@@ -244,7 +244,7 @@ TEST(Mission, WithCamerasInTheLoopTheBallIsFoundTrackedAndGrabbed) {
   for (const auto& e : Events("camera")) {
     detected |= e["kind"] == "task_switch" && e["reason"] == "ball_detected";
     fitted |= e["kind"] == "task_switch" && e["reason"] == "path_estimated";
-    grabbed |= e["kind"] == "grab";
+    grabbed |= e["kind"] == "ball_in_basket";
   }
   EXPECT_TRUE(detected);
   EXPECT_TRUE(fitted);

@@ -220,7 +220,7 @@ TEST(World, BasketPassThroughTheBallGrabsItAndTripsTheSwitch) {
     w.SetCommand("uav1", c);
     w.Advance(0.02);
     for (auto& e : w.TakeEvents()) all.push_back(e);
-    grabbed = HasEvent(all, "grab", "uav1");
+    grabbed = HasEvent(all, "ball_in_basket", "uav1");
   }
   EXPECT_TRUE(HasEvent(all, "ball_released"));
   EXPECT_TRUE(grabbed);
@@ -253,7 +253,7 @@ TEST(World, NeedlesPopABalloon) {
     c.v_W = 2.0 * dir;
     w.SetCommand("uav3", c);
     w.Advance(0.02);
-    popped = HasEvent(w.TakeEvents(), "pop", "uav3");
+    popped = HasEvent(w.TakeEvents(), "balloon_burst", "uav3");
   }
   EXPECT_TRUE(popped);
   EXPECT_TRUE(w.Truth().balloon_popped[0]);
