@@ -76,23 +76,28 @@ double MissionRecord::wall_s() const {
 
 double MissionRecord::cpu_s() const { return ProcessCpuSeconds() - cpu0_s_; }
 
+namespace {
+// A simulator event's line: its time, vehicle and kind, and the fields its kind carries. A
+// fault's kind is named for what it is ("fault": "dead", "camera_blackout"); the other party of
+// a contact or collision is "other".
+nlohmann::json SimEventJson(const sim::SimEvent& e) {
+  nlohmann::json j = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"kind", e.kind}};
+  const bool fault = e.kind == "fault" || e.kind == "fault_cleared";
+  if (!e.other.empty()) j[fault ? "fault" : "other"] = e.other;
+  if (e.kind == "balloon_burst") j["balloon"] = e.index;
+  if (e.kind == "landing") j["in_zone"] = e.in_zone;
+  if (e.kind == "ball_released" || e.kind == "ball_dropped" || e.kind == "ball_contact") j["value"] = e.value;
+  return j;
+}
+}  // namespace
+
 void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::SimEvent>& events) {
   for (const sim::SimEvent& e : events) {
-    nlohmann::json j = {{"t", OnTheClock(e.t)}, {"uav", e.uav}, {"kind", e.kind}};
-    // A fault's kind is named for what it is ("fault": "dead", "camera_blackout"); the other
-    // party of a contact or collision is "other".
-    const bool fault = e.kind == "fault" || e.kind == "fault_cleared";
-    if (!e.other.empty()) j[fault ? "fault" : "other"] = e.other;
-    if (e.kind == "balloon_burst") {
-      j["balloon"] = e.index;
-      ++popped_;
-      pop_times_.push_back(OnTheClock(e.t));
-    }
-    if (e.kind == "landing") {
-      j["in_zone"] = e.in_zone;
+    nlohmann::json j = SimEventJson(e);
+    if (e.kind == "balloon_burst") ++popped_, pop_times_.push_back(OnTheClock(e.t));
+    if (e.kind == "landing")
       if (auto it = uavs_.find(e.uav); it != uavs_.end())
         it->second.landed = true, it->second.landed_in_zone = e.in_zone;
-    }
     if (e.kind == "takeoff")
       if (auto it = uavs_.find(e.uav); it != uavs_.end()) it->second.took_off = true, it->second.landed = false;
     if (e.kind == "ball_in_basket" && !captured_)
@@ -104,7 +109,6 @@ void MissionRecord::OnSimEvents(const sim::World& world, const std::vector<sim::
     if (e.kind == "uav_collision") ++collisions_;
     if (e.kind == "net_contact") ++net_contacts_;
     if (e.kind == "crash") ++crashes_;
-    if (e.kind == "ball_released" || e.kind == "ball_dropped" || e.kind == "ball_contact") j["value"] = e.value;
     if ((e.kind == "ball_released" || e.kind == "ball_contact") && !e.uav.empty()) OnBallTouch(world, e, j);
     if (e.kind == "ball_released" && e.uav.empty()) OnBallReleased(e, 0.0);  // no vehicle had touched it
     Emit(j);
