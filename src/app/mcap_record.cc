@@ -48,7 +48,6 @@ std::string UavStateSchema() {
       .dump();
 }
 
-// Events that are safety's or a lost ball's are warnings; the rest are the mission's news.
 std::string Base64(const std::vector<unsigned char>& bytes) {
   std::string out(4 * ((bytes.size() + 2) / 3) + 1, '\0');
   const int n =
@@ -57,6 +56,7 @@ std::string Base64(const std::vector<unsigned char>& bytes) {
   return out;
 }
 
+// One colour per kind of target, for the scene and the image annotations alike.
 Rgba ClassColor(DetectionClass c) {
   switch (c) {
     case DetectionClass::kBall: return {0.95, 0.45, 0.1, 1};
@@ -67,6 +67,7 @@ Rgba ClassColor(DetectionClass c) {
   return {1, 1, 1, 1};
 }
 
+// Events that are safety's or a lost ball's are warnings; the rest are the mission's news.
 foxglove::LogLevel LevelOf(const std::string& kind) {
   for (const char* w : {"uav_collision", "crash", "geofence_breach", "net_contact", "ball_dropped", "fault"})
     if (kind == w) return foxglove::LogLevel::kWarning;
@@ -173,7 +174,7 @@ void McapRecord::Targets(const sim::GroundTruth& gt, double t) {
   target.Cube(Vec3::Zero(), kTargetBox, {0.25, 0.25, 0.25, 1});
   entities.push_back(std::move(target));
   Entity ball(t, kWorld, "ball");
-  ball.Sphere(gt.ball.p_W, kBallShown, {0.95, 0.45, 0.1, 1});
+  ball.Sphere(gt.ball.p_W, kBallShown, ClassColor(DetectionClass::kBall));
   if (gt.ball_attached) ball.Line({gt.target.p_W, gt.ball.p_W}, 0.02, {0.1, 0.1, 0.1, 1});
   entities.push_back(std::move(ball));
   balloon_shown_.resize(gt.balloons_W.size(), false);
@@ -188,7 +189,9 @@ void McapRecord::Targets(const sim::GroundTruth& gt, double t) {
     if (balloon_shown_[i]) continue;  // a balloon stands still: drawn once
     const Vec3& c = gt.balloons_W[i];
     Entity e(t, kWorld, id);
-    e.Sphere(c, s_.balloons.diameter, {0.85, 0.1, 0.5, 0.9}).Line({Vec3(c.x(), c.y(), 0), c}, 0.03, {0.4, 0.4, 0.4, 1});
+    Rgba balloon = ClassColor(DetectionClass::kBalloon);
+    balloon.a = 0.9;
+    e.Sphere(c, s_.balloons.diameter, balloon).Line({Vec3(c.x(), c.y(), 0), c}, 0.03, {0.4, 0.4, 0.4, 1});
     entities.push_back(std::move(e));
     balloon_shown_[i] = true;
   }
