@@ -32,3 +32,5 @@ endforeach()
 find_package(mujoco REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(CycloneDDS REQUIRED)
+# kainjow's mustache (header only, Debian's libkainjow-mustache-dev): report.html's template.
+find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)

@@ -25,6 +25,7 @@ PACKAGES=(
   libplplot-dev plplot-driver-cairo
   libssl-dev
   libzstd-dev zlib1g-dev
+  libkainjow-mustache-dev
 )
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -32,11 +33,13 @@ TEST_PACKAGES=(
   slurmctld slurmd slurm-client munge jq
   rosidl-tools python3-rosidl python3-catkin-pkg python3-empy
   libfastrtps-dev fastddsgen
+  chromium
 )
-# Node.js and npm for the test oracles: Debian's packages where no node is on the PATH already
-# (a machine with another Node.js build keeps it; Debian's npm would conflict with its bundled one).
-if [ "$WITH_TEST" -eq 1 ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
-  TEST_PACKAGES+=(nodejs npm)
+# Node.js and npm for the report's browser code and the test oracles: Debian's packages where no
+# node is on the PATH already (a machine with another Node.js build keeps it; Debian's npm would
+# conflict with its bundled one).
+if ! { command -v node && command -v npm; } >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
 fi
 if [ "$WITH_TEST" -eq 1 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 
@@ -60,15 +63,16 @@ install_apt() {
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# The test oracles on npm (tools/oracles/package.json, versions pinned by its package-lock.json),
-# into tools/oracles/node_modules; npm ci runs again only when the lock file changed (a stamp
-# beside the modules keeps the lock file's hash).
+# npm packages, versions pinned by each folder's package-lock.json, into FOLDER/node_modules:
+# tools/report (three.js, which report.html inlines; the build embeds it) and, for the tests,
+# tools/oracles (the reference implementations the suite checks against, and the browser driver).
+# npm ci runs again only when the lock file changed (a stamp beside the modules keeps its hash).
 install_npm() {
   local dir stamp
-  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/oracles"
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/$1"
   stamp="$dir/node_modules/.interceptor-lock.sha256"
   if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$(sha256sum < "$dir/package-lock.json")" ]; then
-    echo "install-deps: npm test oracles present"
+    echo "install-deps: npm packages in tools/$1 present"
     return
   fi
   echo "install-deps: npm ci in $dir"
@@ -77,4 +81,5 @@ install_npm() {
 }
 
 install_apt
-if [ "$WITH_TEST" -eq 1 ]; then install_npm; fi
+install_npm report
+if [ "$WITH_TEST" -eq 1 ]; then install_npm oracles; fi

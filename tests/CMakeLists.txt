@@ -107,9 +107,14 @@ set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
 # (npm, installed by scripts/install-deps.sh --test into tools/oracles).
 interceptor_test(mcap_writer_test record/mcap_writer_test.cc interceptor::record ZLIB::ZLIB)
 interceptor_test(palette_test app/palette_test.cc app_lib)
+interceptor_test(replay_test app/replay_test.cc app_lib)
+interceptor_test(plot_test app/plot_test.cc app_lib)
 add_test(NAME mcap_oracle_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record/mcap_oracle_test.sh
          $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mcap_oracle)
 set_tests_properties(mcap_oracle_test PROPERTIES LABELS oracle TIMEOUT 300)
+add_test(NAME replay_browser_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/replay_browser_test.sh
+         $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_browser)
+set_tests_properties(replay_browser_test PROPERTIES LABELS "oracle;browser" TIMEOUT 300)
 interceptor_test(mavlink_vehicle_test vehicle/mavlink_vehicle_test.cc interceptor::vehicle)
 target_include_directories(mavlink_vehicle_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mavlink_vehicle_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -70,7 +70,7 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
 // campaign.json (the aggregate of `runs`, `meta`, and the failed missions, when any), runs.csv
 // and runs.jsonl.
 void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& runs, const nlohmann::json& meta,
-                  bool json, const std::vector<nlohmann::json>& failed = {}) {
+                  bool as_json, const std::vector<nlohmann::json>& failed = {}) {
   std::filesystem::create_directories(out);
   nlohmann::json c = AggregateCampaign(runs);
   for (auto& [k, v] : meta.items()) c[k] = v;
@@ -103,7 +103,7 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::string lines;
   for (const auto& r : runs) lines += r.dump() + "\n";
   ReplaceFile(out + "/runs.jsonl", lines);
-  if (json)
+  if (as_json)
     std::cout << c.dump(2) << "\n";
   else
     std::cout << CampaignText(c, out);
@@ -393,7 +393,7 @@ void RunCampaign(const CampaignOptions& o) {
 }
 
 // A killed campaign's folder: its options as it saved them, and the same binary.
-void ResumeCampaign(const std::string& dir, int jobs, bool json) {
+void ResumeCampaign(const std::string& dir, int jobs, bool as_json) {
   std::ifstream in(dir + "/.campaign-options.json");
   if (!in) throw InputError(dir + "/.campaign-options.json: cannot open (not a campaign folder)");
   const nlohmann::json saved = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -417,7 +417,7 @@ void ResumeCampaign(const std::string& dir, int jobs, bool json) {
   }
   o.out = dir;
   o.jobs = jobs;
-  o.json = json;
+  o.json = as_json;
   o.resume = true;
   const nlohmann::json now = Identity(o, BaseScenario(o));
   if (now.at("binary") != binary)
@@ -476,7 +476,7 @@ std::vector<nlohmann::json> ReadShardRuns(const std::string& dir) {
   return runs;
 }
 
-void Merge(const std::vector<std::string>& dirs, const std::string& out, bool json) {
+void Merge(const std::vector<std::string>& dirs, const std::string& out, bool as_json) {
   std::error_code ec;
   for (const std::string& d : dirs)
     if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, d, ec))
@@ -505,7 +505,7 @@ void Merge(const std::vector<std::string>& dirs, const std::string& out, bool js
                        " is in more than one shard (the same shard given twice?)");
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   meta["merged_from"] = dirs;
-  WriteOutputs(out, runs, meta, json);
+  WriteOutputs(out, runs, meta, as_json);
 }
 
 }  // namespace

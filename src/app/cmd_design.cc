@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/palette.h"
 #include "app/plot.h"
 #include "core/error.h"
 #include "core/units.h"
@@ -49,8 +50,12 @@ void Sweep(const DesignOptions& given) {
                " m, misalignment " + std::to_string(static_cast<int>(o.misalignment_deg)) + " deg)";
   plot.x_label = "target speed [m/s]";
   plot.y_label = "gripper radius [mm]";
-  PlotSeries head{"head-on, interceptor " + std::to_string(o.interceptor_speed).substr(0, 4) + " m/s", {}, {}, 1},
-      tail{"tail chase, interceptor = target + " + std::to_string(o.excess_speed).substr(0, 4) + " m/s", {}, {}, 9};
+  PlotSeries head{
+      "head-on, interceptor " + std::to_string(o.interceptor_speed).substr(0, 4) + " m/s", {}, {}, VehicleColor(0)},
+      tail{"tail chase, interceptor = target + " + std::to_string(o.excess_speed).substr(0, 4) + " m/s",
+           {},
+           {},
+           VehicleColor(1)};
   for (int i = 0; i <= kSweepSteps; ++i) {
     const double vt = kSweepMinSpeed + (kSweepMaxSpeed - kSweepMinSpeed) * i / kSweepSteps;
     GripperDesignInput in{vt,      o.interceptor_speed, DegToRad(o.misalignment_deg),
@@ -71,7 +76,7 @@ void Sweep(const DesignOptions& given) {
   const PlotSeries paper{"the paper's chosen grabber: 200 mm",
                          {kSweepMinSpeed, kSweepMaxSpeed},
                          {kPaperGrabberRadius * kMetresToMm, kPaperGrabberRadius * kMetresToMm},
-                         3};
+                         VehicleColor(2)};
   plot.series = {head, tail, paper};
   std::string err;
   if (!WriteLinePlotPng(plot, o.sweep, &err)) throw IoError(err);

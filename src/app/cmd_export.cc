@@ -44,16 +44,6 @@ class TempDir {
   fs::path path_;
 };
 
-std::string Slurp(const fs::path& p) {
-  std::string s;
-  if (std::FILE* f = std::fopen(p.c_str(), "rb")) {
-    char buf[1 << 16];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
-    std::fclose(f);
-  }
-  return s;
-}
-
 void ExportMcap(const ExportOptions& o) {
   RecordedRun recorded = LoadRecordedRun(o.run_dir);
   const RunFolder folder(o.run_dir, "export mcap");
@@ -63,13 +53,13 @@ void ExportMcap(const ExportOptions& o) {
   ro.report = false;
   ro.mcap = true;
   const nlohmann::json summary = RunMission(recorded.scenario, ro);
-  const std::string theirs = Slurp(fs::path(o.run_dir) / "events.jsonl");
-  if (Slurp(tmp.path() / "events.jsonl") != theirs)
+  const std::string theirs = ReadFileOrEmpty((fs::path(o.run_dir) / "events.jsonl").string());
+  if (ReadFileOrEmpty((tmp.path() / "events.jsonl").string()) != theirs)
     throw InputError("export mcap: " + o.run_dir +
                      "/events.jsonl is not the flight its checkpoint flies again: the folder was written by another "
                      "build or changed since; nothing written");
   const fs::path out = o.out.empty() ? fs::path(o.run_dir) / "run.mcap" : fs::path(o.out);
-  ReplaceFile(out.string(), Slurp(tmp.path() / "run.mcap"));
+  ReplaceFile(out.string(), ReadFileOrEmpty((tmp.path() / "run.mcap").string()));
   std::printf("%s: %ju bytes for %.1f s simulated\n", out.c_str(), static_cast<std::uintmax_t>(fs::file_size(out)),
               summary.at("sim_time_s").get<double>());
 }

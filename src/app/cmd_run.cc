@@ -50,16 +50,8 @@ void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std
               static_cast<unsigned long long>(s.seed),
               summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
               summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
-  std::printf("  ball: %s", summary["ball"]["captured"].get<bool>() ? "captured" : "not captured");
-  if (summary["ball"]["captured"].get<bool>())
-    std::printf(" at %.1f s by %s", summary["ball"]["capture_time_s"].get<double>(),
-                summary["ball"]["captured_by"].get<std::string>().c_str());
-  std::printf("\n  balloons: %d of %d popped\n  landed in zone: %d of %zu\n", summary["balloons"]["popped"].get<int>(),
-              summary["balloons"]["total"].get<int>(), summary["landed_in_zone"].get<int>(), s.uavs.size());
-  const auto& sf = summary["safety"];
-  std::printf("  safety: %d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m\n",
-              sf["uav_collisions"].get<int>(), sf["geofence_breaches"].get<int>(), sf["net_contacts"].get<int>(),
-              sf["crashes"].get<int>(), sf["min_separation_m"].get<double>());
+  for (const auto& [what, how] : OutcomeRows(summary, s.uavs.size()))
+    std::printf("  %s: %s\n", what.c_str(), how.c_str());
   for (const std::string& why : WhyIncomplete(summary)) std::printf("  why: %s\n", why.c_str());
   std::printf("  run folder: %s\n  report: %s/report.html\n", out.c_str(), out.c_str());
   if (std::filesystem::exists(out + "/run.mcap"))

@@ -322,7 +322,7 @@ nlohmann::json SimServer::Summary(double wall_s) {
   if (!o_.out_dir.empty()) {
     record_.Close();
     ReplaceFile(o_.out_dir + "/summary.json", summary.dump(2) + "\n");
-    WriteRunReport(o_.out_dir, s_, {});
+    WriteRunReport(o_.out_dir, s_, {{}, record_.stills()});
   }
   return summary;
 }

@@ -123,4 +123,28 @@ std::vector<std::string> WhyIncomplete(const nlohmann::json& summary) {
   return lines;
 }
 
+std::vector<std::pair<std::string, std::string>> OutcomeRows(const nlohmann::json& summary, std::size_t vehicles) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  const nlohmann::json ball = summary.value("ball", nlohmann::json::object());
+  char buf[256];
+  if (ball.value("captured", false))
+    std::snprintf(buf, sizeof buf, "captured at %.1f s by %s", ball.value("capture_time_s", 0.0),
+                  ball.value("captured_by", std::string("?")).c_str());
+  else
+    std::snprintf(buf, sizeof buf, "not captured");
+  rows.emplace_back("ball", buf);
+  const nlohmann::json balloons = summary.value("balloons", nlohmann::json::object());
+  std::snprintf(buf, sizeof buf, "%d of %d popped", balloons.value("popped", 0), balloons.value("total", 0));
+  rows.emplace_back("balloons", buf);
+  std::snprintf(buf, sizeof buf, "%d of %zu", summary.value("landed_in_zone", 0), vehicles);
+  rows.emplace_back("landed in zone", buf);
+  const nlohmann::json sf = summary.value("safety", nlohmann::json::object());
+  std::snprintf(buf, sizeof buf,
+                "%d collisions, %d geo-fence breaches, %d net contacts, %d crashes, min separation %.1f m",
+                sf.value("uav_collisions", 0), sf.value("geofence_breaches", 0), sf.value("net_contacts", 0),
+                sf.value("crashes", 0), sf.value("min_separation_m", 0.0));
+  rows.emplace_back("safety", buf);
+  return rows;
+}
+
 }  // namespace interceptor

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -70,5 +71,9 @@ BalloonMiss WhyStanding(const Vec3& p_W, const std::optional<std::vector<Balloon
 // ball off with what and when, which balloons stand and why, which vehicle did not land in the
 // zone, the safety events. Empty for a complete mission (tests/app/failure_taxonomy_test.cc).
 std::vector<std::string> WhyIncomplete(const nlohmann::json& summary);
+
+// The mission's outcome for people, as (what, how it went) rows: the ball, the balloons, the
+// landings of `vehicles` vehicles, safety. The run's closing lines and report.html print them.
+std::vector<std::pair<std::string, std::string>> OutcomeRows(const nlohmann::json& summary, std::size_t vehicles);
 
 }  // namespace interceptor

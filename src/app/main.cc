@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/invocation.h"
 #include "core/error.h"
 #include "core/log.h"
 
@@ -42,6 +43,7 @@ int Run(int argc, char** argv) {
                "interceptor"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(interceptor::kVersion));
+  interceptor::SetInvocation(argc, argv, interceptor::kVersion);
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->capture_default_str()

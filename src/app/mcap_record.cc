@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include <openssl/evp.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/base64.h"
 #include "app/palette.h"
 
 namespace interceptor {
@@ -48,30 +48,10 @@ std::string UavStateSchema() {
       .dump();
 }
 
-std::string Base64(const std::vector<unsigned char>& bytes) {
-  std::string out(4 * ((bytes.size() + 2) / 3) + 1, '\0');
-  const int n =
-      EVP_EncodeBlock(reinterpret_cast<unsigned char*>(out.data()), bytes.data(), static_cast<int>(bytes.size()));
-  out.resize(static_cast<std::size_t>(n));
-  return out;
-}
-
-// One colour per kind of target, for the scene and the image annotations alike.
-Rgba ClassColor(DetectionClass c) {
-  switch (c) {
-    case DetectionClass::kBall: return {0.95, 0.45, 0.1, 1};
-    case DetectionClass::kUav: return {0.2, 0.6, 1.0, 1};
-    case DetectionClass::kBalloon: return {0.85, 0.1, 0.5, 1};
-    case DetectionClass::kLandingPad: return {0.0, 0.62, 0.45, 1};
-  }
-  return {1, 1, 1, 1};
-}
-
 // Events that are safety's or a lost ball's are warnings; the rest are the mission's news.
 foxglove::LogLevel LevelOf(const std::string& kind) {
-  for (const char* w : {"uav_collision", "crash", "geofence_breach", "net_contact", "ball_dropped", "fault"})
-    if (kind == w) return foxglove::LogLevel::kWarning;
-  return foxglove::LogLevel::kInfo;
+  const EventMark m = EventMarkOf(kind);
+  return m == EventMark::kFault || m == EventMark::kSafety ? foxglove::LogLevel::kWarning : foxglove::LogLevel::kInfo;
 }
 }  // namespace
 
@@ -174,7 +154,7 @@ void McapRecord::Targets(const sim::GroundTruth& gt, double t) {
   target.Cube(Vec3::Zero(), kTargetBox, {0.25, 0.25, 0.25, 1});
   entities.push_back(std::move(target));
   Entity ball(t, kWorld, "ball");
-  ball.Sphere(gt.ball.p_W, kBallShown, ClassColor(DetectionClass::kBall));
+  ball.Sphere(gt.ball.p_W, kBallShown, Of(ClassColor(DetectionClass::kBall)));
   if (gt.ball_attached) ball.Line({gt.target.p_W, gt.ball.p_W}, 0.02, {0.1, 0.1, 0.1, 1});
   entities.push_back(std::move(ball));
   balloon_shown_.resize(gt.balloons_W.size(), false);
@@ -189,7 +169,7 @@ void McapRecord::Targets(const sim::GroundTruth& gt, double t) {
     if (balloon_shown_[i]) continue;  // a balloon stands still: drawn once
     const Vec3& c = gt.balloons_W[i];
     Entity e(t, kWorld, id);
-    Rgba balloon = ClassColor(DetectionClass::kBalloon);
+    Rgba balloon = Of(ClassColor(DetectionClass::kBalloon));
     balloon.a = 0.9;
     e.Sphere(c, s_.balloons.diameter, balloon).Line({Vec3(c.x(), c.y(), 0), c}, 0.03, {0.4, 0.4, 0.4, 1});
     entities.push_back(std::move(e));
@@ -215,10 +195,12 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
   c.last_t = t;
   std::vector<unsigned char> jpeg;
   cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, kJpegQuality});
-  Put(c.image, t, foxglove::CompressedImage(t, frame, "jpeg", Base64(jpeg)));
+  std::string bytes(jpeg.begin(), jpeg.end());
+  Put(c.image, t, foxglove::CompressedImage(t, frame, "jpeg", Base64(bytes)));
+  stills_.push_back({d.uav, d.camera, t, std::move(bytes)});
   foxglove::Annotations a(t);
   for (const Detection& det : d.items) {
-    const Rgba color = ClassColor(det.cls);
+    const Rgba color = Of(ClassColor(det.cls));
     if (det.radius_px > 0)
       a.Circle(det.center_px, 2 * det.radius_px, color);
     else
@@ -235,12 +217,8 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
 void McapRecord::OnEvent(const nlohmann::json& event) {
   const double t = event.value("t", 0.0);
   const std::string kind = event.value("kind", std::string());
-  std::string message = kind;
-  for (const auto& [k, v] : event.items())
-    if (k != "t" && k != "kind" && k != "uav")
-      message += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
   const std::string uav = event.value("uav", std::string());
-  Put(events_, t, foxglove::Log(t, LevelOf(kind), message, uav.empty() ? "sim" : uav));
+  Put(events_, t, foxglove::Log(t, LevelOf(kind), EventText(event), uav.empty() ? "sim" : uav));
 }
 
 }  // namespace interceptor

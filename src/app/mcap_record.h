@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "app/replay.h"
 #include "core/detections.h"
 #include "core/scenario.h"
 #include "msgs/vocabulary.h"
@@ -50,6 +51,8 @@ class McapRecord {
   // One event of events.jsonl ({"t", "kind", "uav", ...}).
   void OnEvent(const nlohmann::json& event);
   void Close() { writer_.Close(); }
+  // The recorded frames, for the report's replay (its camera view).
+  const std::vector<CameraStill>& stills() const { return stills_; }
 
  private:
   void StaticScene();
@@ -67,6 +70,7 @@ class McapRecord {
     double last_t = -1e9;
   };
   std::map<std::string, CameraChannels> cameras_;  // by "<uav>/<camera>"
+  std::vector<CameraStill> stills_;
   std::uint16_t image_schema_ = 0, annotations_schema_ = 0;
   std::vector<bool> balloon_shown_;
   bool static_written_ = false;

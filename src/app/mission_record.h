@@ -101,6 +101,8 @@ class MissionRecord {
     telemetry_.Close();
     if (mcap_) mcap_->Close();
   }
+  // run.mcap's camera frames, kept for the report's replay (none without run.mcap).
+  std::vector<CameraStill> stills() const { return mcap_ ? mcap_->stills() : std::vector<CameraStill>{}; }
   long event_lines() const { return events_.lines(); }
   long telemetry_lines() const { return telemetry_.lines(); }
   LineLogMark events_mark() const { return events_.mark(); }

@@ -1,144 +1,159 @@
 #include "app/report.h"
 
 #include <cmath>
-#include <functional>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include <kainjow/mustache.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/base64.h"
+#include "app/failure_taxonomy.h"
+#include "app/invocation.h"
+#include "app/palette.h"
 #include "app/plot.h"
 #include "core/error.h"
-#include "core/figure_eight.h"
 #include "core/file_io.h"
-#include "core/log.h"
 #include "core/units.h"
 
 namespace interceptor {
 
+namespace embedded {
+// cmake/EmbedText.cmake, from src/app/report/ and tools/report/node_modules/three.
+extern const std::string_view kReportTemplate;
+extern const std::string_view kReplayJs;
+extern const std::string_view kThreeJs;
+extern const std::string_view kOrbitControlsJs;
+}  // namespace embedded
+
 namespace {
 
-struct Sample {
-  double t, x, y, z, yaw;
-  std::string task;
+using Tracks = std::map<std::string, std::vector<TelemetrySample>>;
+namespace mu = kainjow::mustache;
+
+constexpr double kTimelineBar = 14;  // [px] line width of a task's bar in the timeline
+
+// A marked event with where it happened: a pop at its balloon, the capture at the ball, a
+// vehicle's fault or safety event at that vehicle.
+struct Marked {
+  double t;
+  EventMark mark;
+  Vec3 p_W;
 };
 
-// PLplot colour map 0 indices, one per task.
-int TaskColor(const std::string& task) {
-  static const std::map<std::string, int> c = {{"takeoff", 8}, {"explore_grab", 9}, {"track", 3}, {"grab_standby", 7},
-                                               {"grab", 1},    {"explore_pop", 11}, {"pop", 13},  {"land", 10},
-                                               {"hold", 14},   {"idle", 15}};
-  const auto it = c.find(task);
-  return it == c.end() ? 15 : it->second;
-}
-
-std::map<std::string, std::vector<Sample>> ReadTelemetry(const std::string& path) {
-  std::map<std::string, std::vector<Sample>> out;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string f[10];
-    for (auto& x : f) std::getline(ss, x, ',');
-    if (f[9].empty()) continue;
-    out[f[1]].push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stod(f[8]), f[9]});
+const char* MarkName(EventMark m) {
+  switch (m) {
+    case EventMark::kNone: return "";
+    case EventMark::kCapture: return "ball caught";
+    case EventMark::kPop: return "balloon burst";
+    case EventMark::kFault: return "fault";
+    case EventMark::kSafety: return "safety event";
   }
-  return out;
+  return "";
 }
 
-// Contiguous stretches of one task, each a series (the legend names each task once).
-void AddByTask(LinePlot& p, const std::vector<Sample>& v, std::set<std::string>& labelled,
-               const std::function<std::pair<double, double>(const Sample&)>& xy) {
-  for (size_t i = 0; i < v.size();) {
-    size_t j = i;
-    PlotSeries s;
-    s.color = TaskColor(v[i].task);
-    while (j < v.size() && v[j].task == v[i].task) {
-      const auto [x, y] = xy(v[j]);
-      s.x.push_back(x), s.y.push_back(y);
-      ++j;
-    }
-    if (j < v.size()) {  // join to the next stretch
-      const auto [x, y] = xy(v[j]);
-      s.x.push_back(x), s.y.push_back(y);
-    }
-    if (labelled.insert(v[i].task).second) s.label = v[i].task;
-    p.series.push_back(std::move(s));
-    i = j;
-  }
+const TelemetrySample* SampleAt(const std::vector<TelemetrySample>& v, double t) {
+  if (v.empty()) return nullptr;
+  const auto it = std::lower_bound(v.begin(), v.end(), t, [](const TelemetrySample& s, double x) { return s.t < x; });
+  return it == v.end() ? &v.back() : &*it;
 }
 
-std::pair<double, double> Isometric(double x, double y, double z) {
-  // A fixed oblique view from the south-east, 30 degrees up.
-  const double c = std::cos(0.6), s = std::sin(0.6);
-  return {x * c - y * s, (x * s + y * c) * 0.5 + z};
+std::string Fixed(double v, int decimals) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
 }
 
-std::string Base64(const std::string& in) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
-                       static_cast<unsigned char>(in[i + 2]);
-    out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += k[v & 63];
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
-    out += k[v >> 18], out += k[(v >> 12) & 63], out += "==";
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
-    out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += '=';
-  }
-  return out;
-}
+// A real-time factor as people read it: 0.65x, 5.21x, 59.5x.
+std::string Factor(double v) { return Fixed(v, std::fabs(v) >= 10 ? 1 : 2) + "x"; }
 
-std::string Html(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return o;
-}
-
-// One run folder's report: the plots (plots/*.png) from its telemetry and events, then
-// report.html with the summary, the plots inline and the events.
 class RunReport {
  public:
-  RunReport(const std::string& dir, const Scenario& s, const std::vector<FittedPath>& fits)
+  RunReport(const std::string& dir, const Scenario& s, const ReportInputs& in)
       : dir_(dir),
         s_(s),
-        fits_(fits),
+        in_(in),
         tel_(ReadTelemetry(dir + "/telemetry.csv")),
-        X_WA_(s.arena.X_WA()),
-        h_(s.arena.size / 2),
-        fence_{"arena", {}, {}, 15, false} {
-    std::ifstream in(dir + "/events.jsonl");
-    for (std::string line; std::getline(in, line);)
-      if (!line.empty()) events_.push_back(nlohmann::json::parse(line, nullptr, false));
-    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-      const Vec3 p = X_WA_.apply(Vec3(c.x() * h_.x(), c.y() * h_.y(), 0));
-      fence_.x.push_back(p.x()), fence_.y.push_back(p.y());
-    }
+        events_(ReadEvents(dir + "/events.jsonl")),
+        deaths_(DeathTimes(events_)),
+        X_WA_(s.arena.X_WA()) {
     for (const Vec2& b : s.balloons.positions)
       balloons_W_.push_back(X_WA_.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
+    for (const auto& e : events_) {
+      const EventMark m = EventMarkOf(e.value("kind", ""));
+      if (m == EventMark::kNone) continue;
+      marked_.push_back({e.value("t", 0.0), m, WhereOf(e, m)});
+    }
   }
 
   std::vector<std::string> Write() {
     std::filesystem::create_directories(dir_ + "/plots");
     Trajectories();
+    Trajectories3d();
     Timeline();
     GrabEngagement();
     PathFitPlot();
     Pops();
-    HtmlPage();
+    Page();
     written_.push_back(dir_ + "/report.html");
     return written_;
   }
 
  private:
+  Vec3 WhereOf(const nlohmann::json& e, EventMark m) const {
+    const double t = e.value("t", 0.0);
+    if (m == EventMark::kPop) {
+      const int i = e.value("balloon", -1);
+      if (i >= 0 && i < static_cast<int>(balloons_W_.size())) return balloons_W_[i];
+    }
+    const std::string id = m == EventMark::kCapture ? "ball" : e.value("uav", "");
+    const auto it = tel_.find(id);
+    const TelemetrySample* a = it == tel_.end() ? nullptr : SampleAt(it->second, t);
+    return a ? a->p_W : Vec3(NAN, NAN, NAN);
+  }
+  std::vector<std::string> VehicleIds() const {
+    std::vector<std::string> ids;
+    for (const UavConfig& u : s_.uavs)
+      if (tel_.count(u.id)) ids.push_back(u.id);
+    return ids;
+  }
+  Rgb ColorOf(const std::string& id) const {
+    for (std::size_t i = 0; i < s_.uavs.size(); ++i)
+      if (s_.uavs[i].id == id) return VehicleColor(i);
+    return {0, 0, 0};
+  }
+  // The marks on a time axis (vertical lines) or on the map (at their places).
+  std::vector<PlotMark> TimeMarks() const {
+    std::vector<PlotMark> out;
+    for (const Marked& m : marked_) out.push_back({m.t, NAN, MarkName(m.mark), MarkColor(m.mark)});
+    return out;
+  }
+  std::vector<PlotMark> MapMarks() const {
+    std::vector<PlotMark> out;
+    for (const Marked& m : marked_)
+      if (std::isfinite(m.p_W.x())) out.push_back({m.p_W.x(), m.p_W.y(), MarkName(m.mark), MarkColor(m.mark)});
+    return out;
+  }
+  PlotSeries Fence() const {
+    PlotSeries f{"arena", {}, {}, {0.2, 0.2, 0.2}, false};
+    const Vec3 h = s_.arena.size / 2;
+    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
+      const Vec3 p = X_WA_.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0));
+      f.x.push_back(p.x()), f.y.push_back(p.y());
+    }
+    return f;
+  }
+  std::set<int> PoppedIds() const {
+    std::set<int> ids;
+    for (const auto& e : events_)
+      if (e.value("kind", "") == "balloon_burst") ids.insert(e.value("balloon", -1));
+    return ids;
+  }
+
   void Save(const LinePlot& p, const std::string& name) {
     std::string error;
     const std::string path = dir_ + "/plots/" + name;
@@ -146,81 +161,121 @@ class RunReport {
     written_.push_back(path);
   }
   void Trajectories();
+  void Trajectories3d();
   void Timeline();
   void GrabEngagement();
   void PathFitPlot();
   void Pops();
-  void HtmlPage();
+  void Page();
+  mu::data PageData() const;
+  mu::data SummaryRows(const nlohmann::json& summary) const;
+  mu::data ScenarioRows() const;
+  std::string ReplayJson() const;
 
   const std::string dir_;
   const Scenario& s_;
-  const std::vector<FittedPath>& fits_;
-  const std::map<std::string, std::vector<Sample>> tel_;
-  std::vector<nlohmann::json> events_;
-  std::vector<std::string> written_;
+  const ReportInputs& in_;
+  const Tracks tel_;
+  const std::vector<nlohmann::json> events_;
+  const std::map<std::string, double> deaths_;
   const Pose X_WA_;
-  const Vec3 h_;
-  PlotSeries fence_;
   std::vector<Vec3> balloons_W_;
+  std::vector<Marked> marked_;
+  std::vector<std::string> written_;
 };
 
-// Trajectories, top and 3D, coloured by task.
+// Every vehicle's track in its own colour (top view), the target's path, the balloons.
 void RunReport::Trajectories() {
-  LinePlot top{"Trajectories by task (top view, W)", "x east [m]", "y north [m]", {fence_}, 1200, 750, true, true};
-  LinePlot iso{"Trajectories by task (3D, oblique view from the south-east)", "", "", {}, 1200, 750, true, true};
-  std::set<std::string> l1, l2;
-  for (const auto& [id, v] : tel_) {
-    if (id == "target" || id == "ball") continue;
-    AddByTask(top, v, l1, [](const Sample& a) { return std::make_pair(a.x, a.y); });
-    AddByTask(iso, v, l2, [](const Sample& a) { return Isometric(a.x, a.y, a.z); });
+  LinePlot top{"Trajectories (top view, W)", "x east [m]", "y north [m]", {Fence()}, 1200, 750, true, true, {}, {}};
+  for (const std::string& id : VehicleIds()) {
+    PlotSeries p{id, {}, {}, ColorOf(id), false, 1.5};
+    for (const TelemetrySample& a : tel_.at(id)) p.x.push_back(a.p_W.x()), p.y.push_back(a.p_W.y());
+    top.series.push_back(std::move(p));
   }
   if (tel_.count("target")) {
-    PlotSeries tt{"target", {}, {}, 15, false}, ti{"target", {}, {}, 15, false};
-    for (const Sample& a : tel_.at("target")) {
-      tt.x.push_back(a.x), tt.y.push_back(a.y);
-      const auto [u, w] = Isometric(a.x, a.y, a.z);
-      ti.x.push_back(u), ti.y.push_back(w);
-    }
-    top.series.push_back(tt), iso.series.push_back(ti);
+    PlotSeries t{"target drone", {}, {}, {0.55, 0.55, 0.55}, false};
+    for (const TelemetrySample& a : tel_.at("target")) t.x.push_back(a.p_W.x()), t.y.push_back(a.p_W.y());
+    top.series.push_back(std::move(t));
   }
-  PlotSeries bt{"balloons", {}, {}, 3, true}, bi{"balloons", {}, {}, 3, true};
-  for (const Vec3& b : balloons_W_) {
-    bt.x.push_back(b.x()), bt.y.push_back(b.y());
-    const auto [u, w] = Isometric(b.x(), b.y(), b.z());
-    bi.x.push_back(u), bi.y.push_back(w);
-  }
-  top.series.push_back(bt), iso.series.push_back(bi);
-  PlotSeries box{"arena", {}, {}, 15, false};
-  for (double z : {0.0, s_.arena.size.z()})
-    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-      const Vec3 p = X_WA_.apply(Vec3(c.x() * h_.x(), c.y() * h_.y(), z));
-      const auto [u, w] = Isometric(p.x(), p.y(), p.z());
-      box.x.push_back(u), box.y.push_back(w);
-    }
-  iso.series.insert(iso.series.begin(), box);
+  PlotSeries b{"balloons", {}, {}, ClassColor(DetectionClass::kBalloon), true};
+  for (const Vec3& p : balloons_W_) b.x.push_back(p.x()), b.y.push_back(p.y());
+  top.series.push_back(std::move(b));
+  top.marks = MapMarks();
   Save(top, "trajectories_top.png");
-  Save(iso, "trajectories_3d.png");
 }
 
-// The task timeline, one row per UAV.
-void RunReport::Timeline() {
-  LinePlot tl{
-      "Task switching per UAV (as the paper's OMS figure)", "time [s]", "UAV (row)", {}, 1300, 450, false, true};
-  std::set<std::string> l3;
-  int row = 0;
-  std::vector<std::string> rows;
-  for (const auto& [id, v] : tel_) {
-    if (id == "target" || id == "ball") continue;
-    ++row;
-    rows.push_back(id);
-    AddByTask(tl, v, l3, [row](const Sample& a) { return std::make_pair(a.t, static_cast<double>(row)); });
+// The same in 3D, with real axes.
+void RunReport::Trajectories3d() {
+  Plot3d p;
+  p.title = "Trajectories (3D, W)";
+  const Vec3 h = s_.arena.size / 2;
+  PlotSeries3 box{"arena", {}, {}, {}, {0.2, 0.2, 0.2}, false};
+  for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
+    const Vec3 q = X_WA_.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0));
+    box.x.push_back(q.x()), box.y.push_back(q.y()), box.z.push_back(0);
   }
-  for (auto& sr : tl.series) sr.points = true;
-  tl.title += ": rows " + [&] {
-    std::string r;
-    for (size_t i = 0; i < rows.size(); ++i) r += (i ? ", " : "") + std::to_string(i + 1) + " " + rows[i];
-    return r;
-  }();
+  p.series.push_back(std::move(box));
+  for (const std::string& id : VehicleIds()) {
+    PlotSeries3 v{id, {}, {}, {}, ColorOf(id), false};
+    for (const TelemetrySample& a : tel_.at(id))
+      v.x.push_back(a.p_W.x()), v.y.push_back(a.p_W.y()), v.z.push_back(a.p_W.z());
+    p.series.push_back(std::move(v));
+  }
+  if (tel_.count("target")) {
+    PlotSeries3 t{"target drone", {}, {}, {}, {0.55, 0.55, 0.55}, false};
+    for (const TelemetrySample& a : tel_.at("target"))
+      t.x.push_back(a.p_W.x()), t.y.push_back(a.p_W.y()), t.z.push_back(a.p_W.z());
+    p.series.push_back(std::move(t));
+  }
+  PlotSeries3 b{"balloons", {}, {}, {}, ClassColor(DetectionClass::kBalloon), true};
+  for (const Vec3& q : balloons_W_) b.x.push_back(q.x()), b.y.push_back(q.y()), b.z.push_back(q.z());
+  p.series.push_back(std::move(b));
+  for (const Marked& m : marked_)
+    if (std::isfinite(m.p_W.x()))
+      p.marks.push_back({m.p_W.x(), m.p_W.y(), m.p_W.z(), MarkName(m.mark), MarkColor(m.mark)});
+  std::string error;
+  const std::string path = dir_ + "/plots/trajectories_3d.png";
+  if (!WritePlot3dPng(p, path, &error)) throw IoError(error);
+  written_.push_back(path);
+}
+
+// The task timeline: a named row per vehicle, a bar per stretch of one task, ending where the
+// vehicle died.
+void RunReport::Timeline() {
+  LinePlot tl{"Tasks of each vehicle",
+              "time [s]",
+              "",
+              {},
+              1300,
+              std::max(380, 150 + 60 * static_cast<int>(s_.uavs.size())),
+              false,
+              true,
+              {},
+              {}};
+  std::set<std::string> labelled;
+  const std::vector<std::string> ids = VehicleIds();
+  for (std::size_t row = 0; row < ids.size(); ++row) {
+    const std::string& id = ids[row];
+    tl.y_names.push_back(id);
+    const auto dead = deaths_.find(id);
+    const double end = dead == deaths_.end() ? 1e300 : dead->second;
+    const auto& v = tel_.at(id);
+    for (std::size_t i = 0; i < v.size() && v[i].t <= end;) {
+      std::size_t j = i;
+      while (j < v.size() && v[j].task == v[i].task && v[j].t <= end) ++j;
+      const double t1 = j < v.size() ? std::min(v[j].t, end) : v.back().t;
+      const TaskKind k = ParseTaskKind(v[i].task).value_or(TaskKind::kIdle);
+      PlotSeries bar{labelled.insert(v[i].task).second ? v[i].task : "",
+                     {v[i].t, t1},
+                     {static_cast<double>(row + 1), static_cast<double>(row + 1)},
+                     TaskColor(k),
+                     false,
+                     kTimelineBar};
+      tl.series.push_back(std::move(bar));
+      i = j;
+    }
+  }
+  tl.marks = TimeMarks();
   Save(tl, "timeline.png");
 }
 
@@ -231,150 +286,230 @@ void RunReport::GrabEngagement() {
     if (e.value("kind", "") == "ball_in_basket") grabber = e.value("uav", "");
   if (grabber.empty())
     for (const auto& [id, v] : tel_)
-      for (const Sample& a : v)
+      for (const TelemetrySample& a : v)
         if (a.task == "grab") grabber = id;
-  if (!grabber.empty() && tel_.count("ball")) {
-    LinePlot dist{"Grab engagement of " + grabber + ": line-of-sight distance to the ball",
-                  "time [s]",
-                  "distance [m]",
-                  {},
-                  1000,
-                  500,
-                  false};
-    LinePlot yaw{"Grab engagement of " + grabber + ": yaw offset from the line of sight",
-                 "time [s]",
-                 "yaw offset [deg]",
-                 {},
-                 1000,
-                 500,
-                 false};
-    PlotSeries d{"LOS distance", {}, {}, 1, false}, y{"yaw offset", {}, {}, 9, false};
-    const auto& ball = tel_.at("ball");
-    size_t j = 0;
-    for (const Sample& a : tel_.at(grabber)) {
-      if (a.task != "grab" && a.task != "track") continue;
-      while (j + 1 < ball.size() && ball[j].t < a.t - 1e-6) ++j;
-      if (j >= ball.size()) break;
-      const double dx = ball[j].x - a.x, dy = ball[j].y - a.y, dz = ball[j].z - a.z;
-      d.x.push_back(a.t), d.y.push_back(std::sqrt(dx * dx + dy * dy + dz * dz));
-      y.x.push_back(a.t), y.y.push_back(RadToDeg(WrapAngle(std::atan2(dy, dx) - a.yaw)));
-    }
-    dist.series.push_back(d), yaw.series.push_back(y);
-    Save(dist, "grab_los_distance.png");
-    Save(yaw, "grab_yaw_offset.png");
+  if (grabber.empty() || !tel_.count("ball") || !tel_.count(grabber)) return;
+  LinePlot dist{"Grab engagement of " + grabber + ": line-of-sight distance to the ball",
+                "time [s]",
+                "distance [m]",
+                {},
+                1100,
+                500,
+                false,
+                true,
+                {},
+                {}};
+  LinePlot yaw{"Grab engagement of " + grabber + ": yaw offset from the line of sight",
+               "time [s]",
+               "yaw offset [deg]",
+               {},
+               1100,
+               500,
+               false,
+               true,
+               {},
+               {}};
+  PlotSeries d{"line-of-sight distance", {}, {}, ColorOf(grabber), false, 1.5},
+      y{"yaw offset", {}, {}, ColorOf(grabber), false, 1.5};
+  const auto& ball = tel_.at("ball");
+  for (const TelemetrySample& a : tel_.at(grabber)) {
+    if (a.task != "grab" && a.task != "track") continue;
+    const TelemetrySample* b = SampleAt(ball, a.t - 1e-6);
+    if (!b) break;
+    const Vec3 los = b->p_W - a.p_W;
+    d.x.push_back(a.t), d.y.push_back(los.norm());
+    y.x.push_back(a.t), y.y.push_back(RadToDeg(WrapAngle(std::atan2(los.y(), los.x()) - a.yaw)));
   }
+  dist.series.push_back(d), yaw.series.push_back(y);
+  dist.marks = yaw.marks = TimeMarks();
+  Save(dist, "grab_los_distance.png");
+  Save(yaw, "grab_yaw_offset.png");
 }
 
 // The path fits against the truth.
 void RunReport::PathFitPlot() {
-  if (!fits_.empty()) {
-    LinePlot pf{"Target path: the fitted figure-eight against the truth (top view)",
-                "x east [m]",
-                "y north [m]",
-                {},
-                1200,
-                700,
-                true,
-                true};
-    if (tel_.count("ball")) {
-      PlotSeries truth{"ball (truth)", {}, {}, 15, false};
-      for (const Sample& a : tel_.at("ball")) truth.x.push_back(a.x), truth.y.push_back(a.y);
-      pf.series.push_back(truth);
-    }
-    int color = 1;
-    for (const FittedPath& f : fits_) {
-      PlotSeries m{f.uav + " measured", {}, {}, 3, true}, c{f.uav + " fit", {}, {}, color, false};
-      for (const Vec3& p : f.measured_W) m.x.push_back(p.x()), m.y.push_back(p.y());
-      for (const Vec3& p : f.points_W) c.x.push_back(p.x()), c.y.push_back(p.y());
-      char label[64];
-      std::snprintf(label, sizeof label, " (rms %.2f m)", f.rms);
-      c.label += label;
-      pf.series.push_back(m), pf.series.push_back(c);
-      color = 9;
-    }
-    Save(pf, "path_fit.png");
+  if (in_.fits.empty()) return;
+  LinePlot pf{"Target path: the fitted figure-eight against the truth (top view, W)",
+              "x east [m]",
+              "y north [m]",
+              {},
+              1200,
+              700,
+              true,
+              true,
+              {},
+              {}};
+  if (tel_.count("ball")) {
+    PlotSeries truth{"ball (truth)", {}, {}, {0.55, 0.55, 0.55}, false};
+    for (const TelemetrySample& a : tel_.at("ball")) truth.x.push_back(a.p_W.x()), truth.y.push_back(a.p_W.y());
+    pf.series.push_back(truth);
   }
+  for (const FittedPath& f : in_.fits) {
+    const Rgb c = ColorOf(f.uav);
+    PlotSeries m{f.uav + " measured", {}, {}, {0.5 + c.r / 2, 0.5 + c.g / 2, 0.5 + c.b / 2}, true};
+    PlotSeries fit{f.uav + " fit, rms " + Fixed(f.rms, 2) + " m", {}, {}, c, false, 2.0};
+    for (const Vec3& p : f.measured_W) m.x.push_back(p.x()), m.y.push_back(p.y());
+    for (const Vec3& p : f.points_W) fit.x.push_back(p.x()), fit.y.push_back(p.y());
+    pf.series.push_back(m), pf.series.push_back(fit);
+  }
+  Save(pf, "path_fit.png");
 }
 
-// Balloons and pops on the map.
+// Balloons and pops on the map: each popper's track while popping, in its colour.
 void RunReport::Pops() {
-  LinePlot pops{"Balloons and pops", "x east [m]", "y north [m]", {fence_}, 1200, 650, true, true};
-  PlotSeries standing{"standing", {}, {}, 3, true}, popped{"popped", {}, {}, 1, true};
-  std::set<int> popped_ids;
-  for (const auto& e : events_)
-    if (e.value("kind", "") == "balloon_burst") popped_ids.insert(e.value("balloon", -1));
-  for (size_t i = 0; i < balloons_W_.size(); ++i)
-    (popped_ids.count(static_cast<int>(i)) ? popped : standing).x.push_back(balloons_W_[i].x()),
-        (popped_ids.count(static_cast<int>(i)) ? popped : standing).y.push_back(balloons_W_[i].y());
-  for (const auto& [id, v] : tel_) {
-    if (id == "target" || id == "ball") continue;
-    PlotSeries p{"", {}, {}, 7, false};
-    for (const Sample& a : v)
-      if (a.task == "pop" || a.task == "explore_pop") p.x.push_back(a.x), p.y.push_back(a.y);
-    if (!p.x.empty()) p.label = id + " (popping)", pops.series.push_back(p);
+  LinePlot pops{
+      "Balloons and pops (top view, W)", "x east [m]", "y north [m]", {Fence()}, 1200, 650, true, true, {}, {}};
+  for (const std::string& id : VehicleIds()) {
+    PlotSeries p{id + " popping", {}, {}, ColorOf(id), false, 1.5};
+    for (const TelemetrySample& a : tel_.at(id))
+      if (a.task == "pop" || a.task == "explore_pop") p.x.push_back(a.p_W.x()), p.y.push_back(a.p_W.y());
+    if (!p.x.empty()) pops.series.push_back(std::move(p));
   }
-  pops.series.push_back(standing), pops.series.push_back(popped);
+  const std::set<int> popped = PoppedIds();
+  PlotSeries standing{"balloon standing", {}, {}, ClassColor(DetectionClass::kBalloon), true},
+      gone{"balloon popped", {}, {}, {0.6, 0.6, 0.6}, true};
+  for (std::size_t i = 0; i < balloons_W_.size(); ++i) {
+    PlotSeries& into = popped.count(static_cast<int>(i)) ? gone : standing;
+    into.x.push_back(balloons_W_[i].x()), into.y.push_back(balloons_W_[i].y());
+  }
+  pops.series.push_back(standing), pops.series.push_back(gone);
+  for (const PlotMark& m : MapMarks())
+    if (m.label == MarkName(EventMark::kPop)) pops.marks.push_back(m);
   Save(pops, "pops.png");
 }
 
-// report.html: the summary's table, the plots inline, the events.
-void RunReport::HtmlPage() {
-  nlohmann::json summary;
-  {
-    std::ifstream in(dir_ + "/summary.json");
-    if (in) summary = nlohmann::json::parse(in, nullptr, false);
+mu::data RunReport::SummaryRows(const nlohmann::json& summary) const {
+  mu::data rows{mu::data::type::list};
+  const auto row = [&](const std::string& k, const std::string& v) { rows << mu::object{{"key", k}, {"value", v}}; };
+  for (const auto& [what, how] : OutcomeRows(summary, s_.uavs.size())) row(what, how);
+  const nlohmann::json pops = summary["balloons"].value("pop_times_s", nlohmann::json::array());
+  if (!pops.empty()) {
+    std::string times;
+    for (const auto& t : pops) times += (times.empty() ? "" : ", ") + Fixed(t.get<double>(), 1);
+    row("pops at [s]", times);
   }
-  std::ostringstream html;
-  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>interceptor run: " << Html(s_.name)
-       << "</title><style>body{font-family:sans-serif;max-width:1150px;margin:2em auto;color:#222}"
-          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
-          "img{max-width:100%;margin:1em 0}details{margin:1em 0}</style></head><body>\n";
-  html << "<h1>" << Html(s_.name) << ", seed " << s_.seed << "</h1>\n<table>\n";
-  const auto row_of = [&](const std::string& k, const std::string& v) {
-    html << "<tr><th>" << Html(k) << "</th><td>" << Html(v) << "</td></tr>\n";
-  };
-  if (summary.is_object()) {
-    row_of("mission complete", summary.value("mission_complete", false) ? "yes" : "no");
-    row_of("perception", summary.value("perception", ""));
-    row_of("guidance", summary.value("guidance", ""));
-    row_of("ball", summary["ball"].dump());
-    row_of("balloons", summary["balloons"].dump());
-    row_of("landed in the zone", summary["landed_in_zone"].dump());
-    row_of("safety", summary["safety"].dump());
-    row_of("task switches", summary["task_switches"].dump());
-    char rt[128];
-    std::snprintf(rt, sizeof rt, "%.1f s simulated in %.1f s (%.2fx real time)", summary.value("sim_time_s", 0.0),
-                  summary.value("wall_time_s", 0.0), summary.value("real_time_factor", 0.0));
-    row_of("time", rt);
-    if (summary.contains("camera")) row_of("cameras", summary["camera"].dump());
-  }
-  html << "</table>\n";
-  for (const std::string& path : written_) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream buf;
-    buf << in.rdbuf();
-    html << "<h2>" << Html(std::filesystem::path(path).stem().string()) << "</h2><img alt=\"" << Html(path)
-         << "\" src=\"data:image/png;base64," << Base64(buf.str()) << "\">\n";
-  }
-  html << "<details open><summary>Events (" << events_.size()
-       << ")</summary><table><tr><th>t [s]</th><th>uav</th><th>kind</th><th>detail</th></tr>\n";
+  row("task switches", std::to_string(summary.value("task_switches", 0)));
+  row("perception, guidance", summary.value("perception", "") + ", " + summary.value("guidance", ""));
+  row("time", Fixed(summary.value("sim_time_s", 0.0), 1) + " s simulated in " +
+                  Fixed(summary.value("wall_time_s", 0.0), 1) + " s (" +
+                  Factor(summary.value("real_time_factor", 0.0)) + " real time); " +
+                  Fixed(summary.value("cpu_time_s", 0.0), 1) + " s of CPU (" +
+                  Factor(summary.value("real_time_factor_cpu", 0.0)) + " per core)");
+  if (summary.contains("camera"))
+    row("cameras", std::to_string(summary["camera"].value("frames", 0)) + " frames, " +
+                       Fixed(summary["camera"].value("render_ms_per_frame", 0.0), 1) + " ms each to render");
+  return rows;
+}
+
+mu::data RunReport::ScenarioRows() const {
+  mu::data rows{mu::data::type::list};
+  const auto row = [&](const std::string& k, const std::string& v) { rows << mu::object{{"key", k}, {"value", v}}; };
+  const Vec3& a = s_.arena.size;
+  row("arena", Fixed(a.x(), 0) + " x " + Fixed(a.y(), 0) + " x " + Fixed(a.z(), 0) + " m, A x at " +
+                   Fixed(RadToDeg(s_.arena.yaw_from_north), 0) + " deg from north");
+  const FigureEightParams& f = s_.target.path;
+  row("target path", std::string(ToString(f.shape)) + ", " + Fixed(f.length, 1) + " m by " + Fixed(f.width, 1) +
+                         " m, centre " + Fixed(f.center.z(), 1) + " m up");
+  std::string speeds;
+  for (const SpeedSegment& g : s_.target.speed_schedule)
+    speeds += (speeds.empty() ? "" : ", ") + Fixed(g.speed, 1) + " m/s until " + Fixed(g.until, 0) + " s";
+  row("target speed", speeds);
+  row("balloons", std::to_string(s_.balloons.count) + ", " + Fixed(s_.balloons.diameter, 2) + " m on " +
+                      Fixed(s_.balloons.pole_height, 1) + " m poles");
+  const Vec3& w = s_.wind.mean;
+  row("wind", Fixed(w.norm(), 1) + " m/s mean, gusts " + Fixed(s_.wind.gust, 1) + " m/s");
+  row("duration", Fixed(s_.duration, 0) + " s");
+  return rows;
+}
+
+std::string RunReport::ReplayJson() const {
+  const std::vector<CameraStill>& stills = in_.stills;
+  std::string json = ReplayData({s_, tel_, events_, in_.fits, stills}).dump();
+  // Inside <script>, "</" would end the element: JSON lets the slash be escaped.
+  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3))
+    json.insert(at + 1, "\\");
+  return json;
+}
+
+mu::data RunReport::PageData() const {
+  nlohmann::json summary = nlohmann::json::object();
+  if (std::ifstream in(dir_ + "/summary.json"); in) summary = nlohmann::json::parse(in, nullptr, false);
+  if (!summary.is_object()) summary = nlohmann::json::object();
+  mu::data d;
+  d.set("scenario", s_.name);
+  d.set("seed", std::to_string(s_.seed));
+  d.set("version", VersionString());
+  d.set("command_line", CommandLine().empty() ? std::string("(not recorded)") : CommandLine());
+  const bool complete = summary.value("mission_complete", false);
+  d.set("complete", complete);
+  d.set("verdict", complete ? "Mission complete" : "Mission incomplete");
+  mu::data why{mu::data::type::list};
+  for (const std::string& w : WhyIncomplete(summary)) why << mu::data(w);
+  d.set("has_why", !WhyIncomplete(summary).empty());
+  d.set("why", why);
+  d.set("summary", summary.empty() ? mu::data{mu::data::type::list} : SummaryRows(summary));
+  d.set("scenario_rows", ScenarioRows());
+  mu::data uavs{mu::data::type::list};
+  for (std::size_t i = 0; i < s_.uavs.size(); ++i)
+    uavs << mu::object{{"id", s_.uavs[i].id},
+                       {"role", ToString(s_.uavs[i].role)},
+                       {"start", Fixed(s_.uavs[i].start.x(), 1) + ", " + Fixed(s_.uavs[i].start.y(), 1)},
+                       {"color", Hex(VehicleColor(i))}};
+  d.set("uavs", uavs);
+  mu::data faults{mu::data::type::list};
+  for (const FaultConfig& f : s_.faults)
+    faults << mu::object{{"kind", ToString(f.kind)},
+                         {"uav", f.uav.empty() ? std::string("every vehicle") : f.uav},
+                         {"at", Fixed(f.at, 1)},
+                         {"until", f.until ? Fixed(*f.until, 1) : std::string("the end")}};
+  d.set("has_faults", !s_.faults.empty());
+  d.set("faults", faults);
+  // The replay.
+  mu::data replay;
+  replay.set("three_js", Base64(embedded::kThreeJs));
+  replay.set("orbit_controls_js", Base64(embedded::kOrbitControlsJs));
+  replay.set("replay_js", std::string(embedded::kReplayJs));
+  replay.set("replay_json", ReplayJson());
+  mu::data tasks{mu::data::type::list};
+  for (int k = 0; k <= static_cast<int>(kLastTaskKind); ++k)
+    tasks << mu::object{{"name", ToString(static_cast<TaskKind>(k))},
+                        {"color", Hex(TaskColor(static_cast<TaskKind>(k)))}};
+  replay.set("tasks", tasks);
+  mu::data marks{mu::data::type::list};
+  for (EventMark m : {EventMark::kCapture, EventMark::kPop, EventMark::kFault, EventMark::kSafety, EventMark::kNone})
+    marks << mu::object{{"name", m == EventMark::kNone ? "other event" : MarkName(m)}, {"color", Hex(MarkColor(m))}};
+  replay.set("marks", marks);
+  d.set("replay", replay);
+  d.set("replay_on", true);
+  mu::data plots{mu::data::type::list};
+  for (const std::string& path : written_)
+    plots << mu::object{{"title", std::filesystem::path(path).stem().string()}, {"png", Base64(ReadFileOrEmpty(path))}};
+  d.set("plots", plots);
+  mu::data events{mu::data::type::list};
   for (const auto& e : events_) {
-    nlohmann::json rest = e;
-    for (const char* k : {"t", "uav", "kind"}) rest.erase(k);
-    char t[32];
-    std::snprintf(t, sizeof t, "%.2f", e.value("t", 0.0));
-    html << "<tr><td>" << t << "</td><td>" << Html(e.value("uav", "")) << "</td><td>" << Html(e.value("kind", ""))
-         << "</td><td>" << Html(rest.dump()) << "</td></tr>\n";
+    const double t = e.value("t", 0.0);
+    std::string detail = EventText(e), kind = e.value("kind", "");
+    detail = detail.size() > kind.size() ? detail.substr(kind.size() + 1) : "";
+    events << mu::object{
+        {"t", Fixed(t, 3)}, {"t_text", Fixed(t, 2)}, {"uav", e.value("uav", "")}, {"kind", kind}, {"detail", detail}};
   }
-  html << "</table></details></body></html>\n";
-  ReplaceFile(dir_ + "/report.html", html.str());
+  d.set("event_count", std::to_string(events_.size()));
+  d.set("events", events);
+  return d;
+}
+
+void RunReport::Page() {
+  mu::mustache page{std::string(embedded::kReportTemplate)};
+  if (!page.is_valid()) throw IoError("report template: " + page.error_message());
+  const std::string html = page.render(PageData());
+  if (!page.is_valid()) throw IoError("report template: " + page.error_message());
+  ReplaceFile(dir_ + "/report.html", html);
 }
 
 }  // namespace
 
-std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s,
-                                        const std::vector<FittedPath>& fits) {
-  return RunReport(dir, s, fits).Write();
+std::vector<std::string> WriteRunReport(const std::string& dir, const Scenario& s, const ReportInputs& in) {
+  return RunReport(dir, s, in).Write();
 }
 
 }  // namespace interceptor

@@ -267,7 +267,7 @@ void MissionRun::Report() {
     for (int i = 0; i <= kPathSamples; ++i) f.points_W.push_back(k.path->Position(k.path->length() * i / kPathSamples));
     fits.push_back(std::move(f));
   }
-  WriteRunReport(o_.out_dir, s_, fits);
+  WriteRunReport(o_.out_dir, s_, {std::move(fits), record_.stills()});
 }
 
 }  // namespace

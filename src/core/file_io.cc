@@ -68,6 +68,16 @@ void WriteFile(const std::string& path, std::string_view contents) {
   f.Close();
 }
 
+std::string ReadFileOrEmpty(const std::string& path) {
+  std::string s;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    char buf[1 << 16];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
+    std::fclose(f);
+  }
+  return s;
+}
+
 void ReplaceFile(const std::string& path, std::string_view contents) {
   const std::string tmp = path + ".tmp";
   try {

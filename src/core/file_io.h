@@ -14,6 +14,9 @@ namespace interceptor {
 // PATH holds exactly `contents` when this returns; IoError otherwise.
 void WriteFile(const std::string& path, std::string_view contents);
 
+// PATH's bytes; an empty string where it cannot be read (a file a run did not write).
+std::string ReadFileOrEmpty(const std::string& path);
+
 // PATH is replaced by `contents` whole, or not at all: they go to PATH.tmp first, which is
 // renamed over PATH only once written and closed; a failed write removes PATH.tmp and leaves
 // PATH as it was (a checkpoint stays the last good one). The IoError names PATH.
