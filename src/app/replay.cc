@@ -78,11 +78,18 @@ nlohmann::json Vehicles(const ReplayInputs& in, const std::map<std::string, doub
     v["color"] = Hex(VehicleColor(i));
     const auto d = deaths.find(u.id);
     v["dead_t"] = d == deaths.end() ? nlohmann::json(nullptr) : nlohmann::json(d->second);
-    const CameraConfig& c = s.cameras.gimbal;
-    v["camera"] = {{"hfov", c.hfov}, {"aspect", static_cast<double>(c.width) / c.height}, {"tilt_down", c.tilt_down}};
     out.push_back(std::move(v));
   }
   return out;
+}
+
+// The cameras each vehicle carries, as the replay draws their views: field of view, aspect, tilt.
+nlohmann::json Cameras(const CamerasConfig& c) {
+  const auto one = [](const CameraConfig& k) {
+    return nlohmann::json{
+        {"hfov", k.hfov}, {"aspect", static_cast<double>(k.width) / k.height}, {"tilt_down", k.tilt_down}};
+  };
+  return {{"hand", one(c.hand)}, {"gimbal", one(c.gimbal)}, {"down", one(c.down)}};
 }
 
 nlohmann::json Events(const std::vector<nlohmann::json>& events) {
@@ -171,6 +178,8 @@ nlohmann::json ReplayData(const ReplayInputs& in) {
       {"fits", fits},
       {"events", Events(in.events)},
       {"stills", stills},
+      {"cameras", Cameras(in.scenario.cameras)},
+      {"tether_m", in.scenario.target.ball.tether},
       {"colors",
        {{"ball", Hex(ClassColor(DetectionClass::kBall))}, {"balloon", Hex(ClassColor(DetectionClass::kBalloon))}}}};
   for (const char* id : {"target", "ball"}) {

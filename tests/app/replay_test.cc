@@ -79,6 +79,8 @@ TEST(Replay, RecordHoldsTracksBurstsEventsAndFrames) {
   EXPECT_EQ(j["stills"][0]["src"], "data:image/jpeg;base64,/9j/");
   EXPECT_EQ(j["tasks"].size(), static_cast<std::size_t>(kLastTaskKind) + 1);
   EXPECT_TRUE(j["ball"].is_null());
+  EXPECT_DOUBLE_EQ(j["tether_m"].get<double>(), s.target.ball.tether);
+  EXPECT_DOUBLE_EQ(j["cameras"]["hand"]["hfov"].get<double>(), s.cameras.hand.hfov);
   EXPECT_DOUBLE_EQ(j["end_s"].get<double>(), 1.0);
 }
 

@@ -195,7 +195,7 @@ camRenderer.setPixelRatio(1);
 // ---- state and drawing ------------------------------------------------------------------------
 const slider = $('replay-time');
 const state = { t: 0, playing: false, speed: 1, follow: '', camera: D.vehicles.length ? D.vehicles[0].id : '',
-                trails: true };
+                trails: true, lens: 'hand' };
 const tmp = new THREE.Vector3(), tmp2 = new THREE.Vector3();
 let followLast = null;
 
@@ -243,18 +243,21 @@ function followChosen() {
   controls.update();
 }
 
-// The chosen vehicle's gimbal camera: at the vehicle, along its yaw, tilted down, level.
+// The chosen vehicle's chosen camera: at the vehicle, along its yaw, tilted down, level (the
+// hand camera looks along the arm, the gimbal's is stabilised, the down camera looks down).
 function placeOnboard() {
   const o = vehicles.find((x) => x.v.id === state.camera);
-  if (!o) return;
-  const c = o.v.camera;
+  const c = D.cameras[state.lens];
+  if (!o || !c) return;
   onboard.aspect = c.aspect;
   onboard.fov = THREE.MathUtils.radToDeg(2 * Math.atan(Math.tan(c.hfov / 2) / c.aspect));
   onboard.updateProjectionMatrix();
   onboard.position.copy(o.g.position);
   const yaw = o.g.rotation.z;
-  const dir = new THREE.Vector3(Math.cos(yaw) * Math.cos(c.tilt_down), Math.sin(yaw) * Math.cos(c.tilt_down),
-                                -Math.sin(c.tilt_down));
+  const forward = new THREE.Vector3(Math.cos(yaw), Math.sin(yaw), 0);
+  const dir = forward.clone().multiplyScalar(Math.cos(c.tilt_down)).add(new THREE.Vector3(0, 0, -Math.sin(c.tilt_down)));
+  // Looking straight down, "up" in the picture is the vehicle's heading.
+  onboard.up.copy(Math.abs(dir.z) > 0.99 ? forward : new THREE.Vector3(0, 0, 1));
   onboard.lookAt(tmp.copy(o.g.position).add(dir));
   o.g.visible = false;  // not its own airframe in its view
   camRenderer.render(scene, onboard);
@@ -264,10 +267,11 @@ function placeOnboard() {
 function showStill(t) {
   const img = $('replay-still'), note = $('replay-still-note');
   let best = null;
-  for (const s of D.stills) if (s.uav === state.camera && s.t <= t + 1e-6 && (!best || s.t >= best.t)) best = s;
+  for (const s of D.stills)
+    if (s.uav === state.camera && s.camera === state.lens && s.t <= t + 1e-6 && (!best || s.t >= best.t)) best = s;
   if (!D.stills.length) {
     img.hidden = true;
-    note.textContent = 'This run had no cameras: the view on the left is drawn from the record.';
+    note.textContent = 'This run had no cameras: the view beside is drawn from the record.';
   } else if (best) {
     if (img.dataset.t !== String(best.t) || img.dataset.uav !== best.uav) {
       img.src = best.src, img.dataset.t = String(best.t), img.dataset.uav = best.uav;
@@ -276,7 +280,7 @@ function showStill(t) {
     note.textContent = `${best.uav} ${best.camera} camera, frame of ${best.t.toFixed(1)} s`;
   } else {
     img.hidden = true;
-    note.textContent = `no frame of ${state.camera} recorded before ${t.toFixed(1)} s`;
+    note.textContent = `no ${state.lens} frame of ${state.camera} recorded before ${t.toFixed(1)} s`;
   }
 }
 
@@ -385,6 +389,16 @@ $('replay-trails').addEventListener('change', (e) => { state.trails = e.target.c
 for (const sel of [$('replay-follow'), $('replay-camera-of')])
   for (const v of D.vehicles) sel.add(new Option(v.id, v.id));
 $('replay-camera-of').value = state.camera;
+// The cameras to look through: those with recorded frames first, the most recorded first.
+{
+  const count = (l) => D.stills.filter((s) => s.camera === l).length;
+  const order = ['hand', 'gimbal', 'down'];
+  const lenses = Object.keys(D.cameras).sort((a, b) => count(b) - count(a) || order.indexOf(a) - order.indexOf(b));
+  const sel = $('replay-lens');
+  for (const l of lenses) sel.add(new Option(`${l} camera`, l));
+  state.lens = lenses[0];
+  sel.addEventListener('change', (e) => { state.lens = e.target.value; draw(); });
+}
 $('replay-follow').addEventListener('change', (e) => { state.follow = e.target.value; followLast = null; draw(); });
 $('replay-camera-of').addEventListener('change', (e) => { state.camera = e.target.value; draw(); });
 for (const b of document.querySelectorAll('[data-jump]'))
