@@ -1,5 +1,6 @@
 interceptor_test(vocabulary_test msgs/vocabulary_test.cc interceptor::msgs)
 interceptor_test(frames_test core/frames_test.cc interceptor::core)
+interceptor_test(stats_test core/stats_test.cc interceptor::core)
 interceptor_test(figure_eight_test core/figure_eight_test.cc interceptor::core)
 interceptor_test(scenario_test core/scenario_test.cc interceptor::core)
 interceptor_test(clock_rng_test core/clock_rng_test.cc interceptor::core)
@@ -109,6 +110,8 @@ interceptor_test(mcap_writer_test record/mcap_writer_test.cc interceptor::record
 interceptor_test(palette_test app/palette_test.cc app_lib)
 interceptor_test(replay_test app/replay_test.cc app_lib)
 interceptor_test(plot_test app/plot_test.cc app_lib)
+interceptor_test(people_text_test app/people_text_test.cc app_lib)
+interceptor_test(campaign_report_test app/campaign_report_test.cc app_lib)
 add_test(NAME mcap_oracle_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record/mcap_oracle_test.sh
          $<TARGET_FILE:interceptor> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mcap_oracle)
 set_tests_properties(mcap_oracle_test PROPERTIES LABELS oracle TIMEOUT 300)

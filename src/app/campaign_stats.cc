@@ -193,7 +193,7 @@ std::string CampaignText(const nlohmann::json& c, const std::string& out) {
   std::snprintf(buf, sizeof buf,
                 "campaign: %d missions: ball captured %.1f %%, all balloons %.1f %%, mission success %.1f %%\n"
                 "  mission time median %.1f s, p90 %.1f s; knock-offs %d; collisions %d, geo-fence breaches %d, "
-                "crashes %d\n  %s/campaign.json (and runs.csv, runs.jsonl)\n",
+                "crashes %d\n  %s/campaign.html (and campaign.json, runs.csv, runs.jsonl)\n",
                 c.at("runs").get<int>(), pct("ball_capture_rate"), pct("all_balloons_rate"),
                 pct("mission_success_rate"), c.at("median_mission_time_s").get<double>(),
                 c.at("p90_mission_time_s").get<double>(),

@@ -16,10 +16,12 @@
 #include <set>
 #include <sstream>
 
+#include "app/campaign_report.h"
 #include "app/campaign_stats.h"
 #include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/randomize.h"
+#include "app/report.h"
 #include "app/runner.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -61,7 +63,11 @@ nlohmann::json RunOne(const Scenario& base, const CampaignOptions& o, int index)
   ro.report = false;  // a campaign's runs keep their data files; plots would cost more than the missions
   if (o.keep_runs) ro.out_dir = o.out + "/runs/" + std::to_string(index);
   nlohmann::json r = RunMission(s, ro);
+  // A failed mission's kept folder gets its report (from its files: the path fits are the
+  // agents' and gone with them), which campaign.html links to.
+  if (o.keep_runs && !r.value("mission_complete", false)) WriteRunReport(ro.out_dir, s, {});
   r["index"] = index;
+  r["path_shape"] = ToString(s.target.path.shape);
   r["speed_schedule"] = nlohmann::json::array();
   for (const SpeedSegment& seg : s.target.speed_schedule) r["speed_schedule"].push_back({seg.until, seg.speed});
   return r;
@@ -103,6 +109,7 @@ void WriteOutputs(const std::string& out, const std::vector<nlohmann::json>& run
   std::string lines;
   for (const auto& r : runs) lines += r.dump() + "\n";
   ReplaceFile(out + "/runs.jsonl", lines);
+  WriteCampaignReport(out, c, runs);
   if (as_json)
     std::cout << c.dump(2) << "\n";
   else

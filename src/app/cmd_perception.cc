@@ -17,6 +17,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/stats.h"
+#include "app/people_text.h"
 #include "perception/color_model.h"
 #include "perception/mot_metrics.h"
 #include "perception/pipeline.h"
@@ -488,26 +489,29 @@ json PerceptionEval::Json() const {
 }
 
 void PerceptionEval::Print(const json& j) const {
+  const json& ball = j["ball"];
   std::printf("%ld frames from %s\n", frames_, o_.dataset.c_str());
   std::printf(
-      "ball: recall to 15 m %s, precision %s, centre error median %.2f px (p95 %.2f), range error to 10 m median %.1f %% (p90 %.1f %%)\n",
-      j["ball"]["recall_15m"].dump().c_str(), j["ball"]["precision"].dump().c_str(), Percentile(centre_err_, 0.5),
-      Percentile(centre_err_, 0.95), Percentile(range_err_10_, 0.5), Percentile(range_err_10_, 0.9));
-  for (const json& b : j["ball"]["by_range"])
+      "ball: recall to 15 m %s, precision %s, centre error median %s px (p95 %s), range error to 10 m median %s %% (p90 "
+      "%s %%)\n",
+      Percent(ball["recall_15m"]).c_str(), Percent(ball["precision"]).c_str(),
+      Fixed(Percentile(centre_err_, 0.5), 2).c_str(), Fixed(Percentile(centre_err_, 0.95), 2).c_str(),
+      Fixed(Percentile(range_err_10_, 0.5), 1).c_str(), Fixed(Percentile(range_err_10_, 0.9), 1).c_str());
+  for (const json& b : ball["by_range"])
     std::printf("  %5.0f-%-5s m: %5ld frames, recall %s\n", b["from_m"].get<double>(),
-                b["to_m"].is_null() ? "" : b["to_m"].dump().c_str(), b["frames"].get<long>(),
-                b["recall"].dump().c_str());
-  std::printf("balloon: position error to 30 m median %.1f %% of range (p90 %.1f %%), recall %s\n",
-              Percentile(balloon_err_30_, 0.5), Percentile(balloon_err_30_, 0.9),
-              j["balloon"]["recall"].dump().c_str());
+                b["to_m"].is_null() ? "" : Fixed(b["to_m"].get<double>(), 0).c_str(), b["frames"].get<long>(),
+                Percent(b["recall"]).c_str());
+  std::printf("balloon: position error to 30 m median %s %% of range (p90 %s %%), recall %s\n",
+              Fixed(Percentile(balloon_err_30_, 0.5), 1).c_str(), Fixed(Percentile(balloon_err_30_, 0.9), 1).c_str(),
+              Percent(j["balloon"]["recall"]).c_str());
   std::printf(
-      "uav: MOTA %.3f, IDF1 %.3f, %ld id switches (%.2f per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
-      j["uav"]["mota"].get<double>(), j["uav"]["idf1"].get<double>(), j["uav"]["id_switches"].get<long>(),
-      j["uav"]["id_switches_per_1000_frames"].get<double>(), j["uav"]["misses"].get<long>(),
-      j["uav"]["false_positives"].get<long>(), j["uav"]["objects"].get<long>());
-  std::printf("time per frame (median ms): ball search %.2f, ball track %.2f, uav %.2f, balloon %.2f\n",
-              Percentile(t_search_, 0.5), Percentile(t_track_, 0.5), Percentile(t_uav_, 0.5),
-              Percentile(t_balloon_, 0.5));
+      "uav: MOTA %s, IDF1 %s, %ld id switches (%s per 1000 frames), %ld misses, %ld false positives of %ld objects\n",
+      Fixed(j["uav"]["mota"].get<double>(), 3).c_str(), Fixed(j["uav"]["idf1"].get<double>(), 3).c_str(),
+      j["uav"]["id_switches"].get<long>(), Fixed(j["uav"]["id_switches_per_1000_frames"].get<double>(), 2).c_str(),
+      j["uav"]["misses"].get<long>(), j["uav"]["false_positives"].get<long>(), j["uav"]["objects"].get<long>());
+  std::printf("time per frame (median ms): ball search %s, ball track %s, uav %s, balloon %s\n",
+              Fixed(Percentile(t_search_, 0.5), 2).c_str(), Fixed(Percentile(t_track_, 0.5), 2).c_str(),
+              Fixed(Percentile(t_uav_, 0.5), 2).c_str(), Fixed(Percentile(t_balloon_, 0.5), 2).c_str());
 }
 
 void Eval(const EvalOptions& o) {

@@ -10,6 +10,7 @@
 #include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/failure_taxonomy.h"
+#include "app/people_text.h"
 #include "app/run_folder.h"
 #include "app/runner.h"
 #include "core/error.h"
@@ -46,10 +47,10 @@ constexpr int kInterruptedExit = 130;  // as a shell reports a process stopped b
 }  // namespace
 
 void PrintRunSummary(const Scenario& s, const nlohmann::json& summary, const std::string& out) {
-  std::printf("%s seed %llu: %s in %.0f s simulated (%.1fx real time)\n", s.name.c_str(),
+  std::printf("%s seed %llu: %s in %.0f s simulated (%s real time)\n", s.name.c_str(),
               static_cast<unsigned long long>(s.seed),
               summary["mission_complete"].get<bool>() ? "MISSION COMPLETE" : "mission incomplete",
-              summary["sim_time_s"].get<double>(), summary["real_time_factor"].get<double>());
+              summary["sim_time_s"].get<double>(), Factor(summary["real_time_factor"].get<double>()).c_str());
   for (const auto& [what, how] : OutcomeRows(summary, s.uavs.size()))
     std::printf("  %s: %s\n", what.c_str(), how.c_str());
   for (const std::string& why : WhyIncomplete(summary)) std::printf("  why: %s\n", why.c_str());

@@ -59,7 +59,7 @@ EventMark EventMarkOf(const std::string& kind) {
 Rgb MarkColor(EventMark m) {
   switch (m) {
     case EventMark::kNone: return {0.45, 0.45, 0.45};
-    case EventMark::kCapture: return {0.84, 0.15, 0.16};
+    case EventMark::kCapture: return {0.55, 0.0, 0.05};
     case EventMark::kPop: return {0.45, 0.25, 0.10};
     case EventMark::kFault: return {0.0, 0.0, 0.0};
     case EventMark::kSafety: return {0.55, 0.0, 0.55};

@@ -87,9 +87,10 @@ PlotRange RangeOf(const LinePlot& plot) {
 
 // The legend's entries: the labelled series, then one per mark label.
 struct LegendEntry {
+  enum class Kind { kLine, kSymbol, kBox };
   std::string text;
   Rgb color;
-  bool line;
+  Kind kind;
   const char* symbol;
 };
 constexpr const char* kSeriesSymbol = "#(728)";  // an asterisk
@@ -97,11 +98,18 @@ constexpr const char* kMarkSymbol = "#(840)";    // a ring
 std::vector<LegendEntry> LegendOf(const LinePlot& plot) {
   std::vector<LegendEntry> out;
   for (const auto& s : plot.series)
-    if (!s.label.empty()) out.push_back({s.label, s.color, !s.points, kSeriesSymbol});
+    if (!s.label.empty())
+      out.push_back({s.label, s.color,
+                     s.filled   ? LegendEntry::Kind::kBox
+                     : s.points ? LegendEntry::Kind::kSymbol
+                                : LegendEntry::Kind::kLine,
+                     kSeriesSymbol});
   for (const PlotMark& m : plot.marks) {
     if (m.label.empty()) continue;
     const bool seen = std::any_of(out.begin(), out.end(), [&](const LegendEntry& e) { return e.text == m.label; });
-    if (!seen) out.push_back({m.label, m.color, std::isnan(m.y), kMarkSymbol});
+    if (!seen)
+      out.push_back(
+          {m.label, m.color, std::isnan(m.y) ? LegendEntry::Kind::kLine : LegendEntry::Kind::kSymbol, kMarkSymbol});
   }
   if (out.size() > static_cast<std::size_t>(kMaxLegend)) out.resize(kMaxLegend);
   return out;
@@ -158,7 +166,9 @@ void Series(const LinePlot& plot, Colors& colors) {
     if (n == 0) continue;
     colors.Use(s.color);
     plwidth(s.line_width);
-    if (s.points)
+    if (s.filled)
+      plfill(n, s.x.data(), s.y.data());
+    else if (s.points)
       plstring(n, s.x.data(), s.y.data(), kSeriesSymbol);
     else
       plline(n, s.x.data(), s.y.data());
@@ -192,12 +202,15 @@ void Legend(const LinePlot& plot, const std::vector<LegendEntry>& legend, Colors
   if (legend.empty()) return;
   const std::size_t n = legend.size();
   std::vector<PLINT> opt, cols, lstyles(n, 1), msyms(n, 1), text_colors(n, kForeground), box_colors(n, 0),
-      box_patterns(n, 0);
-  std::vector<PLFLT> lwidths(n, 2.0), mscales(n, 1.0), box_scales(n, 1.0), box_widths(n, 1.0);
+      box_patterns(n, 0);  // solid
+  std::vector<PLFLT> lwidths(n, 2.0), mscales(n, 1.0), box_scales(n, 0.8), box_widths(n, 1.0);
   std::vector<const char*> texts, symbols;
   for (const LegendEntry& e : legend) {
-    opt.push_back(e.line ? PL_LEGEND_LINE : PL_LEGEND_SYMBOL);
+    opt.push_back(e.kind == LegendEntry::Kind::kLine     ? PL_LEGEND_LINE
+                  : e.kind == LegendEntry::Kind::kSymbol ? PL_LEGEND_SYMBOL
+                                                         : PL_LEGEND_COLOR_BOX);
     cols.push_back(colors.Of(e.color));
+    box_colors[texts.size()] = cols.back();
     texts.push_back(e.text.c_str());
     symbols.push_back(e.symbol);
   }

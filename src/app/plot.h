@@ -16,8 +16,9 @@ struct PlotSeries {
   std::string label;  // in the legend; empty: not listed
   std::vector<double> x, y;
   Rgb color;
-  bool points = false;      // markers instead of a line
-  double line_width = 1.0;  // a timeline's task bars are wide lines
+  bool points = false;  // markers instead of a line
+  double line_width = 1.0;
+  bool filled = false;  // x, y are a polygon, filled (a timeline's task bars, a histogram's bins)
 };
 
 // Something that happened, marked on the plot: at x across the whole height (a time axis), or

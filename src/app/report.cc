@@ -15,6 +15,7 @@
 #include "app/failure_taxonomy.h"
 #include "app/invocation.h"
 #include "app/palette.h"
+#include "app/people_text.h"
 #include "app/plot.h"
 #include "core/error.h"
 #include "core/file_io.h"
@@ -35,7 +36,7 @@ namespace {
 using Tracks = std::map<std::string, std::vector<TelemetrySample>>;
 namespace mu = kainjow::mustache;
 
-constexpr double kTimelineBar = 14;  // [px] line width of a task's bar in the timeline
+constexpr double kTimelineBar = 0.3;  // a task's bar in the timeline: its half height, in rows
 
 // A marked event with where it happened: a pop at its balloon, the capture at the ball, a
 // vehicle's fault or safety event at that vehicle.
@@ -61,15 +62,6 @@ const TelemetrySample* SampleAt(const std::vector<TelemetrySample>& v, double t)
   const auto it = std::lower_bound(v.begin(), v.end(), t, [](const TelemetrySample& s, double x) { return s.t < x; });
   return it == v.end() ? &v.back() : &*it;
 }
-
-std::string Fixed(double v, int decimals) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
-// A real-time factor as people read it: 0.65x, 5.21x, 59.5x.
-std::string Factor(double v) { return Fixed(v, std::fabs(v) >= 10 ? 1 : 2) + "x"; }
 
 class RunReport {
  public:
@@ -247,7 +239,7 @@ void RunReport::Timeline() {
               "",
               {},
               1300,
-              std::max(380, 150 + 60 * static_cast<int>(s_.uavs.size())),
+              std::max(480, 150 + 60 * static_cast<int>(s_.uavs.size())),
               false,
               true,
               {},
@@ -265,12 +257,14 @@ void RunReport::Timeline() {
       while (j < v.size() && v[j].task == v[i].task && v[j].t <= end) ++j;
       const double t1 = j < v.size() ? std::min(v[j].t, end) : v.back().t;
       const TaskKind k = ParseTaskKind(v[i].task).value_or(TaskKind::kIdle);
+      const double y = static_cast<double>(row + 1);
       PlotSeries bar{labelled.insert(v[i].task).second ? v[i].task : "",
-                     {v[i].t, t1},
-                     {static_cast<double>(row + 1), static_cast<double>(row + 1)},
+                     {v[i].t, t1, t1, v[i].t},
+                     {y - kTimelineBar, y - kTimelineBar, y + kTimelineBar, y + kTimelineBar},
                      TaskColor(k),
                      false,
-                     kTimelineBar};
+                     1.0,
+                     true};
       tl.series.push_back(std::move(bar));
       i = j;
     }

@@ -15,4 +15,12 @@ double Percentile(std::vector<double> values, double q) {
   return i + 1 < values.size() ? values[i] * (1 - f) + values[i + 1] * f : values[i];
 }
 
+Interval WilsonInterval(int successes, int trials, double z) {
+  if (trials <= 0) return {0, 1};
+  const double n = trials, p = static_cast<double>(successes) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 }  // namespace interceptor

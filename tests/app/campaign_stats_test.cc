@@ -118,7 +118,7 @@ TEST(CampaignStats, ProgressAndSummaryTextsForPeople) {
                                       Mission(3, true, 5, 300, nlohmann::json::array())};
   const std::string text = CampaignText(AggregateCampaign(runs), "out/c");
   EXPECT_NE(text.find("campaign: 3 missions: ball captured 66.7 %"), std::string::npos) << text;
-  EXPECT_NE(text.find("out/c/campaign.json"), std::string::npos) << text;
+  EXPECT_NE(text.find("out/c/campaign.html (and campaign.json"), std::string::npos) << text;
   EXPECT_EQ(text.find("0.666"), std::string::npos) << text;
 }
 
