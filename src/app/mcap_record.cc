@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "app/base64.h"
 #include "app/palette.h"
@@ -21,6 +22,8 @@ constexpr double kBallShown = 0.25;     // [m] the ball drawn larger than its 0.
 constexpr double kNetThickness = 0.05;  // [m]
 constexpr double kFrameEvery = 1.0;     // [s] simulated, between a camera's recorded frames
 constexpr int kJpegQuality = 70;
+constexpr int kStillWidth = 480;  // [px] the report's copies of the frames
+constexpr int kStillQuality = 60;
 
 Rgba Of(const Rgb& c, double a = 1.0) { return {c.r, c.g, c.b, a}; }
 
@@ -195,9 +198,8 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
   c.last_t = t;
   std::vector<unsigned char> jpeg;
   cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, kJpegQuality});
-  std::string bytes(jpeg.begin(), jpeg.end());
-  Put(c.image, t, foxglove::CompressedImage(t, frame, "jpeg", Base64(bytes)));
-  stills_.push_back({d.uav, d.camera, t, std::move(bytes)});
+  Put(c.image, t, foxglove::CompressedImage(t, frame, "jpeg", Base64(std::string(jpeg.begin(), jpeg.end()))));
+  KeepStill(d, bgr);
   foxglove::Annotations a(t);
   for (const Detection& det : d.items) {
     const Rgba color = Of(ClassColor(det.cls));
@@ -212,6 +214,19 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
   }
   Put(c.annotations, t, a.json());
   Put(tf_, t, {{"transforms", {foxglove::FrameTransform(t, kWorld, frame, d.X_WC.p, Quat(d.X_WC.R))}}});
+}
+
+// The report's copy of the frame: at most kStillWidth wide, so that a camera run's report stays
+// a few megabytes (run.mcap keeps the frame whole).
+void McapRecord::KeepStill(const Detections& d, const cv::Mat& bgr) {
+  cv::Mat small = bgr;
+  if (bgr.cols > kStillWidth) {
+    const double f = static_cast<double>(kStillWidth) / bgr.cols;
+    cv::resize(bgr, small, cv::Size(), f, f, cv::INTER_AREA);
+  }
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", small, jpeg, {cv::IMWRITE_JPEG_QUALITY, kStillQuality});
+  stills_.push_back({d.uav, d.camera, d.t_capture, std::string(jpeg.begin(), jpeg.end())});
 }
 
 void McapRecord::OnEvent(const nlohmann::json& event) {

@@ -60,6 +60,7 @@ class McapRecord {
   void Vehicles(const sim::World& world, const std::map<std::string, TaskKind>& tasks, double t);
   void Targets(const sim::GroundTruth& gt, double t);
   void Put(std::uint16_t channel, double t, const nlohmann::json& message);
+  void KeepStill(const Detections& d, const cv::Mat& bgr);
 
   const Scenario& s_;
   mcap::Writer writer_;
