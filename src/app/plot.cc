@@ -98,7 +98,7 @@ constexpr const char* kMarkSymbol = "#(840)";    // a ring
 std::vector<LegendEntry> LegendOf(const LinePlot& plot) {
   std::vector<LegendEntry> out;
   for (const auto& s : plot.series)
-    if (!s.label.empty())
+    if (!s.label.empty() && !s.x.empty())
       out.push_back({s.label, s.color,
                      s.filled   ? LegendEntry::Kind::kBox
                      : s.points ? LegendEntry::Kind::kSymbol
@@ -305,7 +305,7 @@ bool WritePlot3dPng(const Plot3d& plot, const std::string& path, std::string* er
   const double bx = (hi[0] - lo[0]) / span * 1.3, by = (hi[1] - lo[1]) / span * 1.3;
   plw3d(bx, by, 0.55, cx - span / 2 * bx / 1.3, cx + span / 2 * bx / 1.3, cy - span / 2 * by / 1.3,
         cy + span / 2 * by / 1.3, 0, hi[2] * 1.05, plot.altitude_deg, plot.azimuth_deg);
-  plbox3("bnstu", "x east [m]", 0, 0, "bnstu", "y north [m]", 0, 0, "bcdmnstuv", "z up [m]", 0, 0);
+  plbox3("bnstu", "x east [m]", 0, 0, "bnstu", "y north [m]", 0, 0, "bdnstu", "z up [m]", 0, 0);
   for (const auto& s : plot.series) {
     colors.Use(s.color);
     const PLINT n = static_cast<PLINT>(s.x.size());
@@ -330,7 +330,7 @@ bool WritePlot3dPng(const Plot3d& plot, const std::string& path, std::string* er
   LinePlot legend_only;
   legend_only.legend_outside = true;
   for (const auto& s : plot.series)
-    if (!s.label.empty()) legend_only.series.push_back({s.label, {}, {}, s.color, s.points});
+    if (!s.label.empty() && !s.x.empty()) legend_only.series.push_back({s.label, {0}, {0}, s.color, s.points});
   for (const PlotMark3& m : plot.marks) legend_only.marks.push_back({0, 0, m.label, m.color});
   Legend(legend_only, LegendOf(legend_only), colors);
   return EndPage(path, error);
