@@ -72,6 +72,29 @@ std::map<std::string, std::vector<Frame>> ReadDataset(const std::string& dir) {
   return seqs;
 }
 
+// The trackers (the ball's track phase, its motion test against the UAV's flow, the UAV tracks)
+// take consecutive camera frames: a 30 Hz camera's are 33 ms apart, a 10 Hz one's 100 ms. A
+// dataset whose frames are farther apart than this scores the trackers' losses, not the
+// detector (a ball recall of 10 % at 0.5 s): eval refuses it (tests/app/cli_test.cmake).
+constexpr double kMaxFrameGap = 0.1;  // [s] median interval of a sequence's frames, at most
+
+void CheckFramesConsecutive(const std::string& dir, const std::map<std::string, std::vector<Frame>>& seqs) {
+  for (const auto& [name, fs] : seqs) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < fs.size(); ++i)
+      gaps.push_back(fs[i].label["t"].get<double>() - fs[i - 1].label["t"].get<double>());
+    const double median = Percentile(gaps, 0.5);
+    if (gaps.empty() || median <= kMaxFrameGap + 1e-9) continue;
+    char why[320];
+    std::snprintf(why, sizeof why,
+                  "%s: the frames of %s are %.3f s apart (median); the trackers need consecutive camera frames, at "
+                  "most %.2f s apart: write the dataset at the camera's rate (interceptor sim --dataset without "
+                  "--dataset-every)",
+                  dir.c_str(), name.c_str(), median, kMaxFrameGap);
+    throw InputError(why);
+  }
+}
+
 cv::Mat ReadImage(const Frame& f) {
   cv::Mat img = cv::imread(f.image, cv::IMREAD_COLOR);
   if (img.empty()) throw InputError(f.image + ": cannot read the image");
@@ -212,9 +235,9 @@ void TrainColor(const TrainOptions& o) {
   for (const cv::Vec3f& p : background) fp += m.LogRatio(cv::Vec3d(p[0], p[1], p[2])) > 0;
   std::cout << "trained the " << o.target << " colour model on " << frames_used << " frames: " << target.size()
             << " target and " << background.size() << " background pixels; on them, target recall "
-            << 100.0 * static_cast<double>(tp) / static_cast<double>(target.size()) << " %, background accepted "
-            << 100.0 * static_cast<double>(fp) / static_cast<double>(background.size()) << " %\nwrote " << o.out
-            << "\n";
+            << Percent(static_cast<double>(tp) / static_cast<double>(target.size())) << ", background accepted "
+            << Fixed(100.0 * static_cast<double>(fp) / static_cast<double>(background.size()), 3) << " %\nwrote "
+            << o.out << "\n";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -516,6 +539,7 @@ void PerceptionEval::Print(const json& j) const {
 
 void Eval(const EvalOptions& o) {
   const auto seqs = ReadDataset(o.dataset);
+  CheckFramesConsecutive(o.dataset, seqs);
   PerceptionEval eval(o);
   for (const auto& [name, fs] : seqs) eval.Sequence(fs);
   const json j = eval.Json();

@@ -36,7 +36,8 @@ constexpr double kRangeSweepPeriod = 60;  // [s] the watch script sweeps its ran
 
 struct SimCliOptions {
   std::string scenario, out, dataset, export_mjcf, gl = "auto", script = "watch";
-  double duration = 60, snapshot_every = 0, dataset_every = 0.5;
+  double duration = 60, snapshot_every = 0;
+  double dataset_every = 0;  // [s] 0: the hand camera's frame interval (the trackers need consecutive frames)
   bool json = false, randomize = false;
   long long seed = -1;
   // --serve: the distributed simulator
@@ -164,6 +165,7 @@ class ScriptedFlight {
   std::string snap_dir_;
   OutFile index_;
   std::int64_t last_snap_ = -1, last_data_ = -1;
+  double dataset_every_;  // [s] --dataset-every, or the hand camera's frame interval
   SimClock clock_;
   int frames_ = 0;
   std::vector<sim::SimEvent> events_;
@@ -176,6 +178,7 @@ class ScriptedFlight {
 ScriptedFlight::ScriptedFlight(const Scenario& scenario, const SimCliOptions& o)
     : o_(o),
       world_(scenario),
+      dataset_every_(o.dataset_every > 0 ? o.dataset_every : 1.0 / scenario.cameras.hand.rate),
       vehicles_(ParseVehicleLinkKind(o.vehicles, "sim")),
       domain_(vehicles_ == VehicleLinkKind::kPx4Dds ? JoinDomain(o.dds, "sim") : nullptr),
       served_(ServeFleet(vehicles_, world_, o.mavlink_port, o.vehicle_keys, domain_ ? domain_->participant() : 0)) {}
@@ -213,7 +216,7 @@ void ScriptedFlight::Run() {
     clock_.Reset(SecondsToMicros(world_.time()));
     for (auto& e : world_.TakeEvents()) events_.push_back(e);
     if (o_.snapshot_every > 0 && clock_.Due(o_.snapshot_every, last_snap_)) Snapshots();
-    if (!o_.dataset.empty() && world_.time() > 4.0 && clock_.Due(o_.dataset_every, last_data_)) DatasetFrames();
+    if (!o_.dataset.empty() && world_.time() > 4.0 && clock_.Due(dataset_every_, last_data_)) DatasetFrames();
   }
   index_.Close();
   Summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
@@ -307,8 +310,9 @@ void RegisterSimCommands(CLI::App& app) {
       ->check(CLI::Range(0.0, 3600.0));
   s->add_option("--out", o->out, "folder for snapshots (default sim-snapshots)");
   s->add_option("--dataset", o->dataset, "write a labelled dataset of hand-camera frames to this folder");
-  s->add_option("--dataset-every", o->dataset_every, "seconds between dataset frames")
-      ->capture_default_str()
+  s->add_option("--dataset-every", o->dataset_every,
+                "seconds between dataset frames (default: the hand camera's frame interval; perception eval "
+                "refuses frames farther apart than its trackers span)")
       ->check(SecondsCheck(3600, "a frame interval"));
   s->add_option("--export-mjcf", o->export_mjcf, "write the world as MJCF (with --duration 0: and stop)");
   s->add_option("--gl", o->gl, "headless OpenGL: auto, egl or osmesa")

@@ -16,16 +16,23 @@ function(expect_run expected_rc)
 endfunction()
 
 if(PART STREQUAL "render")
-file(REMOVE_RECURSE ${OUT}/dataset)
-expect_run(0 ARGS sim --duration 5 --dataset ${OUT}/dataset --dataset-every 0.5 --json STDOUT_MATCH "\"frames_written\": [1-9]")
-file(GLOB labels ${OUT}/dataset/frames/*.json)
+# A sparse dataset (a frame each half second) serves the colour model, which wants views, not
+# sequences; the evaluation refuses it: its trackers would score their losses, not the detector.
+file(REMOVE_RECURSE ${OUT}/sparse)
+expect_run(0 ARGS sim --duration 6 --dataset ${OUT}/sparse --dataset-every 0.5 --json STDOUT_MATCH "\"frames_written\": [1-9]")
+file(GLOB labels ${OUT}/sparse/frames/*.json)
 list(LENGTH labels n_labels)
 if(n_labels LESS 3)
   message(FATAL_ERROR "the dataset has ${n_labels} labelled frames")
 endif()
-# The perception tools on it: the colour model trains, the evaluation reports its figures.
-expect_run(0 ARGS perception train-color --dataset ${OUT}/dataset --target balloon --out ${OUT}/balloon.yml
+expect_run(0 ARGS perception train-color --dataset ${OUT}/sparse --target balloon --out ${OUT}/balloon.yml
            STDOUT_MATCH "trained the balloon colour model")
+expect_run(2 ARGS perception eval --dataset ${OUT}/sparse
+           STDERR_MATCH "0.500 s apart \\(median\\); the trackers need consecutive camera frames")
+# By default at the hand camera's rate: the second after the 4 s settling, 30 frames a vehicle,
+# which the evaluation takes.
+file(REMOVE_RECURSE ${OUT}/dataset)
+expect_run(0 ARGS sim --duration 5 --dataset ${OUT}/dataset --json STDOUT_MATCH "\"frames_written\": [1-9][0-9]+")
 expect_run(0 ARGS perception eval --dataset ${OUT}/dataset --balloon-model ${OUT}/balloon.yml --json
            STDOUT_MATCH "\"idf1\"")
 expect_run(2 ARGS perception eval --dataset ${OUT}/nowhere STDERR_MATCH "no dataset index")
