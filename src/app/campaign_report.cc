@@ -5,9 +5,8 @@
 #include <filesystem>
 #include <map>
 
-#include <kainjow/mustache.hpp>
-
 #include "app/base64.h"
+#include "app/html_page.h"
 #include "app/invocation.h"
 #include "app/palette.h"
 #include "app/people_text.h"
@@ -173,11 +172,7 @@ void WriteCampaignReport(const std::string& out, const nlohmann::json& c, const 
   d.set("net_contacts", std::to_string(c.value("net_contacts", 0)));
   d.set("crashes", std::to_string(c.value("crashes", 0)));
   d.set("min_separation", Fixed(c.value("min_separation_m", 0.0), 1));
-  mu::mustache page{std::string(embedded::kCampaignTemplate)};
-  if (!page.is_valid()) throw IoError("campaign template: " + page.error_message());
-  const std::string html = page.render(d);
-  if (!page.is_valid()) throw IoError("campaign template: " + page.error_message());
-  ReplaceFile(out + "/campaign.html", html);
+  WritePage(out + "/campaign.html", embedded::kCampaignTemplate, d, "campaign");
 }
 
 }  // namespace interceptor

@@ -51,17 +51,14 @@ nlohmann::json Arena(const Scenario& s) {
 }
 
 nlohmann::json Balloons(const Scenario& s, const std::vector<nlohmann::json>& events) {
-  const Pose X_WA = s.arena.X_WA();
+  const std::vector<Vec3> balloons_W = BalloonsW(s);
+  const std::vector<std::optional<double>> burst = BurstTimes(events, balloons_W.size());
   nlohmann::json out = nlohmann::json::array();
-  for (const Vec2& b : s.balloons.positions) {
-    const Vec3 p = X_WA.apply(Vec3(b.x(), b.y(), s.balloons.pole_height));
-    out.push_back({{"p", {Cm(p.x()), Cm(p.y()), Cm(p.z())}}, {"burst_t", nullptr}});
+  for (std::size_t i = 0; i < balloons_W.size(); ++i) {
+    const Vec3& p = balloons_W[i];
+    out.push_back({{"p", {Cm(p.x()), Cm(p.y()), Cm(p.z())}},
+                   {"burst_t", burst[i] ? nlohmann::json(*burst[i]) : nlohmann::json(nullptr)}});
   }
-  for (const auto& e : events)
-    if (e.value("kind", "") == "balloon_burst") {
-      const int i = e.value("balloon", -1);
-      if (i >= 0 && i < static_cast<int>(out.size()) && out[i]["burst_t"].is_null()) out[i]["burst_t"] = e["t"];
-    }
   return {{"diameter", s.balloons.diameter}, {"items", out}};
 }
 
@@ -141,6 +138,32 @@ std::vector<nlohmann::json> ReadEvents(const std::string& path) {
     nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_object()) out.push_back(std::move(j));
   }
+  return out;
+}
+
+std::vector<Vec3> BalloonsW(const Scenario& s) {
+  const Pose X_WA = s.arena.X_WA();
+  std::vector<Vec3> out;
+  for (const Vec2& b : s.balloons.positions) out.push_back(X_WA.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
+  return out;
+}
+
+std::vector<std::optional<double>> BurstTimes(const std::vector<nlohmann::json>& events, std::size_t balloons) {
+  std::vector<std::optional<double>> out(balloons);
+  for (const auto& e : events)
+    if (e.value("kind", "") == "balloon_burst") {
+      const int i = e.value("balloon", -1);
+      if (i >= 0 && i < static_cast<int>(out.size()) && !out[i]) out[i] = e.value("t", 0.0);
+    }
+  return out;
+}
+
+std::vector<Vec3> ArenaOutlineW(const Scenario& s) {
+  const Pose X_WA = s.arena.X_WA();
+  const Vec3 h = s.arena.size / 2;
+  std::vector<Vec3> out;
+  for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)})
+    out.push_back(X_WA.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0)));
   return out;
 }
 

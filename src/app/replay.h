@@ -7,6 +7,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,13 @@ std::vector<nlohmann::json> ReadEvents(const std::string& path);
 // When each vehicle died (a "fault" event whose fault is "dead", or a crash): its last moment
 // as a working vehicle, by id.
 std::map<std::string, double> DeathTimes(const std::vector<nlohmann::json>& events);
+
+// Each balloon's centre in W (on its pole, in scenario order), and when each burst (the first
+// "balloon_burst" of its index; none for one still standing).
+std::vector<Vec3> BalloonsW(const Scenario& s);
+std::vector<std::optional<double>> BurstTimes(const std::vector<nlohmann::json>& events, std::size_t balloons);
+// The arena's floor outline in W, closed (five corners, the first again).
+std::vector<Vec3> ArenaOutlineW(const Scenario& s);
 
 struct ReplayInputs {
   const Scenario& scenario;

@@ -8,10 +8,10 @@
 #include <set>
 #include <sstream>
 
-#include <kainjow/mustache.hpp>
 #include <nlohmann/json.hpp>
 
 #include "app/base64.h"
+#include "app/html_page.h"
 #include "app/failure_taxonomy.h"
 #include "app/invocation.h"
 #include "app/palette.h"
@@ -72,9 +72,7 @@ class RunReport {
         tel_(ReadTelemetry(dir + "/telemetry.csv")),
         events_(ReadEvents(dir + "/events.jsonl")),
         deaths_(DeathTimes(events_)),
-        X_WA_(s.arena.X_WA()) {
-    for (const Vec2& b : s.balloons.positions)
-      balloons_W_.push_back(X_WA_.apply(Vec3(b.x(), b.y(), s.balloons.pole_height)));
+        balloons_W_(BalloonsW(s)) {
     for (const auto& e : events_) {
       const EventMark m = EventMarkOf(e.value("kind", ""));
       if (m == EventMark::kNone) continue;
@@ -132,18 +130,8 @@ class RunReport {
   }
   PlotSeries Fence() const {
     PlotSeries f{"arena", {}, {}, {0.2, 0.2, 0.2}, false};
-    const Vec3 h = s_.arena.size / 2;
-    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-      const Vec3 p = X_WA_.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0));
-      f.x.push_back(p.x()), f.y.push_back(p.y());
-    }
+    for (const Vec3& p : ArenaOutlineW(s_)) f.x.push_back(p.x()), f.y.push_back(p.y());
     return f;
-  }
-  std::set<int> PoppedIds() const {
-    std::set<int> ids;
-    for (const auto& e : events_)
-      if (e.value("kind", "") == "balloon_burst") ids.insert(e.value("balloon", -1));
-    return ids;
   }
 
   void Save(const LinePlot& p, const std::string& name) {
@@ -170,8 +158,7 @@ class RunReport {
   const Tracks tel_;
   const std::vector<nlohmann::json> events_;
   const std::map<std::string, double> deaths_;
-  const Pose X_WA_;
-  std::vector<Vec3> balloons_W_;
+  const std::vector<Vec3> balloons_W_;
   std::vector<Marked> marked_;
   std::vector<std::string> written_;
 };
@@ -200,12 +187,8 @@ void RunReport::Trajectories() {
 void RunReport::Trajectories3d() {
   Plot3d p;
   p.title = "Trajectories (3D, W)";
-  const Vec3 h = s_.arena.size / 2;
   PlotSeries3 box{"arena", {}, {}, {}, {0.2, 0.2, 0.2}, false};
-  for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)}) {
-    const Vec3 q = X_WA_.apply(Vec3(c.x() * h.x(), c.y() * h.y(), 0));
-    box.x.push_back(q.x()), box.y.push_back(q.y()), box.z.push_back(0);
-  }
+  for (const Vec3& q : ArenaOutlineW(s_)) box.x.push_back(q.x()), box.y.push_back(q.y()), box.z.push_back(0);
   p.series.push_back(std::move(box));
   for (const std::string& id : VehicleIds()) {
     PlotSeries3 v{id, {}, {}, {}, ColorOf(id), false};
@@ -359,11 +342,11 @@ void RunReport::Pops() {
       if (a.task == "pop" || a.task == "explore_pop") p.x.push_back(a.p_W.x()), p.y.push_back(a.p_W.y());
     if (!p.x.empty()) pops.series.push_back(std::move(p));
   }
-  const std::set<int> popped = PoppedIds();
+  const std::vector<std::optional<double>> burst = BurstTimes(events_, balloons_W_.size());
   PlotSeries standing{"balloon standing", {}, {}, ClassColor(DetectionClass::kBalloon), true},
       gone{"balloon popped", {}, {}, {0.6, 0.6, 0.6}, true};
   for (std::size_t i = 0; i < balloons_W_.size(); ++i) {
-    PlotSeries& into = popped.count(static_cast<int>(i)) ? gone : standing;
+    PlotSeries& into = burst[i] ? gone : standing;
     into.x.push_back(balloons_W_[i].x()), into.y.push_back(balloons_W_[i].y());
   }
   pops.series.push_back(standing), pops.series.push_back(gone);
@@ -438,8 +421,9 @@ mu::data RunReport::PageData() const {
   d.set("complete", complete);
   d.set("verdict", complete ? "Mission complete" : "Mission incomplete");
   mu::data why{mu::data::type::list};
-  for (const std::string& w : WhyIncomplete(summary)) why << mu::data(w);
-  d.set("has_why", !WhyIncomplete(summary).empty());
+  const std::vector<std::string> why_lines = WhyIncomplete(summary);
+  for (const std::string& w : why_lines) why << mu::data(w);
+  d.set("has_why", !why_lines.empty());
   d.set("why", why);
   d.set("summary", summary.empty() ? mu::data{mu::data::type::list} : SummaryRows(summary));
   d.set("scenario_rows", ScenarioRows());
@@ -492,13 +476,7 @@ mu::data RunReport::PageData() const {
   return d;
 }
 
-void RunReport::Page() {
-  mu::mustache page{std::string(embedded::kReportTemplate)};
-  if (!page.is_valid()) throw IoError("report template: " + page.error_message());
-  const std::string html = page.render(PageData());
-  if (!page.is_valid()) throw IoError("report template: " + page.error_message());
-  ReplaceFile(dir_ + "/report.html", html);
-}
+void RunReport::Page() { WritePage(dir_ + "/report.html", embedded::kReportTemplate, PageData(), "report"); }
 
 }  // namespace
 
