@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -61,19 +62,23 @@ class ClosedPolyline {
   Nearest NearestTo(const Point& p) const {
     Nearest best;
     if (vertices_.empty()) return best;
-    // A first bound from the block whose ball is nearest, then every block in order.
+    // A first bound from the block whose ball is nearest, then every block in order. The first
+    // kGapsKept gaps are kept from the first pass for the second (the same numbers either way).
+    std::array<double, kGapsKept> kept;
+    const auto gap_of = [&](std::size_t k) { return k < kGapsKept ? kept[k] : Gap(blocks_[k], p); };
     std::size_t seed = 0;
     double seed_gap = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < blocks_.size(); ++k) {
       const double gap = Gap(blocks_[k], p);
+      if (k < kGapsKept) kept[k] = gap;
       if (gap < seed_gap) seed_gap = gap, seed = k;
     }
     Nearest bound;
     Scan(blocks_[seed], p, bound);
-    for (const Block& b : blocks_) {
-      const double gap = std::max(0.0, Gap(b, p) - kSlack);
+    for (std::size_t k = 0; k < blocks_.size(); ++k) {
+      const double gap = std::max(0.0, gap_of(k) - kSlack);
       if (gap * gap > std::min(bound.distance_sq, best.distance_sq)) continue;
-      Scan(b, p, best);
+      Scan(blocks_[k], p, best);
     }
     return best;
   }
@@ -82,6 +87,8 @@ class ClosedPolyline {
   // Rounding in the ball's distance is far below this [m]; it keeps a block holding the nearest
   // segment from being skipped by it.
   static constexpr double kSlack = 1e-9;
+  // Gaps NearestTo keeps on its stack: all of them for up to 5,000 vertices (1.5 sqrt(n) blocks).
+  static constexpr std::size_t kGapsKept = 128;
 
   struct Block {
     std::size_t first = 0, end = 0;  // segments [first, end)
