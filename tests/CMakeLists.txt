@@ -79,12 +79,15 @@ interceptor_test(explore_pop_task_test mission/explore_pop_task_test.cc intercep
 interceptor_test(pop_task_test mission/pop_task_test.cc interceptor::mission)
 interceptor_test(land_task_test mission/land_task_test.cc interceptor::mission)
 interceptor_test(master_test oms/master_test.cc interceptor::oms)
-interceptor_test(dds_bus_test comms/dds_bus_test.cc interceptor::comms_dds)
+interceptor_test(dds_bus_test comms/dds_bus_test.cc interceptor::comms_dds interceptor_msgs_c)
+interceptor_test(sample_check_test comms/sample_check_test.cc interceptor::comms)
 target_compile_definitions(dds_bus_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(dds_bus_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h
 # Distributed mode: five processes of the real binary over DDS on loopback (label distributed;
 # the sanitizer pass skips it with the other closed-loop missions).
 set(INTERCEPTOR_TEST_LABEL distributed)
-interceptor_test(distributed_test integration/distributed_test.cc nlohmann_json::nlohmann_json)
+interceptor_test(distributed_test integration/distributed_test.cc nlohmann_json::nlohmann_json interceptor_msgs_c)
+target_include_directories(distributed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h
 unset(INTERCEPTOR_TEST_LABEL)
 target_compile_definitions(distributed_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>" TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/distributed")

@@ -301,6 +301,16 @@ void SimServer::Lose(const std::string& id, const std::string& why) {
   losses_.push_back(e);
 }
 
+namespace {
+// A gate's refusals as {sender: {fault: count}}.
+nlohmann::json RefusedJson(const SampleGate& g) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [sender, faults] : g.refused())
+    for (const auto& [fault, n] : faults) out[sender][ToString(fault)] = n;
+  return out;
+}
+}  // namespace
+
 nlohmann::json SimServer::Summary(double wall_s) {
   const sim::World& world = lockstep_.world();
   nlohmann::json summary = record_.Summary(world, ToString(o_.perception), "distributed");
@@ -313,6 +323,10 @@ nlohmann::json SimServer::Summary(double wall_s) {
                             {"images", images_},
                             {"agents_lost", losses_},
                             {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
+  // Samples off the network refused before use (comms/sample_check.h), per the sender they named.
+  summary["refused_samples"] = {{"setpoints", RefusedJson(link_.samples())},
+                                {"bus", RefusedJson(bus_.samples())},
+                                {"total", link_.samples().refused_total() + bus_.samples().refused_total()}};
   summary["vehicle_link"] = {{"kind", ToString(o_.vehicles)}};
   for (const auto& [id, v] : served_) summary["vehicle_link"][id] = v->Stats(world.time());
   if (o_.perception == PerceptionMode::kCamera)
@@ -354,6 +368,19 @@ class AgentProcess {
   DdsBus bus_;
   AgentLink link_;
   std::optional<VehicleFeedMsg> feed_;
+  const Scenario& s_;
+  long oversized_frames_ = 0;  // frames larger than the camera they name
+  // The samples refused over the mission, as a JSON line on the way out (none: no line).
+  void PrintRefused() const {
+    const long total = link_.samples().refused_total() + bus_.samples().refused_total() + oversized_frames_;
+    if (total == 0) return;
+    PrintJsonLine({{"uav", o_.uav},
+                   {"kind", "refused_samples"},
+                   {"feeds_and_images", RefusedJson(link_.samples())},
+                   {"bus", RefusedJson(bus_.samples())},
+                   {"oversized_frames", oversized_frames_},
+                   {"total", total}});
+  }
 };
 
 namespace {
@@ -375,7 +402,8 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       vehicle_key_(SigningKeyFor(o, endpoint_)),
       domain_(JoinDomain(o.dds, o.uav)),
       bus_({domain_, false}),
-      link_(domain_, o.uav) {
+      link_(domain_, o.uav),
+      s_(s) {
   // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
   vehicle_link_ = OpenCompanionLink(endpoint_, domain_->participant());
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
@@ -403,7 +431,10 @@ void AgentProcess::Run() {
       last_feed = Clock::now();
       OnFeed(*feed_);
     }
-    if (auto c = link_.LatestClock(); c && c->done) return;
+    if (auto c = link_.LatestClock(); c && c->done) {
+      PrintRefused();
+      return;
+    }
     if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
     feed_ = link_.WaitFeed(kPoll * 20);
   }
@@ -418,6 +449,12 @@ PerceptSet AgentProcess::Perceive(VehicleFeedMsg& feed) {
   for (const ImageMsg& im : link_.TakeImages(feed.step, feed.images, o_.sim_timeout_s)) {
     const std::optional<sim::CameraKind> k = sim::ParseCameraKind(im.camera);
     if (!k) continue;
+    // The link checked the size against the data; a frame larger than the camera is none of its.
+    const CameraConfig& cam = sim::CameraConfigOf(s_, *k);
+    if (im.K.width > cam.width || im.K.height > cam.height) {
+      ++oversized_frames_;
+      continue;
+    }
     const cv::Mat img(im.K.height, im.K.width, CV_8UC3, const_cast<std::uint8_t*>(im.bgr.data()));
     if (std::optional<Detections> d = rig_.Perceive(*k, img, {o_.uav, im.camera, im.t_capture, im.K, im.X_WC}))
       set.Put(*k, std::move(*d));
@@ -518,7 +555,14 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     }
     last_clock = Clock::now();
     started = true;
-    if (c->done) return;
+    if (c->done) {
+      if (bus.samples().refused_total() > 0)
+        PrintJsonLine({{"uav", "master"},
+                       {"kind", "refused_samples"},
+                       {"bus", RefusedJson(bus.samples())},
+                       {"total", bus.samples().refused_total()}});
+      return;
+    }
     if (last_step && c->t - *last_step < kMasterDt - 1e-9) continue;
     last_step = c->t;
     for (auto& [to, msg] : master.Step(c->t, bus.Receive("master", c->t))) bus.Publish("master", to, msg, c->t);

@@ -1,5 +1,5 @@
 interceptor_library(comms
-  SOURCES bus.cc
+  SOURCES bus.cc sample_check.cc
   PUBLIC_DEPS interceptor::msgs)
 
 # Distributed mode: the Bus and the simulator link over Cyclone DDS. The IDL types are generated

@@ -102,6 +102,8 @@ struct DdsBus::Impl {
   dds_entity_t WriterFor(const TaskStatusMsg&) const { return status.writer.get(); }
   dds_entity_t WriterFor(const TargetEstimateMsg&) const { return estimate.writer.get(); }
 
+  SampleGate gate;  // what Receive refused
+
   void Count(const std::string& from, const Message& m) {
     TrafficCount& t = received[from][TopicOf(m)];
     ++t.messages;
@@ -168,24 +170,30 @@ std::vector<Envelope> DdsBus::Receive(const std::string& node, double /*now*/) {
     if (i.o.monitor) i.Count(from, m);
     out.push_back(Envelope{std::move(from), std::move(to), stamp, std::move(m)});
   };
+  // Each sample checked before it is used: a refused one is counted for the sender it names.
+  const auto admit = [&](const std::string& from, const auto& checked) {
+    std::optional<SampleFault> fault = checked.fault;
+    if (!fault) fault = CheckMessage(checked.value);
+    if (i.gate.Admit(from, fault)) add(from, checked.value, checked.value.stamp);
+  };
+  const auto plain = [](auto m) { return dds::Checked<decltype(m)>{std::move(m), std::nullopt}; };
   dds::TakeEach<interceptor_msgs_msg_dds__UavState_>(i.state.reader.get(), [&](const auto& s, const auto&) {
-    UavStateMsg m = dds::FromDds(s);
-    add(m.uav, m, m.stamp);
+    const auto c = plain(dds::FromDds(s));
+    admit(c.value.uav, c);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__Heartbeat_>(i.heartbeat.reader.get(), [&](const auto& s, const auto&) {
-    HeartbeatMsg m = dds::FromDds(s);
-    add(m.sender, m, m.stamp);
+    const auto c = plain(dds::FromDds(s));
+    admit(c.value.sender, c);
   });
-  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(i.assignment.reader.get(), [&](const auto& s, const auto&) {
-    TaskAssignmentMsg m = dds::FromDds(s);
-    add("master", m, m.stamp);
-  });
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(
+      i.assignment.reader.get(), [&](const auto& s, const auto&) { admit("master", dds::FromDds(s)); });
   dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto&) {
-    if (std::optional<TaskStatusMsg> m = dds::FromDds(s)) add(m->uav, *m, m->stamp);
+    const auto c = dds::FromDds(s);
+    admit(c.value.uav, c);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(), [&](const auto& s, const auto&) {
-    TargetEstimateMsg m = dds::FromDds(s);
-    add(m.sender, m, m.stamp);
+    const auto c = plain(dds::FromDds(s));
+    admit(c.value.sender, c);
   });
   std::stable_sort(out.begin(), out.end(), [](const Envelope& a, const Envelope& b) { return a.sent < b.sent; });
   return out;
@@ -199,6 +207,7 @@ std::vector<std::string> DdsBus::TakeLostPeers() {
   return out;
 }
 
+const SampleGate& DdsBus::samples() const { return impl_->gate; }
 const std::map<std::string, TrafficCount>& DdsBus::sent() const { return impl_->sent; }
 const std::map<std::string, std::map<std::string, TrafficCount>>& DdsBus::received() const { return impl_->received; }
 

@@ -23,6 +23,7 @@
 
 #include "comms/bus.h"
 #include "comms/dds_domain.h"
+#include "comms/sample_check.h"
 
 namespace interceptor {
 
@@ -51,6 +52,8 @@ class DdsBus final : public Bus {
   // The nodes whose heartbeat writers are alive now (lease 0.5 s), and each loss since the last call.
   std::set<std::string> AlivePeers() const;
   std::vector<std::string> TakeLostPeers();
+  // The samples Receive refused (sample_check.h), per the sender they named.
+  const SampleGate& samples() const;
   // Messages and bytes sent by this node, and (monitor) received from each node, per topic.
   const std::map<std::string, TrafficCount>& sent() const;
   const std::map<std::string, std::map<std::string, TrafficCount>>& received() const;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "comms/sample_check.h"
+#include "comms/sim_link.h"
 #include "msgs/messages.h"
 #include "core/detections.h"
 #include "core/vehicle.h"
@@ -48,6 +50,22 @@ class CdrCounter {
 };
 
 inline char* Str(const std::string& s) { return const_cast<char*>(s.c_str()); }
+// A message converted from its sample, with the first fault the conversion found (an enumerator
+// out of range); the values' own checks (CheckMessage) come after.
+template <typename T>
+struct Checked {
+  T value;
+  std::optional<SampleFault> fault;
+};
+
+// The enumerator of a wire value, or `fallback` with the fault recorded.
+template <typename E>
+E EnumOrFault(std::int64_t v, E last, E fallback, std::optional<SampleFault>& fault) {
+  const std::optional<E> e = EnumFromWire(v, last);
+  if (!e && !fault) fault = SampleFault::kBadEnum;
+  return e.value_or(fallback);
+}
+
 inline Vector3T ToDds(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 FromDds(const Vector3T& v) { return {v.x, v.y, v.z}; }
 inline std::string FromDds(const char* s) { return s ? s : ""; }
@@ -80,15 +98,16 @@ inline std::optional<Vec3> OptionalFromDds(const Vector3T& v) {
 inline interceptor_msgs_msg_dds__TaskAssignment_ ToDds(const TaskAssignmentMsg& m, Holder&) {
   return {Str(m.uav), m.seq, static_cast<uint8_t>(m.task), ToDds(m.point_W), Str(m.reason), m.stamp};
 }
-inline TaskAssignmentMsg FromDds(const interceptor_msgs_msg_dds__TaskAssignment_& s) {
-  TaskAssignmentMsg m;
+inline Checked<TaskAssignmentMsg> FromDds(const interceptor_msgs_msg_dds__TaskAssignment_& s) {
+  Checked<TaskAssignmentMsg> c;
+  TaskAssignmentMsg& m = c.value;
   m.uav = FromDds(s.uav);
   m.seq = s.seq;
-  m.task = static_cast<TaskKind>(s.task);
+  m.task = EnumOrFault(s.task, kLastTaskKind, TaskKind::kIdle, c.fault);
   m.point_W = OptionalFromDds(s.point_w);
   m.reason = FromDds(s.reason);
   m.stamp = s.stamp;
-  return m;
+  return c;
 }
 
 inline interceptor_msgs_msg_dds__TaskStatus_ ToDds(const TaskStatusMsg& m, Holder&) {
@@ -99,15 +118,16 @@ inline interceptor_msgs_msg_dds__TaskStatus_ ToDds(const TaskStatusMsg& m, Holde
           m.grabbed,        m.path_known,
           m.balloons_done,  m.ball_gone};
 }
-// A status whose event has no name in our vocabulary is no status of ours: nullopt.
-inline std::optional<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
+// A status whose event has no name in our vocabulary is no status of ours: a bad enumerator.
+inline Checked<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__TaskStatus_& s) {
+  Checked<TaskStatusMsg> c;
+  TaskStatusMsg& m = c.value;
   const std::optional<MissionEvent> event = ParseMissionEvent(FromDds(s.event));
-  if (!event) return std::nullopt;
-  TaskStatusMsg m;
+  if (!event) c.fault = SampleFault::kBadEnum;
   m.uav = FromDds(s.uav);
-  m.task = static_cast<TaskKind>(s.task);
+  m.task = EnumOrFault(s.task, kLastTaskKind, TaskKind::kIdle, c.fault);
   m.assignment_seq = s.assignment_seq;
-  m.event = *event;
+  m.event = event.value_or(MissionEvent::kTaskStarted);
   m.count = s.count;
   m.stamp = s.stamp;
   m.detail = FromDds(s.detail);
@@ -116,7 +136,7 @@ inline std::optional<TaskStatusMsg> FromDds(const interceptor_msgs_msg_dds__Task
   m.path_known = s.path_known;
   m.balloons_done = s.balloons_done;
   m.ball_gone = s.ball_gone;
-  return m;
+  return c;
 }
 
 inline interceptor_msgs_msg_dds__TargetEstimate_ ToDds(const TargetEstimateMsg& m, Holder&) {
@@ -191,8 +211,9 @@ inline DetectionsT ToDds(const Detections& d, Holder& h) {
   s.items._release = false;
   return s;
 }
-inline Detections FromDds(const DetectionsT& s, const std::string& uav) {
-  Detections d;
+inline Checked<Detections> FromDds(const DetectionsT& s, const std::string& uav) {
+  Checked<Detections> c;
+  Detections& d = c.value;
   d.uav = uav;
   d.camera = FromDds(s.camera);
   d.t_capture = s.t_capture;
@@ -200,7 +221,7 @@ inline Detections FromDds(const DetectionsT& s, const std::string& uav) {
   for (uint32_t i = 0; i < s.items._length; ++i) {
     const DetectionT& x = s.items._buffer[i];
     Detection o;
-    o.cls = static_cast<DetectionClass>(x.cls);
+    o.cls = EnumOrFault(x.cls, DetectionClass::kLandingPad, DetectionClass::kUav, c.fault);
     o.track_id = x.track_id;
     o.center_px = {x.cx, x.cy};
     o.box_px = {x.bw, x.bh};
@@ -208,10 +229,30 @@ inline Detections FromDds(const DetectionsT& s, const std::string& uav) {
     o.range = x.range;
     o.los_C = FromDds(x.los_c);
     o.confidence = x.confidence;
-    o.phase = static_cast<BallPhase>(x.phase);
+    o.phase = EnumOrFault(x.phase, BallPhase::kGrab, BallPhase::kNone, c.fault);
     d.items.push_back(o);
   }
-  return d;
+  if (!c.fault) c.fault = CheckDetections(d);
+  return c;
+}
+
+// An agent's set-point for a step: its mode and task checked against their ranges, its numbers
+// by CheckCommand (non-finite ones refuse it, a speed beyond the bounds is clamped).
+inline Checked<SetpointMsg> FromDds(const interceptor_msgs_msg_dds__Setpoint_& s) {
+  Checked<SetpointMsg> c;
+  SetpointMsg& m = c.value;
+  m.uav = FromDds(s.uav);
+  m.step = s.step;
+  m.cmd.stamp = s.stamp;
+  m.cmd.mode = EnumOrFault(s.mode, FlightMode::kHold, FlightMode::kHold, c.fault);
+  m.cmd.v_W = FromDds(s.v_w);
+  m.cmd.yaw_rate = s.yaw_rate;
+  m.cmd.takeoff_altitude = s.takeoff_altitude;
+  m.cmd.extend_arm = s.extend_arm;
+  m.task = EnumOrFault(s.task, kLastTaskKind, TaskKind::kIdle, c.fault);
+  m.vehicle_bytes = s.vehicle_bytes;
+  if (!c.fault) c.fault = CheckCommand(m.cmd);
+  return c;
 }
 
 }  // namespace interceptor::dds

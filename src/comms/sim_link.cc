@@ -57,12 +57,14 @@ struct SimServerLink::Impl {
   dds::Entity clock_topic, clock_writer, setpoint_topic, setpoint_reader;
   std::map<std::string, dds::Entity> feed_topics, feed_writers, image_topics, image_writers;
   std::unique_ptr<dds::DataWait> wait;
+  SampleGate gate;  // the fleet's vehicles are the known senders
 };
 
 SimServerLink::SimServerLink(std::shared_ptr<DdsDomain> domain, const std::vector<std::string>& uavs)
     : impl_(std::make_unique<Impl>()) {
   Impl& i = *impl_;
   i.domain = std::move(domain);
+  i.gate = SampleGate(std::set<std::string>(uavs.begin(), uavs.end()));
   const dds_entity_t pp = i.domain->participant();
   const std::string& node = i.domain->node();
   i.clock_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__SimClock__desc, kClockTopic));
@@ -135,18 +137,8 @@ std::vector<SetpointMsg> SimServerLink::TakeSetpoints(double timeout_s) {
   std::vector<SetpointMsg> out;
   const auto take = [&] {
     dds::TakeEach<SetpointT>(impl_->setpoint_reader.get(), [&](const SetpointT& s, const dds_sample_info_t&) {
-      SetpointMsg m;
-      m.uav = dds::FromDds(s.uav);
-      m.step = s.step;
-      m.cmd.stamp = s.stamp;
-      m.cmd.mode = static_cast<FlightMode>(s.mode);
-      m.cmd.v_W = dds::FromDds(s.v_w);
-      m.cmd.yaw_rate = s.yaw_rate;
-      m.cmd.takeoff_altitude = s.takeoff_altitude;
-      m.cmd.extend_arm = s.extend_arm;
-      m.task = static_cast<TaskKind>(s.task);
-      m.vehicle_bytes = s.vehicle_bytes;
-      out.push_back(std::move(m));
+      dds::Checked<SetpointMsg> c = dds::FromDds(s);
+      if (impl_->gate.Admit(c.value.uav, c.fault)) out.push_back(std::move(c.value));
     });
   };
   take();
@@ -156,6 +148,8 @@ std::vector<SetpointMsg> SimServerLink::TakeSetpoints(double timeout_s) {
   }
   return out;
 }
+
+const SampleGate& SimServerLink::samples() const { return impl_->gate; }
 
 std::set<std::string> SimServerLink::AliveAgents() const { return impl_->liveliness.Alive(); }
 
@@ -175,6 +169,7 @@ struct AgentLink::Impl {
   std::unique_ptr<dds::DataWait> feed_wait, image_wait;
   std::vector<VehicleFeedMsg> feeds;  // received, not yet returned
   std::vector<ImageMsg> images;
+  SampleGate gate;  // what the feed and image readers refused
 };
 
 AgentLink::AgentLink(std::shared_ptr<DdsDomain> domain, const std::string& uav) : impl_(std::make_unique<Impl>()) {
@@ -201,6 +196,7 @@ std::optional<VehicleFeedMsg> AgentLink::WaitFeed(double timeout_s) {
   const auto take = [&] {
     dds::TakeEach<FeedT>(i.feed_reader.get(), [&](const FeedT& s, const dds_sample_info_t&) {
       VehicleFeedMsg f;
+      std::optional<SampleFault> fault;
       f.uav = dds::FromDds(s.uav);
       f.step = s.step;
       f.t = s.t;
@@ -218,9 +214,15 @@ std::optional<VehicleFeedMsg> AgentLink::WaitFeed(double timeout_s) {
       f.images = s.images;
       f.vehicle_bytes = s.vehicle_bytes;
       f.state.link_ok = s.link_ok;
-      for (uint32_t k = 0; k < s.percepts._length; ++k)
-        f.percepts.push_back(dds::FromDds(s.percepts._buffer[k], f.uav));
-      i.feeds.push_back(std::move(f));
+      for (uint32_t k = 0; k < s.percepts._length && !fault; ++k) {
+        dds::Checked<Detections> d = dds::FromDds(s.percepts._buffer[k], f.uav);
+        fault = d.fault;
+        f.percepts.push_back(std::move(d.value));
+      }
+      if (!fault) fault = CheckState(f.state);
+      if (!fault && f.uav != i.uav) fault = SampleFault::kUnknownSender;
+      if (!fault && f.images < 0) fault = SampleFault::kOutOfBounds;
+      if (i.gate.Admit(f.uav, fault)) i.feeds.push_back(std::move(f));
     });
   };
   take();
@@ -244,6 +246,11 @@ std::vector<ImageMsg> AgentLink::TakeImages(std::uint64_t step, int count, doubl
       m.step = s.step;
       m.t_capture = s.t_capture;
       dds::CameraFromDds(s, m.K, m.X_WC);
+      // The size is checked before the data is copied or read as a picture.
+      std::optional<SampleFault> fault = CheckImageSize(s.width, s.height, s.bgr._length);
+      if (!fault) fault = CheckCamera(m.K, m.X_WC);
+      if (!fault && m.uav != i.uav) fault = SampleFault::kUnknownSender;
+      if (!i.gate.Admit(m.uav, fault)) return;
       m.bgr.assign(s.bgr._buffer, s.bgr._buffer + s.bgr._length);
       i.images.push_back(std::move(m));
     });
@@ -267,6 +274,8 @@ std::vector<ImageMsg> AgentLink::TakeImages(std::uint64_t step, int count, doubl
   i.images = std::move(later);
   return out;
 }
+
+const SampleGate& AgentLink::samples() const { return impl_->gate; }
 
 void AgentLink::PublishSetpoint(const SetpointMsg& m) {
   SetpointT s{};

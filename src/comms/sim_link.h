@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "comms/dds_domain.h"
+#include "comms/sample_check.h"
 #include "msgs/messages.h"
 #include "core/detections.h"
 #include "core/vehicle.h"
@@ -76,6 +77,9 @@ class SimServerLink {
   // Agents whose setpoint writers are alive, and those lost since the last call.
   std::set<std::string> AliveAgents() const;
   std::vector<std::string> TakeLostAgents();
+  // The setpoints TakeSetpoints refused (sample_check.h): a vehicle not of the fleet, a bad
+  // enumerator, a non-finite number. A speed beyond the bounds is clamped, not refused.
+  const SampleGate& samples() const;
 
  private:
   struct Impl;
@@ -93,6 +97,8 @@ class AgentLink {
   std::vector<ImageMsg> TakeImages(std::uint64_t step, int count, double timeout_s);
   void PublishSetpoint(const SetpointMsg& s);
   std::optional<SimClockMsg> LatestClock();
+  // The feeds and images refused: another vehicle's, non-finite, an image whose size is not its data's.
+  const SampleGate& samples() const;
 
  private:
   struct Impl;

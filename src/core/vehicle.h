@@ -4,6 +4,7 @@
 // take this type.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "core/frames.h"
@@ -21,6 +22,11 @@ struct VehicleCommand {
   double takeoff_altitude = 3;  // [m] above ground (kTakeoff)
   bool extend_arm = false;      // manipulator out (only honoured in the air)
 };
+
+// Every number of the command is finite (a NaN would pass any clamp and reach the physics).
+inline bool AllFinite(const VehicleCommand& c) {
+  return std::isfinite(c.stamp) && c.v_W.allFinite() && std::isfinite(c.yaw_rate) && std::isfinite(c.takeoff_altitude);
+}
 
 struct VehicleState {
   double stamp = 0;         // [s]

@@ -17,6 +17,7 @@ constexpr double kCapLookahead = 0.4;             // [s] how far ahead the speed
 constexpr double kMaxHorizontalAccel = 5.0;       // [m/s^2]
 constexpr double kMaxVerticalAccel = 4.0;         // [m/s^2]
 constexpr double kHoldPositionGain = 1.0;         // [1/s] position -> velocity in hold
+constexpr double kCommandBound = 1e3;             // [m/s, rad/s] a velocity command's components, its yaw rate
 constexpr double kAttitudeNaturalFreq = 14.0;     // [rad/s] inner loop
 constexpr double kAttitudeDamping = 0.9;
 constexpr double kYawNaturalFreq = 5.0;                         // [rad/s]
@@ -100,14 +101,13 @@ AutopilotOutput AutopilotEmulator::AttitudeAndThrust(const Vec3& a_sp, double ya
   return out;
 }
 
-AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCommand& cmd_in, double t, bool on_ground,
-                                          double dt) {
-  if (!yaw_initialised_) {
-    yaw_sp_ = s.yaw;
-    yaw_initialised_ = true;
-  }
-  VehicleCommand cmd = cmd_in;
-  const bool stale = cmd.stamp < 0 || t - cmd.stamp > cfg_.command_timeout;
+VehicleCommand AutopilotEmulator::Effective(const VehicleCommand& given, double t) const {
+  VehicleCommand cmd = given;
+  // A command with a non-finite number is no command: the vehicle holds, as for a stale one,
+  // whatever its link checked before (Autopilot.ANonFiniteCommandIsHeldLikeAStaleOne).
+  const bool finite = AllFinite(cmd);
+  if (!finite) cmd = VehicleCommand{};
+  const bool stale = !finite || cmd.stamp < 0 || t - cmd.stamp > cfg_.command_timeout;
   if (dead_) {
     cmd.mode = FlightMode::kLand;  // the autopilot's own fail-safe: land where it is
     cmd.extend_arm = false;
@@ -116,6 +116,16 @@ AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCo
     cmd.v_W.setZero();
     cmd.yaw_rate = 0;
   }
+  return cmd;
+}
+
+AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCommand& cmd_in, double t, bool on_ground,
+                                          double dt) {
+  if (!yaw_initialised_) {
+    yaw_sp_ = s.yaw;
+    yaw_initialised_ = true;
+  }
+  const VehicleCommand cmd = Effective(cmd_in, t);
 
   AutopilotOutput out;
   // On the ground and disarmed: arm only for a take-off.
@@ -145,8 +155,10 @@ AutopilotOutput AutopilotEmulator::Update(const VehicleState& s, const VehicleCo
       break;
     }
     case FlightMode::kVelocity:
-      v_sp = cmd.v_W;
-      yaw_rate_sp = cmd.yaw_rate;
+      // Bounded far beyond any vehicle's limits (which the loops below apply) so that no finite
+      // command overflows them: fuzz/sample_fuzz.cc feeds it every double.
+      v_sp = cmd.v_W.cwiseMax(-kCommandBound).cwiseMin(kCommandBound);
+      yaw_rate_sp = std::clamp(cmd.yaw_rate, -kCommandBound, kCommandBound);
       break;
     case FlightMode::kLand: v_sp.z() = altitude > kLandingSlowAltitude ? -kLandingSpeed : -kTouchdownSpeed; break;
     case FlightMode::kHold:

@@ -46,6 +46,8 @@ class AutopilotEmulator {
   static constexpr double kArmSlideExtended = 0.3;  // [m]
 
  private:
+  // The command the loops fly: a dead vehicle lands; a stale or non-finite command holds.
+  VehicleCommand Effective(const VehicleCommand& given, double t) const;
   Vec3 VelocityToAcceleration(const Vec3& v_sp, const VehicleState& s, double dt);
   AutopilotOutput AttitudeAndThrust(const Vec3& a_sp, double yaw_rate_sp, const VehicleState& s, double dt);
 

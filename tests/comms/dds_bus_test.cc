@@ -6,7 +6,11 @@
 #include <cstdlib>
 #include <thread>
 
+#include <cmath>
+#include <cstring>
+
 #include "comms/dds_bus.h"
+#include "comms/foreign_dds.h"
 #include "comms/sim_link.h"
 
 namespace interceptor {
@@ -209,6 +213,121 @@ TEST_F(DdsBusTest, TheSimulatorLinkCarriesStatePerceptsAndSetpoints) {
   }));
   EXPECT_EQ(back[0].task, TaskKind::kTrack);
   EXPECT_DOUBLE_EQ(back[0].cmd.v_W.x(), 0.5);
+}
+
+// A participant of someone else's: Cyclone's C API and the IDL's types, none of our node code.
+class ForeignNode {
+ public:
+  explicit ForeignNode(int domain) : pp_(dds_create_participant(domain, nullptr, nullptr)) {}
+  ~ForeignNode() { dds_delete(pp_); }
+  ForeignNode(const ForeignNode&) = delete;
+  ForeignNode& operator=(const ForeignNode&) = delete;
+  dds_entity_t Writer(const dds_topic_descriptor_t* type, const char* topic, bool latched = false) {
+    return testing::ForeignWriter(pp_, type, topic, latched);
+  }
+
+ private:
+  dds_entity_t pp_;
+};
+
+long Refused(const SampleGate& g, const std::string& sender, SampleFault f) {
+  const auto s = g.refused().find(sender);
+  if (s == g.refused().end()) return 0;
+  const auto n = s->second.find(f);
+  return n == s->second.end() ? 0 : n->second;
+}
+
+TEST_F(DdsBusTest, AForeignNodesBadSamplesAreDroppedAndCountedPerSender) {
+  auto sim_dom = std::make_shared<DdsDomain>(Domain(), "sim");
+  auto uav_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
+  SimServerLink sim(sim_dom, {"uav1"});
+  AgentLink agent(uav_dom, "uav1");
+  DdsBus master({master_dom, false});
+  ForeignNode foreign(Domain());
+  const dds_entity_t setpoints =
+      foreign.Writer(&interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint");
+  const dds_entity_t images = foreign.Writer(&interceptor_msgs_msg_dds__Image__desc, "rt/uav1/sim/image");
+  const dds_entity_t status =
+      foreign.Writer(&interceptor_msgs_msg_dds__TaskStatus__desc, "rt/interceptor/task_status", true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // discovery
+
+  // Set-points: a NaN velocity, a vehicle not of the fleet, a mode out of range, then a good one
+  // far too fast (clamped, not refused).
+  const double nan = std::nan("");
+  const auto setpoint = [&](const char* uav, double vx, std::uint8_t mode, std::uint64_t step) {
+    interceptor_msgs_msg_dds__Setpoint_ s{};
+    s.uav = const_cast<char*>(uav);
+    s.step = step;
+    s.stamp = 1;
+    s.mode = mode;
+    s.v_w = {vx, 0, 0};
+    s.takeoff_altitude = 3;
+    ASSERT_EQ(dds_write(setpoints, &s), DDS_RETCODE_OK);
+  };
+  setpoint("uav1", nan, 0, 1);
+  setpoint("uav9", 1, 0, 2);
+  setpoint("uav1", 1, 77, 3);
+  setpoint("uav1", 1e6, 0, 4);
+  std::vector<SetpointMsg> got;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& sp : sim.TakeSetpoints(0.05)) got.push_back(sp);
+    return !got.empty() && sim.samples().refused_total() >= 3;
+  }));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].step, 4u);
+  EXPECT_DOUBLE_EQ(got[0].cmd.v_W.norm(), SampleBounds{}.max_speed_mps);
+  EXPECT_EQ(Refused(sim.samples(), "uav1", SampleFault::kNonFinite), 1);
+  EXPECT_EQ(Refused(sim.samples(), "uav9", SampleFault::kUnknownSender), 1);
+  EXPECT_EQ(Refused(sim.samples(), "uav1", SampleFault::kBadEnum), 1);
+
+  // An image whose width and height disagree with its data: refused before it is read.
+  std::vector<std::uint8_t> pixels(24, 7);
+  interceptor_msgs_msg_dds__Image_ im{};
+  im.uav = const_cast<char*>("uav1");
+  im.camera = const_cast<char*>("hand");
+  im.step = 5;
+  im.fx = im.fy = 100;
+  im.r_wc[0] = im.r_wc[4] = im.r_wc[8] = 1;
+  im.width = 640;
+  im.height = 480;
+  im.bgr._buffer = pixels.data();
+  im.bgr._length = im.bgr._maximum = static_cast<uint32_t>(pixels.size());
+  im.bgr._release = false;
+  ASSERT_EQ(dds_write(images, &im), DDS_RETCODE_OK);
+  im.width = 4;
+  im.height = 2;
+  im.step = 6;
+  ASSERT_EQ(dds_write(images, &im), DDS_RETCODE_OK);
+  const std::vector<ImageMsg> frames = agent.TakeImages(6, 1, 5);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].bgr.size(), 24u);
+  EXPECT_EQ(Refused(agent.samples(), "uav1", SampleFault::kImageSize), 1);
+
+  // A status with a task out of range and one with a NaN stamp, then a good one.
+  const auto report = [&](std::uint8_t task, double stamp, const char* event) {
+    interceptor_msgs_msg_dds__TaskStatus_ st{};
+    st.uav = const_cast<char*>("uav1");
+    st.task = task;
+    st.event = const_cast<char*>(event);
+    st.detail = const_cast<char*>("");
+    st.stamp = stamp;
+    st.point_w = {nan, nan, nan};
+    ASSERT_EQ(dds_write(status, &st), DDS_RETCODE_OK);
+  };
+  report(200, 1, "ball_detected");
+  report(0, nan, "ball_detected");
+  report(0, 2, "no_such_event");
+  report(3, 3, "ball_detected");
+  std::vector<Envelope> heard;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& e : master.Receive("master", 0)) heard.push_back(e);
+    return !heard.empty() && master.samples().refused_total() >= 3;
+  }));
+  ASSERT_EQ(heard.size(), 1u);
+  EXPECT_EQ(std::get<TaskStatusMsg>(heard[0].msg).task, TaskKind::kTrack);
+  EXPECT_EQ(Refused(master.samples(), "uav1", SampleFault::kBadEnum), 2);
+  EXPECT_EQ(Refused(master.samples(), "uav1", SampleFault::kNonFinite), 1);
 }
 
 }  // namespace

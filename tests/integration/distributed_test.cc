@@ -23,6 +23,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
+#include <cmath>
+
+#include "comms/foreign_dds.h"
+
 extern char** environ;
 
 namespace {
@@ -240,6 +245,56 @@ class DistributedTest : public ::testing::Test {
   std::string vehicles_ = "native", keys_, scenario_;
   std::unique_ptr<Processes> procs_;
 };
+
+// Samples no vehicle could send, from a participant of someone else's (Cyclone's C API and the
+// IDL's types, none of our node code) for the first `seconds` of the mission: set-points under
+// uav1's name with a NaN velocity (before the checks, one froze the simulator's clock at 0) and
+// assignments to uav2 with a task out of range. Each is refused and counted for the sender it
+// names; the mission flies as without them.
+TEST_F(DistributedTest, ForeignSamplesWithNaNsAndBadEnumsAreRefusedAndTheMissionFlies) {
+  const dds_entity_t pp = dds_create_participant(std::stoi(domain_), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  const auto writer = [&](const dds_topic_descriptor_t* type, const char* name, bool latched) {
+    return interceptor::testing::ForeignWriter(pp, type, name, latched);
+  };
+  const dds_entity_t setpoints =
+      writer(&interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint", false);
+  const dds_entity_t assignments =
+      writer(&interceptor_msgs_msg_dds__TaskAssignment__desc, "rt/interceptor/task_assignment", true);
+  StartAll();
+  std::atomic<bool> stop{false};
+  std::thread foreign([&] {
+    const auto end = Clock::now() + std::chrono::seconds(8);
+    for (std::uint64_t i = 1; !stop && Clock::now() < end; ++i) {
+      interceptor_msgs_msg_dds__Setpoint_ sp{};
+      sp.uav = const_cast<char*>("uav1");
+      sp.step = i;
+      sp.stamp = std::nan("");
+      sp.v_w = {std::nan(""), 0, 30};
+      dds_write(setpoints, &sp);
+      interceptor_msgs_msg_dds__TaskAssignment_ a{};
+      a.uav = const_cast<char*>("uav2");
+      a.seq = 1000 + static_cast<int>(i);
+      a.task = 250;
+      a.point_w = {0, 0, 0};
+      a.reason = const_cast<char*>("foreign");
+      dds_write(assignments, &a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  const nlohmann::json s = FinishAndSummary();
+  stop = true;
+  foreign.join();
+  dds_delete(pp);
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  const nlohmann::json& refused = s["refused_samples"];
+  EXPECT_GT(refused["setpoints"]["uav1"]["non_finite"].get<long>(), 10) << refused.dump(1);
+  EXPECT_GT(refused["bus"]["master"]["bad_enum"].get<long>(), 10) << refused.dump(1);
+  EXPECT_EQ(procs_->Wait("uav2", 10), 0) << procs_->Log("uav2");
+  EXPECT_NE(procs_->Log("uav2").find("\"refused_samples\""), std::string::npos) << procs_->Log("uav2");
+}
 
 TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
   StartAll();
