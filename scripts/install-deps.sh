@@ -20,7 +20,7 @@ PACKAGES=(
   libopencv-ml-dev libopencv-dnn-dev
   libmujoco-dev libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libqhull-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools libddsc0debian openssl
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo
   libssl-dev

@@ -36,6 +36,8 @@ void AddCommon(CLI::App* c, ProcessCliOptions& o) {
   c->add_option("--domain", o.dds.domain, "DDS domain id (default: the configuration's, else 0)")->check(DomainCheck());
   c->add_option("--dds-config", o.dds.config,
                 "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");
+  c->add_option("--secure", o.dds.secure,
+                "DDS Security: the folder scripts/fleet-pki.sh made (this node's identity and permissions)");
 }
 }  // namespace
 

@@ -33,7 +33,24 @@ std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& no
     const std::string uri = "file://" + std::filesystem::absolute(o.config).string();
     setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   }
-  return std::make_shared<DdsDomain>(o.domain, node);
+  if (o.secure.empty()) return std::make_shared<DdsDomain>(o.domain, node);
+  // Cyclone merges the configurations a comma-separated CYCLONEDDS_URI names, in order.
+  const std::filesystem::path fragment = std::filesystem::path(o.secure) / node / "security.xml";
+  if (!std::filesystem::exists(fragment))
+    throw InputError(fragment.string() + ": no DDS Security identity for node " + node +
+                     " (make one with scripts/fleet-pki.sh " + o.secure + " --nodes ...," + node + ")");
+  const char* current = std::getenv("CYCLONEDDS_URI");
+  std::string uri = current && *current ? std::string(current) + "," : "";
+  uri += "file://" + std::filesystem::absolute(fragment).string();
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  try {
+    return std::make_shared<DdsDomain>(o.domain, node);
+  } catch (const std::exception& e) {
+    throw InputError("DDS Security refused node " + node + " (" + fragment.string() +
+                     "): its certificate, key or permissions are missing, expired, not signed by the "
+                     "fleet's CAs or not its own (Cyclone's log says which; " +
+                     e.what() + ")");
+  }
 }
 
 namespace {

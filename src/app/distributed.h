@@ -21,10 +21,12 @@ namespace interceptor {
 struct DdsOptions {
   int domain = -1;     // -1: the configuration's (0 without one)
   std::string config;  // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
+  std::string secure;  // scripts/fleet-pki.sh's folder: DDS Security with this node's identity; empty: none
 };
 
 class DdsDomain;
-// This process on the domain `o` names, as `node` (o.config, when set, is the Cyclone XML).
+// This process on the domain `o` names, as `node` (o.config, when set, is the Cyclone XML; with
+// o.secure, the node's DDS Security fragment, o.secure/<node>/security.xml, is added to it).
 std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& node);
 
 struct ServeOptions {

@@ -29,6 +29,16 @@ std::string AddresseeOf(const Message& m) {
   return "";
 }
 
+// The topics a node writes, by its role (what scripts/fleet-pki.sh's permissions allow it): the
+// master its assignments and heartbeat, an agent the rest; a monitor only listens. A node creates
+// no writer beyond these, so that DDS Security's write access control lets it join.
+bool Writes(const std::string& node, bool monitor, const char* topic) {
+  if (monitor) return false;
+  const std::string t = topic;
+  if (node == "master") return t == kAssignmentTopic || t == kHeartbeatTopic;
+  return t != kAssignmentTopic;
+}
+
 }  // namespace
 
 const char* TopicOf(const Message& msg) {
@@ -88,8 +98,9 @@ struct DdsBus::Impl {
     Channel c;
     c.topic = dds::Entity(dds::Check(dds_create_topic(participant, desc, name, nullptr, nullptr), name));
     writer_q.node = node;
-    c.writer = dds::Entity(
-        dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
+    if (Writes(node, o.monitor, name))
+      c.writer = dds::Entity(
+          dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
     c.reader = dds::Entity(
         dds::Check(dds_create_reader(participant, c.topic.get(), dds::MakeQos(reader_q).get(), reader_listener), name));
     return c;
@@ -153,9 +164,11 @@ void DdsBus::Publish(const std::string& /*from*/, const std::string& /*to*/, con
   t.bytes += CdrSize(msg);
   std::visit(
       [&](const auto& m) {
+        const dds_entity_t w = i.WriterFor(m);
+        if (w <= 0) throw std::logic_error("DdsBus: node " + i.node + " does not publish on " + topic);
         dds::Holder h;
         const auto s = dds::ToDds(m, h);
-        dds::Check(dds_write(i.WriterFor(m), &s), topic);
+        dds::Check(dds_write(w, &s), topic);
       },
       msg);
 }

@@ -9,6 +9,8 @@
 //   rt/interceptor/task_status     interceptor_msgs::msg::dds_::TaskStatus_    reliable, transient local
 //   rt/interceptor/target_estimate interceptor_msgs::msg::dds_::TargetEstimate_ reliable, keep last
 //
+// A node writes only its role's topics (the master assignments and its heartbeat, an agent the
+// others, a monitor none), as DDS Security's permissions allow them (scripts/fleet-pki.sh).
 // Addressing follows the in-process bus: an assignment is for its UAV, an agent's heartbeat for
 // the master, the rest for everyone; a node never receives its own messages. A
 // monitor node (the simulator's recorder) receives everything. Delivery is DDS's: `now` only

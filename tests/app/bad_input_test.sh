@@ -86,6 +86,8 @@ agent: --uav uav9 is not in the scenario|agent --uav uav9
 agent: --perception must be camera or oracle|agent --uav uav1 --perception lidar
 vehicle endpoint tcp://127.0.0.1:1: unknown scheme|agent --uav uav1 --vehicle tcp://127.0.0.1:1
 W/missing.key|agent --uav uav1 --vehicle mavlink:udpin://127.0.0.1:31750 --vehicle-key W/missing.key
+nofleet/uav1/security.xml: no DDS Security identity for node uav1|agent --uav uav1 --secure W/nofleet --domain 97
+nofleet/master/security.xml: no DDS Security identity for node master|master --secure W/nofleet --domain 97
 vehicle check: --vehicle is required|vehicle check
 must be an autopilot's endpoint|vehicle check --vehicle sim
 vehicle endpoint mavlink:udp://127.0.0.1:99999: bad port '99999'|vehicle hover --vehicle mavlink:udp://127.0.0.1:99999

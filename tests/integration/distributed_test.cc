@@ -115,7 +115,15 @@ class DistributedTest : public ::testing::Test {
   std::vector<std::string> Common() const {
     std::vector<std::string> a = {"--seed", "4", "--domain", domain_};
     if (!scenario_.empty()) a.insert(a.end(), {"--scenario", scenario_});
+    if (!pki_.empty()) a.insert(a.end(), {"--secure", pki_});
     return a;
+  }
+  // The fleet's DDS Security material (scripts/fleet-pki.sh), every process started --secure.
+  void Secure(const std::string& extra = "") {
+    pki_ = dir_ + "/pki";
+    const std::string cmd = std::string(INTERCEPTOR_SOURCE_DIR) + "/scripts/fleet-pki.sh " + pki_ + " " + extra +
+                            " > " + dir_ + "/pki.log 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
   // Each test its own UDP ports, as its own domain.
   int MavlinkPort() const { return 20000 + 100 * std::stoi(domain_); }
@@ -242,50 +250,77 @@ class DistributedTest : public ::testing::Test {
   void LandsEveryVehicleOnTheOrder(const std::function<void()>& order, const std::string& reason);
   void FliesTheMissionThroughAutopilots(const std::string& kind, bool signed_links = false);
   std::string dir_, domain_;
-  std::string vehicles_ = "native", keys_, scenario_;
+  std::string vehicles_ = "native", keys_, scenario_, pki_;
   std::unique_ptr<Processes> procs_;
 };
 
-// Samples no vehicle could send, from a participant of someone else's (Cyclone's C API and the
-// IDL's types, none of our node code) for the first `seconds` of the mission: set-points under
-// uav1's name with a NaN velocity (before the checks, one froze the simulator's clock at 0) and
-// assignments to uav2 with a task out of range. Each is refused and counted for the sender it
-// names; the mission flies as without them.
-TEST_F(DistributedTest, ForeignSamplesWithNaNsAndBadEnumsAreRefusedAndTheMissionFlies) {
-  const dds_entity_t pp = dds_create_participant(std::stoi(domain_), nullptr, nullptr);
-  ASSERT_GT(pp, 0);
-  const auto writer = [&](const dds_topic_descriptor_t* type, const char* name, bool latched) {
-    return interceptor::testing::ForeignWriter(pp, type, name, latched);
-  };
-  const dds_entity_t setpoints =
-      writer(&interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint", false);
-  const dds_entity_t assignments =
-      writer(&interceptor_msgs_msg_dds__TaskAssignment__desc, "rt/interceptor/task_assignment", true);
-  StartAll();
-  std::atomic<bool> stop{false};
-  std::thread foreign([&] {
+// A participant of someone else's without an identity (Cyclone's C API and the IDL's types, none
+// of our node code), for the first 8 s of the mission or until stopped: set-points under uav1's
+// name with a NaN velocity (before the checks, one froze the simulator's clock at 0), assignments
+// to uav2 (`task`, `seq`: out of range, or a landing with the largest sequence number, which
+// once locked the real master out), and a reader of the heartbeats it counts.
+class Outsider {
+ public:
+  Outsider(int domain, std::uint8_t task, int seq) : pp_(dds_create_participant(domain, nullptr, nullptr)) {
+    using interceptor::testing::ForeignWriter;
+    setpoints_ = ForeignWriter(pp_, &interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint");
+    assignments_ = ForeignWriter(pp_, &interceptor_msgs_msg_dds__TaskAssignment__desc, "rt/interceptor/task_assignment",
+                                 /*latched=*/true);
+    const dds_entity_t t =
+        dds_create_topic(pp_, &interceptor_msgs_msg_dds__Heartbeat__desc, "rt/interceptor/heartbeat", nullptr, nullptr);
+    heartbeats_reader_ = dds_create_reader(pp_, t, nullptr, nullptr);
+    thread_ = std::thread([this, task, seq] { Run(task, seq); });
+  }
+  ~Outsider() {
+    Stop();
+    dds_delete(pp_);
+  }
+  Outsider(const Outsider&) = delete;
+  Outsider& operator=(const Outsider&) = delete;
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  long heartbeats_heard() const { return heartbeats_; }
+
+ private:
+  void Run(std::uint8_t task, int seq) {
     const auto end = Clock::now() + std::chrono::seconds(8);
-    for (std::uint64_t i = 1; !stop && Clock::now() < end; ++i) {
+    for (std::uint64_t i = 1; !stop_ && Clock::now() < end; ++i) {
       interceptor_msgs_msg_dds__Setpoint_ sp{};
       sp.uav = const_cast<char*>("uav1");
       sp.step = i;
       sp.stamp = std::nan("");
       sp.v_w = {std::nan(""), 0, 30};
-      dds_write(setpoints, &sp);
+      dds_write(setpoints_, &sp);
       interceptor_msgs_msg_dds__TaskAssignment_ a{};
       a.uav = const_cast<char*>("uav2");
-      a.seq = 1000 + static_cast<int>(i);
-      a.task = 250;
-      a.point_w = {0, 0, 0};
+      a.seq = seq;
+      a.task = task;
       a.reason = const_cast<char*>("foreign");
-      dds_write(assignments, &a);
+      dds_write(assignments_, &a);
+      void* samples[4] = {};
+      dds_sample_info_t infos[4];
+      if (const dds_return_t n = dds_take(heartbeats_reader_, samples, infos, 4, 4); n > 0) {
+        heartbeats_ += n;
+        dds_return_loan(heartbeats_reader_, samples, n);
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-  });
+  }
+  dds_entity_t pp_, setpoints_ = 0, assignments_ = 0, heartbeats_reader_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> heartbeats_{0};
+  std::thread thread_;
+};
+
+// Without security, the outsider's samples are refused by the checks and counted for the
+// sender they name; the mission flies as without them.
+TEST_F(DistributedTest, ForeignSamplesWithNaNsAndBadEnumsAreRefusedAndTheMissionFlies) {
+  Outsider outsider(std::stoi(domain_), /*task=*/250, /*seq=*/1000);
+  StartAll();
   const nlohmann::json s = FinishAndSummary();
-  stop = true;
-  foreign.join();
-  dds_delete(pp);
+  outsider.Stop();
   ASSERT_FALSE(s.is_null());
   ExpectTheMissionFlownUpToTheGrabsAim(s);
   EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
@@ -294,6 +329,63 @@ TEST_F(DistributedTest, ForeignSamplesWithNaNsAndBadEnumsAreRefusedAndTheMission
   EXPECT_GT(refused["bus"]["master"]["bad_enum"].get<long>(), 10) << refused.dump(1);
   EXPECT_EQ(procs_->Wait("uav2", 10), 0) << procs_->Log("uav2");
   EXPECT_NE(procs_->Log("uav2").find("\"refused_samples\""), std::string::npos) << procs_->Log("uav2");
+}
+
+// With DDS Security (governance: unauthenticated participants refused, discovery, liveliness and
+// data encrypted): the mission flies, and the outsider, now ordering uav2 to land with the
+// largest sequence number, neither hears the fleet nor is heard by it.
+TEST_F(DistributedTest, WithDdsSecurityTheMissionFliesAndAnOutsiderIsNeitherHeardNorHears) {
+  Secure();
+  StartAll();
+  Outsider outsider(std::stoi(domain_), static_cast<std::uint8_t>(8) /* land */, 2147483647);
+  const nlohmann::json s = FinishAndSummary();
+  outsider.Stop();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  EXPECT_EQ(outsider.heartbeats_heard(), 0);
+  EXPECT_EQ(s["refused_samples"]["total"].get<long>(), 0) << s["refused_samples"].dump();  // nothing reached the checks
+  for (const char* p : {"master", "uav1", "uav2", "uav3"}) EXPECT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
+}
+
+// A node with the fleet's identity but a vehicle's permissions may not write assignments, and a
+// node whose permissions expired, or are signed by another authority, is refused at start.
+TEST_F(DistributedTest, PermissionsAreEnforcedAndABadPermissionsDocumentIsRefusedAtStart) {
+  Secure();
+  // uav3's identity in this process: its writer of assignments is refused by the access control.
+  const std::string plain = std::getenv("CYCLONEDDS_URI");
+  setenv("CYCLONEDDS_URI", (plain + ",file://" + pki_ + "/uav3/security.xml").c_str(), 1);
+  const dds_entity_t pp = dds_create_participant(std::stoi(domain_), nullptr, nullptr);
+  ASSERT_GT(pp, 0) << "uav3's identity refused";
+  EXPECT_LT(interceptor::testing::ForeignWriter(pp, &interceptor_msgs_msg_dds__TaskAssignment__desc,
+                                                "rt/interceptor/task_assignment", true),
+            0);
+  EXPECT_GT(
+      interceptor::testing::ForeignWriter(pp, &interceptor_msgs_msg_dds__Heartbeat__desc, "rt/interceptor/heartbeat"),
+      0);
+  dds_delete(pp);
+  setenv("CYCLONEDDS_URI", plain.c_str(), 1);  // the processes started below have their own
+
+  // Expired: permissions that ended an hour ago.
+  const std::string expired = dir_ + "/expired";
+  const std::string make = std::string(INTERCEPTOR_SOURCE_DIR) + "/scripts/fleet-pki.sh " + expired +
+                           " --nodes master --not-after $(date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S) > /dev/null 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  // Signed by another authority: this fleet's master with a permissions document of another fleet's.
+  const std::string other = dir_ + "/other";
+  ASSERT_EQ(std::system((std::string(INTERCEPTOR_SOURCE_DIR) + "/scripts/fleet-pki.sh " + other +
+                         " --nodes master > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  std::filesystem::copy_file(other + "/master/permissions.p7s", pki_ + "/master/permissions.p7s",
+                             std::filesystem::copy_options::overwrite_existing);
+  for (const std::string& folder : {expired, pki_}) {
+    pki_ = folder;
+    StartMaster("master_" + std::filesystem::path(folder).filename().string());
+    const std::string name = "master_" + std::filesystem::path(folder).filename().string();
+    EXPECT_EQ(procs_->Wait(name, 30), 2) << procs_->Log(name);
+    EXPECT_NE(procs_->Log(name).find("DDS Security refused node master"), std::string::npos) << procs_->Log(name);
+  }
 }
 
 TEST_F(DistributedTest, TheNominalMissionCompletesAcrossFiveProcesses) {
