@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -319,12 +320,27 @@ void SimServer::Lose(const std::string& id, const std::string& why) {
 }
 
 namespace {
-// A gate's refusals as {sender: {fault: count}}.
-nlohmann::json RefusedJson(const SampleGate& g) {
+// A node's refused samples (comms/sample_check.h): each gate's as {sender: {fault: count}} under
+// its name, and the total over them and `more` (refusals counted beside the gates).
+nlohmann::json RefusedJson(std::initializer_list<std::pair<const char*, const SampleGate*>> gates, long more = 0) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& [sender, faults] : g.refused())
-    for (const auto& [fault, n] : faults) out[sender][ToString(fault)] = n;
+  long total = more;
+  for (const auto& [name, gate] : gates) {
+    nlohmann::json& by_sender = out[name] = nlohmann::json::object();
+    for (const auto& [sender, faults] : gate->refused())
+      for (const auto& [fault, n] : faults) by_sender[sender][ToString(fault)] = n;
+    total += gate->refused_total();
+  }
+  out["total"] = total;
   return out;
+}
+
+// A node's refused samples as one JSON line on its way out (none refused: no line).
+void PrintRefused(const std::string& node, nlohmann::json refused) {
+  if (refused["total"].get<long>() == 0) return;
+  refused["uav"] = node;
+  refused["kind"] = "refused_samples";
+  PrintJsonLine(refused);
 }
 }  // namespace
 
@@ -341,9 +357,7 @@ nlohmann::json SimServer::Summary(double wall_s) {
                             {"agents_lost", losses_},
                             {"traffic", TrafficJson(bus_.received(), world.time(), wall_s)}};
   // Samples off the network refused before use (comms/sample_check.h), per the sender they named.
-  summary["refused_samples"] = {{"setpoints", RefusedJson(link_.samples())},
-                                {"bus", RefusedJson(bus_.samples())},
-                                {"total", link_.samples().refused_total() + bus_.samples().refused_total()}};
+  summary["refused_samples"] = RefusedJson({{"setpoints", &link_.samples()}, {"bus", &bus_.samples()}});
   summary["vehicle_link"] = {{"kind", ToString(o_.vehicles)}};
   for (const auto& [id, v] : served_) summary["vehicle_link"][id] = v->Stats(world.time());
   if (o_.perception == PerceptionMode::kCamera)
@@ -388,15 +402,11 @@ class AgentProcess {
   const Scenario& s_;
   long oversized_frames_ = 0;  // frames larger than the camera they name
   // The samples refused over the mission, as a JSON line on the way out (none: no line).
-  void PrintRefused() const {
-    const long total = link_.samples().refused_total() + bus_.samples().refused_total() + oversized_frames_;
-    if (total == 0) return;
-    PrintJsonLine({{"uav", o_.uav},
-                   {"kind", "refused_samples"},
-                   {"feeds_and_images", RefusedJson(link_.samples())},
-                   {"bus", RefusedJson(bus_.samples())},
-                   {"oversized_frames", oversized_frames_},
-                   {"total", total}});
+  void PrintRefusedSamples() const {
+    nlohmann::json refused =
+        RefusedJson({{"feeds_and_images", &link_.samples()}, {"bus", &bus_.samples()}}, oversized_frames_);
+    refused["oversized_frames"] = oversized_frames_;
+    PrintRefused(o_.uav, std::move(refused));
   }
 };
 
@@ -449,7 +459,7 @@ void AgentProcess::Run() {
       OnFeed(*feed_);
     }
     if (auto c = link_.LatestClock(); c && c->done) {
-      PrintRefused();
+      PrintRefusedSamples();
       return;
     }
     if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
@@ -573,11 +583,7 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
     last_clock = Clock::now();
     started = true;
     if (c->done) {
-      if (bus.samples().refused_total() > 0)
-        PrintJsonLine({{"uav", "master"},
-                       {"kind", "refused_samples"},
-                       {"bus", RefusedJson(bus.samples())},
-                       {"total", bus.samples().refused_total()}});
+      PrintRefused("master", RefusedJson({{"bus", &bus.samples()}}));
       return;
     }
     if (last_step && c->t - *last_step < kMasterDt - 1e-9) continue;

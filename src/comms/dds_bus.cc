@@ -183,30 +183,31 @@ std::vector<Envelope> DdsBus::Receive(const std::string& node, double /*now*/) {
     if (i.o.monitor) i.Count(from, m);
     out.push_back(Envelope{std::move(from), std::move(to), stamp, std::move(m)});
   };
-  // Each sample checked before it is used: a refused one is counted for the sender it names.
-  const auto admit = [&](const std::string& from, const auto& checked) {
-    std::optional<SampleFault> fault = checked.fault;
-    if (!fault) fault = CheckMessage(checked.value);
-    if (i.gate.Admit(from, fault)) add(from, checked.value, checked.value.stamp);
+  // Each sample checked before it is used (after its conversion's own check of its enumerators):
+  // a refused one is counted for the sender it names.
+  const auto admit = [&](const std::string& from, const auto& m, std::optional<SampleFault> fault) {
+    if (!fault) fault = CheckMessage(m);
+    if (i.gate.Admit(from, fault)) add(from, m, m.stamp);
   };
-  const auto plain = [](auto m) { return dds::Checked<decltype(m)>{std::move(m), std::nullopt}; };
   dds::TakeEach<interceptor_msgs_msg_dds__UavState_>(i.state.reader.get(), [&](const auto& s, const auto&) {
-    const auto c = plain(dds::FromDds(s));
-    admit(c.value.uav, c);
+    const UavStateMsg m = dds::FromDds(s);
+    admit(m.uav, m, std::nullopt);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__Heartbeat_>(i.heartbeat.reader.get(), [&](const auto& s, const auto&) {
-    const auto c = plain(dds::FromDds(s));
-    admit(c.value.sender, c);
+    const HeartbeatMsg m = dds::FromDds(s);
+    admit(m.sender, m, std::nullopt);
   });
-  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(
-      i.assignment.reader.get(), [&](const auto& s, const auto&) { admit("master", dds::FromDds(s)); });
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(i.assignment.reader.get(), [&](const auto& s, const auto&) {
+    const auto c = dds::FromDds(s);
+    admit("master", c.value, c.fault);
+  });
   dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto&) {
     const auto c = dds::FromDds(s);
-    admit(c.value.uav, c);
+    admit(c.value.uav, c.value, c.fault);
   });
   dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(), [&](const auto& s, const auto&) {
-    const auto c = plain(dds::FromDds(s));
-    admit(c.value.sender, c);
+    const TargetEstimateMsg m = dds::FromDds(s);
+    admit(m.sender, m, std::nullopt);
   });
   std::stable_sort(out.begin(), out.end(), [](const Envelope& a, const Envelope& b) { return a.sent < b.sent; });
   return out;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/figure_eight.h"
+
 namespace interceptor {
 
 const char* ToString(SampleFault f) {

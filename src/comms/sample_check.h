@@ -15,7 +15,6 @@
 #include <string>
 
 #include "core/detections.h"
-#include "core/figure_eight.h"
 #include "core/vehicle.h"
 #include "msgs/messages.h"
 

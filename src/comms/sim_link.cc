@@ -169,13 +169,14 @@ struct AgentLink::Impl {
   std::unique_ptr<dds::DataWait> feed_wait, image_wait;
   std::vector<VehicleFeedMsg> feeds;  // received, not yet returned
   std::vector<ImageMsg> images;
-  SampleGate gate;  // what the feed and image readers refused
+  SampleGate gate;  // what the feed and image readers refused; the agent's own vehicle is the known sender
 };
 
 AgentLink::AgentLink(std::shared_ptr<DdsDomain> domain, const std::string& uav) : impl_(std::make_unique<Impl>()) {
   Impl& i = *impl_;
   i.domain = std::move(domain);
   i.uav = uav;
+  i.gate = SampleGate({uav});
   const dds_entity_t pp = i.domain->participant();
   i.clock_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__SimClock__desc, kClockTopic));
   i.clock_reader = dds::Entity(Reader(pp, i.clock_topic.get(), kClockQos));
@@ -220,7 +221,6 @@ std::optional<VehicleFeedMsg> AgentLink::WaitFeed(double timeout_s) {
         f.percepts.push_back(std::move(d.value));
       }
       if (!fault) fault = CheckState(f.state);
-      if (!fault && f.uav != i.uav) fault = SampleFault::kUnknownSender;
       if (!fault && f.images < 0) fault = SampleFault::kOutOfBounds;
       if (i.gate.Admit(f.uav, fault)) i.feeds.push_back(std::move(f));
     });
@@ -249,7 +249,6 @@ std::vector<ImageMsg> AgentLink::TakeImages(std::uint64_t step, int count, doubl
       // The size is checked before the data is copied or read as a picture.
       std::optional<SampleFault> fault = CheckImageSize(s.width, s.height, s.bgr._length);
       if (!fault) fault = CheckCamera(m.K, m.X_WC);
-      if (!fault && m.uav != i.uav) fault = SampleFault::kUnknownSender;
       if (!i.gate.Admit(m.uav, fault)) return;
       m.bgr.assign(s.bgr._buffer, s.bgr._buffer + s.bgr._length);
       i.images.push_back(std::move(m));
