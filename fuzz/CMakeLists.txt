@@ -1,6 +1,7 @@
 # libFuzzer needs clang; the rest of the build may use g++. Each fuzz target is compiled
 # straight from its sources with clang++ (-fsanitize=fuzzer,address,undefined) and run for a
-# bounded time by a ctest labelled `fuzz`: the scenario loader, and the samples off the network.
+# bounded time by a ctest labelled `fuzz`: the scenario loader, the samples off the network, and
+# the MAVLink parser.
 find_program(CLANGXX NAMES clang++-14 clang++)
 if(NOT CLANGXX)
   message(STATUS "clang++ not found: the fuzz targets are not built")
@@ -58,3 +59,17 @@ add_test(NAME fuzz_network_samples
           sh -c "mkdir -p sample_corpus && ./sample_fuzz -max_total_time=${FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048 -max_len=512 -print_final_stats=1 sample_corpus"
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz_network_samples PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The MAVLink 2 parser: framed, signed and corrupted streams, whole and in pieces.
+interceptor_fuzz_target(mavlink_fuzz
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_fuzz.cc ${PROJECT_SOURCE_DIR}/src/vehicle/mavlink_frame.cc
+          ${PROJECT_SOURCE_DIR}/src/vehicle/mavlink_messages.cc ${PROJECT_SOURCE_DIR}/src/core/error.cc
+  HEADERS ${PROJECT_SOURCE_DIR}/src/vehicle/mavlink_frame.h ${PROJECT_SOURCE_DIR}/src/vehicle/mavlink_messages.h
+          ${PROJECT_SOURCE_DIR}/src/vehicle/mavlink_codec.h
+  LIBS -lcrypto
+  AFTER vehicle)
+add_test(NAME fuzz_mavlink_parser
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+          sh -c "mkdir -p mavlink_corpus && ./mavlink_fuzz -max_total_time=${FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048 -max_len=1024 -print_final_stats=1 mavlink_corpus"
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz_mavlink_parser PROPERTIES LABELS fuzz TIMEOUT 300)

@@ -20,6 +20,11 @@
       <!-- a killed process's endpoints go within 2 s, not the default 10 -->
       <LeaseDuration>2s</LeaseDuration>
     </Discovery>
+    <Internal>
+      <!-- a receiver asks for a lost sample at once on the heartbeat that shows it missing, not
+           100 ms later: the lockstep waits for it (DistributedTest.WithThirtyPercentLoss...) -->
+      <NackDelay>0ms</NackDelay>
+    </Internal>
     <Tracing>
       <Verbosity>warning</Verbosity>
     </Tracing>

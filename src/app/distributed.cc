@@ -25,6 +25,7 @@
 #include "guidance/geofence.h"
 #include "mission/agent.h"
 #include "oms/master.h"
+#include "core/stats.h"
 
 namespace interceptor {
 
@@ -59,6 +60,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kHelloEvery = 0.2;  // [s] wall: an agent says hello until the simulator starts
 constexpr double kPoll = 0.05;       // [s] wall
+// [s] wall: how long a starting agent listens for another agent of its vehicle (discovery on one
+// host takes tens of milliseconds).
+constexpr double kOwnerDiscovery = 1.0;
+// [s] simulated: a master process listens this long before it commands (Master's listen_s): two
+// heartbeat periods, to hear an older master first.
+constexpr double kMasterListen = 1.0;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double EpochSeconds() {
@@ -381,7 +388,10 @@ class AgentProcess {
 
  private:
   bool Hello();  // false: the mission ended before it started
-  void OnFeed(VehicleFeedMsg& feed);
+  void RefuseAnOwnedVehicle() const;
+  void OnFeed(VehicleFeedMsg& feed);  // Tick, timed
+  void Tick(VehicleFeedMsg& feed);
+  void PrintTicks() const;
   PerceptSet Perceive(VehicleFeedMsg& feed);
 
   VehicleState ReadVehicle(const VehicleFeedMsg& feed);
@@ -400,12 +410,17 @@ class AgentProcess {
   AgentLink link_;
   std::optional<VehicleFeedMsg> feed_;
   const Scenario& s_;
-  long oversized_frames_ = 0;  // frames larger than the camera they name
+  long oversized_frames_ = 0;   // frames larger than the camera they name
+  std::vector<double> tick_s_;  // [s] wall, each tick's
   // The samples refused over the mission, as a JSON line on the way out (none: no line).
   void PrintRefusedSamples() const {
-    nlohmann::json refused =
-        RefusedJson({{"feeds_and_images", &link_.samples()}, {"bus", &bus_.samples()}}, oversized_frames_);
+    const MasterFollower& m = agent_->master();
+    nlohmann::json refused = RefusedJson({{"feeds_and_images", &link_.samples()}, {"bus", &bus_.samples()}},
+                                         oversized_frames_ + m.refused());
     refused["oversized_frames"] = oversized_frames_;
+    // Well-formed orders it did not take (mission/master_follower.h).
+    for (const OrderVerdict v : {OrderVerdict::kSeqJump, OrderVerdict::kOtherMaster})
+      refused["orders"][ToString(v)] = m.count(v);
     PrintRefused(o_.uav, std::move(refused));
   }
 };
@@ -436,7 +451,18 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
 }
 
+// One agent per vehicle: an agent that finds its vehicle's name owned by a live agent on the
+// domain (its heartbeat writer, PeerLiveliness) before it has said anything refuses to fly it.
+// The simulator refuses its set-points meanwhile (SimServerLink: not the owner).
+void AgentProcess::RefuseAnOwnedVehicle() const {
+  const auto t0 = Clock::now();
+  for (; Since(t0) < kOwnerDiscovery; std::this_thread::sleep_for(std::chrono::duration<double>(kPoll)))
+    if (bus_.AlivePeers().count(o_.uav))
+      throw InputError("agent: " + o_.uav + " already has a live agent on this domain; this one stops");
+}
+
 bool AgentProcess::Hello() {
+  RefuseAnOwnedVehicle();
   SetpointMsg hello;
   hello.uav = o_.uav;
   const auto t_hello = Clock::now();
@@ -460,6 +486,7 @@ void AgentProcess::Run() {
     }
     if (auto c = link_.LatestClock(); c && c->done) {
       PrintRefusedSamples();
+      PrintTicks();
       return;
     }
     if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
@@ -522,6 +549,23 @@ void AgentProcess::WriteVehicle(const VehicleCommand& cmd, double t, SetpointMsg
 }
 
 void AgentProcess::OnFeed(VehicleFeedMsg& feed) {
+  const auto tick_start = Clock::now();
+  Tick(feed);
+  tick_s_.push_back(Since(tick_start));
+}
+
+// The wall time of each tick (the feed in, the set-point out), as a JSON line at the end: what
+// a flood on the network costs the control loop.
+void AgentProcess::PrintTicks() const {
+  if (tick_s_.empty()) return;
+  const auto ms = [&](double q) { return Percentile(tick_s_, q) * 1000; };
+  PrintJsonLine({{"kind", "agent_ticks"},
+                 {"uav", o_.uav},
+                 {"ticks", tick_s_.size()},
+                 {"tick_ms", {{"median", ms(0.5)}, {"p99", ms(0.99)}, {"max", ms(1.0)}}}});
+}
+
+void AgentProcess::Tick(VehicleFeedMsg& feed) {
   const double t = feed.t;
   const PerceptSet percepts = Perceive(feed);
   const VehicleState state = ReadVehicle(feed);
@@ -567,9 +611,12 @@ void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   DdsBus bus({domain, false});
   ClockLink clock(domain);
   OperatorLink orders(domain, OperatorLink::End::kMaster);
-  Master master(s);
-  bus.Publish("master", "", HeartbeatMsg{"master", 0}, 0);  // present (liveliness) before the first step
-  std::optional<double> last_step;                          // [s] simulated
+  // The epoch, the process's start on the wall clock: two masters on one domain tell each other
+  // apart by it, and the older commands (oms/master.h).
+  const double epoch = EpochSeconds();
+  Master master(s, epoch, kMasterListen);
+  bus.Publish("master", "", HeartbeatMsg{"master", 0, epoch}, 0);  // present (liveliness) before the first step
+  std::optional<double> last_step;                                 // [s] simulated
   auto last_clock = Clock::now();
   bool started = false;
   size_t logged = 0;

@@ -14,6 +14,9 @@ constexpr double kLivelinessLease = 0.5;  // [s]
 constexpr int kStatusDepth = 8;           // a writer's statuses kept for a late joiner (a restarted master)
 constexpr int kAssignmentDepth = 16;
 constexpr int kReaderDepth = 64;  // keyless topics: every writer's samples share the reader's history
+// The keep-all readers' bound: far above what the fleet sends between two takes (statuses and
+// assignments come by events), so that only a flood meets it.
+constexpr int kKeepAllBound = 1024;
 
 const char* kUavStateTopic = "rt/interceptor/uav_state";
 const char* kHeartbeatTopic = "rt/interceptor/heartbeat";
@@ -60,9 +63,9 @@ long CdrSize(const Message& msg) {
       [&](const auto& m) {
         using T = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<T, UavStateMsg>) c.String(m.uav).Doubles(1 + 3 + 3 + 1).Int32(1).Bytes(1);
-        if constexpr (std::is_same_v<T, HeartbeatMsg>) c.String(m.sender).Doubles(1);
+        if constexpr (std::is_same_v<T, HeartbeatMsg>) c.String(m.sender).Doubles(2);
         if constexpr (std::is_same_v<T, TaskAssignmentMsg>)
-          c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(1);
+          c.String(m.uav).Int32(1).Bytes(1).Doubles(3).String(m.reason).Doubles(2);
         if constexpr (std::is_same_v<T, TaskStatusMsg>)
           c.String(m.uav)
               .Bytes(1)
@@ -101,8 +104,9 @@ struct DdsBus::Impl {
     if (Writes(node, o.monitor, name))
       c.writer = dds::Entity(
           dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
-    c.reader = dds::Entity(
-        dds::Check(dds_create_reader(participant, c.topic.get(), dds::MakeQos(reader_q).get(), reader_listener), name));
+    const dds::QosPtr rq = dds::MakeQos(reader_q);
+    dds_qset_ignorelocal(rq.get(), DDS_IGNORELOCAL_PARTICIPANT);
+    c.reader = dds::Entity(dds::Check(dds_create_reader(participant, c.topic.get(), rq.get(), reader_listener), name));
     return c;
   }
 
@@ -136,7 +140,7 @@ DdsBus::DdsBus(const DdsBusOptions& options) : impl_(std::make_unique<Impl>()) {
   const dds::QosSpec reliable_reader{true, false, kReaderDepth, 0, ""};
   const dds::QosSpec latched_status{true, true, kStatusDepth, 0, ""};
   const dds::QosSpec latched_assignment{true, true, kAssignmentDepth, 0, ""};
-  const dds::QosSpec latched_reader{true, true, 0, 0, ""};
+  const dds::QosSpec latched_reader{true, true, 0, 0, "", kKeepAllBound};
   dds_listener_t* listener = dds_create_listener(nullptr);
   i.liveliness.Attach(listener);
   i.state = i.Make(&interceptor_msgs_msg_dds__UavState__desc, kUavStateTopic, best_effort, best_effort_reader);
@@ -177,38 +181,42 @@ std::vector<Envelope> DdsBus::Receive(const std::string& node, double /*now*/) {
   Impl& i = *impl_;
   std::vector<Envelope> out;
   const auto add = [&](std::string from, Message m, double stamp) {
-    if (from == node) return;  // DDS hands a participant its own samples too
     std::string to = AddresseeOf(m);
     if (!i.o.monitor && !to.empty() && to != node) return;
     if (i.o.monitor) i.Count(from, m);
     out.push_back(Envelope{std::move(from), std::move(to), stamp, std::move(m)});
   };
-  // Each sample checked before it is used (after its conversion's own check of its enumerators):
-  // a refused one is counted for the sender it names.
-  const auto admit = [&](const std::string& from, const auto& m, std::optional<SampleFault> fault) {
+  // Each sample checked before it is used (after its conversion's own check of its enumerators),
+  // then its sender: the participant that owns the name it claims (PeerLiveliness::Owns). A
+  // refused one is counted for the sender it names.
+  const auto admit = [&](const std::string& from, const auto& m, std::optional<SampleFault> fault,
+                         const dds::Entity& reader, const dds_sample_info_t& info) {
     if (!fault) fault = CheckMessage(m);
+    if (!fault && !i.liveliness.Owns(reader.get(), info.publication_handle, from)) fault = SampleFault::kNotOwner;
     if (i.gate.Admit(from, fault)) add(from, m, m.stamp);
   };
-  dds::TakeEach<interceptor_msgs_msg_dds__UavState_>(i.state.reader.get(), [&](const auto& s, const auto&) {
+  dds::TakeEach<interceptor_msgs_msg_dds__UavState_>(i.state.reader.get(), [&](const auto& s, const auto& info) {
     const UavStateMsg m = dds::FromDds(s);
-    admit(m.uav, m, std::nullopt);
+    admit(m.uav, m, std::nullopt, i.state.reader, info);
   });
-  dds::TakeEach<interceptor_msgs_msg_dds__Heartbeat_>(i.heartbeat.reader.get(), [&](const auto& s, const auto&) {
+  dds::TakeEach<interceptor_msgs_msg_dds__Heartbeat_>(i.heartbeat.reader.get(), [&](const auto& s, const auto& info) {
     const HeartbeatMsg m = dds::FromDds(s);
-    admit(m.sender, m, std::nullopt);
+    admit(m.sender, m, std::nullopt, i.heartbeat.reader, info);
   });
-  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(i.assignment.reader.get(), [&](const auto& s, const auto&) {
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskAssignment_>(
+      i.assignment.reader.get(), [&](const auto& s, const auto& info) {
+        const auto c = dds::FromDds(s);
+        admit("master", c.value, c.fault, i.assignment.reader, info);
+      });
+  dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto& info) {
     const auto c = dds::FromDds(s);
-    admit("master", c.value, c.fault);
+    admit(c.value.uav, c.value, c.fault, i.status.reader, info);
   });
-  dds::TakeEach<interceptor_msgs_msg_dds__TaskStatus_>(i.status.reader.get(), [&](const auto& s, const auto&) {
-    const auto c = dds::FromDds(s);
-    admit(c.value.uav, c.value, c.fault);
-  });
-  dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(), [&](const auto& s, const auto&) {
-    const TargetEstimateMsg m = dds::FromDds(s);
-    admit(m.sender, m, std::nullopt);
-  });
+  dds::TakeEach<interceptor_msgs_msg_dds__TargetEstimate_>(i.estimate.reader.get(),
+                                                           [&](const auto& s, const auto& info) {
+                                                             const TargetEstimateMsg m = dds::FromDds(s);
+                                                             admit(m.sender, m, std::nullopt, i.estimate.reader, info);
+                                                           });
   std::stable_sort(out.begin(), out.end(), [](const Envelope& a, const Envelope& b) { return a.sent < b.sent; });
   return out;
 }

@@ -12,8 +12,9 @@
 // A node writes only its role's topics (the master assignments and its heartbeat, an agent the
 // others, a monitor none), as DDS Security's permissions allow them (scripts/fleet-pki.sh).
 // Addressing follows the in-process bus: an assignment is for its UAV, an agent's heartbeat for
-// the master, the rest for everyone; a node never receives its own messages. A
-// monitor node (the simulator's recorder) receives everything. Delivery is DDS's: `now` only
+// the master, the rest for everyone; a node never receives its own messages (its readers ignore
+// their own participant's samples: a second master, or a second agent of one vehicle, in another
+// process, is heard). A monitor node (the simulator's recorder) receives everything. Delivery is DDS's: `now` only
 // stamps what is sent.
 #pragma once
 

@@ -85,8 +85,12 @@ inline UavStateMsg FromDds(const interceptor_msgs_msg_dds__UavState_& s) {
   return m;
 }
 
-inline interceptor_msgs_msg_dds__Heartbeat_ ToDds(const HeartbeatMsg& m, Holder&) { return {Str(m.sender), m.stamp}; }
-inline HeartbeatMsg FromDds(const interceptor_msgs_msg_dds__Heartbeat_& s) { return {FromDds(s.sender), s.stamp}; }
+inline interceptor_msgs_msg_dds__Heartbeat_ ToDds(const HeartbeatMsg& m, Holder&) {
+  return {Str(m.sender), m.stamp, m.epoch};
+}
+inline HeartbeatMsg FromDds(const interceptor_msgs_msg_dds__Heartbeat_& s) {
+  return {FromDds(s.sender), s.stamp, s.epoch};
+}
 
 // An absent point crosses the wire as NaN, the IDL having no optional members (rosidl's rule).
 inline Vector3T ToDds(const std::optional<Vec3>& p) { return ToDds(p.value_or(Vec3::Constant(std::nan("")))); }
@@ -96,7 +100,7 @@ inline std::optional<Vec3> OptionalFromDds(const Vector3T& v) {
 }
 
 inline interceptor_msgs_msg_dds__TaskAssignment_ ToDds(const TaskAssignmentMsg& m, Holder&) {
-  return {Str(m.uav), m.seq, static_cast<uint8_t>(m.task), ToDds(m.point_W), Str(m.reason), m.stamp};
+  return {Str(m.uav), m.seq, static_cast<uint8_t>(m.task), ToDds(m.point_W), Str(m.reason), m.stamp, m.epoch};
 }
 inline Checked<TaskAssignmentMsg> FromDds(const interceptor_msgs_msg_dds__TaskAssignment_& s) {
   Checked<TaskAssignmentMsg> c;
@@ -107,6 +111,7 @@ inline Checked<TaskAssignmentMsg> FromDds(const interceptor_msgs_msg_dds__TaskAs
   m.point_W = OptionalFromDds(s.point_w);
   m.reason = FromDds(s.reason);
   m.stamp = s.stamp;
+  m.epoch = s.epoch;
   return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include "comms/dds_domain.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace interceptor::dds {
@@ -24,6 +25,7 @@ QosPtr MakeQos(const QosSpec& q) {
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, q.depth);
   else
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+  if (q.max_samples > 0) dds_qset_resource_limits(qos.get(), q.max_samples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   if (q.lease_s > 0)
     dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(q.lease_s * 1e9));
   if (!q.node.empty()) dds_qset_userdata(qos.get(), q.node.data(), q.node.size());
@@ -75,32 +77,51 @@ void PeerLiveliness::Attach(dds_listener_t* listener) {
   dds_lset_liveliness_changed_arg(listener, &OnChanged, this, true);
 }
 
-void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg) {
-  auto* self = static_cast<PeerLiveliness*>(arg);
-  const dds_instance_handle_t h = status.last_publication_handle;
-  std::string name;
+PeerLiveliness::Writer& PeerLiveliness::Known(dds_entity_t reader, dds_instance_handle_t h) {
+  Writer& w = writers_[h];
+  if (w.participant) return w;
   if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, h)) {
-    name = UserDataName(ep->qos);
+    if (w.name.empty()) w.name = UserDataName(ep->qos);
+    Guid g{};
+    std::copy(std::begin(ep->participant_key.v), std::end(ep->participant_key.v), g.begin());
+    w.participant = g;
     dds_builtintopic_free_endpoint(ep);
   }
+  return w;
+}
+
+void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg) {
+  auto* self = static_cast<PeerLiveliness*>(arg);
   std::lock_guard<std::mutex> lock(self->mu_);
-  if (!name.empty()) self->names_[h] = name;
+  Writer& w = self->Known(reader, status.last_publication_handle);
+  if (w.name.empty() || !w.participant) return;
+  const auto owner = self->owners_.find(w.name);
   if (status.alive_count_change > 0) {
-    self->alive_[h] = true;
+    w.alive = true;
+    if (owner == self->owners_.end()) self->owners_[w.name] = *w.participant;
   } else if (status.alive_count_change < 0) {
-    const bool was = self->alive_[h];
-    self->alive_[h] = false;
-    auto it = self->names_.find(h);
-    if (was && it != self->names_.end()) self->losses_.push_back({it->second, std::chrono::steady_clock::now()});
+    const bool was = w.alive;
+    w.alive = false;
+    if (owner == self->owners_.end() || owner->second != *w.participant) return;  // a claimant's
+    self->owners_.erase(owner);
+    if (was) self->losses_.push_back({w.name, std::chrono::steady_clock::now()});
   }
+}
+
+bool PeerLiveliness::Owns(dds_entity_t reader, dds_instance_handle_t publication, const std::string& name) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const Writer& w = Known(reader, publication);
+  if (!w.participant) return false;
+  const auto [it, claimed] = owners_.try_emplace(name, *w.participant);
+  return claimed || it->second == *w.participant;
 }
 
 std::set<std::string> PeerLiveliness::Alive() const {
   std::lock_guard<std::mutex> lock(mu_);
   std::set<std::string> out;
-  for (const auto& [h, alive] : alive_)
-    if (alive)
-      if (auto it = names_.find(h); it != names_.end()) out.insert(it->second);
+  for (const auto& [h, w] : writers_)
+    if (w.alive && w.participant)
+      if (auto it = owners_.find(w.name); it != owners_.end() && it->second == *w.participant) out.insert(w.name);
   return out;
 }
 

@@ -3,8 +3,10 @@
 // that write to a reader (each writer names its node in its user data). Internal to comms_dds.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -48,6 +50,9 @@ struct QosSpec {
   int depth = 1;       // keep last depth; 0: keep all
   double lease_s = 0;  // automatic liveliness with this lease (0: infinite)
   std::string node;    // put in the user data: who writes
+  // Keep all's bound on the samples held (0: none). A reliable writer meeting a full reader waits
+  // (its own queue fills), so that a flood fills the flooder's queue, not this process's memory.
+  int max_samples = 0;
 };
 using QosPtr = std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)>;
 QosPtr MakeQos(const QosSpec& q);
@@ -71,22 +76,38 @@ int TakeEach(dds_entity_t reader, F&& f) {
 }
 
 // Which named writers on a reader are alive (their liveliness lease holds), and when each was
-// lost. Attach it to the reader's listener at creation.
+// lost; and one owner per name. A name (a writer's user data, or the sender a sample claims)
+// is owned by the participant whose writer first came alive under it, or that first sent a sample
+// claiming it, until that participant's writer under the name is lost. Another participant's
+// writer under an owned name is a claimant: its liveliness counts for nothing (alive or lost),
+// and its samples claiming the name are not the owner's (Owns). Attach it to the reader's
+// listener at creation.
 class PeerLiveliness {
  public:
   void Attach(dds_listener_t* listener);
-  std::set<std::string> Alive() const;
+  std::set<std::string> Alive() const;  // the names whose owner's writer is alive
   struct Loss {
     std::string node;
     std::chrono::steady_clock::time_point at;
   };
-  std::vector<Loss> TakeLosses();
+  std::vector<Loss> TakeLosses();  // owners' writers lost; a claimant's loss is none
+  // Whether the participant of `publication` (a writer matched on `reader`) owns `name`; a name
+  // with no owner now is claimed by it. False for a writer no longer known.
+  bool Owns(dds_entity_t reader, dds_instance_handle_t publication, const std::string& name);
 
  private:
+  using Guid = std::array<unsigned char, 16>;
+  struct Writer {
+    std::string name;
+    std::optional<Guid> participant;
+    bool alive = false;
+  };
   static void OnChanged(dds_entity_t reader, const dds_liveliness_changed_status_t status, void* arg);
+  // The writer's entry, its name and participant looked up once (under mu_).
+  Writer& Known(dds_entity_t reader, dds_instance_handle_t h);
   mutable std::mutex mu_;
-  std::map<dds_instance_handle_t, std::string> names_;
-  std::map<dds_instance_handle_t, bool> alive_;
+  std::map<dds_instance_handle_t, Writer> writers_;
+  std::map<std::string, Guid> owners_;
   std::vector<Loss> losses_;
 };
 

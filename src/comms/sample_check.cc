@@ -14,6 +14,7 @@ const char* ToString(SampleFault f) {
     case SampleFault::kUnknownSender: return "unknown_sender";
     case SampleFault::kBadEnum: return "bad_enum";
     case SampleFault::kImageSize: return "image_size";
+    case SampleFault::kNotOwner: return "not_owner";
   }
   return "?";
 }
@@ -37,6 +38,7 @@ struct Faults {
 
 bool InArena(const Vec3& p_W, const SampleBounds& b) { return p_W.cwiseAbs().maxCoeff() <= b.max_abs_coordinate_m; }
 bool TimeOk(double t, const SampleBounds& b) { return std::abs(t) <= b.max_abs_time_s; }
+bool EpochOk(double epoch, const SampleBounds& b) { return epoch >= 0 && epoch <= b.max_epoch_s; }
 bool SpeedOk(const Vec3& v_W, const SampleBounds& b) { return v_W.norm() <= b.max_speed_mps; }
 
 // A point's faults (an absent point has none).
@@ -54,14 +56,15 @@ std::optional<SampleFault> Check(const UavStateMsg& m, const SampleBounds& b) {
 
 std::optional<SampleFault> Check(const HeartbeatMsg& m, const SampleBounds& b) {
   return Faults()
-      .If(!Finite(m.stamp), SampleFault::kNonFinite)
-      .If(!TimeOk(m.stamp, b), SampleFault::kOutOfBounds)
+      .If(!Finite(m.stamp) || !Finite(m.epoch), SampleFault::kNonFinite)
+      .If(!TimeOk(m.stamp, b) || !EpochOk(m.epoch, b), SampleFault::kOutOfBounds)
       .first;
 }
 
 std::optional<SampleFault> Check(const TaskAssignmentMsg& m, const SampleBounds& b) {
   Faults f;
-  f.If(!Finite(m.stamp), SampleFault::kNonFinite).If(!TimeOk(m.stamp, b) || m.seq < 0, SampleFault::kOutOfBounds);
+  f.If(!Finite(m.stamp) || !Finite(m.epoch), SampleFault::kNonFinite)
+      .If(!TimeOk(m.stamp, b) || !EpochOk(m.epoch, b) || m.seq < 0, SampleFault::kOutOfBounds);
   return Point(f, m.point_W, b).first;
 }
 

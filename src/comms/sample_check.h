@@ -26,8 +26,9 @@ enum class SampleFault : std::uint8_t {
   kUnknownSender,  // a vehicle this process does not know, or another vehicle's channel
   kBadEnum,        // an enumerator's value outside its range
   kImageSize,      // width x height x 3 is not the data's length, or beyond the camera's size
+  kNotOwner,       // its writer's participant is not the one that owns the name it claims
 };
-inline constexpr SampleFault kLastSampleFault = SampleFault::kImageSize;
+inline constexpr SampleFault kLastSampleFault = SampleFault::kNotOwner;
 const char* ToString(SampleFault f);
 
 // The bounds a sample's numbers must lie within.
@@ -37,6 +38,7 @@ struct SampleBounds {
   double max_yaw_rate_rps = 10;       // [rad/s] (a command's is clamped to it)
   double max_altitude_m = 500;        // [m] a take-off altitude (clamped to it)
   double max_abs_time_s = 1e7;        // [s] any stamp (simulated or mission time)
+  double max_epoch_s = 1e10;          // [s] a master's epoch: [0, this] (wall clock, Unix epoch)
   int max_image_side_px = 8192;       // [px] an image's width or height
 };
 

@@ -136,8 +136,12 @@ void SimServerLink::PublishImage(const ImageMsg& im) {
 std::vector<SetpointMsg> SimServerLink::TakeSetpoints(double timeout_s) {
   std::vector<SetpointMsg> out;
   const auto take = [&] {
-    dds::TakeEach<SetpointT>(impl_->setpoint_reader.get(), [&](const SetpointT& s, const dds_sample_info_t&) {
+    dds::TakeEach<SetpointT>(impl_->setpoint_reader.get(), [&](const SetpointT& s, const dds_sample_info_t& info) {
       dds::Checked<SetpointMsg> c = dds::FromDds(s);
+      // One owner per vehicle: the agent whose set-point writer came first (a second agent of a
+      // live vehicle, or a hijacker's writer, is refused and counted).
+      if (!c.fault && !impl_->liveliness.Owns(impl_->setpoint_reader.get(), info.publication_handle, c.value.uav))
+        c.fault = SampleFault::kNotOwner;
       if (impl_->gate.Admit(c.value.uav, c.fault)) out.push_back(std::move(c.value));
     });
   };

@@ -118,7 +118,7 @@ void Agent::Report(MissionEvent event, double t, Outputs& out, const std::string
   TaskStatusMsg st;
   st.uav = cfg_.uav;
   st.task = task();
-  st.assignment_seq = assignment_seq_;
+  st.assignment_seq = master_.seq();
   st.event = event;
   st.count = know_.popped;
   st.stamp = t;
@@ -165,13 +165,12 @@ Agent::Outputs Agent::Step(double t, double dt, const VehicleState& s, const Per
 // The bus: the master's heartbeat and assignments, the others' states, shared estimates.
 void Agent::ReadInbox(double t, const VehicleState& s, const std::vector<Envelope>& inbox, Outputs& out) {
   for (const Envelope& e : inbox) {
-    if (const auto* hb = std::get_if<HeartbeatMsg>(&e.msg); hb && hb->sender == kMaster) master_heard_ = t;
+    if (const auto* hb = std::get_if<HeartbeatMsg>(&e.msg); hb && hb->sender == kMaster) master_.Hear(hb->epoch, t);
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg); st && st->uav != cfg_.uav) neighbours_[st->uav] = *st;
     if (const auto* st = std::get_if<TaskStatusMsg>(&e.msg); st && st->uav != cfg_.uav) HearPeer(*st);
     if (const auto* est = std::get_if<TargetEstimateMsg>(&e.msg); est && est->sender != cfg_.uav) HearEstimate(*est);
-    if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg); a && a->uav == cfg_.uav && a->seq > assignment_seq_) {
-      master_heard_ = t;
-      assignment_seq_ = a->seq;
+    if (const auto* a = std::get_if<TaskAssignmentMsg>(&e.msg);
+        a && a->uav == cfg_.uav && master_.Judge(*a, t) == OrderVerdict::kTaken) {
       const bool down = task() == TaskKind::kIdle && !s.airborne && started_ && t > 1.0;
       if (!down && !(grabbed_ && a->task != TaskKind::kLand && a->task != TaskKind::kExplorePop)) {
         task_point_W_ = a->point_W;
@@ -190,7 +189,7 @@ void Agent::ReadInbox(double t, const VehicleState& s, const std::vector<Envelop
 void Agent::WatchMaster(double t, const VehicleState& s, Outputs& out) {
   if (const bool alive = MasterAlive(t); alive != master_alive_) {
     master_alive_ = alive;
-    if (alive ? master_lost_ : master_heard_.has_value()) {  // not the first hearing at the start
+    if (alive ? master_lost_ : master_.heard().has_value()) {  // not the first hearing at the start
       master_lost_ |= !alive;
       const MissionEvent e = alive ? MissionEvent::kMasterBack : MissionEvent::kMasterLost;
       out.events.push_back({e, ""});
@@ -387,7 +386,7 @@ void Agent::HearEstimate(const TargetEstimateMsg& e) {
 AgentSnapshot Agent::Snapshot() const {
   AgentSnapshot s;
   s.task = task();
-  s.assignment_seq = assignment_seq_;
+  s.assignment_seq = master_.seq();
   s.popped = know_.popped;
   s.grabbed = grabbed_;
   s.balloons = know_.balloons;

@@ -24,6 +24,7 @@
 #include "guidance/mixer.h"
 #include "guidance/sac.h"
 #include "mission/debounced_switch.h"
+#include "mission/master_follower.h"
 #include "mission/tasks/task.h"
 #include "msgs/messages.h"
 
@@ -71,7 +72,9 @@ class Agent {
   TaskKind task() const { return task_ ? task_->kind() : TaskKind::kIdle; }
   const Knowledge& knowledge() const { return know_; }
   const MissionConfig& config() const { return cfg_; }
-  bool MasterAlive(double t) const { return master_heard_ && t - *master_heard_ < kMasterTimeout; }
+  bool MasterAlive(double t) const { return master_.Alive(t); }
+  // Whose orders it takes, and the heartbeats and assignments it refused.
+  const MasterFollower& master() const { return master_; }
   bool grabbed() const { return grabbed_; }
   int fence_interventions() const { return fenced_; }
   int rejected_inputs() const { return mixer_.rejected(); }
@@ -112,8 +115,7 @@ class Agent {
   Knowledge know_;
   std::unique_ptr<Task> task_;
   std::optional<Vec3> task_point_W_;
-  int assignment_seq_ = 0;
-  std::optional<double> master_heard_;  // [s] the master's last word
+  MasterFollower master_{kMasterTimeout};
   std::optional<double> last_state_sent_, last_heartbeat_, last_estimate_sent_;
   std::optional<TargetEstimateMsg> team_ball_;  // the latest a teammate shared
   std::map<std::string, UavStateMsg> neighbours_;

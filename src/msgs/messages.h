@@ -27,9 +27,13 @@ struct UavStateMsg {
 struct HeartbeatMsg {
   std::string sender;
   double stamp = 0;
+  double epoch = 0;  // the master's: its epoch (TaskAssignmentMsg::epoch); an agent's: 0
 };
 
-// The master's word: which task a UAV runs now. `seq` increases with every assignment.
+// The master's word: which task a UAV runs now. `seq` increases with every assignment to the
+// UAV; `epoch` names the master that sent it (its start time: the process's wall clock in
+// distributed mode, its first step's time in one process), so that a second master's word is
+// told from the first's (mission/master_follower.h says whose an agent takes).
 struct TaskAssignmentMsg {
   std::string uav;
   int seq = 0;
@@ -37,7 +41,17 @@ struct TaskAssignmentMsg {
   std::optional<Vec3> point_W;  // standby point or landing spot, where the task uses one
   std::string reason;
   double stamp = 0;
+  double epoch = 0;  // [s]
 };
+
+// An assignment's number moves on by at least one and at most kMaxAssignmentSeqJump, for the
+// agent that takes it and for a master continuing an agent's numbering: one sample with a far-off
+// number (a forged 2147483647) cannot lock out the master's next assignments
+// (MasterFollower.AFarJumpOfTheSequenceIsRefused).
+constexpr int kMaxAssignmentSeqJump = 1000;
+constexpr bool SeqAdvances(int last, int next) {
+  return next > last && static_cast<long long>(next) - last <= kMaxAssignmentSeqJump;
+}
 
 // An agent's report: what it runs, and what happened (task_started with every switch, and each
 // MissionEvent its tasks conclude).

@@ -8,7 +8,8 @@ namespace {
 constexpr double kHeartbeatEvery = 0.5;  // [s]
 }
 
-Master::Master(const Scenario& s) : scenario_(s) {
+Master::Master(const Scenario& s, std::optional<double> epoch, double listen_s)
+    : scenario_(s), epoch_(epoch), listen_s_(listen_s) {
   for (const UavConfig& u : s.uavs) members_[u.id].role = u.role;
 }
 
@@ -39,6 +40,7 @@ void Master::Assign(const std::string& uav, TaskKind task, const std::string& re
   a.task = task;
   a.reason = reason;
   a.stamp = t;
+  a.epoch = *epoch_;
   out.emplace_back(uav, a);
   log_.push_back({t, uav, task, reason});
 }
@@ -175,6 +177,14 @@ std::vector<std::pair<std::string, Message>> Master::LandAll(double t, const std
 std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::vector<Envelope>& inbox) {
   std::vector<std::pair<std::string, Message>> out;
   if (!started_at_) started_at_ = t;
+  if (!epoch_) epoch_ = t;
+  HearMasters(t, inbox);
+  listening_ = t < *started_at_ + listen_s_;
+  if (standing_by()) {
+    ReadInbox(t, inbox);
+    Heartbeat(t, out);
+    return out;
+  }
   // Two passes: first what every agent is doing now (its own switches may have come after the
   // event that caused them), then the events.
   ReadInbox(t, inbox);
@@ -188,17 +198,41 @@ std::vector<std::pair<std::string, Message>> Master::Step(double t, const std::v
   WatchVehicleLinks(t, out);
   // Fail-safe: land everyone before the time runs out.
   if (!landing_all_ && t > scenario_.duration - kLandReserve) LandEveryone("fail-safe: mission time", t, out);
-  if (!last_heartbeat_ || t - *last_heartbeat_ >= kHeartbeatEvery) {
-    last_heartbeat_ = t;
-    out.emplace_back("", HeartbeatMsg{"master", t});
-  }
+  Heartbeat(t, out);
   return out;
+}
+
+void Master::Heartbeat(double t, std::vector<std::pair<std::string, Message>>& out) {
+  if (last_heartbeat_ && t - *last_heartbeat_ < kHeartbeatEvery) return;
+  last_heartbeat_ = t;
+  out.emplace_back("", HeartbeatMsg{"master", t, *epoch_});
+}
+
+// The other masters' heartbeats: an older one heard within kHeartbeatTimeout commands, and this
+// one stands by; once it is silent, this one takes command (what it heard meanwhile is history).
+void Master::HearMasters(double t, const std::vector<Envelope>& inbox) {
+  for (const Envelope& e : inbox) {
+    const auto* hb = std::get_if<HeartbeatMsg>(&e.msg);
+    if (!hb || hb->sender != "master" || hb->epoch == *epoch_) continue;
+    if (!masters_.count(hb->epoch))
+      log_.push_back({t, "master", TaskKind::kIdle,
+                      "second master heard (epoch " + std::to_string(hb->epoch) + ", this one's " +
+                          std::to_string(*epoch_) + "): the older commands"});
+    masters_[hb->epoch] = t;
+  }
+  bool older_alive = false;
+  for (const auto& [epoch, heard] : masters_) older_alive |= epoch < *epoch_ && t - heard < kHeartbeatTimeout;
+  if (older_alive == standing_by_) return;
+  standing_by_ = older_alive;
+  log_.push_back({t, "master", TaskKind::kIdle,
+                  standing_by_ ? "standing by: an older master commands" : "took command: the older master is silent"});
 }
 
 // A status sent before this master started is history (a restarted master hears each agent's
 // last one again): it rebuilds the view, what runs where and what is done, but is no event to
 // react to.
-bool Master::History(const TaskStatusMsg& st) const { return st.stamp < *started_at_ - kHistorySlack; }
+// Standing by, every status is history: the view follows what the commanding master's fleet does.
+bool Master::History(const TaskStatusMsg& st) const { return standing_by() || st.stamp < *started_at_ - kHistorySlack; }
 
 // Who was heard, and what each is doing now; history rebuilds the view.
 void Master::ReadInbox(double t, const std::vector<Envelope>& inbox) {
@@ -214,8 +248,9 @@ void Master::ReadInbox(double t, const std::vector<Envelope>& inbox) {
     const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
     if (!st) continue;
     if (st->event == MissionEvent::kTaskStarted || History(*st)) m.task = st->task;
-    // Assignments continue the agent's numbering: it takes only a higher one.
-    m.seq = std::max(m.seq, st->assignment_seq);
+    // Assignments continue the agent's numbering (it takes only a higher one), within the jump
+    // an agent takes: a status with a far-off number cannot put this master beyond its agent.
+    if (SeqAdvances(m.seq, st->assignment_seq)) m.seq = st->assignment_seq;
     if (st->event == MissionEvent::kPopped && st->point_W) popped_.Add(*st->point_W);
     if (!History(*st)) continue;
     // What the events would have told a master that was there.
@@ -224,7 +259,9 @@ void Master::ReadInbox(double t, const std::vector<Envelope>& inbox) {
     balloons_done_ |= st->balloons_done;
     ball_gone_ |= st->ball_gone;
     if (st->event == MissionEvent::kLanded) m.done = true, m.task = TaskKind::kIdle;
-    log_.push_back({t, e.from, m.task, "view rebuilt from its last status (" + std::string(ToString(st->event)) + ")"});
+    if (!standing_by_)
+      log_.push_back(
+          {t, e.from, m.task, "view rebuilt from its last status (" + std::string(ToString(st->event)) + ")"});
   }
 }
 

@@ -11,6 +11,15 @@
 // task (and, after kVehicleLinkGrace, the task of one whose autopilot link is lost), and applies the fail-safes (everyone lands before the time runs out). A master started
 // in mid-mission (a restart after a crash) rebuilds its view from each agent's last task status
 // (the DDS bus keeps it, transient local): tasks, assignment numbers, grab and balloon progress.
+//
+// Two masters: each heartbeat and assignment carries the master's epoch, and the oldest live
+// master commands (the rule of mission/master_follower.h, which the agents apply). A master that
+// hears an older one's heartbeat stands by: it keeps its heartbeat (so that it is seen) and its
+// view of the fleet (every status rebuilds it, as a restart's history does) and assigns nothing;
+// when the older one has been silent for kHeartbeatTimeout it takes command. A master process
+// listens for one heartbeat period before it first commands, standing by, so that it hears an
+// older master before it speaks. Each master logs the
+// other's first hearing (Master.ASecondMasterStandsByAndTakesOverWhenTheFirstFallsSilent).
 #pragma once
 
 #include <map>
@@ -33,11 +42,15 @@ struct Allocation {
 
 class Master {
  public:
-  explicit Master(const Scenario& scenario);
+  // epoch: this master's (its start time); none: the time of its first step. listen_s: how long
+  // it listens before it commands (to hear an older master's heartbeat first), standing by.
+  explicit Master(const Scenario& scenario, std::optional<double> epoch = std::nullopt, double listen_s = 0);
   std::vector<std::pair<std::string, Message>> Step(double t, const std::vector<Envelope>& inbox);
   const std::vector<Allocation>& log() const { return log_; }
   bool Alive(const std::string& uav, double t) const;
   TaskKind TaskOf(const std::string& uav) const;
+  std::optional<double> epoch() const { return epoch_; }
+  bool standing_by() const { return standing_by_ || listening_; }
   // An operator's order: every vehicle not yet down lands now, whatever its task, and no other
   // task is assigned after it (the master process does it on SIGUSR1). Returns what to send.
   std::vector<std::pair<std::string, Message>> LandAll(double t, const std::string& reason);
@@ -74,6 +87,7 @@ class Master {
               std::vector<std::pair<std::string, Message>>& out);
   void OnEvent(const TaskStatusMsg& st, double t, std::vector<std::pair<std::string, Message>>& out);
   // The stages of Step, in order.
+  void HearMasters(double t, const std::vector<Envelope>& inbox);
   bool History(const TaskStatusMsg& st) const;
   void ReadInbox(double t, const std::vector<Envelope>& inbox);
   void WatchHeartbeats(double t, std::vector<std::pair<std::string, Message>>& out);
@@ -86,6 +100,7 @@ class Master {
   // Every balloon is popped: whoever is on balloons lands.
   void BalloonsDone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
   void LandEveryone(const std::string& reason, double t, std::vector<std::pair<std::string, Message>>& out);
+  void Heartbeat(double t, std::vector<std::pair<std::string, Message>>& out);  // every kHeartbeatEvery
 
   const Scenario& scenario_;
   std::map<std::string, Member> members_;
@@ -99,6 +114,11 @@ class Master {
   bool operator_land_all_ = false;    // LandAll: only landings from now on
   std::optional<double> started_at_;  // [s] the time of the first step
   BalloonTally popped_;               // balloons confirmed gone, by anyone
+  std::optional<double> epoch_;
+  std::map<double, double> masters_;  // other masters: epoch -> [s] last heard
+  double listen_s_ = 0;
+  bool standing_by_ = false;  // an older master commands
+  bool listening_ = false;    // within listen_s of the first step
 };
 
 }  // namespace interceptor

@@ -268,18 +268,25 @@ TEST_F(DdsBusTest, AForeignNodesBadSamplesAreDroppedAndCountedPerSender) {
   setpoint("uav1", nan, 0, 1);
   setpoint("uav9", 1, 0, 2);
   setpoint("uav1", 1, 77, 3);
-  setpoint("uav1", 1e6, 0, 4);
+  setpoint("uav1", 1, 0, 4);  // well-formed, but uav1 is its agent's (the hijack)
+  // The agent's own, far too fast: clamped, not refused.
+  SetpointMsg fast;
+  fast.uav = "uav1";
+  fast.step = 5;
+  fast.cmd.v_W = Vec3(1e6, 0, 0);
+  agent.PublishSetpoint(fast);
   std::vector<SetpointMsg> got;
   ASSERT_TRUE(Eventually([&] {
     for (auto& sp : sim.TakeSetpoints(0.05)) got.push_back(sp);
-    return !got.empty() && sim.samples().refused_total() >= 3;
+    return !got.empty() && sim.samples().refused_total() >= 4;
   }));
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].step, 4u);
+  EXPECT_EQ(got[0].step, 5u);
   EXPECT_DOUBLE_EQ(got[0].cmd.v_W.norm(), SampleBounds{}.max_speed_mps);
   EXPECT_EQ(Refused(sim.samples(), "uav1", SampleFault::kNonFinite), 1);
   EXPECT_EQ(Refused(sim.samples(), "uav9", SampleFault::kUnknownSender), 1);
   EXPECT_EQ(Refused(sim.samples(), "uav1", SampleFault::kBadEnum), 1);
+  EXPECT_EQ(Refused(sim.samples(), "uav1", SampleFault::kNotOwner), 1);
 
   // An image whose width and height disagree with its data: refused before it is read.
   std::vector<std::uint8_t> pixels(24, 7);
@@ -328,6 +335,75 @@ TEST_F(DdsBusTest, AForeignNodesBadSamplesAreDroppedAndCountedPerSender) {
   EXPECT_EQ(std::get<TaskStatusMsg>(heard[0].msg).task, TaskKind::kTrack);
   EXPECT_EQ(Refused(master.samples(), "uav1", SampleFault::kBadEnum), 2);
   EXPECT_EQ(Refused(master.samples(), "uav1", SampleFault::kNonFinite), 1);
+}
+
+// One owner per name: a second participant under a live agent's name (a second agent of the
+// vehicle, a hijacker, the remote kill's writer opened and closed) is neither obeyed nor counted
+// alive or lost; the owner's loss is a loss, and the name is free for the next agent.
+TEST_F(DdsBusTest, ASecondParticipantUnderAnOwnedNameIsNeitherObeyedNorLost) {
+  auto sim_dom = std::make_shared<DdsDomain>(Domain(), "sim");
+  SimServerLink sim(sim_dom, {"uav1", "uav2"});
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
+  DdsBus master({master_dom, false});
+  auto uav2_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
+  AgentLink uav2(uav2_dom, "uav2");
+  DdsBus uav2_bus({uav2_dom, false});
+  std::unique_ptr<AgentLink> owner;
+  std::shared_ptr<DdsDomain> uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  owner = std::make_unique<AgentLink>(uav1_dom, "uav1");
+  ASSERT_TRUE(Eventually([&] { return sim.AliveAgents() == std::set<std::string>{"uav1", "uav2"}; }));
+  ASSERT_TRUE(Eventually([&] { return master.AlivePeers().count("uav2") > 0; }));
+  {
+    // The second: its set-points and its bus samples under uav2's name are refused.
+    auto second_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
+    AgentLink second(second_dom, "uav2");
+    DdsBus second_bus({second_dom, false});
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery
+    SetpointMsg sp;
+    sp.uav = "uav2";
+    sp.step = 7;
+    second.PublishSetpoint(sp);
+    UavStateMsg st;
+    st.uav = "uav2";
+    second_bus.Publish("uav2", "", st, 0);
+    ASSERT_TRUE(Eventually([&] {
+      for (const auto& got : sim.TakeSetpoints(0.05)) EXPECT_NE(got.step, 7u);
+      for (const auto& e : master.Receive("master", 0)) ADD_FAILURE() << "heard " << e.from;
+      return Refused(sim.samples(), "uav2", SampleFault::kNotOwner) == 1 &&
+             Refused(master.samples(), "uav2", SampleFault::kNotOwner) == 1;
+    }));
+  }
+  // The second gone: no loss of uav2, which lives on.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  EXPECT_TRUE(sim.TakeLostAgents().empty());
+  EXPECT_TRUE(master.TakeLostPeers().empty());
+  EXPECT_EQ(sim.AliveAgents(), (std::set<std::string>{"uav1", "uav2"}));
+  SetpointMsg sp;
+  sp.uav = "uav2";
+  sp.step = 8;
+  uav2.PublishSetpoint(sp);
+  std::vector<SetpointMsg> got;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& x : sim.TakeSetpoints(0.05)) got.push_back(x);
+    return !got.empty();
+  }));
+  EXPECT_EQ(got[0].step, 8u);
+  // The owner of uav1 gone: a loss, and the next agent of uav1 owns it.
+  owner.reset();
+  uav1_dom.reset();
+  ASSERT_TRUE(Eventually([&] { return !sim.TakeLostAgents().empty(); }));
+  uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
+  owner = std::make_unique<AgentLink>(uav1_dom, "uav1");
+  ASSERT_TRUE(Eventually([&] { return sim.AliveAgents().count("uav1") > 0; }));
+  sp.uav = "uav1";
+  sp.step = 9;
+  owner->PublishSetpoint(sp);
+  got.clear();
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& x : sim.TakeSetpoints(0.05)) got.push_back(x);
+    return !got.empty();
+  }));
+  EXPECT_EQ(got[0].step, 9u);
 }
 
 }  // namespace

@@ -10,12 +10,14 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <set>
 #include <spawn.h>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <thread>
@@ -139,6 +141,23 @@ class DistributedTest : public ::testing::Test {
       for (int i = 0; i < 32; ++i) key << "0123456789abcdef"[(u * 7 + i * 5) % 16] << "0123456789abcdef"[(i * 3) % 16];
     }
   }
+  // `uav`'s agent drops this share of the packets it sends (Cyclone's Internal/Test/XmitLossiness,
+  // per mille, in a copy of the loopback configuration that only its process loads).
+  void Lossy(const std::string& uav, int per_mille) {
+    std::ifstream in(std::string(INTERCEPTOR_SOURCE_DIR) + "/config/dds/cyclonedds-loopback.xml");
+    std::string xml(std::istreambuf_iterator<char>(in), {});
+    const std::string end = "  </Domain>";
+    ASSERT_NE(xml.find(end), std::string::npos);
+    // Heartbeats every 2 ms: a lost sample is asked for again within one (the loopback
+    // configuration's receivers NACK at once), and the lockstep waits that long, not Cyclone's
+    // default 100 ms.
+    xml.insert(
+        xml.find(end),
+        "    <Internal><HeartbeatInterval min=\"1ms\" minsched=\"1ms\">2ms</HeartbeatInterval><Test><XmitLossiness>" +
+            std::to_string(per_mille) + "</XmitLossiness></Test></Internal>\n");
+    lossy_[uav] = dir_ + "/" + uav + "-lossy.xml";
+    std::ofstream(lossy_[uav]) << xml;
+  }
   // The default scenario with `faults` in its place.
   void WithFaults(const std::string& faults) {
     std::ifstream in(std::string(INTERCEPTOR_SOURCE_DIR) + "/config/challenge1.yaml");
@@ -166,18 +185,19 @@ class DistributedTest : public ::testing::Test {
       else if (vehicles_ != "native")
         a.insert(a.end(), {"--vehicle", "mavlink:udpin://127.0.0.1:" + std::to_string(MavlinkPort() + index)});
       if (!keys_.empty()) a.insert(a.end(), {"--vehicle-key", keys_ + "/" + u + ".key"});
+      if (const auto lossy = lossy_.find(u); lossy != lossy_.end()) a.insert(a.end(), {"--dds-config", lossy->second});
       procs_->Start(u, a);
       ++index;
     }
     auto a = Common();
-    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/run", "--speed", std::to_string(speed),
+    a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/" + run_, "--speed", std::to_string(speed),
                          "--vehicles", vehicles_, "--mavlink-port", std::to_string(MavlinkPort())});
     if (!keys_.empty()) a.insert(a.end(), {"--vehicle-keys", keys_});
     procs_->Start("sim", a);
   }
   // The simulated time the run has reached, from its events (flushed every simulated second).
   double SimTime() const {
-    std::ifstream in(dir_ + "/run/events.jsonl");
+    std::ifstream in(dir_ + "/" + run_ + "/events.jsonl");
     std::string line, last;
     while (std::getline(in, line))
       if (!line.empty() && line.back() == '}') last = line;
@@ -205,7 +225,7 @@ class DistributedTest : public ::testing::Test {
   }
   nlohmann::json FinishAndSummary() {
     EXPECT_EQ(procs_->Wait("sim", kMissionWall), 0) << procs_->Log("sim");
-    std::ifstream in(dir_ + "/run/summary.json");
+    std::ifstream in(dir_ + "/" + run_ + "/summary.json");
     EXPECT_TRUE(in.good()) << procs_->Log("sim");
     return in ? nlohmann::json::parse(in) : nlohmann::json();
   }
@@ -240,7 +260,7 @@ class DistributedTest : public ::testing::Test {
   }
   std::vector<nlohmann::json> Events(const std::string& kind) const {
     std::vector<nlohmann::json> out;
-    std::ifstream in(dir_ + "/run/events.jsonl");
+    std::ifstream in(dir_ + "/" + run_ + "/events.jsonl");
     for (std::string line; std::getline(in, line);) {
       if (line.empty() || line.back() != '}') continue;  // a line the simulator is still writing
       if (auto j = nlohmann::json::parse(line); j["kind"] == kind) out.push_back(j);
@@ -251,25 +271,33 @@ class DistributedTest : public ::testing::Test {
   void FliesTheMissionThroughAutopilots(const std::string& kind, bool signed_links = false);
   std::string dir_, domain_;
   std::string vehicles_ = "native", keys_, scenario_, pki_;
+  std::map<std::string, std::string> lossy_;  // uav -> its agent's --dds-config
+  std::string run_ = "run";                   // the simulator's run folder in dir_
   std::unique_ptr<Processes> procs_;
 };
 
 // A participant of someone else's without an identity (Cyclone's C API and the IDL's types, none
-// of our node code), for the first 8 s of the mission or until stopped: set-points under uav1's
-// name with a NaN velocity (before the checks, one froze the simulator's clock at 0), assignments
-// to uav2 (`task`, `seq`: out of range, or a landing with the largest sequence number, which
-// once locked the real master out), and a reader of the heartbeats it counts.
+// of our node code), for the first 8 s of the mission or until stopped, and a reader of the
+// heartbeats it counts. Malformed: set-points under uav1's name with a NaN velocity (before the
+// checks, one froze the simulator's clock at 0) and assignments to uav2 (`task`, `seq`: out of
+// range, or a landing with the largest sequence number, which once locked the real master out).
+// Well-formed, the attacks a valid sample allows: uav1 ordered up at 5 m/s (the hijack), uav2
+// ordered to land with the largest sequence number (the lock-out), uav1's "grabbed" (forged
+// progress), and a set-point writer under uav2's name opened and closed (the remote kill).
 class Outsider {
  public:
-  Outsider(int domain, std::uint8_t task, int seq) : pp_(dds_create_participant(domain, nullptr, nullptr)) {
+  enum class Samples { kMalformed, kWellFormed };
+  Outsider(int domain, std::uint8_t task, int seq, Samples kind = Samples::kMalformed)
+      : pp_(dds_create_participant(domain, nullptr, nullptr)) {
     using interceptor::testing::ForeignWriter;
     setpoints_ = ForeignWriter(pp_, &interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint");
     assignments_ = ForeignWriter(pp_, &interceptor_msgs_msg_dds__TaskAssignment__desc, "rt/interceptor/task_assignment",
                                  /*latched=*/true);
+    statuses_ = ForeignWriter(pp_, &interceptor_msgs_msg_dds__TaskStatus__desc, "rt/interceptor/task_status", true);
     const dds_entity_t t =
         dds_create_topic(pp_, &interceptor_msgs_msg_dds__Heartbeat__desc, "rt/interceptor/heartbeat", nullptr, nullptr);
     heartbeats_reader_ = dds_create_reader(pp_, t, nullptr, nullptr);
-    thread_ = std::thread([this, task, seq] { Run(task, seq); });
+    thread_ = std::thread([this, task, seq, kind] { Run(task, seq, kind == Samples::kWellFormed); });
   }
   ~Outsider() {
     Stop();
@@ -284,21 +312,28 @@ class Outsider {
   long heartbeats_heard() const { return heartbeats_; }
 
  private:
-  void Run(std::uint8_t task, int seq) {
+  void Run(std::uint8_t task, int seq, bool well_formed) {
     const auto end = Clock::now() + std::chrono::seconds(8);
+    dds_entity_t kill_writer = 0;
     for (std::uint64_t i = 1; !stop_ && Clock::now() < end; ++i) {
       interceptor_msgs_msg_dds__Setpoint_ sp{};
       sp.uav = const_cast<char*>("uav1");
       sp.step = i;
-      sp.stamp = std::nan("");
-      sp.v_w = {std::nan(""), 0, 30};
+      sp.stamp = well_formed ? 1.0 : std::nan("");
+      sp.v_w = {well_formed ? 0.0 : std::nan(""), 0, well_formed ? 5.0 : 30.0};
       dds_write(setpoints_, &sp);
       interceptor_msgs_msg_dds__TaskAssignment_ a{};
       a.uav = const_cast<char*>("uav2");
       a.seq = seq;
       a.task = task;
       a.reason = const_cast<char*>("foreign");
+      a.stamp = 1.0;
       dds_write(assignments_, &a);
+      if (well_formed) {
+        Forge(i);
+        if (i == 10) kill_writer = SetpointWriterNamed("uav2");
+        if (i == 20) dds_delete(kill_writer);
+      }
       void* samples[4] = {};
       dds_sample_info_t infos[4];
       if (const dds_return_t n = dds_take(heartbeats_reader_, samples, infos, 4, 4); n > 0) {
@@ -308,7 +343,38 @@ class Outsider {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
-  dds_entity_t pp_, setpoints_ = 0, assignments_ = 0, heartbeats_reader_ = 0;
+  // uav1's forged "grabbed".
+  void Forge(std::uint64_t i) {
+    interceptor_msgs_msg_dds__TaskStatus_ st{};
+    st.uav = const_cast<char*>("uav1");
+    st.task = 4;  // grab
+    st.assignment_seq = 3;
+    st.event = const_cast<char*>("grabbed");
+    st.detail = const_cast<char*>("");
+    st.stamp = 1.0 + 0.02 * static_cast<double>(i);
+    st.point_w = {std::nan(""), std::nan(""), std::nan("")};
+    st.grabbed = true;
+    dds_write(statuses_, &st);
+  }
+  // A set-point writer as an agent's, named `uav` (user data, 0.5 s liveliness), with one sample.
+  dds_entity_t SetpointWriterNamed(const char* uav) {
+    const dds_entity_t t = dds_create_topic(pp_, &interceptor_msgs_msg_dds__Setpoint__desc,
+                                            "rt/interceptor/sim/setpoint", nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(500));
+    dds_qset_userdata(q, uav, std::strlen(uav));
+    const dds_entity_t w = dds_create_writer(pp_, t, q, nullptr);
+    dds_delete_qos(q);
+    interceptor_msgs_msg_dds__Setpoint_ sp{};
+    sp.uav = const_cast<char*>(uav);
+    sp.step = 1;
+    sp.stamp = 1.0;
+    dds_write(w, &sp);
+    return w;
+  }
+  dds_entity_t pp_, setpoints_ = 0, assignments_ = 0, statuses_ = 0, heartbeats_reader_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<long> heartbeats_{0};
   std::thread thread_;
@@ -329,6 +395,136 @@ TEST_F(DistributedTest, ForeignSamplesWithNaNsAndBadEnumsAreRefusedAndTheMission
   EXPECT_GT(refused["bus"]["master"]["bad_enum"].get<long>(), 10) << refused.dump(1);
   EXPECT_EQ(procs_->Wait("uav2", 10), 0) << procs_->Log("uav2");
   EXPECT_NE(procs_->Log("uav2").find("\"refused_samples\""), std::string::npos) << procs_->Log("uav2");
+}
+
+// Without security, the attacks a well-formed sample allows, replayed once the fleet flies: the
+// hijack, the lock-out, the forged progress and the remote kill each fail, refused as not their
+// names' owners (PeerLiveliness) and counted; the mission flies as without them.
+TEST_F(DistributedTest, WithoutSecurityTheWellFormedAttacksAreRefusedAsNotTheOwnersAndTheMissionFlies) {
+  StartAll();
+  WaitForSimTime(3);  // the fleet's names are owned
+  Outsider outsider(std::stoi(domain_), static_cast<std::uint8_t>(8) /* land */, 2147483647,
+                    Outsider::Samples::kWellFormed);
+  const nlohmann::json s = FinishAndSummary();
+  outsider.Stop();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);  // no remote kill
+  const nlohmann::json& refused = s["refused_samples"];
+  EXPECT_GT(refused["setpoints"]["uav1"]["not_owner"].get<long>(), 10) << refused.dump(1);  // no hijack
+  EXPECT_GE(refused["setpoints"]["uav2"]["not_owner"].get<long>(), 1) << refused.dump(1);
+  EXPECT_GT(refused["bus"]["uav1"]["not_owner"].get<long>(), 10) << refused.dump(1);  // no forged grab
+  EXPECT_GT(refused["bus"]["master"]["not_owner"].get<long>(), 10) << refused.dump(1);
+  EXPECT_EQ(procs_->Wait("uav2", 10), 0) << procs_->Log("uav2");
+  const std::string uav2 = procs_->Log("uav2");
+  EXPECT_NE(uav2.find("\"not_owner\""), std::string::npos) << uav2;  // no lock-out: it took its master's
+  EXPECT_EQ(procs_->Wait("master", 10), 0) << procs_->Log("master");
+  EXPECT_NE(procs_->Log("master").find("\"not_owner\""), std::string::npos) << procs_->Log("master");
+}
+
+// A real network's loss: uav3's agent (the popper) loses 30 % of the packets it sends. The
+// mission completes as without it: reliable topics resend, the vehicle is never taken for lost.
+TEST_F(DistributedTest, WithThirtyPercentLossOnOneVehicleTheMissionCompletes) {
+  Lossy("uav3", 300);
+  StartAll();
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  std::printf("30 %% loss on uav3: %s\n", s["distributed"]["traffic"]["uav3"].dump().c_str());
+}
+
+// One sender floods one topic: 10,000 well-formed states a second under uav1's name (not its
+// owner). The samples are taken and refused, the readers' queues are bounded, and the mission
+// flies; each agent's tick times (its agent_ticks line) are printed beside a mission without the
+// flood, flown in the same test (a figure for the report, not a pass mark).
+TEST_F(DistributedTest, AFloodOfTenThousandSamplesASecondDoesNotStarveTheControlLoop) {
+  const auto ticks = [&](const std::string& uav) {
+    std::istringstream lines(procs_->Log(uav));
+    for (std::string line; std::getline(lines, line);)
+      if (line.find("\"agent_ticks\"") != std::string::npos) return nlohmann::json::parse(line)["tick_ms"];
+    return nlohmann::json();
+  };
+  StartAll();
+  nlohmann::json quiet = FinishAndSummary();
+  ASSERT_FALSE(quiet.is_null());
+  for (const char* p : {"master", "uav1", "uav2", "uav3"}) ASSERT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
+  const nlohmann::json quiet_ticks = ticks("uav2");
+  run_ = "flooded";
+  StartAll();
+  WaitForSimTime(3);
+  long sent = 0;
+  {
+    const dds_entity_t pp = dds_create_participant(std::stoi(domain_), nullptr, nullptr);
+    const dds_entity_t w =
+        interceptor::testing::ForeignWriter(pp, &interceptor_msgs_msg_dds__UavState__desc, "rt/interceptor/uav_state");
+    interceptor_msgs_msg_dds__UavState_ st{};
+    st.uav = const_cast<char*>("uav1");
+    st.p_w = {0, 0, 5};
+    const auto start = Clock::now();
+    const std::string summary = dir_ + "/" + run_ + "/summary.json";
+    for (int slot = 0; !std::filesystem::exists(summary) && slot < 3000; ++slot) {  // 10 ms slots, at most 30 s
+      for (int i = 0; i < 100; ++i, ++sent) {
+        st.stamp = 3.0 + static_cast<double>(sent) * 1e-4;
+        dds_write(w, &st);
+      }
+      std::this_thread::sleep_until(start + std::chrono::milliseconds(10 * (slot + 1)));
+    }
+    const double rate = static_cast<double>(sent) / std::chrono::duration<double>(Clock::now() - start).count();
+    std::printf("flood: %ld states at %.0f a second\n", sent, rate);
+    dds_delete(pp);
+  }
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+  EXPECT_GT(s["refused_samples"]["bus"]["uav1"]["not_owner"].get<long>(), 1000) << s["refused_samples"].dump();
+  for (const char* p : {"master", "uav1", "uav2", "uav3"}) EXPECT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
+  std::printf("uav2's tick [ms] without the flood %s, under it %s; mission wall time %.2f s against %.2f s\n",
+              quiet_ticks.dump().c_str(), ticks("uav2").dump().c_str(), s.value("wall_time_s", 0.0),
+              quiet.value("wall_time_s", 0.0));
+}
+
+// A second agent of a live vehicle refuses to fly it and says so; the vehicle flies on.
+TEST_F(DistributedTest, ASecondAgentOfALiveVehicleRefusesToFlyItAndTheMissionFlies) {
+  StartAll();
+  WaitForSimTime(10);
+  auto a = Common();
+  a.insert(a.begin(), {"agent", "--uav", "uav1"});
+  procs_->Start("uav1_again", a);
+  EXPECT_EQ(procs_->Wait("uav1_again", 30), 2) << procs_->Log("uav1_again");
+  EXPECT_NE(procs_->Log("uav1_again").find("uav1 already has a live agent"), std::string::npos)
+      << procs_->Log("uav1_again");
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
+}
+
+// A second master stands by while the first lives (the older commands), then takes command
+// when the first is killed; the mission completes under it.
+TEST_F(DistributedTest, ASecondMasterStandsByAndTakesCommandWhenTheFirstIsKilled) {
+  StartAll(/*speed=*/10);
+  WaitForSimTime(10);
+  StartMaster("master2");
+  WaitForSimTime(25);
+  EXPECT_NE(procs_->Log("master2").find("standing by: an older master commands"), std::string::npos)
+      << procs_->Log("master2");
+  // Standing by, it assigned nothing: each line it logged rebuilds its view or says why it waits.
+  std::istringstream lines(procs_->Log("master2"));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    const std::string reason = nlohmann::json::parse(line).value("reason", "");
+    EXPECT_TRUE(reason.rfind("view rebuilt", 0) == 0 || reason.rfind("second master heard", 0) == 0 ||
+                reason.rfind("standing by", 0) == 0)
+        << line;
+  }
+  procs_->Kill9("master");
+  const nlohmann::json s = FinishAndSummary();
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_NE(procs_->Log("master2").find("took command: the older master is silent"), std::string::npos)
+      << procs_->Log("master2");
 }
 
 // With DDS Security (governance: unauthenticated participants refused, discovery, liveliness and

@@ -186,5 +186,65 @@ TEST(Master, ALinkLostBrieflyOrWhileStandingByMovesNoWork) {
   EXPECT_EQ(m.TaskOf("uav3"), TaskKind::kExplorePop);
 }
 
+Envelope MasterBeat(double epoch, double t) { return {"master", "", t, HeartbeatMsg{"master", t, epoch}}; }
+
+bool Logged(const Master& m, const std::string& what) {
+  for (const Allocation& a : m.log())
+    if (a.reason.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// Two masters: the one of the later epoch stands by (its heartbeat only) while the older is
+// heard, keeps its view from the statuses, and takes command once the older is silent.
+TEST(Master, ASecondMasterStandsByAndTakesOverWhenTheFirstFallsSilent) {
+  const Scenario s = LoadDefaultScenario();
+  Master first(s, 100.0), second(s, 200.0);
+  Step(first, 1.0, {MasterBeat(200.0, 1.0)});
+  EXPECT_FALSE(first.standing_by());
+  EXPECT_TRUE(Logged(first, "second master heard (epoch 200"));
+  const auto statuses = std::vector<Envelope>{Status("uav1", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+                                              Status("uav2", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+                                              Status("uav3", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 0, 1.0),
+                                              MasterBeat(100.0, 1.0)};
+  std::vector<std::pair<std::string, Message>> out = Step(second, 1.0, statuses);
+  EXPECT_TRUE(second.standing_by());
+  EXPECT_TRUE(Logged(second, "standing by: an older master commands"));
+  // Take-offs done: the first allocates; the second, standing by, assigns nothing but beats.
+  std::vector<Envelope> done = {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 3, 5.0),
+                                Status("uav2", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 3, 5.0),
+                                Status("uav3", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 3, 5.0)};
+  EXPECT_EQ(Assignments(Step(first, 5.0, done)).size(), 3u);
+  done.push_back(MasterBeat(100.0, 5.0));
+  out = Step(second, 5.0, done);
+  EXPECT_TRUE(Assignments(out).empty());
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(std::get<HeartbeatMsg>(out[0].second).epoch, 200.0);
+  // The first falls silent: kHeartbeatTimeout later the second commands, its numbers after the
+  // agents' and its view the fleet's (a ball detection makes the other grabber stand by).
+  Step(second, 5.0 + Master::kHeartbeatTimeout - 0.1, {});
+  EXPECT_TRUE(second.standing_by());
+  Step(second, 5.0 + Master::kHeartbeatTimeout + 0.1, {});
+  EXPECT_FALSE(second.standing_by());
+  EXPECT_TRUE(Logged(second, "took command"));
+  const auto a =
+      Assignments(Step(second, 9.0, {Status("uav1", TaskKind::kExploreGrab, MissionEvent::kBallDetected, 4, 9.0)}));
+  ASSERT_FALSE(a.empty());
+  for (const auto& x : a) {
+    EXPECT_EQ(x.epoch, 200.0);
+    EXPECT_EQ(x.seq, x.uav == "uav1" ? 5 : 4) << x.uav;
+  }
+}
+
+// A status with a far-off assignment number (forged) does not move the master's numbering
+// beyond what its agent takes (SeqAdvances).
+TEST(Master, AStatusWithAFarOffNumberDoesNotPutTheMasterBeyondItsAgent) {
+  const Scenario s = LoadDefaultScenario();
+  Master m(s, 100.0);
+  Step(m, 1.0, {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTaskStarted, 2147483000, 1.0)});
+  const auto a = Assignments(Step(m, 5.0, {Status("uav1", TaskKind::kTakeoff, MissionEvent::kTakeoffDone, 0, 5.0)}));
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].seq, 1);
+}
+
 }  // namespace
 }  // namespace interceptor
