@@ -68,6 +68,7 @@ interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::
 interceptor_test(knowledge_test mission/knowledge_test.cc interceptor::mission)
 interceptor_test(agent_test mission/agent_test.cc interceptor::mission)
 interceptor_test(master_follower_test mission/master_follower_test.cc interceptor::mission)
+interceptor_test(camera_calibration_test devices/camera_calibration_test.cc interceptor::devices OpenCV::calib3d OpenCV::imgcodecs OpenCV::imgproc)
 interceptor_test(debounced_switch_test mission/debounced_switch_test.cc interceptor::mission)
 interceptor_test(task_util_test mission/task_util_test.cc interceptor::mission)
 interceptor_test(takeoff_task_test mission/takeoff_task_test.cc interceptor::mission)

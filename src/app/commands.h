@@ -15,5 +15,6 @@ void RegisterPerceptionCommands(CLI::App& app);
 void RegisterDistributedCommands(CLI::App& app);
 void RegisterVehicleCommands(CLI::App& app);
 void RegisterExportCommands(CLI::App& app);
+void RegisterCameraCommands(CLI::App& app);
 
 }  // namespace interceptor

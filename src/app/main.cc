@@ -59,6 +59,7 @@ int Run(int argc, char** argv) {
   interceptor::RegisterDistributedCommands(app);
   interceptor::RegisterVehicleCommands(app);
   interceptor::RegisterExportCommands(app);
+  interceptor::RegisterCameraCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

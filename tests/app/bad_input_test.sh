@@ -88,6 +88,9 @@ vehicle endpoint tcp://127.0.0.1:1: unknown scheme|agent --uav uav1 --vehicle tc
 W/missing.key|agent --uav uav1 --vehicle mavlink:udpin://127.0.0.1:31750 --vehicle-key W/missing.key
 nofleet/uav1/security.xml: no DDS Security identity for node uav1|agent --uav uav1 --secure W/nofleet --domain 97
 nofleet/master/security.xml: no DDS Security identity for node master|master --secure W/nofleet --domain 97
+--images W/nothing: no such folder|camera calibrate --images W/nothing --out W/c.yaml
+--board 9by6: give the inner corners as COLUMNSx|camera calibrate --images W --board 9by6 --out W/c.yaml
+camera calibrate: too_few_views: the board \(9x6 inner corners\) was found in 0 images|camera calibrate --images W/empty_dataset --out W/c.yaml
 vehicle check: --vehicle is required|vehicle check
 must be an autopilot's endpoint|vehicle check --vehicle sim
 vehicle endpoint mavlink:udp://127.0.0.1:99999: bad port '99999'|vehicle hover --vehicle mavlink:udp://127.0.0.1:99999
