@@ -68,6 +68,8 @@ interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::
 interceptor_test(knowledge_test mission/knowledge_test.cc interceptor::mission)
 interceptor_test(agent_test mission/agent_test.cc interceptor::mission)
 interceptor_test(master_follower_test mission/master_follower_test.cc interceptor::mission)
+interceptor_test(manipulator_link_test devices/manipulator_link_test.cc interceptor::devices)
+target_include_directories(manipulator_link_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # devices/controller_emulator.h
 interceptor_test(camera_calibration_test devices/camera_calibration_test.cc interceptor::devices OpenCV::calib3d OpenCV::imgcodecs OpenCV::imgproc)
 interceptor_test(debounced_switch_test mission/debounced_switch_test.cc interceptor::mission)
 interceptor_test(task_util_test mission/task_util_test.cc interceptor::mission)
@@ -89,7 +91,7 @@ target_include_directories(dds_bus_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # 
 # the sanitizer pass skips it with the other closed-loop missions).
 set(INTERCEPTOR_TEST_LABEL distributed)
 interceptor_test(distributed_test integration/distributed_test.cc nlohmann_json::nlohmann_json interceptor_msgs_c)
-target_include_directories(distributed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h
+target_include_directories(distributed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h, devices/controller_emulator.h
 unset(INTERCEPTOR_TEST_LABEL)
 target_compile_definitions(distributed_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>" TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/distributed")

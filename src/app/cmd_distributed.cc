@@ -13,7 +13,8 @@ namespace interceptor {
 
 namespace {
 struct ProcessCliOptions {
-  std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model, vehicle = "sim", vehicle_key;
+  std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model, vehicle = "sim", vehicle_key,
+                             manipulator = "sim";
   long long seed = -1;
   double duration = -1;
   bool no_sac = false, land_all = false;
@@ -79,6 +80,11 @@ void RegisterDistributedCommands(CLI::App& app) {
                    "mavlink:udp://HOST:PORT, mavlink:serial:DEVICE:BAUD")
       ->capture_default_str();
   agent->add_option("--vehicle-key", a->vehicle_key, "a MAVLink 2 signing key file (64 hex digits): sign the link");
+  agent
+      ->add_option("--manipulator", a->manipulator,
+                   "the arm and gripper controller: sim (the simulator's) or serial:DEVICE:BAUD (the serial line "
+                   "protocol of the README's manipulator table)")
+      ->capture_default_str();
   agent->callback([a] {
     AgentProcessOptions o;
     o.dds = a->dds;
@@ -88,6 +94,7 @@ void RegisterDistributedCommands(CLI::App& app) {
     o.adaptive_control = !a->no_sac;
     o.vehicle = a->vehicle;
     o.vehicle_key = a->vehicle_key;
+    o.manipulator = a->manipulator;
     if (!ParseGrabStrategy(a->guidance, o.strategy)) throw InputError("agent: --guidance must be pursuit or standoff");
     RunAgentProcess(LoadFor(*a), o);
   });

@@ -26,6 +26,7 @@
 #include "mission/agent.h"
 #include "oms/master.h"
 #include "core/stats.h"
+#include "devices/manipulator_link.h"
 
 namespace interceptor {
 
@@ -395,13 +396,18 @@ class AgentProcess {
   PerceptSet Perceive(VehicleFeedMsg& feed);
 
   VehicleState ReadVehicle(const VehicleFeedMsg& feed);
+  void ReadManipulator(VehicleState& state);
+  void PrintManipulator() const;
   void WriteVehicle(const VehicleCommand& cmd, double t, SetpointMsg& sp);
 
   const AgentProcessOptions& o_;
   std::unique_ptr<Agent> agent_;
   std::shared_ptr<Geofence> fence_;
   vehicle::VehicleEndpoint endpoint_;
-  std::optional<mavlink::SigningKey> vehicle_key_;   // read before the domain is joined: a bad file exits 2 at once
+  std::optional<mavlink::SigningKey> vehicle_key_;  // read before the domain is joined: a bad file exits 2 at once
+  std::unique_ptr<devices::ManipulatorLink> manipulator_;  // opened before it too; none: the simulator's arm
+  bool extend_arm_ = false;                                // the last tick's command, for the manipulator
+  Clock::time_point started_ = Clock::now();
   std::unique_ptr<vehicle::ByteLink> vehicle_link_;  // until the first feed gives the vehicle's origin
   std::unique_ptr<RemoteMavlinkVehicle> vehicle_;
   CameraRig rig_;
@@ -426,6 +432,14 @@ class AgentProcess {
 };
 
 namespace {
+// The agent's --manipulator: none for the simulator's arm, else the serial line (InputError on a
+// bad endpoint or a device that will not open, before the domain is joined).
+std::unique_ptr<devices::ManipulatorLink> OpenManipulator(const AgentProcessOptions& o) {
+  if (o.manipulator == "sim") return nullptr;
+  const auto [device, baud] = devices::ManipulatorLink::ParseEndpoint(o.manipulator);
+  return devices::ManipulatorLink::OpenSerial(device, baud);
+}
+
 // The agent's --vehicle-key, read before the domain is joined: a bad file exits 2 at once.
 std::optional<mavlink::SigningKey> SigningKeyFor(const AgentProcessOptions& o, const vehicle::VehicleEndpoint& e) {
   if (o.vehicle_key.empty()) return std::nullopt;
@@ -442,6 +456,7 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       fence_(std::make_shared<Geofence>(Geofence::ForArena(s.arena.size, s.arena.X_WA()))),
       endpoint_(vehicle::ParseVehicleEndpoint(o.vehicle)),
       vehicle_key_(SigningKeyFor(o, endpoint_)),
+      manipulator_(OpenManipulator(o)),
       domain_(JoinDomain(o.dds, o.uav)),
       bus_({domain_, false}),
       link_(domain_, o.uav),
@@ -487,6 +502,7 @@ void AgentProcess::Run() {
     if (auto c = link_.LatestClock(); c && c->done) {
       PrintRefusedSamples();
       PrintTicks();
+      PrintManipulator();
       return;
     }
     if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
@@ -541,7 +557,33 @@ VehicleState AgentProcess::ReadVehicle(const VehicleFeedMsg& feed) {
   return vehicle_->Read(feed.t, feed.state, feed.vehicle_bytes, o_.sim_timeout_s);
 }
 
+// With a manipulator controller, the arm's state and the basket's switches are its (a dead
+// controller's switches count for nothing: the grab is not confirmed), and it gets the last
+// tick's arm command and the needles armed while popping.
+void AgentProcess::ReadManipulator(VehicleState& state) {
+  if (!manipulator_) return;
+  const double now = Since(started_);
+  manipulator_->Step(now, extend_arm_, agent_->task() == TaskKind::kPop);
+  state.limit_switch = manipulator_->limit_switch(now);
+  state.arm_extended = manipulator_->arm_extended(now);
+}
+
+void AgentProcess::PrintManipulator() const {
+  if (!manipulator_) return;
+  const devices::ManipulatorCounts& c = manipulator_->counts();
+  PrintJsonLine({{"kind", "manipulator"},
+                 {"uav", o_.uav},
+                 {"status", devices::ToString(manipulator_->status(Since(started_)))},
+                 {"firmware", manipulator_->firmware()},
+                 {"lines_in", c.lines_in},
+                 {"lines_out", c.lines_out},
+                 {"rejected", c.rejected},
+                 {"unexpected", c.unexpected},
+                 {"write_drops", c.write_drops}});
+}
+
 void AgentProcess::WriteVehicle(const VehicleCommand& cmd, double t, SetpointMsg& sp) {
+  extend_arm_ = cmd.extend_arm;
   sp.cmd = cmd;  // natively the command itself; over MAVLink only the arm's switch is read from it
   if (!vehicle_) return;
   vehicle_->Write(cmd, t);
@@ -568,7 +610,8 @@ void AgentProcess::PrintTicks() const {
 void AgentProcess::Tick(VehicleFeedMsg& feed) {
   const double t = feed.t;
   const PerceptSet percepts = Perceive(feed);
-  const VehicleState state = ReadVehicle(feed);
+  VehicleState state = ReadVehicle(feed);
+  ReadManipulator(state);
   Agent::Outputs out = agent_->Step(t, kControlDt, state, percepts.View(), bus_.Receive(o_.uav, t));
   if (!feed.state.dead)
     for (auto& [to, msg] : out.outbox) bus_.Publish(o_.uav, to, msg, t);

@@ -56,6 +56,9 @@ struct AgentProcessOptions {
   double sim_timeout_s = 30;    // [s] wall without a feed after the start: the simulator is gone
   std::string vehicle = "sim";  // where the vehicle is: a URL (vehicle/endpoint.h)
   std::string vehicle_key;      // a MAVLink signing key file (empty: unsigned)
+  // The arm and gripper controller: sim (the simulator's arm and switches) or
+  // serial:DEVICE:BAUD (devices/manipulator_link.h: the switches and the arm's state come from it).
+  std::string manipulator = "sim";
 };
 
 struct MasterProcessOptions {

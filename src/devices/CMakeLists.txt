@@ -1,6 +1,6 @@
 # The edge layer to a real airframe's devices (cameras; the manipulator's controller): it knows
 # core only; only app wires it to the autonomy.
 interceptor_library(devices
-  SOURCES camera_calibration.cc
+  SOURCES camera_calibration.cc manipulator_link.cc manipulator_protocol.cc
   PUBLIC_DEPS interceptor::core
   PRIVATE_DEPS OpenCV::core OpenCV::imgproc OpenCV::imgcodecs OpenCV::calib3d)

@@ -29,6 +29,7 @@
 #include <cmath>
 
 #include "comms/foreign_dds.h"
+#include "devices/controller_emulator.h"
 
 extern char** environ;
 
@@ -186,6 +187,8 @@ class DistributedTest : public ::testing::Test {
         a.insert(a.end(), {"--vehicle", "mavlink:udpin://127.0.0.1:" + std::to_string(MavlinkPort() + index)});
       if (!keys_.empty()) a.insert(a.end(), {"--vehicle-key", keys_ + "/" + u + ".key"});
       if (const auto lossy = lossy_.find(u); lossy != lossy_.end()) a.insert(a.end(), {"--dds-config", lossy->second});
+      if (const auto m = manipulators_.find(u); m != manipulators_.end())
+        a.insert(a.end(), {"--manipulator", m->second});
       procs_->Start(u, a);
       ++index;
     }
@@ -271,8 +274,9 @@ class DistributedTest : public ::testing::Test {
   void FliesTheMissionThroughAutopilots(const std::string& kind, bool signed_links = false);
   std::string dir_, domain_;
   std::string vehicles_ = "native", keys_, scenario_, pki_;
-  std::map<std::string, std::string> lossy_;  // uav -> its agent's --dds-config
-  std::string run_ = "run";                   // the simulator's run folder in dir_
+  std::map<std::string, std::string> lossy_;         // uav -> its agent's --dds-config
+  std::string run_ = "run";                          // the simulator's run folder in dir_
+  std::map<std::string, std::string> manipulators_;  // uav -> its agent's --manipulator
   std::unique_ptr<Processes> procs_;
 };
 
@@ -483,6 +487,43 @@ TEST_F(DistributedTest, AFloodOfTenThousandSamplesASecondDoesNotStarveTheControl
   std::printf("uav2's tick [ms] without the flood %s, under it %s; mission wall time %.2f s against %.2f s\n",
               quiet_ticks.dump().c_str(), ticks("uav2").dump().c_str(), s.value("wall_time_s", 0.0),
               quiet.value("wall_time_s", 0.0));
+}
+
+// The popper's arm and needles behind a controller on a serial line: uav3's agent talks to a
+// controller emulator over a pseudo-terminal (the test's, written from the protocol's table) for
+// the whole mission: the handshake, heartbeats throughout, the needles armed while it pops.
+TEST_F(DistributedTest, ThePoppersManipulatorOnASerialLineIsCommandedThroughTheMission) {
+  const int pty = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(pty, 0);
+  ASSERT_EQ(grantpt(pty), 0);
+  ASSERT_EQ(unlockpt(pty), 0);
+  fcntl(pty, F_SETFL, fcntl(pty, F_GETFL) | O_NONBLOCK);
+  manipulators_["uav3"] = std::string("serial:") + ptsname(pty) + ":115200";
+  interceptor::devices::testing::ControllerEmulator controller(pty, 1);
+  std::atomic<bool> stop{false};
+  std::thread emulator([&] {
+    const auto t0 = Clock::now();
+    while (!stop) {
+      controller.Step(std::chrono::duration<double>(Clock::now() - t0).count());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  StartAll(/*speed=*/20);
+  const nlohmann::json s = FinishAndSummary();
+  EXPECT_EQ(procs_->Wait("uav3", 10), 0) << procs_->Log("uav3");
+  stop = true;
+  emulator.join();
+  close(pty);
+  ASSERT_FALSE(s.is_null());
+  ExpectTheMissionFlownUpToTheGrabsAim(s);
+  EXPECT_EQ(controller.hellos_, 1);
+  EXPECT_GT(controller.heartbeats_, 20);
+  EXPECT_TRUE(controller.needles_ever_);
+  EXPECT_EQ(controller.garbled_, 0);
+  const std::string log = procs_->Log("uav3");
+  EXPECT_NE(log.find("\"kind\":\"manipulator\""), std::string::npos) << log;
+  EXPECT_NE(log.find("\"rejected\":0"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"firmware\":\"emulator-0.1\""), std::string::npos) << log;
 }
 
 // A second agent of a live vehicle refuses to fly it and says so; the vehicle flies on.
