@@ -22,7 +22,7 @@ endif()
 # (which drags in every module, viz and contrib included) ships OpenCVConfig.cmake. We install
 # the modules we use and make imported targets for them here.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs video ml dnn calib3d)
+foreach(module core imgproc imgcodecs video videoio ml dnn calib3d)
   find_library(OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
   add_library(OpenCV::${module} SHARED IMPORTED)
   set_target_properties(OpenCV::${module} PROPERTIES IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}

@@ -17,7 +17,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-video-dev
-  libopencv-ml-dev libopencv-dnn-dev libopencv-calib3d-dev
+  libopencv-ml-dev libopencv-dnn-dev libopencv-calib3d-dev libopencv-videoio-dev
   libmujoco-dev libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libqhull-dev
   cyclonedds-dev cyclonedds-tools libddsc0debian openssl

@@ -28,7 +28,13 @@ interceptor_test(autopilot_test sim/autopilot_test.cc interceptor::sim)
 # cannot be suppressed by module): label gl, run in the plain build, skipped by the sanitizer pass.
 set(INTERCEPTOR_TEST_LABEL gl)
 interceptor_test(render_test sim/render_test.cc interceptor::sim)
+interceptor_test(recording_test integration/recording_test.cc nlohmann_json::nlohmann_json)
 unset(INTERCEPTOR_TEST_LABEL)
+if(TARGET recording_test)
+  target_compile_definitions(recording_test PRIVATE INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>"
+                                                    TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(recording_test interceptor)
+endif()
 interceptor_test(geofence_test guidance/geofence_test.cc interceptor::guidance)
 interceptor_test(avoidance_test guidance/avoidance_test.cc interceptor::guidance)
 interceptor_test(los_laws_test guidance/los_laws_test.cc interceptor::guidance)

@@ -1,7 +1,7 @@
 add_library(app_lib STATIC base64.cc html_page.cc people_text.cc campaign_report.cc invocation.cc replay.cc camera_rig.cc campaign_stats.cc failure_taxonomy.cc lockstep.cc mcap_record.cc palette.cc perception_mode.cc distributed.cc cmd_distributed.cc mission_record.cc plot.cc randomize.cc report.cc runner.cc cmd_perception.cc cmd_config.cc cmd_design.cc cmd_export.cc cmd_campaign.cc cmd_run.cc cmd_sim.cc cmd_vehicle.cc cmd_camera.cc run_folder.cc vehicle_link.cc)
 target_include_directories(app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(app_lib SYSTEM PRIVATE ${KAINJOW_MUSTACHE_INCLUDE_DIR})
-target_link_libraries(app_lib PUBLIC interceptor::core interceptor::comms_dds interceptor::guidance interceptor::sim interceptor::oms interceptor::perception interceptor::vehicle interceptor::devices interceptor::record OpenCV::core OpenCV::imgproc OpenCV::imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(app_lib PUBLIC interceptor::core interceptor::comms_dds interceptor::guidance interceptor::sim interceptor::oms interceptor::perception interceptor::vehicle interceptor::devices interceptor::record OpenCV::core OpenCV::imgproc OpenCV::imgcodecs OpenCV::videoio CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::PLPLOT OpenSSL::Crypto)
 interceptor_warnings(app_lib)
 interceptor_unity(app_lib)

@@ -13,10 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/stats.h"
+#include "devices/camera_calibration.h"
 #include "app/people_text.h"
 #include "perception/color_model.h"
 #include "perception/mot_metrics.h"
@@ -283,6 +285,10 @@ class PerceptionEval {
       throw InputError("perception eval: --uav-detector dnn needs --uav-model");
   }
   void Sequence(const std::vector<Frame>& fs);
+  // A sequence a frame at a time (a recording's): a new pipeline, then each frame with its image.
+  void BeginSequence();
+  Detections OneFrame(const Frame& f, const cv::Mat& bgr);
+  Detections Detect(const Frame& f, const cv::Mat& bgr);  // the pipeline alone, nothing scored
   json Json() const;
   void Print(const json& j) const;
 
@@ -292,7 +298,6 @@ class PerceptionEval {
       if (r < bins[i + 1]) return i;
     return bins.size() - 2;
   }
-  void OneFrame(perception::CameraPipeline& pipe, const Frame& f);
   bool ScoreBall(const Frame& f, const std::vector<Circle>& truth_ball, const Detection* ball, bool grabber);
   void ScoreBalloons(const Frame& f, const Detections& d, const perception::FrameInfo& info);
   std::vector<perception::MotObject> ScoreUavs(const Frame& f, const Detections& d);
@@ -314,9 +319,15 @@ class PerceptionEval {
   std::vector<double> t_search_, t_track_, t_uav_, t_balloon_;
   long frames_ = 0, ms_errors_ = 0;
   int overlays_ = 0;
+  std::unique_ptr<perception::CameraPipeline> pipe_;
 };
 
 void PerceptionEval::Sequence(const std::vector<Frame>& fs) {
+  BeginSequence();
+  for (const Frame& f : fs) OneFrame(f, ReadImage(f));
+}
+
+void PerceptionEval::BeginSequence() {
   mot_.NewSequence();
   perception::PipelineOptions po;
   std::unique_ptr<perception::UavDetector> detector;
@@ -327,18 +338,24 @@ void PerceptionEval::Sequence(const std::vector<Frame>& fs) {
   } else {
     detector = std::make_unique<perception::ClassicalUavDetector>();
   }
-  perception::CameraPipeline pipe(po, ball_model_, balloon_model_, std::move(detector));
-  for (const Frame& f : fs) OneFrame(pipe, f);
+  pipe_ = std::make_unique<perception::CameraPipeline>(po, ball_model_, balloon_model_, std::move(detector));
 }
 
-void PerceptionEval::OneFrame(perception::CameraPipeline& pipe, const Frame& f) {
-  const cv::Mat bgr = ReadImage(f);
+perception::FrameInfo InfoOf(const json& label) {
   perception::FrameInfo info;
-  info.uav = f.label["uav"];
-  info.camera = f.label.value("camera", "hand");
-  info.t_capture = f.label["t"];
-  info.K = IntrinsicsOf(f.label);
-  info.X_WC = PoseOf(f.label);
+  info.uav = label["uav"];
+  info.camera = label.value("camera", "hand");
+  info.t_capture = label["t"];
+  info.K = IntrinsicsOf(label);
+  info.X_WC = PoseOf(label);
+  return info;
+}
+
+Detections PerceptionEval::Detect(const Frame& f, const cv::Mat& bgr) { return pipe_->Process(bgr, InfoOf(f.label)); }
+
+Detections PerceptionEval::OneFrame(const Frame& f, const cv::Mat& bgr) {
+  perception::CameraPipeline& pipe = *pipe_;
+  const perception::FrameInfo info = InfoOf(f.label);
   const Detections d = pipe.Process(bgr, info);
   ++frames_;
   const perception::StageTimes& st = pipe.times();
@@ -360,6 +377,7 @@ void PerceptionEval::OneFrame(perception::CameraPipeline& pipe, const Frame& f) 
       (!truth_ball.empty() && !matched && f.label["ball"]["range_m"].get<double>() <= 15) || (ball && !matched);
   if (!o_.overlay.empty() && (ball_wrong || ms_errors_ != before) && overlays_ < kMaxOverlays)
     Overlay(pipe, f, bgr, d, truth_ball, truth, ball_wrong);
+  return d;
 }
 
 // The ball: recall by range, and for a detection on the truth the centre and range errors.
@@ -549,6 +567,103 @@ void Eval(const EvalOptions& o) {
     eval.Print(j);
 }
 
+// --- perception run: the pipeline on a recording ----------------------------------------------
+
+struct RecordingOptions {
+  std::string video, calibration, truth, out;
+  EvalOptions eval;  // the models and detectors, as eval takes them
+};
+
+std::vector<json> ReadTruthLines(const std::string& path) {
+  std::vector<json> out;
+  if (path.empty()) return out;
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the truth file");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    try {
+      out.push_back(json::parse(line));
+    } catch (const json::exception& e) {
+      throw InputError(path + ":" + std::to_string(n) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+// A frame's label without truth: the calibration's camera at the origin, time from the frame rate.
+json BareLabel(const devices::CameraCalibration& cal, int frame, double fps) {
+  const CameraIntrinsics& K = cal.K;
+  return {{"uav", "video"},
+          {"camera", "hand"},
+          {"t", frame / fps},
+          {"intrinsics",
+           {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy}}},
+          {"X_WC", {{"p", {0, 0, 0}}, {"q_wxyz", {1, 0, 0, 0}}}}};
+}
+
+json DetectionsJson(int frame, double t, const Detections& d) {
+  json items = json::array();
+  for (const Detection& x : d.items)
+    items.push_back({{"class", ToString(x.cls)},
+                     {"track_id", x.track_id},
+                     {"center_px", {x.center_px.x(), x.center_px.y()}},
+                     {"box_px", {x.box_px.x(), x.box_px.y()}},
+                     {"radius_px", x.radius_px},
+                     {"range_m", Num(x.range > 0 ? x.range : std::nan(""))},
+                     {"confidence", x.confidence}});
+  return {{"frame", frame}, {"t", t}, {"detections", items}};
+}
+
+void Annotate(cv::Mat& img, const Detections& d) {
+  const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
+  for (const Detection& x : d.items) {
+    cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
+    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id),
+                pt(x.center_px - x.box_px / 2) - cv::Point(0, 3), cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
+  }
+}
+
+// Each frame of the video through the camera pipeline (undistorted first when the calibration has
+// distortion): detections.jsonl and annotated.avi in --out, and with --truth the eval figures
+// (eval.json), as `perception eval` gives them for the live frames.
+void RunOnRecording(const RecordingOptions& o) {
+  const devices::CameraCalibration cal = devices::ReadCalibration(o.calibration);
+  cv::VideoCapture cap(o.video);
+  if (!cap.isOpened()) throw InputError(o.video + ": OpenCV cannot open the video");
+  const double fps = cap.get(cv::CAP_PROP_FPS) > 0 ? cap.get(cv::CAP_PROP_FPS) : 30.0;
+  const std::vector<json> truth = ReadTruthLines(o.truth);
+  std::filesystem::create_directories(o.out);
+  std::ofstream detections(o.out + "/detections.jsonl");
+  cv::VideoWriter annotated(o.out + "/annotated.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                            cv::Size(cal.K.width, cal.K.height));
+  EvalOptions eo = o.eval;
+  eo.dataset = o.video;
+  PerceptionEval eval(eo);
+  eval.BeginSequence();
+  int frames = 0;
+  for (cv::Mat bgr; cap.read(bgr); ++frames) {
+    if (const std::string e = devices::FrameSizeError(cal, bgr.cols, bgr.rows); !e.empty())
+      throw InputError(o.video + ": frame " + std::to_string(frames) + ": " + e);
+    if (!truth.empty() && frames >= static_cast<int>(truth.size()))
+      throw InputError(o.truth + ": " + std::to_string(truth.size()) + " lines for a video of more frames");
+    bgr = devices::UndistortImage(cal, bgr);
+    Frame f{truth.empty() ? BareLabel(cal, frames, fps) : truth[static_cast<std::size_t>(frames)],
+            o.out + "/frame_" + std::to_string(frames)};
+    if (truth.empty()) f.label["ball"] = nullptr;
+    const Detections d = truth.empty() ? eval.Detect(f, bgr) : eval.OneFrame(f, bgr);
+    detections << DetectionsJson(frames, f.label["t"].get<double>(), d).dump() << "\n";
+    Annotate(bgr, d);
+    annotated.write(bgr);
+  }
+  json j = {{"video", o.video}, {"frames", frames}, {"fps", fps}};
+  if (!truth.empty()) {
+    j["eval"] = eval.Json();
+    std::ofstream(o.out + "/eval.json") << j["eval"].dump(2) << "\n";
+  }
+  std::cout << j.dump(2) << "\n";
+}
+
 }  // namespace
 
 void RegisterPerceptionCommands(CLI::App& app) {
@@ -584,6 +699,20 @@ void RegisterPerceptionCommands(CLI::App& app) {
   ev->add_option("--overlay", e->overlay,
                  "write the frames with a mistake, truth and detections drawn, to this folder");
   ev->callback([e] { Eval(*e); });
+
+  auto r = std::make_shared<RecordingOptions>();
+  CLI::App* rn = p->add_subcommand("run",
+                                   "The camera pipeline on a recorded video: detections, an annotated video, "
+                                   "and with its truth the eval figures");
+  rn->add_option("--video", r->video, "a video file (interceptor sim --record writes UAV_hand.avi)")->required();
+  rn->add_option("--calibration", r->calibration, "its camera's calibration (OpenCV's YAML)")->required();
+  rn->add_option("--truth", r->truth, "each frame's truth as JSON lines (UAV_hand.truth.jsonl): score the frames");
+  rn->add_option("--out", r->out, "folder for detections.jsonl, annotated.avi and eval.json")->required();
+  rn->add_option("--uav-detector", r->eval.uav_detector, "classical or dnn")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"classical", "dnn"}));
+  rn->add_option("--uav-model", r->eval.uav_model, "for dnn: a darknet .cfg (weights beside it) or an .onnx");
+  rn->callback([r] { RunOnRecording(*r); });
 }
 
 }  // namespace interceptor

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <thread>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
@@ -20,6 +22,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/scenario.h"
+#include "devices/camera_calibration.h"
 #include "sim/oracle.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
@@ -33,9 +36,10 @@ constexpr double kWatchAltitude = 6.0;    // [m] take-off altitude of the script
 constexpr double kWatchGain = 0.8;        // [1/s] position gain of the scripted pilot
 constexpr double kYawGain = 1.5;          // [1/s]
 constexpr double kRangeSweepPeriod = 60;  // [s] the watch script sweeps its range over this period
+constexpr int kRecordJpegQuality = 95;    // --record's Motion JPEG quality [0, 100]
 
 struct SimCliOptions {
-  std::string scenario, out, dataset, export_mjcf, gl = "auto", script = "watch";
+  std::string scenario, out, dataset, record, record_codec = "ffv1", export_mjcf, gl = "auto", script = "watch";
   double duration = 60, snapshot_every = 0;
   double dataset_every = 0;  // [s] 0: the hand camera's frame interval (the trackers need consecutive frames)
   bool json = false, randomize = false;
@@ -156,7 +160,8 @@ class ScriptedFlight {
   bool ExportMjcf();  // false: nothing more to do
   void MakeRenderer();
   void Snapshots();
-  void DatasetFrames();
+  void HandFrames();  // the dataset's and the recording's, from one render
+  void Record(const std::string& id, const cv::Mat& bgr, const Detections& truth, nlohmann::json label);
   void Summary(double wall_s) const;
 
   const SimCliOptions& o_;
@@ -164,6 +169,13 @@ class ScriptedFlight {
   std::unique_ptr<sim::Renderer> renderer_;
   std::string snap_dir_;
   OutFile index_;
+  // --record: per vehicle, its hand camera's video and the truth of each frame.
+  struct Recording {
+    cv::VideoWriter video;
+    OutFile truth;
+    int frames = 0;
+  };
+  std::map<std::string, Recording> recordings_;
   std::int64_t last_snap_ = -1, last_data_ = -1;
   double dataset_every_;  // [s] --dataset-every, or the hand camera's frame interval
   SimClock clock_;
@@ -206,6 +218,8 @@ void ScriptedFlight::Run() {
   if (o_.snapshot_every > 0) std::filesystem::create_directories(snap_dir_);
   if (!o_.dataset.empty()) std::filesystem::create_directories(o_.dataset + "/frames");
   if (!o_.dataset.empty()) index_.Open(o_.dataset + "/index.jsonl", OutFile::Mode::kTruncate);
+  if (!o_.record.empty()) std::filesystem::create_directories(o_.record);
+  const bool hand_frames = !o_.dataset.empty() || !o_.record.empty();
   const auto wall0 = std::chrono::steady_clock::now();
   while (world_.time() < o_.duration - 1e-9) {
     Pilot();
@@ -216,9 +230,10 @@ void ScriptedFlight::Run() {
     clock_.Reset(SecondsToMicros(world_.time()));
     for (auto& e : world_.TakeEvents()) events_.push_back(e);
     if (o_.snapshot_every > 0 && clock_.Due(o_.snapshot_every, last_snap_)) Snapshots();
-    if (!o_.dataset.empty() && world_.time() > 4.0 && clock_.Due(dataset_every_, last_data_)) DatasetFrames();
+    if (hand_frames && world_.time() > 4.0 && clock_.Due(dataset_every_, last_data_)) HandFrames();
   }
   index_.Close();
+  for (auto& [id, r] : recordings_) r.video.release(), r.truth.Close();
   Summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
 }
 
@@ -230,7 +245,7 @@ bool ScriptedFlight::ExportMjcf() {
 }
 
 void ScriptedFlight::MakeRenderer() {
-  if (o_.snapshot_every <= 0 && o_.dataset.empty()) return;
+  if (o_.snapshot_every <= 0 && o_.dataset.empty() && o_.record.empty()) return;
   sim::GlBackend backend = sim::GlBackend::kAuto;
   if (!sim::ParseGlBackend(o_.gl, backend)) throw InputError("sim: --gl must be auto, egl or osmesa");
   std::string error;
@@ -251,20 +266,46 @@ void ScriptedFlight::Snapshots() {
     }
 }
 
-// Each vehicle's hand camera frame with its labels (the oracle's truth).
-void ScriptedFlight::DatasetFrames() {
+// Each vehicle's hand camera frame with its labels (the oracle's truth): a dataset's PNG and
+// label, and a recording's video frame and truth line.
+void ScriptedFlight::HandFrames() {
   for (const std::string& id : world_.uav_ids()) {
     renderer_->Render(id, sim::CameraKind::kHand, frame_);
     const Detections truth = sim::OraclePerception::Truth(world_, id, sim::CameraKind::kHand);
+    const cv::Mat bgr = ToBgr(frame_.image);
+    nlohmann::json label = LabelJson(truth, world_);
+    if (!o_.record.empty()) Record(id, bgr, truth, label);
+    if (o_.dataset.empty()) continue;
     char stem[128];
     std::snprintf(stem, sizeof stem, "%06d_%s_hand", frames_, id.c_str());
-    WritePng(o_.dataset + "/frames/" + stem + ".png", ToBgr(frame_.image));
-    nlohmann::json label = LabelJson(truth, world_);
+    WritePng(o_.dataset + "/frames/" + stem + ".png", bgr);
     label["image"] = std::string("frames/") + stem + ".png";
     WriteFile(o_.dataset + "/frames/" + stem + ".json", label.dump(1) + "\n");
     index_.Write(label.dump() + "\n");
     ++frames_;
   }
+}
+
+// A vehicle's hand camera as a video in AVI (OpenCV's VideoWriter through FFmpeg: FFV1, lossless,
+// or Motion JPEG, a tenth of the size) at the dataset's rate, its calibration (the pinhole, no
+// distortion) and one truth line a frame, its number in `frame`: what `perception run` plays back.
+void ScriptedFlight::Record(const std::string& id, const cv::Mat& bgr, const Detections& truth, nlohmann::json label) {
+  Recording& r = recordings_[id];
+  const std::string stem = o_.record + "/" + id + "_hand";
+  if (!r.video.isOpened()) {
+    const bool mjpg = o_.record_codec == "mjpg";
+    const int fourcc = mjpg ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('F', 'F', 'V', '1');
+    r.video.open(stem + ".avi", fourcc, 1.0 / dataset_every_, bgr.size());
+    if (!r.video.isOpened()) throw IoError(stem + ".avi: OpenCV cannot write the video (" + o_.record_codec + ")");
+    if (mjpg) r.video.set(cv::VIDEOWRITER_PROP_QUALITY, kRecordJpegQuality);
+    devices::CameraCalibration cal;
+    cal.K = truth.K;
+    devices::WriteCalibration(stem + ".yaml", cal);
+    r.truth.Open(stem + ".truth.jsonl", OutFile::Mode::kTruncate);
+  }
+  r.video.write(bgr);
+  label["frame"] = r.frames++;
+  r.truth.Write(label.dump() + "\n");
 }
 
 void ScriptedFlight::Summary(double wall) const {
@@ -310,6 +351,12 @@ void RegisterSimCommands(CLI::App& app) {
       ->check(CLI::Range(0.0, 3600.0));
   s->add_option("--out", o->out, "folder for snapshots (default sim-snapshots)");
   s->add_option("--dataset", o->dataset, "write a labelled dataset of hand-camera frames to this folder");
+  s->add_option("--record", o->record,
+                "write each vehicle's hand camera to this folder as a video (UAV_hand.avi) with its calibration "
+                "(UAV_hand.yaml) and each frame's truth (UAV_hand.truth.jsonl), at the dataset's rate");
+  s->add_option("--record-codec", o->record_codec, "ffv1 (lossless) or mjpg (Motion JPEG at quality 95)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ffv1", "mjpg"}));
   s->add_option("--dataset-every", o->dataset_every,
                 "seconds between dataset frames (default: the hand camera's frame interval; perception eval "
                 "refuses frames farther apart than its trackers span)")

@@ -2,5 +2,5 @@
 # core only; only app wires it to the autonomy.
 interceptor_library(devices
   SOURCES camera_calibration.cc manipulator_link.cc manipulator_protocol.cc
-  PUBLIC_DEPS interceptor::core
-  PRIVATE_DEPS OpenCV::core OpenCV::imgproc OpenCV::imgcodecs OpenCV::calib3d)
+  PUBLIC_DEPS interceptor::core OpenCV::core
+  PRIVATE_DEPS OpenCV::imgproc OpenCV::imgcodecs OpenCV::calib3d)

@@ -101,6 +101,13 @@ Vec2 UndistortPixel(const CameraCalibration& c, const Vec2& uv) {
   return {out[0].x, out[0].y};
 }
 
+cv::Mat UndistortImage(const CameraCalibration& c, const cv::Mat& bgr) {
+  if (std::all_of(c.distortion.begin(), c.distortion.end(), [](double k) { return k == 0; })) return bgr;
+  cv::Mat ideal;
+  cv::undistort(bgr, ideal, CameraMatrix(c.K), DistortionVector(c));
+  return ideal;
+}
+
 Chessboard ParseBoard(const std::string& s, double square_m) {
   Chessboard b;
   b.square_m = square_m;

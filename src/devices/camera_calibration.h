@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "core/camera_model.h"
 
 namespace interceptor::devices {
@@ -33,6 +35,9 @@ std::string FrameSizeError(const CameraCalibration& c, int width, int height);
 
 // The ideal (distortion-free) pixel of a measured one: what the pinhole model's rays expect.
 Vec2 UndistortPixel(const CameraCalibration& c, const Vec2& uv);
+// A whole frame undistorted to the calibration's pinhole (cv::undistort); the frame itself when
+// the calibration has no distortion.
+cv::Mat UndistortImage(const CameraCalibration& c, const cv::Mat& bgr);
 
 // A chessboard's inner corners (columns x rows) and the side of its squares.
 struct Chessboard {
