@@ -94,21 +94,40 @@ cat > "$OUT/governance.xml" <<EOF
 EOF
 sign "$OUT/governance.xml" "$OUT/governance.p7s"
 
-# The topics a node of each role publishes and subscribes to, as <topic> lines.
+# The topics a node of each role publishes and subscribes to, as <topic> lines. The fleet's shared
+# topics (states, heartbeats, statuses, estimates, set-points, assignments) are written in the
+# writer's own partition, its node's name, and no other (PUB_OWN), so that which vehicle a sample
+# speaks for is its writer's identity (comms/dds_bus.h); they are read in any (SUB_ANY). The rest
+# is in the default partition.
 topics() { for t in "$@"; do echo "            <topic>$t</topic>"; done; }
-role_topics() {  # node -> "publish|subscribe" lists
+role_topics() {  # node -> PUB_OWN, PUB, SUB_ANY, SUB
   local node=$1
+  PUB_OWN=() PUB=() SUB_ANY=('rt/interceptor/*') SUB=()
   case $node in
-    master) PUB=(rt/interceptor/task_assignment rt/interceptor/heartbeat)
+    master) PUB_OWN=(rt/interceptor/task_assignment rt/interceptor/heartbeat)
             SUB=('rt/interceptor/*') ;;
     sim) PUB=(rt/interceptor/sim/clock 'rt/*/sim/feed' 'rt/*/sim/image' 'rt/*fmu/out/*')
          SUB=('rt/interceptor/*' 'rt/*fmu/in/*') ;;
     operator) PUB=(rt/interceptor/operator/order)
-              SUB=() ;;
-    *) PUB=(rt/interceptor/uav_state rt/interceptor/heartbeat rt/interceptor/task_status
-            rt/interceptor/target_estimate rt/interceptor/sim/setpoint 'rt/*fmu/in/*')
+              SUB_ANY=() ;;
+    *) PUB_OWN=(rt/interceptor/uav_state rt/interceptor/heartbeat rt/interceptor/task_status
+                rt/interceptor/target_estimate rt/interceptor/sim/setpoint)
+       PUB=('rt/*fmu/in/*')
        SUB=('rt/interceptor/*' "rt/$node/sim/*" 'rt/*fmu/out/*') ;;
   esac
+}
+
+# One <publish> or <subscribe> rule: its kind, the partition (none: the default one), the topics.
+rule() {
+  local kind=$1 partition=$2
+  shift 2
+  [ $# -gt 0 ] || return 0
+  echo "        <$kind>"
+  echo '          <topics>'
+  topics "$@"
+  echo '          </topics>'
+  [ -n "$partition" ] && echo "          <partitions><partition>$partition</partition></partitions>"
+  echo "        </$kind>"
 }
 
 IFS=, read -r -a NODE_LIST <<< "$NODES"
@@ -134,20 +153,10 @@ for node in "${NODE_LIST[@]}"; do
     echo "      <validity><not_before>$NOT_BEFORE</not_before><not_after>$NOT_AFTER</not_after></validity>"
     echo '      <allow_rule>'
     echo "        <domains><id_range><min>$DMIN</min><max>$DMAX</max></id_range></domains>"
-    if [ ${#PUB[@]} -gt 0 ]; then
-      echo '        <publish>'
-      echo '          <topics>'
-      topics "${PUB[@]}"
-      echo '          </topics>'
-      echo '        </publish>'
-    fi
-    if [ ${#SUB[@]} -gt 0 ]; then
-      echo '        <subscribe>'
-      echo '          <topics>'
-      topics "${SUB[@]}"
-      echo '          </topics>'
-      echo '        </subscribe>'
-    fi
+    rule publish "$node" "${PUB_OWN[@]}"
+    rule publish "" "${PUB[@]}"
+    rule subscribe '*' "${SUB_ANY[@]}"
+    rule subscribe "" "${SUB[@]}"
     echo '      </allow_rule>'
     echo '      <default>DENY</default>'
     echo '    </grant>'

@@ -47,7 +47,7 @@ std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& no
   uri += "file://" + std::filesystem::absolute(fragment).string();
   setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   try {
-    return std::make_shared<DdsDomain>(o.domain, node);
+    return std::make_shared<DdsDomain>(o.domain, node, /*partitioned=*/true);
   } catch (const std::exception& e) {
     throw InputError("DDS Security refused node " + node + " (" + fragment.string() +
                      "): its certificate, key or permissions are missing, expired, not signed by the "
@@ -147,6 +147,13 @@ std::vector<std::string> UavIds(const Scenario& s) {
   return ids;
 }
 
+// The names that speak on the bus: the master and the vehicles (a secured bus's partitions).
+std::vector<std::string> FleetNames(const Scenario& s) {
+  std::vector<std::string> names = UavIds(s);
+  names.insert(names.begin(), "master");
+  return names;
+}
+
 SimServer::SimServer(const Scenario& s, const ServeOptions& o)
     : s_(s),
       o_(o),
@@ -154,7 +161,7 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
       lockstep_(s, o.perception, "sim --serve"),
       domain_(JoinDomain(o.dds, "sim")),
       link_(domain_, ids_),
-      bus_({domain_, /*monitor=*/true}),
+      bus_({domain_, /*monitor=*/true, FleetNames(s)}),
       record_(s, o.out_dir),
       alive_(ids_.begin(), ids_.end()) {
   for (const std::string& id : ids_) cuts_.emplace(id, LinkCuts(s, id));
@@ -458,7 +465,7 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       vehicle_key_(SigningKeyFor(o, endpoint_)),
       manipulator_(OpenManipulator(o)),
       domain_(JoinDomain(o.dds, o.uav)),
-      bus_({domain_, false}),
+      bus_({domain_, false, FleetNames(s)}),
       link_(domain_, o.uav),
       s_(s) {
   // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
@@ -651,7 +658,7 @@ static void OnLandAllSignal(int /*signal*/) { g_land_all = true; }
 void RunMasterProcess(const Scenario& s, const MasterProcessOptions& o) {
   std::signal(SIGUSR1, OnLandAllSignal);
   auto domain = JoinDomain(o.dds, "master");
-  DdsBus bus({domain, false});
+  DdsBus bus({domain, false, FleetNames(s)});
   ClockLink clock(domain);
   OperatorLink orders(domain, OperatorLink::End::kMaster);
   // The epoch, the process's start on the wall clock: two masters on one domain tell each other

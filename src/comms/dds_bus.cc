@@ -92,6 +92,11 @@ struct DdsBus::Impl {
     dds::Entity topic, writer, reader;
   };
   dds::PeerLiveliness liveliness;  // before the readers: their listeners call it until they are gone
+  // Partitioned: the publisher in this node's partition and the subscriber in the fleet's;
+  // otherwise the participant itself, in the default partition.
+  dds::Entity publisher, subscriber;
+  dds_entity_t WriterParent() const { return publisher.get() > 0 ? publisher.get() : participant; }
+  dds_entity_t ReaderParent() const { return subscriber.get() > 0 ? subscriber.get() : participant; }
   Channel state, heartbeat, assignment, status, estimate;
   std::map<std::string, TrafficCount> sent;
   std::map<std::string, std::map<std::string, TrafficCount>> received;
@@ -103,10 +108,11 @@ struct DdsBus::Impl {
     writer_q.node = node;
     if (Writes(node, o.monitor, name))
       c.writer = dds::Entity(
-          dds::Check(dds_create_writer(participant, c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
+          dds::Check(dds_create_writer(WriterParent(), c.topic.get(), dds::MakeQos(writer_q).get(), nullptr), name));
     const dds::QosPtr rq = dds::MakeQos(reader_q);
     dds_qset_ignorelocal(rq.get(), DDS_IGNORELOCAL_PARTICIPANT);
-    c.reader = dds::Entity(dds::Check(dds_create_reader(participant, c.topic.get(), rq.get(), reader_listener), name));
+    c.reader =
+        dds::Entity(dds::Check(dds_create_reader(ReaderParent(), c.topic.get(), rq.get(), reader_listener), name));
     return c;
   }
 
@@ -133,6 +139,11 @@ DdsBus::DdsBus(const DdsBusOptions& options) : impl_(std::make_unique<Impl>()) {
   i.domain = options.domain;
   i.participant = options.domain->participant();
   i.node = options.domain->node();
+  if (options.domain->partitioned()) {
+    if (options.fleet.empty()) throw std::invalid_argument("DdsBus: a partitioned domain needs the fleet's names");
+    i.publisher = dds::Entity(dds::CreatePublisher(i.participant, {i.node}));
+    i.subscriber = dds::Entity(dds::CreateSubscriber(i.participant, options.fleet));
+  }
   const dds::QosSpec best_effort{false, false, 1, 0, ""};
   const dds::QosSpec best_effort_reader{false, false, kReaderDepth, 0, ""};
   const dds::QosSpec alive{false, false, 1, kLivelinessLease, ""};

@@ -33,6 +33,10 @@ namespace interceptor {
 struct DdsBusOptions {
   std::shared_ptr<DdsDomain> domain;  // this process's participant; its node is the bus's node
   bool monitor = false;               // receive every message, whoever it is for
+  // On a partitioned domain (DdsDomain::partitioned, with DDS Security): the names whose
+  // partitions the readers listen to, the fleet's vehicles and "master". This node writes in its
+  // own name's partition, which its permissions allow it alone (scripts/fleet-pki.sh).
+  std::vector<std::string> fleet;
 };
 
 // What went over the bus, per sending node and topic: for the report (rates and bandwidth).

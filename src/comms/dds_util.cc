@@ -32,6 +32,24 @@ QosPtr MakeQos(const QosSpec& q) {
   return qos;
 }
 
+namespace {
+QosPtr PartitionQos(const std::vector<std::string>& partitions) {
+  QosPtr qos(dds_create_qos(), &dds_delete_qos);
+  std::vector<const char*> names;
+  for (const std::string& p : partitions) names.push_back(p.c_str());
+  dds_qset_partition(qos.get(), static_cast<std::uint32_t>(names.size()), names.data());
+  return qos;
+}
+}  // namespace
+
+dds_entity_t CreatePublisher(dds_entity_t participant, const std::vector<std::string>& partitions) {
+  return Check(dds_create_publisher(participant, PartitionQos(partitions).get(), nullptr), "create publisher");
+}
+
+dds_entity_t CreateSubscriber(dds_entity_t participant, const std::vector<std::string>& partitions) {
+  return Check(dds_create_subscriber(participant, PartitionQos(partitions).get(), nullptr), "create subscriber");
+}
+
 std::string UserDataName(const dds_qos_t* qos) {
   void* value = nullptr;
   size_t sz = 0;
@@ -45,7 +63,7 @@ std::string UserDataName(const dds_qos_t* qos) {
 
 namespace interceptor {
 
-DdsDomain::DdsDomain(int domain, const std::string& node) : node_(node) {
+DdsDomain::DdsDomain(int domain, const std::string& node, bool partitioned) : partitioned_(partitioned), node_(node) {
   dds::QosPtr qos(dds_create_qos(), &dds_delete_qos);
   dds_qset_userdata(qos.get(), node.data(), node.size());
   dds_qset_entity_name(qos.get(), node.c_str());
@@ -82,6 +100,13 @@ PeerLiveliness::Writer& PeerLiveliness::Known(dds_entity_t reader, dds_instance_
   if (w.participant) return w;
   if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, h)) {
     if (w.name.empty()) w.name = UserDataName(ep->qos);
+    std::uint32_t n = 0;
+    char** parts = nullptr;
+    if (dds_qget_partition(ep->qos, &n, &parts) && parts) {
+      if (n > 0 && parts[0]) w.partition = parts[0];
+      for (std::uint32_t i = 0; i < n; ++i) dds_free(parts[i]);
+      dds_free(parts);
+    }
     Guid g{};
     std::copy(std::begin(ep->participant_key.v), std::end(ep->participant_key.v), g.begin());
     w.participant = g;
@@ -111,7 +136,7 @@ void PeerLiveliness::OnChanged(dds_entity_t reader, const dds_liveliness_changed
 bool PeerLiveliness::Owns(dds_entity_t reader, dds_instance_handle_t publication, const std::string& name) {
   std::lock_guard<std::mutex> lock(mu_);
   const Writer& w = Known(reader, publication);
-  if (!w.participant) return false;
+  if (!w.participant || (!w.partition.empty() && w.partition != name)) return false;
   const auto [it, claimed] = owners_.try_emplace(name, *w.participant);
   return claimed || it->second == *w.participant;
 }

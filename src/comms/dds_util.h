@@ -92,13 +92,15 @@ class PeerLiveliness {
   };
   std::vector<Loss> TakeLosses();  // owners' writers lost; a claimant's loss is none
   // Whether the participant of `publication` (a writer matched on `reader`) owns `name`; a name
-  // with no owner now is claimed by it. False for a writer no longer known.
+  // with no owner now is claimed by it. False for a writer no longer known, and for one written in
+  // a partition other than `name` (with DDS Security, a node's permissions allow it its own only).
   bool Owns(dds_entity_t reader, dds_instance_handle_t publication, const std::string& name);
 
  private:
   using Guid = std::array<unsigned char, 16>;
   struct Writer {
     std::string name;
+    std::string partition;  // its publisher's first partition ("" the default)
     std::optional<Guid> participant;
     bool alive = false;
   };
@@ -120,6 +122,10 @@ class DataWait {
  private:
   Entity ws_, cond_;
 };
+
+// A publisher or subscriber of the participant in these partitions.
+dds_entity_t CreatePublisher(dds_entity_t participant, const std::vector<std::string>& partitions);
+dds_entity_t CreateSubscriber(dds_entity_t participant, const std::vector<std::string>& partitions);
 
 // The node name a participant or endpoint carries in its user data ("" when none).
 std::string UserDataName(const dds_qos_t* qos);

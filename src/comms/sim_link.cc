@@ -53,7 +53,8 @@ SimClockMsg FromDds(const ClockT& c) { return {c.step, c.t, c.done}; }
 
 struct SimServerLink::Impl {
   std::shared_ptr<DdsDomain> domain;
-  dds::PeerLiveliness liveliness;  // before the reader: its listener calls it until it is gone
+  dds::PeerLiveliness liveliness;   // before the reader: its listener calls it until it is gone
+  dds::Entity setpoint_subscriber;  // partitioned: in the vehicles' partitions
   dds::Entity clock_topic, clock_writer, setpoint_topic, setpoint_reader;
   std::map<std::string, dds::Entity> feed_topics, feed_writers, image_topics, image_writers;
   std::unique_ptr<dds::DataWait> wait;
@@ -78,7 +79,10 @@ SimServerLink::SimServerLink(std::shared_ptr<DdsDomain> domain, const std::vecto
   i.setpoint_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__Setpoint__desc, kSetpointTopic));
   dds_listener_t* l = dds_create_listener(nullptr);
   i.liveliness.Attach(l);
-  i.setpoint_reader = dds::Entity(Reader(pp, i.setpoint_topic.get(), kSetpointReaderQos, l));
+  // Partitioned (DDS Security): each agent writes its set-points in its vehicle's partition.
+  if (i.domain->partitioned()) i.setpoint_subscriber = dds::Entity(dds::CreateSubscriber(pp, uavs));
+  i.setpoint_reader = dds::Entity(Reader(i.domain->partitioned() ? i.setpoint_subscriber.get() : pp,
+                                         i.setpoint_topic.get(), kSetpointReaderQos, l));
   dds_delete_listener(l);
   i.wait = std::make_unique<dds::DataWait>(pp, i.setpoint_reader.get());
 }
@@ -168,6 +172,7 @@ std::vector<std::string> SimServerLink::TakeLostAgents() {
 struct AgentLink::Impl {
   std::shared_ptr<DdsDomain> domain;
   std::string uav;
+  dds::Entity setpoint_publisher;  // partitioned: in its vehicle's partition
   dds::Entity clock_topic, clock_reader, feed_topic, feed_reader, image_topic, image_reader, setpoint_topic,
       setpoint_writer;
   std::unique_ptr<dds::DataWait> feed_wait, image_wait;
@@ -189,7 +194,9 @@ AgentLink::AgentLink(std::shared_ptr<DdsDomain> domain, const std::string& uav) 
   i.image_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__Image__desc, ImageTopic(uav)));
   i.image_reader = dds::Entity(Reader(pp, i.image_topic.get(), kImageQos));
   i.setpoint_topic = dds::Entity(Topic(pp, &interceptor_msgs_msg_dds__Setpoint__desc, kSetpointTopic));
-  i.setpoint_writer = dds::Entity(Writer(pp, i.setpoint_topic.get(), kSetpointWriterQos, uav));
+  if (i.domain->partitioned()) i.setpoint_publisher = dds::Entity(dds::CreatePublisher(pp, {uav}));
+  i.setpoint_writer = dds::Entity(Writer(i.domain->partitioned() ? i.setpoint_publisher.get() : pp,
+                                         i.setpoint_topic.get(), kSetpointWriterQos, uav));
   i.feed_wait = std::make_unique<dds::DataWait>(pp, i.feed_reader.get());
   i.image_wait = std::make_unique<dds::DataWait>(pp, i.image_reader.get());
 }

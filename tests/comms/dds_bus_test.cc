@@ -43,7 +43,7 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
   auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
   auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
   auto uav2_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
-  DdsBus master({master_dom, false}), uav1({uav1_dom, false}), uav2({uav2_dom, false});
+  DdsBus master({master_dom, false, {}}), uav1({uav1_dom, false, {}}), uav2({uav2_dom, false, {}});
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery
 
   TaskAssignmentMsg a;
@@ -101,7 +101,7 @@ TEST_F(DdsBusTest, MessagesArriveAddressedAsOnTheInProcessBus) {
 
 TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
   auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
-  DdsBus uav1({uav1_dom, false});
+  DdsBus uav1({uav1_dom, false, {}});
   for (int i = 0; i < 3; ++i) {
     TaskStatusMsg st;
     st.uav = "uav1";
@@ -112,7 +112,7 @@ TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
   }
   // The master starts afterwards: the statuses are kept for it (transient local).
   auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
-  DdsBus master({master_dom, false});
+  DdsBus master({master_dom, false, {}});
   std::vector<Envelope> got;
   ASSERT_TRUE(Eventually([&] {
     for (auto& e : master.Receive("master", 0)) got.push_back(e);
@@ -124,10 +124,10 @@ TEST_F(DdsBusTest, ARestartedMasterHearsEachAgentsLastStatus) {
 
 TEST_F(DdsBusTest, ALostPeerIsNoticedThroughItsHeartbeatLiveliness) {
   auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
-  DdsBus master({master_dom, false});
+  DdsBus master({master_dom, false, {}});
   {
     auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
-    DdsBus uav1({uav1_dom, false});
+    DdsBus uav1({uav1_dom, false, {}});
     uav1.Publish("uav1", "master", HeartbeatMsg{"uav1", 0}, 0);
     ASSERT_TRUE(Eventually([&] { return master.AlivePeers().count("uav1") > 0; }));
   }  // uav1 leaves
@@ -243,7 +243,7 @@ TEST_F(DdsBusTest, AForeignNodesBadSamplesAreDroppedAndCountedPerSender) {
   auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
   SimServerLink sim(sim_dom, {"uav1"});
   AgentLink agent(uav_dom, "uav1");
-  DdsBus master({master_dom, false});
+  DdsBus master({master_dom, false, {}});
   ForeignNode foreign(Domain());
   const dds_entity_t setpoints =
       foreign.Writer(&interceptor_msgs_msg_dds__Setpoint__desc, "rt/interceptor/sim/setpoint");
@@ -344,10 +344,10 @@ TEST_F(DdsBusTest, ASecondParticipantUnderAnOwnedNameIsNeitherObeyedNorLost) {
   auto sim_dom = std::make_shared<DdsDomain>(Domain(), "sim");
   SimServerLink sim(sim_dom, {"uav1", "uav2"});
   auto master_dom = std::make_shared<DdsDomain>(Domain(), "master");
-  DdsBus master({master_dom, false});
+  DdsBus master({master_dom, false, {}});
   auto uav2_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
   AgentLink uav2(uav2_dom, "uav2");
-  DdsBus uav2_bus({uav2_dom, false});
+  DdsBus uav2_bus({uav2_dom, false, {}});
   std::unique_ptr<AgentLink> owner;
   std::shared_ptr<DdsDomain> uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1");
   owner = std::make_unique<AgentLink>(uav1_dom, "uav1");
@@ -357,7 +357,7 @@ TEST_F(DdsBusTest, ASecondParticipantUnderAnOwnedNameIsNeitherObeyedNorLost) {
     // The second: its set-points and its bus samples under uav2's name are refused.
     auto second_dom = std::make_shared<DdsDomain>(Domain(), "uav2");
     AgentLink second(second_dom, "uav2");
-    DdsBus second_bus({second_dom, false});
+    DdsBus second_bus({second_dom, false, {}});
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery
     SetpointMsg sp;
     sp.uav = "uav2";
@@ -404,6 +404,43 @@ TEST_F(DdsBusTest, ASecondParticipantUnderAnOwnedNameIsNeitherObeyedNorLost) {
     return !got.empty();
   }));
   EXPECT_EQ(got[0].step, 9u);
+}
+
+// A partitioned bus (as with DDS Security, whose permissions give each identity its own name's
+// partition): a sample is its writer's partition's, whatever name it claims. uav3's writer,
+// claiming uav1 before uav1 has spoken, is refused; uav1's own is heard.
+TEST_F(DdsBusTest, OnAPartitionedBusASampleIsItsWritersPartitionsWhateverItClaims) {
+  const std::vector<std::string> fleet = {"master", "uav1", "uav2", "uav3"};
+  auto master_dom = std::make_shared<DdsDomain>(Domain(), "master", /*partitioned=*/true);
+  auto uav1_dom = std::make_shared<DdsDomain>(Domain(), "uav1", /*partitioned=*/true);
+  DdsBus master({master_dom, false, fleet});
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, "uav3");
+  const dds_entity_t pp = dds_create_participant(Domain(), nullptr, nullptr);
+  const dds_entity_t pub = dds_create_publisher(pp, q, nullptr);
+  dds_delete_qos(q);
+  const dds_entity_t w =
+      testing::ForeignWriter(pub, &interceptor_msgs_msg_dds__UavState__desc, "rt/interceptor/uav_state");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery
+  interceptor_msgs_msg_dds__UavState_ st{};
+  st.uav = const_cast<char*>("uav1");
+  ASSERT_EQ(dds_write(w, &st), DDS_RETCODE_OK);
+  ASSERT_TRUE(Eventually([&] {
+    for (const auto& e : master.Receive("master", 0)) ADD_FAILURE() << "heard " << e.from;
+    return Refused(master.samples(), "uav1", SampleFault::kNotOwner) == 1;
+  }));
+  DdsBus uav1({uav1_dom, false, fleet});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  UavStateMsg mine;
+  mine.uav = "uav1";
+  uav1.Publish("uav1", "", mine, 0);
+  std::vector<Envelope> heard;
+  ASSERT_TRUE(Eventually([&] {
+    for (auto& e : master.Receive("master", 0)) heard.push_back(e);
+    return !heard.empty();
+  }));
+  EXPECT_EQ(heard[0].from, "uav1");
+  dds_delete(pp);
 }
 
 }  // namespace

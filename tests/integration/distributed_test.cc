@@ -585,8 +585,9 @@ TEST_F(DistributedTest, WithDdsSecurityTheMissionFliesAndAnOutsiderIsNeitherHear
   for (const char* p : {"master", "uav1", "uav2", "uav3"}) EXPECT_EQ(procs_->Wait(p, 10), 0) << procs_->Log(p);
 }
 
-// A node with the fleet's identity but a vehicle's permissions may not write assignments, and a
-// node whose permissions expired, or are signed by another authority, is refused at start.
+// A node with the fleet's identity but a vehicle's permissions may not write assignments, nor
+// another vehicle's state, and a node whose permissions expired, or are signed by another
+// authority, is refused at start.
 TEST_F(DistributedTest, PermissionsAreEnforcedAndABadPermissionsDocumentIsRefusedAtStart) {
   Secure();
   // uav3's identity in this process: its writer of assignments is refused by the access control.
@@ -597,9 +598,20 @@ TEST_F(DistributedTest, PermissionsAreEnforcedAndABadPermissionsDocumentIsRefuse
   EXPECT_LT(interceptor::testing::ForeignWriter(pp, &interceptor_msgs_msg_dds__TaskAssignment__desc,
                                                 "rt/interceptor/task_assignment", true),
             0);
-  EXPECT_GT(
-      interceptor::testing::ForeignWriter(pp, &interceptor_msgs_msg_dds__Heartbeat__desc, "rt/interceptor/heartbeat"),
-      0);
+  // Its vehicle's state in its own partition, not in uav1's (the identity binds the name) nor in
+  // the default one.
+  const auto state_writer = [&](const char* partition) {
+    dds_qos_t* q = dds_create_qos();
+    if (partition) dds_qset_partition1(q, partition);
+    const dds_entity_t pub = dds_create_publisher(pp, q, nullptr);
+    dds_delete_qos(q);
+    if (pub < 0) return pub;
+    return interceptor::testing::ForeignWriter(pub, &interceptor_msgs_msg_dds__UavState__desc,
+                                               "rt/interceptor/uav_state");
+  };
+  EXPECT_GT(state_writer("uav3"), 0);
+  EXPECT_LT(state_writer("uav1"), 0);
+  EXPECT_LT(state_writer(nullptr), 0);
   dds_delete(pp);
   setenv("CYCLONEDDS_URI", plain.c_str(), 1);  // the processes started below have their own
 
