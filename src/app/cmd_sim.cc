@@ -40,6 +40,7 @@ constexpr int kRecordJpegQuality = 95;    // --record's Motion JPEG quality [0, 
 
 struct SimCliOptions {
   std::string scenario, out, dataset, record, record_codec = "ffv1", export_mjcf, gl = "auto", script = "watch";
+  std::string camera_uav;  // --camera-uav: the dataset's and the recording's frames of this vehicle only
   double duration = 60, snapshot_every = 0;
   double dataset_every = 0;  // [s] 0: the hand camera's frame interval (the trackers need consecutive frames)
   bool json = false, randomize = false;
@@ -270,6 +271,7 @@ void ScriptedFlight::Snapshots() {
 // label, and a recording's video frame and truth line.
 void ScriptedFlight::HandFrames() {
   for (const std::string& id : world_.uav_ids()) {
+    if (!o_.camera_uav.empty() && id != o_.camera_uav) continue;
     renderer_->Render(id, sim::CameraKind::kHand, frame_);
     const Detections truth = sim::OraclePerception::Truth(world_, id, sim::CameraKind::kHand);
     const cv::Mat bgr = ToBgr(frame_.image);
@@ -334,6 +336,8 @@ void RunSim(const SimCliOptions& o) {
   if (o.randomize) scenario = RandomizeScenario(scenario, scenario.seed);
   if (o.serve) return Serve(scenario, o);
   if (o.script != "watch" && o.script != "hover") throw InputError("sim: --script must be watch or hover");
+  if (!o.camera_uav.empty() && !scenario.FindUav(o.camera_uav))
+    throw InputError("sim: --camera-uav " + o.camera_uav + ": no such vehicle in the scenario");
   ScriptedFlight(scenario, o).Run();
 }
 
@@ -354,6 +358,7 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_option("--record", o->record,
                 "write each vehicle's hand camera to this folder as a video (UAV_hand.avi) with its calibration "
                 "(UAV_hand.yaml) and each frame's truth (UAV_hand.truth.jsonl), at the dataset's rate");
+  s->add_option("--camera-uav", o->camera_uav, "--dataset and --record: this vehicle's hand camera only");
   s->add_option("--record-codec", o->record_codec, "ffv1 (lossless) or mjpg (Motion JPEG at quality 95)")
       ->capture_default_str()
       ->check(CLI::IsMember({"ffv1", "mjpg"}));

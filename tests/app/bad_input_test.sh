@@ -89,6 +89,7 @@ W/missing.key|agent --uav uav1 --vehicle mavlink:udpin://127.0.0.1:31750 --vehic
 nofleet/uav1/security.xml: no DDS Security identity for node uav1|agent --uav uav1 --secure W/nofleet --domain 97
 nofleet/master/security.xml: no DDS Security identity for node master|master --secure W/nofleet --domain 97
 --images W/nothing: no such folder|camera calibrate --images W/nothing --out W/c.yaml
+sim: --camera-uav uav9: no such vehicle in the scenario|sim --camera-uav uav9 --record W/rec --duration 1
 --manipulator /dev/ttyACM0: give serial:DEVICE:BAUD|agent --uav uav1 --manipulator /dev/ttyACM0 --domain 97
 --manipulator: W/no_tty: No such file or directory|agent --uav uav1 --manipulator serial:W/no_tty:115200 --domain 97
 --manipulator: W/a_file is not a serial line|agent --uav uav1 --manipulator serial:W/a_file:115200 --domain 97

@@ -23,19 +23,12 @@ void Shell(const std::string& cmd) { ASSERT_EQ(std::system(cmd.c_str()), 0) << c
 TEST(Recording, APlayedBackRecordingScoresAsItsLiveFramesDo) {
   const std::string dir = std::string(TEST_OUT_DIR) + "/recording";
   std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir + "/live");
+  std::filesystem::create_directories(dir);
   const std::string bin = INTERCEPTOR_BIN;
-  // 24 s simulated, frames from 4 s on at 10 a second (the trackers' gap allows 0.1 s).
-  Shell(bin + " sim --duration 24 --dataset-every 0.1 --dataset " + dir + "/dataset --record " + dir +
+  // 24 s simulated, uav1's frames from 4 s on at 10 a second (the trackers' gap allows 0.1 s).
+  Shell(bin + " sim --duration 24 --dataset-every 0.1 --camera-uav uav1 --dataset " + dir + "/dataset --record " + dir +
         "/rec --json > " + dir + "/sim.json");
-  // uav1's live frames: the dataset's lines of uav1.
-  std::ifstream index(dir + "/dataset/index.jsonl");
-  std::ofstream live(dir + "/live/index.jsonl");
-  for (std::string line; std::getline(index, line);)
-    if (nlohmann::json::parse(line)["uav"] == "uav1") live << line << "\n";
-  live.close();
-  std::filesystem::create_directory_symlink(dir + "/dataset/frames", dir + "/live/frames");
-  Shell(bin + " perception eval --dataset " + dir + "/live --json > " + dir + "/live.json");
+  Shell(bin + " perception eval --dataset " + dir + "/dataset --json > " + dir + "/live.json");
   Shell(bin + " perception run --video " + dir + "/rec/uav1_hand.avi --calibration " + dir +
         "/rec/uav1_hand.yaml --truth " + dir + "/rec/uav1_hand.truth.jsonl --out " + dir + "/played > " + dir +
         "/played.json");
