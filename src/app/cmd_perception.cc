@@ -269,6 +269,16 @@ Pose PoseOf(const json& l) {
   return X;
 }
 
+// Each detection's box and its class and track id, in red.
+void Annotate(cv::Mat& img, const Detections& d) {
+  const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
+  for (const Detection& x : d.items) {
+    cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
+    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id),
+                pt(x.center_px - x.box_px / 2) - cv::Point(0, 3), cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
+  }
+}
+
 // The metrics of the camera pipeline over a labelled dataset: the ball's recall by range,
 // precision and errors; the balloons' position errors; the UAV tracker's CLEAR MOT and IDF1; the
 // stages' times. Each sequence runs through a pipeline of its own.
@@ -452,11 +462,7 @@ void PerceptionEval::Overlay(const perception::CameraPipeline& pipe, const Frame
   const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
   for (const auto& t : truth) cv::circle(img, pt(t.center_px), static_cast<int>(t.gate_px), {0, 255, 0}, 1);
   for (const Circle& c : truth_ball) cv::circle(img, pt(c.c), static_cast<int>(c.r + 3), {0, 255, 0}, 1);
-  for (const Detection& x : d.items) {
-    cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
-    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id),
-                pt(x.center_px - x.box_px / 2) - cv::Point(0, 3), cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
-  }
+  Annotate(img, d);
   const perception::BallRegions& rg = pipe.ball().regions();
   for (const cv::Rect& r : rg.search) cv::rectangle(img, r, {255, 0, 0}, 1);
   if (!rg.wedge.empty()) cv::polylines(img, rg.wedge, true, {255, 0, 0}, 1);
@@ -613,15 +619,6 @@ json DetectionsJson(int frame, double t, const Detections& d) {
                      {"range_m", Num(x.range > 0 ? x.range : std::nan(""))},
                      {"confidence", x.confidence}});
   return {{"frame", frame}, {"t", t}, {"detections", items}};
-}
-
-void Annotate(cv::Mat& img, const Detections& d) {
-  const auto pt = [](const Vec2& v) { return cv::Point(static_cast<int>(v.x()), static_cast<int>(v.y())); };
-  for (const Detection& x : d.items) {
-    cv::rectangle(img, cv::Rect(pt(x.center_px - x.box_px / 2), pt(x.center_px + x.box_px / 2)), {0, 0, 255}, 1);
-    cv::putText(img, std::string(ToString(x.cls)) + " " + std::to_string(x.track_id),
-                pt(x.center_px - x.box_px / 2) - cv::Point(0, 3), cv::FONT_HERSHEY_PLAIN, 0.8, {0, 0, 255});
-  }
 }
 
 // Each frame of the video through the camera pipeline (undistorted first when the calibration has
