@@ -34,6 +34,7 @@ TEST_PACKAGES=(
   rosidl-tools python3-rosidl python3-catkin-pkg python3-empy
   libfastrtps-dev fastddsgen
   chromium
+  gstreamer1.0-plugins-good
 )
 # Node.js and npm for the report's browser code and the test oracles: Debian's packages where no
 # node is on the PATH already (a machine with another Node.js build keeps it; Debian's npm would

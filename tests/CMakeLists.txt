@@ -6,6 +6,7 @@ interceptor_test(scenario_test core/scenario_test.cc interceptor::core)
 interceptor_test(clock_rng_test core/clock_rng_test.cc interceptor::core)
 interceptor_test(polyline_test core/polyline_test.cc interceptor::core)
 interceptor_test(file_io_test core/file_io_test.cc interceptor::core)
+interceptor_test(frame_stamp_test core/frame_stamp_test.cc interceptor::core)
 interceptor_test(collision_cone_test guidance/collision_cone_test.cc interceptor::guidance)
 interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor::guidance)
 
@@ -77,6 +78,8 @@ interceptor_test(master_follower_test mission/master_follower_test.cc intercepto
 interceptor_test(manipulator_link_test devices/manipulator_link_test.cc interceptor::devices)
 target_include_directories(manipulator_link_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # devices/controller_emulator.h
 interceptor_test(camera_calibration_test devices/camera_calibration_test.cc interceptor::devices OpenCV::calib3d OpenCV::imgcodecs OpenCV::imgproc)
+interceptor_test(manipulator_controller_test devices/manipulator_controller_test.cc interceptor::devices)
+interceptor_test(video_source_test devices/video_source_test.cc interceptor::devices interceptor::sim OpenCV::imgproc)
 interceptor_test(debounced_switch_test mission/debounced_switch_test.cc interceptor::mission)
 interceptor_test(task_util_test mission/task_util_test.cc interceptor::mission)
 interceptor_test(takeoff_task_test mission/takeoff_task_test.cc interceptor::mission)

@@ -4,7 +4,7 @@ file(READ ${PROJECT_SOURCE_DIR}/config/challenge1.yaml INTERCEPTOR_DEFAULT_SCENA
 configure_file(default_scenario.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cc @ONLY)
 
 interceptor_library(core
-  SOURCES camera_model.cc clock.cc error.cc file_io.cc figure_eight.cc frames.cc log.cc names.cc rng.cc scenario.cc stats.cc
+  SOURCES camera_model.cc clock.cc error.cc file_io.cc figure_eight.cc frame_stamp.cc frames.cc log.cc names.cc rng.cc scenario.cc stats.cc
           ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cc
   PUBLIC_DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt
   PRIVATE_DEPS yaml-cpp)

@@ -27,17 +27,6 @@ speed_t BaudConstant(int baud) {
   return it->second;
 }
 
-bool ParseInt(const std::string& s, int lo, int hi, int& out) {
-  if (s.empty() || s.size() > 6) return false;
-  int v = 0;
-  for (const char c : s) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > hi) return false;
-  out = v;
-  return true;
-}
 }  // namespace
 
 const char* ToString(ManipulatorStatus s) {
@@ -80,7 +69,7 @@ std::pair<std::string, int> ManipulatorLink::ParseEndpoint(const std::string& sp
   const std::string prefix = "serial:";
   const auto colon = spec.rfind(':');
   int baud = 0;
-  if (spec.rfind(prefix, 0) != 0 || colon <= prefix.size() || !ParseInt(spec.substr(colon + 1), 1, 4000000, baud))
+  if (spec.rfind(prefix, 0) != 0 || colon <= prefix.size() || !ParseField(spec.substr(colon + 1), 1, 4000000, baud))
     throw InputError("--manipulator " + spec + ": give serial:DEVICE:BAUD, e.g. serial:/dev/ttyACM0:115200");
   BaudConstant(baud);
   return {spec.substr(prefix.size(), colon - prefix.size()), baud};
@@ -118,14 +107,14 @@ void ManipulatorLink::OnLine(const std::string& body, double now_s) {
   const std::vector<std::string> f = Fields(body);
   int a = 0, b = 0, c = 0, d = 0;
   bool ok = false;
-  if (f[0] == "HELLO" && f.size() >= 2 && ParseInt(f[1], 1, 999, a)) {
+  if (f[0] == "HELLO" && f.size() >= 2 && ParseField(f[1], 1, 999, a)) {
     controller_version_ = a;
     firmware_ = f.size() >= 3 ? f[2] : "";
     ok = true;
-  } else if (f[0] == "HB" && f.size() == 2 && ParseInt(f[1], 0, 65535, a)) {
+  } else if (f[0] == "HB" && f.size() == 2 && ParseField(f[1], 0, 65535, a)) {
     ok = controller_version_ != 0;
-  } else if (f[0] == "STATE" && f.size() == 5 && ParseInt(f[1], 0, 100, a) && ParseInt(f[2], 0, 1, b) &&
-             ParseInt(f[3], 0, 1, c) && ParseInt(f[4], 0, 1, d)) {
+  } else if (f[0] == "STATE" && f.size() == 5 && ParseField(f[1], 0, 100, a) && ParseField(f[2], 0, 1, b) &&
+             ParseField(f[3], 0, 1, c) && ParseField(f[4], 0, 1, d)) {
     state_ = {a, b == 1, c == 1, d == 1};
     ok = controller_version_ != 0;
   }

@@ -85,4 +85,16 @@ std::vector<std::string> Fields(std::string_view body) {
   return out;
 }
 
+bool ParseField(std::string_view s, int lo, int hi, int& out) {
+  if (s.empty() || s.size() > 6) return false;
+  int v = 0;
+  for (const char c : s) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + (c - '0');
+  }
+  if (v < lo || v > hi) return false;
+  out = v;
+  return true;
+}
+
 }  // namespace interceptor::devices

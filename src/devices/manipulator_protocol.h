@@ -53,5 +53,7 @@ class LineParser {
 
 // A line's fields (its body split on commas).
 std::vector<std::string> Fields(std::string_view body);
+// A field of decimal digits only, in [lo, hi]; false (out untouched) otherwise.
+bool ParseField(std::string_view s, int lo, int hi, int& out);
 
 }  // namespace interceptor::devices
