@@ -14,6 +14,7 @@ interceptor_test(mission_record_test app/mission_record_test.cc app_lib)
 interceptor_test(failure_taxonomy_test app/failure_taxonomy_test.cc app_lib)
 interceptor_test(campaign_stats_test app/campaign_stats_test.cc app_lib)
 interceptor_test(lockstep_test app/lockstep_test.cc app_lib)
+interceptor_test(camera_sources_test app/camera_sources_test.cc app_lib)
 interceptor_test(randomize_test app/randomize_test.cc app_lib)
 target_compile_definitions(randomize_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -100,7 +101,7 @@ target_include_directories(dds_bus_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # 
 # the sanitizer pass skips it with the other closed-loop missions).
 set(INTERCEPTOR_TEST_LABEL distributed)
 interceptor_test(distributed_test integration/distributed_test.cc nlohmann_json::nlohmann_json interceptor_msgs_c)
-target_include_directories(distributed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h, devices/controller_emulator.h
+target_include_directories(distributed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # comms/foreign_dds.h
 unset(INTERCEPTOR_TEST_LABEL)
 target_compile_definitions(distributed_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INTERCEPTOR_BIN="$<TARGET_FILE:interceptor>" TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/distributed")

@@ -14,7 +14,7 @@ namespace interceptor {
 namespace {
 struct ProcessCliOptions {
   std::string scenario, uav, perception = "oracle", guidance = "standoff", uav_model, vehicle = "sim", vehicle_key,
-                             manipulator = "sim";
+                             manipulator = "sim", cameras, calibrations;
   long long seed = -1;
   double duration = -1;
   bool no_sac = false, land_all = false;
@@ -85,6 +85,13 @@ void RegisterDistributedCommands(CLI::App& app) {
                    "the arm and gripper controller: sim (the simulator's) or serial:DEVICE:BAUD (the serial line "
                    "protocol of the README's manipulator table)")
       ->capture_default_str();
+  agent->add_option("--camera", a->cameras,
+                    "camera mode: hand=SOURCE[,gimbal=SOURCE][,down=SOURCE], each read through OpenCV's "
+                    "VideoCapture: a V4L2 device, a GStreamer pipeline, an RTSP URL or a video file (sim --serve "
+                    "--cameras gstreamer writes its own in RUN/devices/<uav>.args)");
+  agent->add_option("--calibration", a->calibrations,
+                    "hand=FILE[,gimbal=FILE][,down=FILE]: OpenCV calibration files (interceptor camera calibrate) "
+                    "for --camera's cameras; without one, the scenario's ideal camera");
   agent->callback([a] {
     AgentProcessOptions o;
     o.dds = a->dds;
@@ -95,6 +102,8 @@ void RegisterDistributedCommands(CLI::App& app) {
     o.vehicle = a->vehicle;
     o.vehicle_key = a->vehicle_key;
     o.manipulator = a->manipulator;
+    o.cameras = a->cameras;
+    o.calibrations = a->calibrations;
     if (!ParseGrabStrategy(a->guidance, o.strategy)) throw InputError("agent: --guidance must be pursuit or standoff");
     RunAgentProcess(LoadFor(*a), o);
   });

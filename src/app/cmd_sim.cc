@@ -53,6 +53,8 @@ struct SimCliOptions {
   double speed = 0;  // [simulated s per wall s] 0: unpaced
   std::string vehicles = "native", vehicle_keys;
   int mavlink_port = 14540;
+  std::string cameras = "dds", manipulators = "sim";
+  int camera_port = 5600;
 };
 
 // A scripted pilot: take off, then keep the hand camera on the ball from a range that sweeps
@@ -142,6 +144,11 @@ void Serve(Scenario scenario, const SimCliOptions& o) {
   so.vehicles = ParseVehicleLinkKind(o.vehicles, "sim --serve");
   so.mavlink_port = o.mavlink_port;
   so.vehicle_keys = o.vehicle_keys;
+  so.cameras = ParseCameraTransport(o.cameras, "sim --serve");
+  so.camera_port = o.camera_port;
+  if (o.manipulators != "sim" && o.manipulators != "pty")
+    throw InputError("sim --serve: --manipulators must be sim or pty, not " + o.manipulators);
+  so.manipulator_ptys = o.manipulators == "pty";
   const nlohmann::json summary = ServeSim(scenario, so);
   if (o.json)
     std::cout << summary.dump(2) << "\n";
@@ -404,6 +411,20 @@ void RegisterSimCommands(CLI::App& app) {
       ->capture_default_str();
   s->add_option("--vehicle-keys", o->vehicle_keys,
                 "--vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
+  s->add_option("--cameras", o->cameras,
+                "--serve --perception camera: dds (each frame's pixels on the image topic) or gstreamer (each "
+                "vehicle's cameras streamed through GStreamer on 127.0.0.1, read by the agent's --camera through "
+                "OpenCV's VideoCapture; needs gstreamer1.0-plugins-good)")
+      ->capture_default_str();
+  s->add_option("--camera-port", o->camera_port,
+                "--cameras gstreamer: vehicle i (from 0) streams camera k (hand 0, gimbal 1, down 2) on this port "
+                "+ 3i + k")
+      ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  s->add_option("--manipulators", o->manipulators,
+                "--serve: sim (the arm follows the set-point) or pty (each vehicle's arm and basket behind an "
+                "emulated controller on a pseudo-terminal, for the agent's --manipulator serial:DEVICE:BAUD)")
+      ->capture_default_str();
   s->callback([o, s] {
     o->duration_set = s->count("--duration") > 0;
     RunSim(*o);

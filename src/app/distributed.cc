@@ -14,6 +14,8 @@
 
 #include <unistd.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "app/lockstep.h"
 #include "app/mission_record.h"
 #include "app/report.h"
@@ -26,7 +28,11 @@
 #include "mission/agent.h"
 #include "oms/master.h"
 #include "core/stats.h"
+#include "app/camera_sources.h"
+#include "devices/manipulator_controller.h"
 #include "devices/manipulator_link.h"
+#include "devices/video_source.h"
+#include "sim/camera_stream.h"
 
 namespace interceptor {
 
@@ -59,8 +65,9 @@ std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& no
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kHelloEvery = 0.2;  // [s] wall: an agent says hello until the simulator starts
-constexpr double kPoll = 0.05;       // [s] wall
+constexpr double kHelloEvery = 0.2;        // [s] wall: an agent says hello until the simulator starts
+constexpr double kPoll = 0.05;             // [s] wall
+constexpr double kKeepAliveEvery_s = 0.1;  // [s] wall: a streamed camera's keep-alive frames before the start
 // [s] wall: how long a starting agent listens for another agent of its vehicle (discovery on one
 // host takes tens of milliseconds).
 constexpr double kOwnerDiscovery = 1.0;
@@ -121,6 +128,11 @@ class SimServer {
   nlohmann::json Summary(double wall_s);
 
   void ServeOverMavlink();
+  void OpenDevices();
+  void WriteDevicesArgs() const;
+  void StepControllers();
+  bool ArmSetpoint(const SetpointMsg& sp) const;
+  void StreamFrame(const std::string& id, const CameraSample& c);
 
   const Scenario& s_;
   const ServeOptions& o_;
@@ -139,6 +151,10 @@ class SimServer {
   std::map<std::string, std::unique_ptr<ServedMavlinkVehicle>> served_;
   std::map<std::string, LinkCuts> cuts_;          // the scenario's vehicle_link_loss faults
   std::map<std::string, VehicleState> last_fed_;  // a native vehicle's state before its link was cut
+  // ServeOptions::cameras kGstreamer: each vehicle's cameras; manipulator_ptys: its controller.
+  std::map<std::pair<std::string, sim::CameraKind>, std::unique_ptr<sim::CameraStream>> streams_;
+  std::map<std::string, std::unique_ptr<devices::ManipulatorController>> controllers_;
+  Clock::time_point started_ = Clock::now();
 };
 
 std::vector<std::string> UavIds(const Scenario& s) {
@@ -166,6 +182,72 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
       alive_(ids_.begin(), ids_.end()) {
   for (const std::string& id : ids_) cuts_.emplace(id, LinkCuts(s, id));
   ServeOverMavlink();
+  OpenDevices();
+}
+
+// The vehicles' devices as a real airframe's are reached: each camera a stream, each arm and
+// basket a controller on a serial line (ServeOptions::cameras, manipulator_ptys).
+void SimServer::OpenDevices() {
+  if (o_.cameras == CameraTransport::kGstreamer) {
+    if (o_.perception != PerceptionMode::kCamera)
+      throw InputError("sim --serve: --cameras gstreamer streams camera mode's frames: add --perception camera");
+    for (std::size_t i = 0; i < ids_.size(); ++i)
+      for (const sim::CameraKind k : sim::kCameraKinds) {
+        const CameraConfig& c = sim::CameraConfigOf(s_, k);
+        const int port = o_.camera_port + 3 * static_cast<int>(i) + static_cast<int>(k);
+        streams_[{ids_[i], k}] =
+            std::make_unique<sim::CameraStream>(sim::CameraStreamSink(port), c.width, c.height, std::max(c.rate, 1.0));
+      }
+  }
+  if (o_.manipulator_ptys)
+    for (const std::string& id : ids_)
+      controllers_[id] = devices::ManipulatorController::OnPseudoTerminal("interceptor-sim-" + id);
+  if (!streams_.empty() || !controllers_.empty()) WriteDevicesArgs();
+}
+
+// out_dir/devices/<uav>.args: the agent's arguments for its devices, one a line; each streamed
+// camera's calibration (the scenario's ideal camera) beside it.
+void SimServer::WriteDevicesArgs() const {
+  const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(o_.out_dir) / "devices");
+  std::filesystem::create_directories(dir);
+  for (std::size_t i = 0; i < ids_.size(); ++i) {
+    const std::string& id = ids_[i];
+    std::string cameras, calibrations;
+    if (!streams_.empty())
+      for (const sim::CameraKind k : sim::kCameraKinds) {
+        const std::string name = sim::ToString(k);
+        const std::string file = (dir / (id + "_" + name + ".yaml")).string();
+        devices::WriteCalibration(file, IdealCalibration(s_, k));
+        const int port = o_.camera_port + 3 * static_cast<int>(i) + static_cast<int>(k);
+        cameras += (cameras.empty() ? "" : ",") + name + "=" + sim::CameraStreamSource(port);
+        calibrations += (calibrations.empty() ? "" : ",") + name + "=" + file;
+      }
+    std::string args;
+    if (!cameras.empty()) args += "--camera\n" + cameras + "\n--calibration\n" + calibrations + "\n";
+    if (const auto c = controllers_.find(id); c != controllers_.end())
+      args += "--manipulator\nserial:" + c->second->device() + ":115200\n";
+    WriteFile((dir / (id + ".args")).string(), args);
+  }
+}
+
+// Each controller's tick on the wall clock, with its vehicle's arm and basket as they are now.
+void SimServer::StepControllers() {
+  const double now = Since(started_);
+  for (auto& [id, c] : controllers_) {
+    const VehicleState st = lockstep_.world().State(id);
+    c->Step(now, {st.arm_extended ? 100 : 0, st.limit_switch, false});
+  }
+}
+
+// The arm's set-point: the vehicle's controller's, when it has one, else the agent's command.
+bool SimServer::ArmSetpoint(const SetpointMsg& sp) const {
+  const auto c = controllers_.find(sp.uav);
+  return c == controllers_.end() ? sp.cmd.extend_arm : c->second->extend_arm();
+}
+
+// A frame onto its camera's stream (kGstreamer), announced on the image topic without its pixels.
+void SimServer::StreamFrame(const std::string& id, const CameraSample& c) {
+  streams_.at({id, c.camera})->Write(*c.bgr, c.info.t_capture);
 }
 
 // Each vehicle's autopilot and port (ServeOptions::vehicles), bound before any agent says hello.
@@ -187,6 +269,7 @@ nlohmann::json SimServer::Serve() {
     for (const std::string& id : ids_)
       if (alive_.count(id)) PublishFeed(t, id);
     CollectSetpoints();
+    StepControllers();
     RecordBus(t);
     record_.OnStep(world, o_.progress);
     if (o_.speed > 0) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t / o_.speed));
@@ -207,9 +290,17 @@ nlohmann::json SimServer::Serve() {
 void SimServer::WaitForAgents() {
   std::set<std::string> waiting(ids_.begin(), ids_.end());
   const auto t_wait = Clock::now();
-  while (!waiting.empty() && Since(t_wait) < o_.wait_s)
+  auto kept_alive = t_wait - std::chrono::seconds(1);
+  while (!waiting.empty() && Since(t_wait) < o_.wait_s) {
     for (const SetpointMsg& sp : link_.TakeSetpoints(kPoll))
       if (sp.step == 0) waiting.erase(sp.uav);
+    // The cameras show they are up (an agent says hello once its cameras give frames).
+    if (Since(kept_alive) >= kKeepAliveEvery_s) {
+      kept_alive = Clock::now();
+      for (auto& [key, stream] : streams_) stream->WriteKeepAlive();
+    }
+    StepControllers();
+  }
   if (!waiting.empty()) {
     std::string missing;
     for (const std::string& id : waiting) missing += " " + id;
@@ -247,7 +338,10 @@ void SimServer::PublishFeed(double t, const std::string& id) {
     im.t_capture = c.info.t_capture;
     im.K = c.info.K;
     im.X_WC = c.info.X_WC;
-    im.bgr.assign(c.bgr->data, c.bgr->data + c.bgr->total() * c.bgr->elemSize());
+    if (streams_.empty())
+      im.bgr.assign(c.bgr->data, c.bgr->data + c.bgr->total() * c.bgr->elemSize());
+    else
+      StreamFrame(id, c);
     // run.mcap's frame: the image as the agent gets it; its detections are made in the agent's
     // process, which this record does not see.
     if (record_.WantsFrame(id, im.camera, im.t_capture)) {
@@ -291,14 +385,16 @@ void SimServer::ApplySetpoint(const SetpointMsg& sp) {
   const bool cut = cuts_.at(sp.uav).Cut(world.time());
   const auto it = served_.find(sp.uav);
   if (it == served_.end()) {
-    if (!cut && !world.State(sp.uav).dead) world.SetCommand(sp.uav, sp.cmd);
+    VehicleCommand cmd = sp.cmd;
+    cmd.extend_arm = ArmSetpoint(sp);
+    if (!cut && !world.State(sp.uav).dead) world.SetCommand(sp.uav, cmd);
     return;
   }
   ServedMavlinkVehicle& v = *it->second;
   if (!v.Receive(sp.vehicle_bytes, o_.step_timeout_s, world.time(), cut))
     return Lose(sp.uav, "its MAVLink frames did not arrive (" + std::to_string(v.link().bytes_received()) + " of " +
                             std::to_string(sp.vehicle_bytes) + " bytes)");
-  if (!world.State(sp.uav).dead) v.Apply(world, sp.cmd.extend_arm, world.time());
+  if (!world.State(sp.uav).dead) v.Apply(world, ArmSetpoint(sp), world.time());
 }
 
 // What the agents and the master said, for the record.
@@ -378,7 +474,27 @@ nlohmann::json SimServer::Summary(double wall_s) {
   if (o_.perception == PerceptionMode::kCamera)
     summary["camera"] = {
         {"frames", images_},
-        {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0}};
+        {"render_ms_per_frame", images_ ? lockstep_.render_s() * 1000 / static_cast<double>(images_) : 0.0},
+        {"transport", streams_.empty() ? "dds" : "gstreamer"}};
+  if (!streams_.empty()) {
+    long streamed = 0;
+    double write_s = 0;
+    for (const auto& [key, stream] : streams_) streamed += stream->frames(), write_s += stream->write_s();
+    summary["camera"]["streamed_frames"] = streamed;
+    summary["camera"]["stream_write_ms_per_frame"] = streamed ? write_s * 1000 / static_cast<double>(streamed) : 0.0;
+  }
+  if (!controllers_.empty()) {
+    nlohmann::json m;
+    for (const auto& [id, c] : controllers_)
+      m[id] = {{"device", c->device()},
+               {"connected", c->connected()},
+               {"lines_in", c->counts().lines_in},
+               {"lines_out", c->counts().lines_out},
+               {"rejected", c->counts().rejected},
+               {"unexpected", c->counts().unexpected},
+               {"silences", c->counts().silences}};
+    summary["manipulators"] = m;
+  }
   if (!o_.out_dir.empty()) {
     record_.Close();
     ReplaceFile(o_.out_dir + "/summary.json", summary.dump(2) + "\n");
@@ -401,6 +517,9 @@ class AgentProcess {
   void Tick(VehicleFeedMsg& feed);
   void PrintTicks() const;
   PerceptSet Perceive(VehicleFeedMsg& feed);
+  void StartCameras();
+  std::optional<cv::Mat> StreamedFrame(sim::CameraKind k, const ImageMsg& im, perception::FrameInfo& info);
+  void PrintCameras() const;
 
   VehicleState ReadVehicle(const VehicleFeedMsg& feed);
   void ReadManipulator(VehicleState& state);
@@ -418,6 +537,10 @@ class AgentProcess {
   std::unique_ptr<vehicle::ByteLink> vehicle_link_;  // until the first feed gives the vehicle's origin
   std::unique_ptr<RemoteMavlinkVehicle> vehicle_;
   CameraRig rig_;
+  // --camera: the cameras read through VideoCapture, with their calibrations.
+  std::map<sim::CameraKind, std::unique_ptr<devices::VideoSource>> sources_;
+  std::map<sim::CameraKind, devices::CameraCalibration> calibrations_;
+  long unstreamed_frames_ = 0;  // announced frames of a camera this agent has no source for
   std::shared_ptr<DdsDomain> domain_;
   DdsBus bus_;
   AgentLink link_;
@@ -471,6 +594,66 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
   // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
   vehicle_link_ = OpenCompanionLink(endpoint_, domain_->participant());
   if (o.perception == PerceptionMode::kCamera) rig_ = MakeRig(*s.FindUav(o.uav), s, o.uav_model);
+  StartCameras();
+}
+
+// --camera's sources, started (each opens when its camera is up), with their calibrations.
+void AgentProcess::StartCameras() {
+  const std::map<sim::CameraKind, std::string> sources = ParseCameraList(o_.cameras, "--camera");
+  if (!sources.empty() && o_.perception != PerceptionMode::kCamera)
+    throw InputError("agent: --camera gives frames to perceive: add --perception camera");
+  calibrations_ = CalibrationsFor(s_, sources, ParseCameraList(o_.calibrations, "--calibration"));
+  for (const auto& [k, source] : sources) {
+    sources_[k] = std::make_unique<devices::VideoSource>(source);
+    sources_[k]->Start();
+  }
+}
+
+// The frame an announcement names, from its camera's source: checked against the calibration,
+// undistorted, and binned to the announced size; its capture time the frame's own and its
+// intrinsics the calibration's (binned alike). None when it never came (counted by the source).
+std::optional<cv::Mat> AgentProcess::StreamedFrame(sim::CameraKind k, const ImageMsg& im, perception::FrameInfo& info) {
+  const auto src = sources_.find(k);
+  if (src == sources_.end()) {
+    ++unstreamed_frames_;
+    return std::nullopt;
+  }
+  std::optional<devices::CapturedFrame> f = src->second->Take(im.t_capture, o_.sim_timeout_s);
+  if (!f) return std::nullopt;
+  const devices::CameraCalibration& cal = calibrations_.at(k);
+  if (const std::string e = devices::FrameSizeError(cal, f->bgr.cols, f->bgr.rows); !e.empty())
+    throw InputError("agent: camera " + std::string(sim::ToString(k)) + " (" + src->second->source() + "): " + e);
+  cv::Mat bgr = devices::UndistortImage(cal, f->bgr);
+  const int binning = im.K.width > 0 ? bgr.cols / im.K.width : 1;
+  if (binning > 1) cv::resize(bgr, bgr, cv::Size(), 1.0 / binning, 1.0 / binning, cv::INTER_AREA);  // the task's
+  info.K = binning > 1 ? cal.K.Binned(binning) : cal.K;
+  // The stamp's capture time (whole microseconds) matched the announcement's; the announcement
+  // has it to the simulator's double.
+  info.t_capture = f->sequence ? im.t_capture : f->t_capture_s;
+  return bgr;
+}
+
+// Each streamed camera's frames and their latency (arrival less emission, wall clock), as a
+// JSON line at the end.
+void AgentProcess::PrintCameras() const {
+  for (const auto& [k, src] : sources_) {
+    const devices::VideoSourceCounts c = src->counts();
+    const std::vector<double> lat = src->latencies_s();
+    const auto ms = [&](double q) { return lat.empty() ? 0.0 : Percentile(lat, q) * 1000; };
+    PrintJsonLine({{"kind", "camera_stream"},
+                   {"uav", o_.uav},
+                   {"camera", sim::ToString(k)},
+                   {"source", ToString(src->kind())},
+                   {"frames", c.frames},
+                   {"dropped", c.dropped},
+                   {"overrun", c.overrun},
+                   {"skipped", c.skipped},
+                   {"missed", c.missed},
+                   {"waited", c.waited},
+                   {"unstamped", c.unstamped},
+                   {"unstreamed", unstreamed_frames_},
+                   {"latency_ms", {{"median", ms(0.5)}, {"p99", ms(0.99)}, {"max", ms(1.0)}}}});
+  }
 }
 
 // One agent per vehicle: an agent that finds its vehicle's name owned by a live agent on the
@@ -485,6 +668,9 @@ void AgentProcess::RefuseAnOwnedVehicle() const {
 
 bool AgentProcess::Hello() {
   RefuseAnOwnedVehicle();
+  for (const auto& [k, src] : sources_)  // a companion is ready when its cameras are
+    if (!src->WaitReady(10 * o_.sim_timeout_s))
+      throw InputError("agent: camera " + std::string(sim::ToString(k)) + " gave no frame (" + src->source() + ")");
   SetpointMsg hello;
   hello.uav = o_.uav;
   const auto t_hello = Clock::now();
@@ -510,6 +696,7 @@ void AgentProcess::Run() {
       PrintRefusedSamples();
       PrintTicks();
       PrintManipulator();
+      PrintCameras();
       return;
     }
     if (Since(last_feed) > o_.sim_timeout_s) throw std::runtime_error("agent: the simulator is gone (no feed)");
@@ -532,9 +719,16 @@ PerceptSet AgentProcess::Perceive(VehicleFeedMsg& feed) {
       ++oversized_frames_;
       continue;
     }
-    const cv::Mat img(im.K.height, im.K.width, CV_8UC3, const_cast<std::uint8_t*>(im.bgr.data()));
-    if (std::optional<Detections> d = rig_.Perceive(*k, img, {o_.uav, im.camera, im.t_capture, im.K, im.X_WC}))
-      set.Put(*k, std::move(*d));
+    perception::FrameInfo info{o_.uav, im.camera, im.t_capture, im.K, im.X_WC};
+    cv::Mat img;
+    if (!im.bgr.empty()) {
+      img = cv::Mat(im.K.height, im.K.width, CV_8UC3, const_cast<std::uint8_t*>(im.bgr.data()));
+    } else if (std::optional<cv::Mat> streamed = StreamedFrame(*k, im, info)) {
+      img = *streamed;
+    } else {
+      continue;
+    }
+    if (std::optional<Detections> d = rig_.Perceive(*k, img, info)) set.Put(*k, std::move(*d));
   }
   return set;
 }
@@ -638,6 +832,12 @@ void AgentProcess::Tick(VehicleFeedMsg& feed) {
 }
 
 }  // namespace
+
+CameraTransport ParseCameraTransport(const std::string& text, const std::string& who) {
+  if (text == "dds") return CameraTransport::kDds;
+  if (text == "gstreamer") return CameraTransport::kGstreamer;
+  throw InputError(who + ": --cameras must be dds or gstreamer, not " + text);
+}
 
 nlohmann::json ServeSim(const Scenario& s, const ServeOptions& o) {
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);

@@ -29,6 +29,13 @@ class DdsDomain;
 // o.secure, the node's DDS Security fragment, o.secure/<node>/security.xml, is added to it).
 std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& node);
 
+// How camera mode's frames reach the agents: with their pixels on the image topic (kDds), or as
+// real cameras' do, each camera a stream the agent opens with OpenCV's VideoCapture (kGstreamer:
+// sim/camera_stream.h; the image topic then announces each frame, its pose and capture time,
+// without its pixels).
+enum class CameraTransport { kDds, kGstreamer };
+CameraTransport ParseCameraTransport(const std::string& text, const std::string& who);
+
 struct ServeOptions {
   DdsOptions dds;
   std::string out_dir;
@@ -44,6 +51,16 @@ struct ServeOptions {
   VehicleLinkKind vehicles = VehicleLinkKind::kNative;
   int mavlink_port = 14540;
   std::string vehicle_keys;  // a folder with <uav>.key MAVLink signing keys (empty: unsigned)
+  // kGstreamer: vehicle i's camera k streams on 127.0.0.1 at camera_port + 3 i + k (hand 0,
+  // gimbal 1, down 2).
+  CameraTransport cameras = CameraTransport::kDds;
+  int camera_port = 5600;
+  // Each vehicle's arm and basket behind an emulated controller on a pseudo-terminal
+  // (devices/manipulator_controller.h), for the agent's --manipulator serial:DEVICE:BAUD; the arm
+  // then follows the controller, not the set-point.
+  bool manipulator_ptys = false;
+  // With either: out_dir/devices/<uav>.args, one argument a line, gives each agent's --camera,
+  // --calibration and --manipulator.
 };
 
 struct AgentProcessOptions {
@@ -59,6 +76,9 @@ struct AgentProcessOptions {
   // The arm and gripper controller: sim (the simulator's arm and switches) or
   // serial:DEVICE:BAUD (devices/manipulator_link.h: the switches and the arm's state come from it).
   std::string manipulator = "sim";
+  // camera mode: --camera hand=SOURCE[,gimbal=SOURCE][,down=SOURCE] (app/camera_sources.h): those
+  // cameras' frames come through VideoCapture; --calibration: their calibration files.
+  std::string cameras, calibrations;
 };
 
 struct MasterProcessOptions {

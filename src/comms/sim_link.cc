@@ -257,8 +257,12 @@ std::vector<ImageMsg> AgentLink::TakeImages(std::uint64_t step, int count, doubl
       m.step = s.step;
       m.t_capture = s.t_capture;
       dds::CameraFromDds(s, m.K, m.X_WC);
-      // The size is checked before the data is copied or read as a picture.
-      std::optional<SampleFault> fault = CheckImageSize(s.width, s.height, s.bgr._length);
+      // The size is checked before the data is copied or read as a picture. A frame without its
+      // pixels is announced: they come on its camera's stream (ServeOptions::cameras).
+      const bool announced = s.bgr._length == 0 && s.width > 0 && s.height > 0;
+      std::optional<SampleFault> fault = CheckImageSize(
+          s.width, s.height,
+          announced ? static_cast<std::uint64_t>(s.width) * static_cast<std::uint64_t>(s.height) * 3 : s.bgr._length);
       if (!fault) fault = CheckCamera(m.K, m.X_WC);
       if (!i.gate.Admit(m.uav, fault)) return;
       m.bgr.assign(s.bgr._buffer, s.bgr._buffer + s.bgr._length);

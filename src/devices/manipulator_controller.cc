@@ -65,19 +65,18 @@ void ManipulatorController::Step(double now_s, const ControllerInputs& in) {
 void ManipulatorController::OnLine(const std::string& body, double now_s) {
   const std::vector<std::string> f = Fields(body);
   int v = 0;
-  bool ok = true;
+  bool ok = false;  // nothing but a hello before the handshake
   if (f[0] == "HELLO" && f.size() == 2 && ParseField(f[1], 1, 999, v)) {
-    hello_ = true;
+    hello_ = ok = true;
     Send("HELLO," + std::to_string(kManipulatorProtocolVersion) + "," + firmware_);
-  } else if (!hello_) {
-    ok = false;  // nothing before the handshake
-  } else if (f[0] == "HB" && f.size() == 2 && ParseField(f[1], 0, 65535, v)) {
-  } else if (f[0] == "ARM" && f.size() == 2 && ParseField(f[1], 0, 1, v)) {
-    extend_arm_ = v == 1;
-  } else if (f[0] == "NEEDLES" && f.size() == 2 && ParseField(f[1], 0, 1, v)) {
-    needles_ = v == 1;
-  } else {
-    ok = false;
+  } else if (hello_ && f.size() == 2) {
+    if (f[0] == "HB") {
+      ok = ParseField(f[1], 0, 65535, v);
+    } else if (f[0] == "ARM" && ParseField(f[1], 0, 1, v)) {
+      extend_arm_ = v == 1, ok = true;
+    } else if (f[0] == "NEEDLES" && ParseField(f[1], 0, 1, v)) {
+      needles_ = v == 1, ok = true;
+    }
   }
   if (!ok) {
     ++counts_.unexpected;

@@ -93,6 +93,12 @@ sim: --camera-uav uav9: no such vehicle in the scenario|sim --camera-uav uav9 --
 --manipulator /dev/ttyACM0: give serial:DEVICE:BAUD|agent --uav uav1 --manipulator /dev/ttyACM0 --domain 97
 --manipulator: W/no_tty: No such file or directory|agent --uav uav1 --manipulator serial:W/no_tty:115200 --domain 97
 --manipulator: W/a_file is not a serial line|agent --uav uav1 --manipulator serial:W/a_file:115200 --domain 97
+--camera: tail is no camera \(hand, gimbal or down\)|agent --uav uav1 --perception camera --camera tail=/dev/video0 --domain 97
+agent: --camera gives frames to perceive: add --perception camera|agent --uav uav1 --camera hand=/dev/video0 --domain 97
+--calibration: down has no --camera source|agent --uav uav1 --perception camera --camera hand=/dev/video0 --calibration down=W/c.yaml --domain 97
+sim --serve: --cameras must be dds or gstreamer, not v4l2|sim --serve --cameras v4l2
+sim --serve: --cameras gstreamer streams camera mode's frames: add --perception camera|sim --serve --cameras gstreamer --domain 97 --out W/srv
+sim --serve: --manipulators must be sim or pty, not usb|sim --serve --manipulators usb
 --board 9by6: give the inner corners as COLUMNSx|camera calibrate --images W --board 9by6 --out W/c.yaml
 camera calibrate: too_few_views: the board \(9x6 inner corners\) was found in 0 images|camera calibrate --images W/empty_dataset --out W/c.yaml
 vehicle check: --vehicle is required|vehicle check

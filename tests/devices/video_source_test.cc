@@ -23,10 +23,11 @@ int FreePort() {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
   socklen_t n = sizeof a;
-  getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
+  const bool ok = bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  getsockname(s, reinterpret_cast<sockaddr*>(&a), &n) == 0;
   close(s);
+  EXPECT_TRUE(ok);
   return ntohs(a.sin_port);
 }
 
@@ -95,6 +96,31 @@ TEST(VideoSourceTest, AFrameAskedForThatNeverCameIsMissedAndOlderOnesSkipped) {
   EXPECT_THROW(sim::CameraStream(sim::CameraStreamSink(FreePort()), 64, 48, 30).Write(Noise(50, 48, 1), 0),
                std::invalid_argument)
       << "a frame of no whole binning of the camera";
+}
+
+TEST(VideoSourceTest, AVideoFilesFramesComeInOrderUnstampedAtTheirArrival) {
+  const std::string file = ::testing::TempDir() + "/video_source_test.avi";
+  {
+    cv::VideoWriter w(file, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10, cv::Size(64, 48), true);
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 3; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(40 * (i + 1))));
+  }
+  VideoSource source(file);
+  EXPECT_EQ(source.kind(), SourceKind::kFile);
+  source.Start();
+  ASSERT_TRUE(source.WaitReady(5));
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<CapturedFrame> f = source.Take(0, 5);
+    ASSERT_TRUE(f) << i;
+    EXPECT_FALSE(f->sequence);
+    EXPECT_GT(f->t_capture_s, 1e9) << "its arrival on the wall clock";
+    EXPECT_EQ(f->bgr.at<cv::Vec3b>(10, 10)[0], 40 * (i + 1));
+  }
+  EXPECT_FALSE(source.Take(0, 0.5)) << "the file has ended";
+  const VideoSourceCounts c = source.counts();
+  EXPECT_EQ(c.frames, 3);
+  EXPECT_EQ(c.unstamped, 3);
+  EXPECT_TRUE(source.ended());
 }
 
 TEST(VideoSourceTest, ASourceThatWillNotOpenIsNeverReady) {

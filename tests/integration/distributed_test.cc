@@ -1,13 +1,13 @@
 // Distributed mode on loopback: the simulator, the master and three agents as five processes
 // of the real binary over Cyclone DDS (config/dds/cyclonedds-loopback.xml), each test on its own
 // domain. Faults are real: kill -9 of a process in mid-mission.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +29,6 @@
 #include <cmath>
 
 #include "comms/foreign_dds.h"
-#include "devices/controller_emulator.h"
 
 extern char** environ;
 
@@ -176,6 +175,7 @@ class DistributedTest : public ::testing::Test {
   }
   // speed: the simulator's pace in simulated seconds per wall second (0: as fast as it goes).
   void StartAll(double speed = 0) {
+    if (sim_manipulators_) StartSimFirst(speed);
     StartMaster();
     int index = 0;
     for (const std::string u : {"uav1", "uav2", "uav3"}) {
@@ -189,14 +189,36 @@ class DistributedTest : public ::testing::Test {
       if (const auto lossy = lossy_.find(u); lossy != lossy_.end()) a.insert(a.end(), {"--dds-config", lossy->second});
       if (const auto m = manipulators_.find(u); m != manipulators_.end())
         a.insert(a.end(), {"--manipulator", m->second});
+      if (sim_manipulators_) a.insert(a.end(), {"--manipulator", DeviceArg(u, "--manipulator")});
       procs_->Start(u, a);
       ++index;
     }
+    if (!sim_manipulators_) StartSim(speed);
+  }
+  void StartSim(double speed) {
     auto a = Common();
     a.insert(a.begin(), {"sim", "--serve", "--json", "--out", dir_ + "/" + run_, "--speed", std::to_string(speed),
                          "--vehicles", vehicles_, "--mavlink-port", std::to_string(MavlinkPort())});
     if (!keys_.empty()) a.insert(a.end(), {"--vehicle-keys", keys_});
+    if (sim_manipulators_) a.insert(a.end(), {"--manipulators", "pty"});
     procs_->Start("sim", a);
+  }
+  // The simulator before the agents: its controllers' pseudo-terminals are named in
+  // run/devices/<uav>.args once it is up.
+  void StartSimFirst(double speed) {
+    StartSim(speed);
+    const std::string last = dir_ + "/" + run_ + "/devices/uav3.args";
+    for (int i = 0; i < 300 && !std::filesystem::exists(last); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(std::filesystem::exists(last)) << procs_->Log("sim");
+  }
+  // The line after `option` in the simulator's run/devices/<uav>.args.
+  std::string DeviceArg(const std::string& uav, const std::string& option) const {
+    std::ifstream in(dir_ + "/" + run_ + "/devices/" + uav + ".args");
+    for (std::string line; std::getline(in, line);)
+      if (line == option && std::getline(in, line)) return line;
+    ADD_FAILURE() << "no " << option << " for " << uav;
+    return "";
   }
   // The simulated time the run has reached, from its events (flushed every simulated second).
   double SimTime() const {
@@ -277,6 +299,7 @@ class DistributedTest : public ::testing::Test {
   std::map<std::string, std::string> lossy_;         // uav -> its agent's --dds-config
   std::string run_ = "run";                          // the simulator's run folder in dir_
   std::map<std::string, std::string> manipulators_;  // uav -> its agent's --manipulator
+  bool sim_manipulators_ = false;                    // every arm behind the simulator's controllers
   std::unique_ptr<Processes> procs_;
 };
 
@@ -492,38 +515,26 @@ TEST_F(DistributedTest, AFloodOfTenThousandSamplesASecondDoesNotStarveTheControl
 // The popper's arm and needles behind a controller on a serial line: uav3's agent talks to a
 // controller emulator over a pseudo-terminal (the test's, written from the protocol's table) for
 // the whole mission: the handshake, heartbeats throughout, the needles armed while it pops.
-TEST_F(DistributedTest, ThePoppersManipulatorOnASerialLineIsCommandedThroughTheMission) {
-  const int pty = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(pty, 0);
-  ASSERT_EQ(grantpt(pty), 0);
-  ASSERT_EQ(unlockpt(pty), 0);
-  fcntl(pty, F_SETFL, fcntl(pty, F_GETFL) | O_NONBLOCK);
-  manipulators_["uav3"] = std::string("serial:") + ptsname(pty) + ":115200";
-  interceptor::devices::testing::ControllerEmulator controller(pty, 1);
-  std::atomic<bool> stop{false};
-  std::thread emulator([&] {
-    const auto t0 = Clock::now();
-    while (!stop) {
-      controller.Step(std::chrono::duration<double>(Clock::now() - t0).count());
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  });
+// Every vehicle's arm and basket behind the simulator's emulated controller on a
+// pseudo-terminal (sim --serve --manipulators pty), each agent on its serial line: the arms move
+// on the agents' commands over the line, the grab is confirmed by the basket's switches as the
+// line reports them, and the mission flies.
+TEST_F(DistributedTest, EveryArmAndBasketOverTheSerialProtocolToTheSimulatorsControllers) {
+  sim_manipulators_ = true;
   StartAll(/*speed=*/20);
   const nlohmann::json s = FinishAndSummary();
-  EXPECT_EQ(procs_->Wait("uav3", 10), 0) << procs_->Log("uav3");
-  stop = true;
-  emulator.join();
-  close(pty);
   ASSERT_FALSE(s.is_null());
   ExpectTheMissionFlownUpToTheGrabsAim(s);
-  EXPECT_EQ(controller.hellos_, 1);
-  EXPECT_GT(controller.heartbeats_, 20);
-  EXPECT_TRUE(controller.needles_ever_);
-  EXPECT_EQ(controller.garbled_, 0);
-  const std::string log = procs_->Log("uav3");
-  EXPECT_NE(log.find("\"kind\":\"manipulator\""), std::string::npos) << log;
-  EXPECT_NE(log.find("\"rejected\":0"), std::string::npos) << log;
-  EXPECT_NE(log.find("\"firmware\":\"emulator-0.1\""), std::string::npos) << log;
+  for (const std::string u : {"uav1", "uav2", "uav3"}) {
+    EXPECT_EQ(procs_->Wait(u, 10), 0) << procs_->Log(u);
+    const nlohmann::json& c = s["manipulators"][u];
+    EXPECT_TRUE(c["connected"].get<bool>()) << c;
+    EXPECT_GT(c["lines_in"].get<long>(), 20) << c;
+    EXPECT_EQ(c["rejected"].get<long>() + c["unexpected"].get<long>() + c["silences"].get<long>(), 0) << c;
+    const std::string log = procs_->Log(u);
+    EXPECT_NE(log.find("\"firmware\":\"interceptor-sim-" + u + "\""), std::string::npos) << log;
+    EXPECT_NE(log.find("\"status\":\"ready\""), std::string::npos) << log;
+  }
 }
 
 // A second agent of a live vehicle refuses to fly it and says so; the vehicle flies on.
