@@ -39,6 +39,10 @@ void AddCommon(CLI::App* c, ProcessCliOptions& o) {
                 "Cyclone DDS XML configuration (e.g. config/dds/cyclonedds-loopback.xml)");
   c->add_option("--secure", o.dds.secure,
                 "DDS Security: the folder scripts/fleet-pki.sh made (this node's identity and permissions)");
+  c->add_option("--link-domain", o.dds.link_domain,
+                "agent: the simulator's lockstep link on this DDS domain, apart from the fleet's (its own "
+                "network in the configuration)")
+      ->check(DomainCheck());
 }
 }  // namespace
 

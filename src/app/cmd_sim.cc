@@ -392,6 +392,10 @@ void RegisterSimCommands(CLI::App& app) {
                 "--serve or --vehicles px4-dds: DDS domain id (default: the configuration's, else 0)")
       ->check(DomainCheck());
   s->add_option("--dds-config", o->dds.config, "--serve or --vehicles px4-dds: Cyclone DDS XML configuration");
+  s->add_option("--link-domain", o->dds.link_domain,
+                "--serve: the lockstep link to the agents (clock, feeds, images, set-points) on this DDS domain, "
+                "apart from the fleet's --domain (its own network in the configuration)")
+      ->check(DomainCheck());
   s->add_option("--secure", o->dds.secure,
                 "--serve: DDS Security, the folder scripts/fleet-pki.sh made (node sim's identity and permissions)");
   s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")

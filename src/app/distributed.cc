@@ -107,6 +107,17 @@ nlohmann::json TrafficJson(const std::map<std::string, std::map<std::string, Tra
 
 }  // namespace
 
+std::shared_ptr<DdsDomain> JoinLinkDomain(const DdsOptions& o, const std::string& node,
+                                          const std::shared_ptr<DdsDomain>& fleet) {
+  if (o.link_domain < 0 || o.link_domain == o.domain) return fleet;
+  DdsOptions link = o;
+  link.domain = o.link_domain;
+  link.config.clear();  // the configuration is the fleet domain's, already in CYCLONEDDS_URI
+  link.secure.clear();  // and so is this node's security fragment, when secured
+  if (o.secure.empty()) return std::make_shared<DdsDomain>(link.domain, node);
+  return std::make_shared<DdsDomain>(link.domain, node, /*partitioned=*/true);
+}
+
 namespace {
 
 // The simulator of the distributed lockstep: each step it publishes the clock and every live
@@ -120,6 +131,7 @@ class SimServer {
 
  private:
   void WaitForAgents();
+  void PublishClock(const SimClockMsg& c);
   void PublishFeed(double t, const std::string& id);
   void CollectSetpoints();
   void RecordBus(double t);
@@ -138,8 +150,10 @@ class SimServer {
   const ServeOptions& o_;
   std::vector<std::string> ids_;
   SimLockstep lockstep_;
-  std::shared_ptr<DdsDomain> domain_;
+  std::shared_ptr<DdsDomain> domain_, link_domain_;
   SimServerLink link_;
+  std::unique_ptr<SimServerLink>
+      fleet_clock_;  // the clock on the fleet's domain for the master, when the link has its own
   DdsBus bus_;
   MissionRecord record_;
   bool master_seen_ = false;
@@ -176,7 +190,10 @@ SimServer::SimServer(const Scenario& s, const ServeOptions& o)
       ids_(UavIds(s)),
       lockstep_(s, o.perception, "sim --serve"),
       domain_(JoinDomain(o.dds, "sim")),
-      link_(domain_, ids_),
+      link_domain_(JoinLinkDomain(o.dds, "sim", domain_)),
+      link_(link_domain_, ids_),
+      fleet_clock_(link_domain_ == domain_ ? nullptr
+                                           : std::make_unique<SimServerLink>(domain_, std::vector<std::string>{})),
       bus_({domain_, /*monitor=*/true, FleetNames(s)}),
       record_(s, o.out_dir),
       alive_(ids_.begin(), ids_.end()) {
@@ -265,7 +282,7 @@ nlohmann::json SimServer::Serve() {
     const double t = lockstep_.Advance();
     ++step_;
     record_.OnSimEvents(world, world.TakeEvents());
-    link_.PublishClock({step_, t, false});
+    PublishClock({step_, t, false});
     for (const std::string& id : ids_)
       if (alive_.count(id)) PublishFeed(t, id);
     CollectSetpoints();
@@ -278,7 +295,7 @@ nlohmann::json SimServer::Serve() {
   }
   record_.EndProgress(o_.progress);
   for (int i = 0; i < 3; ++i) {  // the end, said until it is heard
-    link_.PublishClock({step_ + 1, world.time(), true});
+    PublishClock({step_ + 1, world.time(), true});
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   bus_.Receive("sim", world.time());
@@ -308,6 +325,12 @@ void SimServer::WaitForAgents() {
                              " s (start `interceptor agent --uav ID` for each, on the same domain)");
   }
   master_seen_ = bus_.AlivePeers().count("master") > 0;
+}
+
+// The clock, to the agents on the link and to the master on the fleet's domain.
+void SimServer::PublishClock(const SimClockMsg& c) {
+  link_.PublishClock(c);
+  if (fleet_clock_) fleet_clock_->PublishClock(c);
 }
 
 // A live agent's feed: its state and this step's percepts, or its frames as images before it.
@@ -589,7 +612,7 @@ AgentProcess::AgentProcess(const Scenario& s, const AgentProcessOptions& o)
       manipulator_(OpenManipulator(o)),
       domain_(JoinDomain(o.dds, o.uav)),
       bus_({domain_, false, FleetNames(s)}),
-      link_(domain_, o.uav),
+      link_(JoinLinkDomain(o.dds, o.uav, domain_), o.uav),
       s_(s) {
   // Listening before the hello: a socket, or PX4's topics on the fleet's domain.
   vehicle_link_ = OpenCompanionLink(endpoint_, domain_->participant());

@@ -22,12 +22,20 @@ struct DdsOptions {
   int domain = -1;     // -1: the configuration's (0 without one)
   std::string config;  // a Cyclone DDS XML file (sets CYCLONEDDS_URI); empty: the environment's
   std::string secure;  // scripts/fleet-pki.sh's folder: DDS Security with this node's identity; empty: none
+  // The simulator's and the agents' lockstep link (clock, feeds, images, set-points: what stands
+  // for each vehicle's own wiring) on a domain of its own, which a configuration may put on
+  // another network than the fleet's (-1: the fleet's domain). The master needs only the fleet's.
+  int link_domain = -1;
 };
 
 class DdsDomain;
 // This process on the domain `o` names, as `node` (o.config, when set, is the Cyclone XML; with
 // o.secure, the node's DDS Security fragment, o.secure/<node>/security.xml, is added to it).
 std::shared_ptr<DdsDomain> JoinDomain(const DdsOptions& o, const std::string& node);
+// The lockstep link's domain: o's link_domain when set (the same node, the same configuration),
+// else `fleet` itself.
+std::shared_ptr<DdsDomain> JoinLinkDomain(const DdsOptions& o, const std::string& node,
+                                          const std::shared_ptr<DdsDomain>& fleet);
 
 // How camera mode's frames reach the agents: with their pixels on the image topic (kDds), or as
 // real cameras' do, each camera a stream the agent opens with OpenCV's VideoCapture (kGstreamer:

@@ -30,9 +30,9 @@ int ApiOf(SourceKind k) {
     case SourceKind::kV4l2: return cv::CAP_V4L2;
     case SourceKind::kGstreamer: return cv::CAP_GSTREAMER;
     case SourceKind::kRtsp: return cv::CAP_FFMPEG;
-    case SourceKind::kFile: return cv::CAP_ANY;
+    case SourceKind::kFile: return cv::CAP_FFMPEG;  // not CAP_ANY: its probing of USB cameras leaks in libusb
   }
-  return cv::CAP_ANY;
+  return cv::CAP_FFMPEG;
 }
 double WallSeconds() { return static_cast<double>(WallClockMicros()) * 1e-6; }
 constexpr double kCaptureTolerance_s = 1e-6;  // stamps are whole microseconds

@@ -46,8 +46,9 @@ class Processes {
       waitpid(pid, nullptr, 0);
     }
   }
-  void Start(const std::string& name, std::vector<std::string> args) {
-    args.insert(args.begin(), INTERCEPTOR_BIN);
+  void Start(const std::string& name, std::vector<std::string> args) { Spawn(INTERCEPTOR_BIN, name, std::move(args)); }
+  void Spawn(const char* program, const std::string& name, std::vector<std::string> args) {
+    args.insert(args.begin(), program);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -57,10 +58,18 @@ class Processes {
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, INTERCEPTOR_BIN, &fa, nullptr, argv.data(), environ), 0);
+    ASSERT_EQ(posix_spawn(&pid, program, &fa, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&fa);
     pids_[name] = pid;
   }
+  // The binary in network namespace `netns` (ip netns exec, which execs it: the same process id)
+  // with its own CYCLONEDDS_URI.
+  void StartIn(const std::string& netns, const std::string& dds_uri, const std::string& name,
+               std::vector<std::string> args) {
+    args.insert(args.begin(), {"netns", "exec", netns, "env", "CYCLONEDDS_URI=" + dds_uri, INTERCEPTOR_BIN});
+    Spawn(kIp, name, std::move(args));
+  }
+  static constexpr const char* kIp = "/usr/sbin/ip";
   // A signal to a running process, by its id.
   void Signal(const std::string& name, int signal) { kill(pids_.at(name), signal); }
   void Kill9(const std::string& name) {
@@ -118,7 +127,86 @@ class DistributedTest : public ::testing::Test {
     std::vector<std::string> a = {"--seed", "4", "--domain", domain_};
     if (!scenario_.empty()) a.insert(a.end(), {"--scenario", scenario_});
     if (!pki_.empty()) a.insert(a.end(), {"--secure", pki_});
+    if (!isolated_.empty()) a.insert(a.end(), {"--link-domain", LinkDomain()});
     return a;
+  }
+  std::string LinkDomain() const { return std::to_string(100 + std::stoi(domain_)); }
+  // A Cyclone domain on these addresses, discovering these peers (unicast, as the loopback
+  // configuration), with `extra` inside it.
+  static std::string DomainXml(const std::string& id, const std::vector<std::string>& addresses,
+                               const std::vector<std::string>& peers, const std::string& extra = "") {
+    std::string x = "  <Domain Id=\"" + id + "\">\n    <General><Interfaces>";
+    for (const std::string& a : addresses) x += "<NetworkInterface address=\"" + a + "\"/>";
+    x += "</Interfaces><AllowMulticast>false</AllowMulticast></General>\n    <Discovery><ParticipantIndex>auto"
+         "</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex><Peers>";
+    for (const std::string& p : peers) x += "<Peer address=\"" + p + "\"/>";
+    // A participant unheard for 2 s is gone; the others are looked for every second, so that a
+    // partition's two sides find each other again within about one.
+    x += "</Peers><LeaseDuration>2s</LeaseDuration><SPDPInterval>1s</SPDPInterval></Discovery>\n"
+         "    <Internal><NackDelay>0ms</NackDelay>" +
+         extra + "</Internal>\n    <Tracing><Verbosity>severe</Verbosity></Tracing>\n  </Domain>\n";
+    return x;
+  }
+  // `uav`'s agent alone in a network namespace the test makes: its fleet network (the bus's
+  // domain) on one veth pair, its vehicle's lockstep link (--link-domain) on another, so that
+  // Partition() cuts it from the fleet and not from its vehicle. False where this machine makes
+  // no namespaces (not root, no ip).
+  bool Isolate(const std::string& uav) {
+    netns_ = "itest" + domain_;
+    const std::string n = domain_;
+    const std::string radio = "10." + n + ".1.", link = "10." + n + ".2.";
+    radio_veth_ = "vr" + n + "h";
+    const std::string cmd = "{ ip netns add " + netns_ + " && ip link add vr" + n + "h type veth peer name vr" + n +
+                            "n && ip link add vv" + n + "h type veth peer name vv" + n + "n && ip link set vr" + n +
+                            "n netns " + netns_ + " && ip link set vv" + n + "n netns " + netns_ + " && ip addr add " +
+                            radio + "1/24 dev vr" + n + "h && ip addr add " + link + "1/24 dev vv" + n +
+                            "h && ip link set vr" + n + "h up && ip link set vv" + n + "h up && ip netns exec " +
+                            netns_ + " sh -c 'ip addr add " + radio + "2/24 dev vr" + n + "n && ip addr add " + link +
+                            "2/24 dev vv" + n + "n && ip link set vr" + n + "n up && ip link set vv" + n +
+                            "n up && ip link set lo up'; } > " + dir_ + "/netns.log 2>&1";
+    if (geteuid() != 0 || std::system(cmd.c_str()) != 0) {
+      RemoveNamespace();
+      return false;
+    }
+    const auto xml = [&](const std::string& extra, bool inside) {
+      const std::string self = inside ? "2" : "1", other = inside ? "1" : "2";
+      std::vector<std::string> fleet = {radio + self}, vehicle = {link + self};
+      std::vector<std::string> fleet_peers = {radio + other}, vehicle_peers = {link + other};
+      if (!inside) {
+        fleet.insert(fleet.begin(), "127.0.0.1"), vehicle.insert(vehicle.begin(), "127.0.0.1");
+        fleet_peers.insert(fleet_peers.begin(), "127.0.0.1"), vehicle_peers.insert(vehicle_peers.begin(), "127.0.0.1");
+      }
+      return "<CycloneDDS xmlns=\"https://cdds.io/config\">\n" + DomainXml(domain_, fleet, fleet_peers, extra) +
+             DomainXml(LinkDomain(), vehicle, vehicle_peers, extra) + "</CycloneDDS>\n";
+    };
+    std::ofstream(dir_ + "/root.xml") << xml("", false);
+    std::ofstream(dir_ + "/netns.xml") << xml("", true);
+    for (const auto& [u, per_mille] : loss_)
+      std::ofstream(lossy_[u] = dir_ + "/" + u + "-lossy.xml") << xml(LossXml(per_mille), false);
+    setenv("CYCLONEDDS_URI", ("file://" + dir_ + "/root.xml").c_str(), 1);
+    isolated_ = uav;
+    return true;
+  }
+  void Partition(bool cut) {
+    const std::string cmd = "ip link set " + radio_veth_ + (cut ? " down" : " up");
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  void RemoveNamespace() {
+    if (netns_.empty()) return;
+    const std::string n = domain_;
+    const std::string cmd = "ip link del vr" + n + "h 2>/dev/null; ip link del vv" + n +
+                            "h 2>/dev/null; ip netns del " + netns_ + " 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) std::printf("could not remove %s\n", netns_.c_str());
+  }
+  void TearDown() override {
+    procs_.reset();  // every process stopped (by its id) before its namespace goes
+    RemoveNamespace();
+  }
+  // Cyclone's loss knob, and heartbeats every 2 ms: a lost sample is asked for again within one
+  // (the receivers NACK at once), and the lockstep waits that long, not Cyclone's default 100 ms.
+  static std::string LossXml(int per_mille) {
+    return "<HeartbeatInterval min=\"1ms\" minsched=\"1ms\">2ms</HeartbeatInterval><Test><XmitLossiness>" +
+           std::to_string(per_mille) + "</XmitLossiness></Test>";
   }
   // The fleet's DDS Security material (scripts/fleet-pki.sh), every process started --secure.
   void Secure(const std::string& extra = "") {
@@ -148,13 +236,8 @@ class DistributedTest : public ::testing::Test {
     std::string xml(std::istreambuf_iterator<char>(in), {});
     const std::string end = "  </Domain>";
     ASSERT_NE(xml.find(end), std::string::npos);
-    // Heartbeats every 2 ms: a lost sample is asked for again within one (the loopback
-    // configuration's receivers NACK at once), and the lockstep waits that long, not Cyclone's
-    // default 100 ms.
-    xml.insert(
-        xml.find(end),
-        "    <Internal><HeartbeatInterval min=\"1ms\" minsched=\"1ms\">2ms</HeartbeatInterval><Test><XmitLossiness>" +
-            std::to_string(per_mille) + "</XmitLossiness></Test></Internal>\n");
+    xml.insert(xml.find(end), "    <Internal>" + LossXml(per_mille) + "</Internal>\n");
+    loss_[uav] = per_mille;
     lossy_[uav] = dir_ + "/" + uav + "-lossy.xml";
     std::ofstream(lossy_[uav]) << xml;
   }
@@ -190,7 +273,10 @@ class DistributedTest : public ::testing::Test {
       if (const auto m = manipulators_.find(u); m != manipulators_.end())
         a.insert(a.end(), {"--manipulator", m->second});
       if (sim_manipulators_) a.insert(a.end(), {"--manipulator", DeviceArg(u, "--manipulator")});
-      procs_->Start(u, a);
+      if (u == isolated_)
+        procs_->StartIn(netns_, "file://" + dir_ + "/netns.xml", u, a);
+      else
+        procs_->Start(u, a);
       ++index;
     }
     if (!sim_manipulators_) StartSim(speed);
@@ -300,6 +386,8 @@ class DistributedTest : public ::testing::Test {
   std::string run_ = "run";                          // the simulator's run folder in dir_
   std::map<std::string, std::string> manipulators_;  // uav -> its agent's --manipulator
   bool sim_manipulators_ = false;                    // every arm behind the simulator's controllers
+  std::map<std::string, int> loss_;                  // uav -> its agent's loss [per mille]
+  std::string isolated_, netns_, radio_veth_;        // Isolate(): the vehicle, its namespace, its fleet link
   std::unique_ptr<Processes> procs_;
 };
 
@@ -451,14 +539,35 @@ TEST_F(DistributedTest, WithoutSecurityTheWellFormedAttacksAreRefusedAsNotTheOwn
 
 // A real network's loss: uav3's agent (the popper) loses 30 % of the packets it sends. The
 // mission completes as without it: reliable topics resend, the vehicle is never taken for lost.
-TEST_F(DistributedTest, WithThirtyPercentLossOnOneVehicleTheMissionCompletes) {
+// 30 % loss on uav3's every packet and, where this machine makes network namespaces, uav1 (the
+// grabber standing by) cut from the fleet's network for 20 s of the mission (its namespace's
+// fleet link down; its vehicle's own link up): the master takes it for lost and gives its work to
+// another, it carries on alone, rejoins when the link is back, and the mission flies without a
+// collision.
+TEST_F(DistributedTest, WithThirtyPercentLossOnOneVehicleAndAPartitionOfAnotherTheMissionCompletes) {
   Lossy("uav3", 300);
-  StartAll();
+  const bool partitioned = Isolate("uav1");
+  if (!partitioned) std::printf("no network namespaces here (root and ip needed): the loss alone\n");
+  StartAll(/*speed=*/partitioned ? 5 : 0);
+  if (partitioned) {
+    constexpr double kCut = 20, kPartition = 20;  // [s] simulated: uav1 stands by
+    WaitForSimTime(kCut);
+    Partition(true);
+    const double cut_at = SimTime();
+    WaitForSimTime(cut_at + kPartition);
+    Partition(false);
+    std::printf("uav1 cut from the fleet from %.1f to %.1f s\n", cut_at, SimTime());
+  }
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
   ExpectTheMissionFlownUpToTheGrabsAim(s);
   EXPECT_TRUE(s["distributed"]["agents_lost"].empty()) << s.dump(1);
   std::printf("30 %% loss on uav3: %s\n", s["distributed"]["traffic"]["uav3"].dump().c_str());
+  if (!partitioned) return;
+  const std::string master = procs_->Log("master");
+  EXPECT_NE(master.find("heartbeat lost: failed while on"), std::string::npos) << master;
+  EXPECT_NE(master.find("\"reason\":\"rejoined\",\"t\""), std::string::npos) << master;
+  EXPECT_EQ(procs_->Wait("uav1", 10), 0) << procs_->Log("uav1");
 }
 
 // One sender floods one topic: 10,000 well-formed states a second under uav1's name (not its
