@@ -29,8 +29,8 @@ int ApiOf(SourceKind k) {
   switch (k) {
     case SourceKind::kV4l2: return cv::CAP_V4L2;
     case SourceKind::kGstreamer: return cv::CAP_GSTREAMER;
-    case SourceKind::kRtsp: return cv::CAP_FFMPEG;
-    case SourceKind::kFile: return cv::CAP_FFMPEG;  // not CAP_ANY: its probing of USB cameras leaks in libusb
+    case SourceKind::kRtsp:
+    case SourceKind::kFile: return cv::CAP_FFMPEG;  // a file too: CAP_ANY's probing of USB cameras leaks in libusb
   }
   return cv::CAP_FFMPEG;
 }

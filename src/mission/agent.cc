@@ -105,10 +105,22 @@ void Agent::ActWithoutMaster(double t, const VehicleState& s, Outputs& out) {
     Switch(balloons_done ? TaskKind::kLand : TaskKind::kExplorePop, "no master: " + why, t, s, out);
   } else if (balloons_done && k == TaskKind::kExplorePop) {
     Switch(TaskKind::kLand, "no master: all balloons popped", t, s, out);
+  } else if (cfg_.role == UavRole::kGrabber && !grabbed_ && Alone(t) &&
+             (k == TaskKind::kTrack || k == TaskKind::kGrab || k == TaskKind::kExploreGrab)) {
+    // The master, which has lost this vehicle, gives the ball to the other grabber; this one
+    // leaves its airspace, where neither would see the other (DistributedTest.WithThirtyPercent...
+    // ...AndAPartitionOfAnother..., Agent.AGrabberCutOffFromTheFleetLeavesTheBall).
+    Switch(TaskKind::kGrabStandby, "alone: cut off from the fleet, the ball is the other grabber's", t, s, out);
   } else if (k == TaskKind::kGrabStandby && !team_.lost_ball_by.empty()) {
     Switch(TaskKind::kExploreGrab, "no master: handover, " + team_.lost_ball_by + " lost the ball", t, s, out);
     team_.lost_ball_by.clear();
   }
+}
+
+bool Agent::Alone(double t) const {
+  if (MasterAlive(t) || neighbours_.empty()) return false;
+  return std::all_of(neighbours_.begin(), neighbours_.end(),
+                     [&](const auto& n) { return t - n.second.stamp > kAloneAfter; });
 }
 
 void Agent::Report(MissionEvent event, double t, Outputs& out, const std::string& detail,

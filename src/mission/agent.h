@@ -82,6 +82,10 @@ class Agent {
   AgentSnapshot Snapshot() const;
 
   static constexpr double kMasterTimeout = 2.0;  // [s]
+  // Cut off from the fleet: no master and no teammate heard for this long, though some were
+  // (a partition of its network, which the master sees as this vehicle's loss).
+  static constexpr double kAloneAfter = 3.0;  // [s]
+  bool Alone(double t) const;
 
  private:
   // The stages of one Step, in order.

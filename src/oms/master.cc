@@ -247,7 +247,10 @@ void Master::ReadInbox(double t, const std::vector<Envelope>& inbox) {
     if (const auto* st = std::get_if<UavStateMsg>(&e.msg)) m.state = *st;
     const auto* st = std::get_if<TaskStatusMsg>(&e.msg);
     if (!st) continue;
-    if (st->event == MissionEvent::kTaskStarted || History(*st)) m.task = st->task;
+    // An agent back from a partition says what it does now with its kMasterBack (it may have
+    // changed task alone: Agent::Alone).
+    if (st->event == MissionEvent::kTaskStarted || st->event == MissionEvent::kMasterBack || History(*st))
+      m.task = st->task;
     // Assignments continue the agent's numbering (it takes only a higher one), within the jump
     // an agent takes: a status with a far-off number cannot put this master beyond its agent.
     if (SeqAdvances(m.seq, st->assignment_seq)) m.seq = st->assignment_seq;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -315,6 +316,26 @@ class DistributedTest : public ::testing::Test {
     if (last.empty()) return 0;
     return nlohmann::json::parse(last)["t"].get<double>();
   }
+  // The simulated time of the last whole line of telemetry.csv (a line a vehicle a step, flushed
+  // every 50 steps): finer than the events, which may be seconds apart.
+  double TelemetryTime() const {
+    std::ifstream in(dir_ + "/" + run_ + "/telemetry.csv", std::ios::ate);
+    if (!in) return 0;
+    const std::streamoff size = in.tellg();
+    const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+    in.seekg(from);
+    std::string tail(static_cast<std::size_t>(size - from), '\0');
+    in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+    const auto end = tail.rfind('\n');
+    if (end == std::string::npos || end == 0) return 0;
+    const auto start = tail.rfind('\n', end - 1);
+    const std::string line = tail.substr(start == std::string::npos ? 0 : start + 1, end);
+    return std::isdigit(static_cast<unsigned char>(line[0])) ? std::atof(line.c_str()) : 0;
+  }
+  void WaitForTelemetryTime(double t) {
+    WaitUntil([&] { return TelemetryTime() >= t; });
+    ASSERT_GE(TelemetryTime(), t) << procs_->Log("sim");
+  }
   // Polls `done` until it holds or the mission's wall time is up.
   static void WaitUntil(const std::function<bool()>& done) {
     const auto end = Clock::now() + std::chrono::duration<double>(kMissionWall);
@@ -539,24 +560,25 @@ TEST_F(DistributedTest, WithoutSecurityTheWellFormedAttacksAreRefusedAsNotTheOwn
 
 // A real network's loss: uav3's agent (the popper) loses 30 % of the packets it sends. The
 // mission completes as without it: reliable topics resend, the vehicle is never taken for lost.
-// 30 % loss on uav3's every packet and, where this machine makes network namespaces, uav1 (the
-// grabber standing by) cut from the fleet's network for 20 s of the mission (its namespace's
-// fleet link down; its vehicle's own link up): the master takes it for lost and gives its work to
-// another, it carries on alone, rejoins when the link is back, and the mission flies without a
+// 30 % loss on uav3's every packet and, where this machine makes network namespaces, uav2 (the
+// grabber after the ball from 14 s on, after seed 4's handover) cut from the fleet's network for
+// 20 s of the mission (its namespace's fleet link down; its vehicle's own link up): the master
+// takes it for lost and gives the ball to uav1, uav2 alone leaves the ball's airspace for its
+// standby (Agent::Alone), rejoins when the link is back, and the mission flies without a
 // collision.
 TEST_F(DistributedTest, WithThirtyPercentLossOnOneVehicleAndAPartitionOfAnotherTheMissionCompletes) {
   Lossy("uav3", 300);
-  const bool partitioned = Isolate("uav1");
+  const bool partitioned = Isolate("uav2");
   if (!partitioned) std::printf("no network namespaces here (root and ip needed): the loss alone\n");
   StartAll(/*speed=*/partitioned ? 5 : 0);
   if (partitioned) {
-    constexpr double kCut = 20, kPartition = 20;  // [s] simulated: uav1 stands by
-    WaitForSimTime(kCut);
+    constexpr double kCut = 20, kPartition = 20;  // [s] simulated
+    WaitForTelemetryTime(kCut);
     Partition(true);
-    const double cut_at = SimTime();
-    WaitForSimTime(cut_at + kPartition);
+    const double cut_at = TelemetryTime();
+    WaitForTelemetryTime(cut_at + kPartition);
     Partition(false);
-    std::printf("uav1 cut from the fleet from %.1f to %.1f s\n", cut_at, SimTime());
+    std::printf("uav2 cut from the fleet from %.1f to %.1f s\n", cut_at, TelemetryTime());
   }
   const nlohmann::json s = FinishAndSummary();
   ASSERT_FALSE(s.is_null());
@@ -567,7 +589,11 @@ TEST_F(DistributedTest, WithThirtyPercentLossOnOneVehicleAndAPartitionOfAnotherT
   const std::string master = procs_->Log("master");
   EXPECT_NE(master.find("heartbeat lost: failed while on"), std::string::npos) << master;
   EXPECT_NE(master.find("\"reason\":\"rejoined\",\"t\""), std::string::npos) << master;
-  EXPECT_EQ(procs_->Wait("uav1", 10), 0) << procs_->Log("uav1");
+  EXPECT_EQ(procs_->Wait("uav2", 10), 0) << procs_->Log("uav2");
+  const std::string uav2 = procs_->Log("uav2");
+  const auto alone = uav2.find("alone: cut off from the fleet");
+  std::printf("uav2 %s\n", alone == std::string::npos ? "was on no ball task when cut off"
+                                                      : uav2.substr(uav2.rfind('{', alone), 160).c_str());
 }
 
 // One sender floods one topic: 10,000 well-formed states a second under uav1's name (not its

@@ -89,5 +89,52 @@ TEST(Agent, HearsTheTeamsPopClaimsAndSharedPath) {
   EXPECT_TRUE(agent.knowledge().pop_claims.empty());
 }
 
+// A grabber after the ball that hears neither the master nor any teammate for kAloneAfter (its
+// network cut from the fleet's) leaves the ball to the other grabber, whom the master sends; one
+// that still hears a teammate (only the master gone) keeps after it.
+TEST(Agent, AGrabberCutOffFromTheFleetLeavesTheBall) {
+  const auto fly = [](bool teammate_heard) {
+    MissionConfig cfg;
+    cfg.uav = "uav2";
+    cfg.role = UavRole::kGrabber;
+    cfg.scan_W = {Vec3(-20, 0, 10), Vec3(20, 0, 10)};
+    Agent agent(cfg, Geofence::ForArena(Vec3(100, 60, 20), Pose()));
+    VehicleState s;
+    s.p_W = Vec3(0, 0, 10);
+    s.armed = s.airborne = true;
+    UavStateMsg peer;
+    peer.uav = "uav1";
+    peer.p_W = Vec3(30, 20, 10);
+    peer.airborne = true;
+    TaskAssignmentMsg order;
+    order.uav = "uav2";
+    order.task = TaskKind::kExploreGrab;
+    order.seq = 1;
+    order.epoch = 100;
+    order.reason = "the test's";
+    std::string switched_why;
+    for (int i = 0; i < 600; ++i) {
+      const double t = i * 0.02;
+      s.stamp = t;
+      std::vector<Envelope> inbox;
+      if (t < 5.0) inbox.push_back({"master", "", t, HeartbeatMsg{"master", t, 100}});
+      if (i == 10) inbox.push_back({"master", "uav2", t, order});
+      peer.stamp = t;
+      if (t < 5.0 || teammate_heard) inbox.push_back({"uav1", "", t, peer});
+      const Agent::Outputs out = agent.Step(t, 0.02, s, Percepts{}, inbox);
+      for (const TaskSwitch& sw : out.switches)
+        if (sw.to == TaskKind::kGrabStandby) switched_why = sw.reason + " at " + std::to_string(t);
+      if (t < 7.9) {
+        EXPECT_NE(agent.task(), TaskKind::kGrabStandby) << t;
+      }
+    }
+    return std::make_pair(agent.task(), switched_why);
+  };
+  const auto [alone, why] = fly(false);
+  EXPECT_EQ(alone, TaskKind::kGrabStandby);
+  EXPECT_NE(why.find("alone: cut off from the fleet"), std::string::npos) << why;
+  EXPECT_EQ(fly(true).first, TaskKind::kExploreGrab) << "a teammate heard: only the master is gone";
+}
+
 }  // namespace
 }  // namespace interceptor
