@@ -348,6 +348,59 @@ void RunSim(const SimCliOptions& o) {
   ScriptedFlight(scenario, o).Run();
 }
 
+// --serve's options: the distributed simulator, its vehicles' links and devices.
+void AddServeOptions(CLI::App* s, SimCliOptions& o) {
+  s->add_flag("--serve", o.serve,
+              "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");
+  s->add_option("--perception", o.perception, "--serve: oracle (send detections) or camera (send frames)")
+      ->capture_default_str();
+  s->add_flag("--realtime", o.realtime, "--serve: pace simulated time to the wall clock");
+  s->add_option("--speed", o.speed, "--serve: pace simulated time to this many times the wall clock (0: unpaced)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->excludes("--realtime");
+  s->add_option("--domain", o.dds.domain,
+                "--serve or --vehicles px4-dds: DDS domain id (default: the configuration's, else 0)")
+      ->check(DomainCheck());
+  s->add_option("--dds-config", o.dds.config, "--serve or --vehicles px4-dds: Cyclone DDS XML configuration");
+  s->add_option("--link-domain", o.dds.link_domain,
+                "--serve: the lockstep link to the agents (clock, feeds, images, set-points) on this DDS domain, "
+                "apart from the fleet's --domain (its own network in the configuration)")
+      ->check(DomainCheck());
+  s->add_option("--secure", o.dds.secure,
+                "--serve: DDS Security, the folder scripts/fleet-pki.sh made (node sim's identity and permissions)");
+  s->add_option("--wait", o.wait_s, "--serve: seconds to wait for the agents")
+      ->capture_default_str()
+      ->check(SecondsCheck(3600, "a wait"));
+  s->add_option(
+       "--vehicles", o.vehicles,
+       "native (--serve: over the feed; else the --script flies), or each vehicle behind an emulated autopilot over "
+       "MAVLink 2 on UDP: mavlink-px4, mavlink-ardupilot, or over PX4's DDS topics: px4-dds (vehicle i as PX4 "
+       "instance i); without --serve at the wall clock's pace, for any companion: interceptor vehicle, MAVSDK, "
+       "QGroundControl, a ROS 2 node")
+      ->capture_default_str();
+  s->add_option("--mavlink-port", o.mavlink_port,
+                "--vehicles mavlink-*: vehicle i (from 0) talks to its companion on 127.0.0.1 at this port + i, "
+                "from this port + 40 + i")
+      ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  s->add_option("--vehicle-keys", o.vehicle_keys,
+                "--vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
+  s->add_option("--cameras", o.cameras,
+                "--serve --perception camera: dds (each frame's pixels on the image topic) or gstreamer (each "
+                "vehicle's cameras streamed through GStreamer on 127.0.0.1, read by the agent's --camera through "
+                "OpenCV's VideoCapture; needs gstreamer1.0-plugins-good)")
+      ->capture_default_str();
+  s->add_option("--camera-port", o.camera_port,
+                "--cameras gstreamer: vehicle i (from 0) streams camera k (hand 0, gimbal 1, down 2) on this port "
+                "+ 3i + k")
+      ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  s->add_option("--manipulators", o.manipulators,
+                "--serve: sim (the arm follows the set-point) or pty (each vehicle's arm and basket behind an "
+                "emulated controller on a pseudo-terminal, for the agent's --manipulator serial:DEVICE:BAUD)")
+      ->capture_default_str();
+}
+
 }  // namespace
 
 void RegisterSimCommands(CLI::App& app) {
@@ -380,55 +433,7 @@ void RegisterSimCommands(CLI::App& app) {
   s->add_flag("--json", o->json, "print a JSON summary on stdout");
   s->add_option("--seed", o->seed, "override the scenario's seed")->check(SeedCheck());
   s->add_flag("--randomize", o->randomize, "draw the scenario around the file from the seed, as campaigns do");
-  s->add_flag("--serve", o->serve,
-              "distributed mode: serve the agents and the master over DDS in lockstep, write the run folder to --out");
-  s->add_option("--perception", o->perception, "--serve: oracle (send detections) or camera (send frames)")
-      ->capture_default_str();
-  s->add_flag("--realtime", o->realtime, "--serve: pace simulated time to the wall clock");
-  s->add_option("--speed", o->speed, "--serve: pace simulated time to this many times the wall clock (0: unpaced)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->excludes("--realtime");
-  s->add_option("--domain", o->dds.domain,
-                "--serve or --vehicles px4-dds: DDS domain id (default: the configuration's, else 0)")
-      ->check(DomainCheck());
-  s->add_option("--dds-config", o->dds.config, "--serve or --vehicles px4-dds: Cyclone DDS XML configuration");
-  s->add_option("--link-domain", o->dds.link_domain,
-                "--serve: the lockstep link to the agents (clock, feeds, images, set-points) on this DDS domain, "
-                "apart from the fleet's --domain (its own network in the configuration)")
-      ->check(DomainCheck());
-  s->add_option("--secure", o->dds.secure,
-                "--serve: DDS Security, the folder scripts/fleet-pki.sh made (node sim's identity and permissions)");
-  s->add_option("--wait", o->wait_s, "--serve: seconds to wait for the agents")
-      ->capture_default_str()
-      ->check(SecondsCheck(3600, "a wait"));
-  s->add_option(
-       "--vehicles", o->vehicles,
-       "native (--serve: over the feed; else the --script flies), or each vehicle behind an emulated autopilot over "
-       "MAVLink 2 on UDP: mavlink-px4, mavlink-ardupilot, or over PX4's DDS topics: px4-dds (vehicle i as PX4 "
-       "instance i); without --serve at the wall clock's pace, for any companion: interceptor vehicle, MAVSDK, "
-       "QGroundControl, a ROS 2 node")
-      ->capture_default_str();
-  s->add_option("--mavlink-port", o->mavlink_port,
-                "--vehicles mavlink-*: vehicle i (from 0) talks to its companion on 127.0.0.1 at this port + i, "
-                "from this port + 40 + i")
-      ->check(CLI::Range(1024, 65000))
-      ->capture_default_str();
-  s->add_option("--vehicle-keys", o->vehicle_keys,
-                "--vehicles mavlink-*: a folder of <uav>.key files (64 hex digits): sign every link");
-  s->add_option("--cameras", o->cameras,
-                "--serve --perception camera: dds (each frame's pixels on the image topic) or gstreamer (each "
-                "vehicle's cameras streamed through GStreamer on 127.0.0.1, read by the agent's --camera through "
-                "OpenCV's VideoCapture; needs gstreamer1.0-plugins-good)")
-      ->capture_default_str();
-  s->add_option("--camera-port", o->camera_port,
-                "--cameras gstreamer: vehicle i (from 0) streams camera k (hand 0, gimbal 1, down 2) on this port "
-                "+ 3i + k")
-      ->check(CLI::Range(1024, 65000))
-      ->capture_default_str();
-  s->add_option("--manipulators", o->manipulators,
-                "--serve: sim (the arm follows the set-point) or pty (each vehicle's arm and basket behind an "
-                "emulated controller on a pseudo-terminal, for the agent's --manipulator serial:DEVICE:BAUD)")
-      ->capture_default_str();
+  AddServeOptions(s, *o);
   s->callback([o, s] {
     o->duration_set = s->count("--duration") > 0;
     RunSim(*o);
