@@ -13,8 +13,8 @@ interceptor_test(gripper_design_test guidance/gripper_design_test.cc interceptor
 interceptor_test(mission_record_test app/mission_record_test.cc app_lib)
 interceptor_test(failure_taxonomy_test app/failure_taxonomy_test.cc app_lib)
 interceptor_test(campaign_stats_test app/campaign_stats_test.cc app_lib)
-interceptor_test(lockstep_test app/lockstep_test.cc app_lib)
-interceptor_test(camera_sources_test app/camera_sources_test.cc app_lib)
+# camera_sources_test.cc shares the binary: each app_lib test binary is a long link, twice in make test.
+interceptor_test(lockstep_test "app/lockstep_test.cc;app/camera_sources_test.cc" app_lib)
 interceptor_test(randomize_test app/randomize_test.cc app_lib)
 target_compile_definitions(randomize_test PRIVATE INTERCEPTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -76,11 +76,9 @@ interceptor_test(uav_detector_test perception/uav_detector_test.cc interceptor::
 interceptor_test(knowledge_test mission/knowledge_test.cc interceptor::mission)
 interceptor_test(agent_test mission/agent_test.cc interceptor::mission)
 interceptor_test(master_follower_test mission/master_follower_test.cc interceptor::mission)
-interceptor_test(manipulator_link_test devices/manipulator_link_test.cc interceptor::devices)
+interceptor_test(manipulator_link_test "devices/manipulator_link_test.cc;devices/manipulator_controller_test.cc" interceptor::devices)
 target_include_directories(manipulator_link_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # devices/controller_emulator.h
-interceptor_test(camera_calibration_test devices/camera_calibration_test.cc interceptor::devices OpenCV::calib3d OpenCV::imgcodecs OpenCV::imgproc)
-interceptor_test(manipulator_controller_test devices/manipulator_controller_test.cc interceptor::devices)
-interceptor_test(video_source_test devices/video_source_test.cc interceptor::devices interceptor::sim OpenCV::imgproc)
+interceptor_test(camera_calibration_test "devices/camera_calibration_test.cc;devices/video_source_test.cc" interceptor::devices interceptor::sim OpenCV::calib3d OpenCV::imgcodecs OpenCV::imgproc)
 interceptor_test(debounced_switch_test mission/debounced_switch_test.cc interceptor::mission)
 interceptor_test(task_util_test mission/task_util_test.cc interceptor::mission)
 interceptor_test(takeoff_task_test mission/takeoff_task_test.cc interceptor::mission)
