@@ -110,12 +110,9 @@ nlohmann::json TrafficJson(const std::map<std::string, std::map<std::string, Tra
 std::shared_ptr<DdsDomain> JoinLinkDomain(const DdsOptions& o, const std::string& node,
                                           const std::shared_ptr<DdsDomain>& fleet) {
   if (o.link_domain < 0 || o.link_domain == o.domain) return fleet;
-  DdsOptions link = o;
-  link.domain = o.link_domain;
-  link.config.clear();  // the configuration is the fleet domain's, already in CYCLONEDDS_URI
-  link.secure.clear();  // and so is this node's security fragment, when secured
-  if (o.secure.empty()) return std::make_shared<DdsDomain>(link.domain, node);
-  return std::make_shared<DdsDomain>(link.domain, node, /*partitioned=*/true);
+  // The configuration, and this node's security fragment when secured, are in CYCLONEDDS_URI
+  // already (JoinDomain put them there for the fleet's domain).
+  return std::make_shared<DdsDomain>(o.link_domain, node, /*partitioned=*/!o.secure.empty());
 }
 
 namespace {
@@ -144,7 +141,7 @@ class SimServer {
   void WriteDevicesArgs() const;
   void StepControllers();
   bool ArmSetpoint(const SetpointMsg& sp) const;
-  void StreamFrame(const std::string& id, const CameraSample& c);
+  int StreamPort(std::size_t vehicle, sim::CameraKind k) const;
 
   const Scenario& s_;
   const ServeOptions& o_;
@@ -211,9 +208,8 @@ void SimServer::OpenDevices() {
     for (std::size_t i = 0; i < ids_.size(); ++i)
       for (const sim::CameraKind k : sim::kCameraKinds) {
         const CameraConfig& c = sim::CameraConfigOf(s_, k);
-        const int port = o_.camera_port + 3 * static_cast<int>(i) + static_cast<int>(k);
-        streams_[{ids_[i], k}] =
-            std::make_unique<sim::CameraStream>(sim::CameraStreamSink(port), c.width, c.height, std::max(c.rate, 1.0));
+        streams_[{ids_[i], k}] = std::make_unique<sim::CameraStream>(sim::CameraStreamSink(StreamPort(i, k)), c.width,
+                                                                     c.height, std::max(c.rate, 1.0));
       }
   }
   if (o_.manipulator_ptys)
@@ -235,8 +231,7 @@ void SimServer::WriteDevicesArgs() const {
         const std::string name = sim::ToString(k);
         const std::string file = (dir / (id + "_" + name + ".yaml")).string();
         devices::WriteCalibration(file, IdealCalibration(s_, k));
-        const int port = o_.camera_port + 3 * static_cast<int>(i) + static_cast<int>(k);
-        cameras += (cameras.empty() ? "" : ",") + name + "=" + sim::CameraStreamSource(port);
+        cameras += (cameras.empty() ? "" : ",") + name + "=" + sim::CameraStreamSource(StreamPort(i, k));
         calibrations += (calibrations.empty() ? "" : ",") + name + "=" + file;
       }
     std::string args;
@@ -262,9 +257,9 @@ bool SimServer::ArmSetpoint(const SetpointMsg& sp) const {
   return c == controllers_.end() ? sp.cmd.extend_arm : c->second->extend_arm();
 }
 
-// A frame onto its camera's stream (kGstreamer), announced on the image topic without its pixels.
-void SimServer::StreamFrame(const std::string& id, const CameraSample& c) {
-  streams_.at({id, c.camera})->Write(*c.bgr, c.info.t_capture);
+// Vehicle i's camera k streams on 127.0.0.1 at this port (ServeOptions::camera_port).
+int SimServer::StreamPort(std::size_t vehicle, sim::CameraKind k) const {
+  return o_.camera_port + 3 * static_cast<int>(vehicle) + static_cast<int>(k);
 }
 
 // Each vehicle's autopilot and port (ServeOptions::vehicles), bound before any agent says hello.
@@ -363,8 +358,8 @@ void SimServer::PublishFeed(double t, const std::string& id) {
     im.X_WC = c.info.X_WC;
     if (streams_.empty())
       im.bgr.assign(c.bgr->data, c.bgr->data + c.bgr->total() * c.bgr->elemSize());
-    else
-      StreamFrame(id, c);
+    else  // onto its camera's stream, announced on the image topic without its pixels
+      streams_.at({id, c.camera})->Write(*c.bgr, c.info.t_capture);
     // run.mcap's frame: the image as the agent gets it; its detections are made in the agent's
     // process, which this record does not see.
     if (record_.WantsFrame(id, im.camera, im.t_capture)) {

@@ -85,12 +85,12 @@ class Agent {
   // Cut off from the fleet: no master and no teammate heard for this long, though some were
   // (a partition of its network, which the master sees as this vehicle's loss).
   static constexpr double kAloneAfter = 3.0;  // [s]
-  bool Alone(double t) const;
 
  private:
   // The stages of one Step, in order.
   void ReadInbox(double t, const VehicleState& s, const std::vector<Envelope>& inbox, Outputs& out);
   void WatchMaster(double t, const VehicleState& s, Outputs& out);
+  bool Alone(double t) const;  // kAloneAfter without the master or any teammate
   // True while the vehicle's state is stale (VehicleState::link_ok false): the agent then holds
   // and tells the master (which gives its work to another after Master::kVehicleLinkGrace).
   bool WatchVehicleLink(double t, const VehicleState& s, Outputs& out);
