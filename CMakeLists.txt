@@ -19,8 +19,13 @@ option(INTERCEPTOR_BUILD_FUZZ "Build the libFuzzer targets with clang" ON)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer, all of UBSan's default checks but the
+# dynamic-type one (vptr): it instruments every member access of a polymorphic object and is a
+# third of this build's compile time, while the code has no downcasts for it to check (one
+# dynamic_cast, itself checked) and ASan reports the objects used outside their lifetime.
 if(INTERCEPTOR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
