@@ -104,6 +104,14 @@ FigureEightPath::FigureEightPath(const FigureEightParams& params, int samples) :
   cumulative_.resize(pts.size() + 1, 0.0);
   for (size_t i = 0; i < pts.size(); ++i)
     cumulative_[i + 1] = cumulative_[i] + (pts[(i + 1) % pts.size()] - pts[i]).norm();
+  const size_t n = pts.size();
+  stretch_first_.resize(n);
+  size_t i = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const double s_k = length() * static_cast<double>(k) / static_cast<double>(n);
+    while (i + 1 < n && cumulative_[i + 1] <= s_k) ++i;
+    stretch_first_[k] = static_cast<int>(i);
+  }
   polyline_.Assign(std::move(pts));
 }
 
@@ -111,8 +119,14 @@ int FigureEightPath::SegmentAt(double s, double& frac) const {
   const double lap = length();
   s = std::fmod(s, lap);
   if (s < 0) s += lap;
-  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
-  const int i = std::clamp(static_cast<int>(it - cumulative_.begin()) - 1, 0, static_cast<int>(points().size()) - 1);
+  // The last i with cumulative_[i] <= s (as upper_bound finds it), walked to from its stretch's
+  // first segment, a step or two away: the walk is exact whatever the start.
+  const size_t n = points().size();
+  size_t g = static_cast<size_t>(
+      stretch_first_[std::min(n - 1, static_cast<size_t>(std::max(0.0, s / lap * static_cast<double>(n))))]);
+  while (g > 0 && cumulative_[g] > s) --g;
+  while (g < n && cumulative_[g + 1] <= s) ++g;
+  const int i = std::clamp(static_cast<int>(g), 0, static_cast<int>(n) - 1);
   const double seg = cumulative_[static_cast<size_t>(i) + 1] - cumulative_[static_cast<size_t>(i)];
   frac = seg > 0 ? (s - cumulative_[static_cast<size_t>(i)]) / seg : 0.0;
   return i;

@@ -63,6 +63,10 @@ class FigureEightPath {
   // The points in the placing frame, closed (back() != front()), and their nearest-segment index.
   ClosedPolyline<3> polyline_;
   std::vector<double> cumulative_;  // arc length at points()[i]; size points().size() + 1
+  // The segment at the start of each of points().size() equal stretches of arc length, where
+  // SegmentAt starts the walk to its segment (the one std::upper_bound would find:
+  // figure_eight_test compares the two).
+  std::vector<int> stretch_first_;
 };
 
 // Points of the eight in its own plane frame (z = 0), `samples` of them, in travel order.

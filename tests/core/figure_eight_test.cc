@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace interceptor {
 namespace {
@@ -48,6 +51,36 @@ TEST(FigureEight, ArcLengthParametrisationIsUniform) {
     EXPECT_NEAR((path.Position(s + ds) - path.Position(s)).norm(), ds, 2e-3);
   EXPECT_NEAR((path.Position(path.length() + 3) - path.Position(3)).norm(), 0, 1e-9);  // wraps
   EXPECT_NEAR(path.Tangent(5).norm(), 1, 1e-12);
+}
+
+// Position(s) finds its segment by a walk from a table of stretches; the answer is the segment a
+// binary search over the arc lengths gives, to the bit, at every vertex and between them.
+TEST(FigureEight, PositionIsOnTheSegmentABinarySearchFinds) {
+  for (const PathShape shape : {PathShape::kLemniscate, PathShape::kRacetrack}) {
+    for (const int samples : {16, 720, FigureEightPath::kDefaultSamples}) {
+      const FigureEightPath path({shape, Vec3(1, 2, 3), 60, 20, {0.3, 0.2, 0.1}}, samples);
+      const std::vector<Vec3>& pts = path.points();
+      const size_t n = pts.size();
+      std::vector<double> cumulative(n + 1, 0.0);
+      for (size_t i = 0; i < n; ++i) cumulative[i + 1] = cumulative[i] + (pts[(i + 1) % n] - pts[i]).norm();
+      const auto reference = [&](double s) {
+        const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), s);
+        const size_t i =
+            static_cast<size_t>(std::clamp(static_cast<int>(it - cumulative.begin()) - 1, 0, static_cast<int>(n) - 1));
+        const double seg = cumulative[i + 1] - cumulative[i];
+        const double frac = seg > 0 ? (s - cumulative[i]) / seg : 0.0;
+        return Vec3(pts[i] + frac * (pts[(i + 1) % n] - pts[i]));
+      };
+      std::vector<double> queries;
+      for (size_t i = 0; i < n; ++i) {
+        queries.push_back(cumulative[i]);
+        queries.push_back(std::nextafter(cumulative[i], 0.0));
+        queries.push_back((cumulative[i] + cumulative[i + 1]) / 2);
+      }
+      for (int k = 0; k < 1000; ++k) queries.push_back(path.length() * k / 1000.0);
+      for (const double s : queries) ASSERT_EQ(path.Position(s), reference(s)) << "s = " << s;
+    }
+  }
 }
 
 TEST(FigureEight, TiltedPlaneKeepsShape) {
