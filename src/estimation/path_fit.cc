@@ -21,9 +21,10 @@ using Params = Eigen::Matrix<double, 5, 1>;
 
 // The buffers of one fit's curve evaluations, kept from one evaluation to the next.
 struct CurveBuffers {
-  std::vector<Vec3> plane;
+  std::vector<Vec3> plane, plane_moved;
   std::vector<Vec2> curve;
-  ClosedPolyline<2> index;  // of `curve`, for the residuals' nearest points
+  ClosedPolyline<2> index;                          // of `curve`, for the residuals' nearest points
+  std::vector<ClosedPolyline<2>::Nearest> nearest;  // each point's, from the last Residuals
 };
 
 // The curve of parameters q into b.curve (empty for a racetrack no longer than twice its width).
@@ -44,8 +45,62 @@ void Residuals(PathShape shape, const Params& q, const std::vector<Vec2>& pts, C
     return;
   }
   b.index.Assign(b.curve);
-  for (size_t i = 0; i < pts.size(); ++i)
-    r(static_cast<Eigen::Index>(i)) = std::sqrt(b.index.NearestTo(pts[i]).distance_sq);
+  b.nearest.resize(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    b.nearest[i] = b.index.NearestTo(pts[i]);
+    r(static_cast<Eigen::Index>(i)) = std::sqrt(b.nearest[i].distance_sq);
+  }
+}
+
+// The plane curve's motion per unit of q(k) (k = 3 or 4, a half-extent), sample by sample: the
+// curve moved by a forward step (a backward one where the forward one leaves no racetrack).
+// Empty when neither step gives a curve.
+std::vector<Vec2> ExtentDerivative(PathShape shape, const Params& q, int k, CurveBuffers& b) {
+  std::vector<Vec2> d;
+  const double h = kFiniteStep * std::max(1.0, std::abs(q(k)));
+  for (const double step : {h, -h}) {
+    Params qk = q;
+    qk(k) += step;
+    const double L = 2 * std::abs(qk(3)), W = 2 * std::abs(qk(4));
+    if (shape == PathShape::kRacetrack && !(L > 2 * W)) continue;
+    FigureEightPlanePoints(shape, L, W, kCurveSamples, b.plane_moved);
+    d.resize(b.plane.size());
+    for (size_t j = 0; j < d.size(); ++j) d[j] = (b.plane_moved[j] - b.plane[j]).head<2>() / step;
+    return d;
+  }
+  return d;
+}
+
+// The residuals' Jacobian at q, from the nearest points the last Residuals(q) found. A residual
+// is a distance to the curve, stationary along it at the nearest point, so its derivative is the
+// curve's motion there (at the same curve parameter) along the unit vector from the point to the
+// curve (the envelope theorem): exact for the centre and the rotation, a forward difference of the
+// curve, not of 400 nearest-point searches, for the extents. path_fit_test's fits guard it.
+void Jacobian(PathShape shape, const Params& q, const std::vector<Vec2>& pts, CurveBuffers& b, Eigen::MatrixXd& J) {
+  J.setZero(static_cast<Eigen::Index>(pts.size()), 5);
+  if (b.curve.empty()) return;
+  const std::vector<Vec2> d_length = ExtentDerivative(shape, q, 3, b), d_width = ExtentDerivative(shape, q, 4, b);
+  const Eigen::Rotation2Dd R(q(2));
+  const Vec2 center(q(0), q(1));
+  const size_t n = b.curve.size();
+  const auto along = [](const std::vector<Vec2>& v, size_t j, size_t j1, double t) {
+    return v.empty() ? Vec2::Zero().eval() : ((1 - t) * v[j] + t * v[j1]).eval();
+  };
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const ClosedPolyline<2>::Nearest& near = b.nearest[i];
+    const double r = std::sqrt(near.distance_sq);
+    if (!(r > 1e-12)) continue;  // on the curve: no direction to move it
+    const size_t j = near.segment, j1 = (near.segment + 1) % n;
+    const Vec2 c = (1 - near.t) * b.curve[j] + near.t * b.curve[j1];
+    const Vec2 u = (c - pts[i]) / r;
+    const Vec2 arm = c - center;
+    const auto row = static_cast<Eigen::Index>(i);
+    J(row, 0) = u.x();
+    J(row, 1) = u.y();
+    J(row, 2) = u.dot(Vec2(-arm.y(), arm.x()));
+    J(row, 3) = u.dot(R * along(d_length, j, j1, near.t));
+    J(row, 4) = u.dot(R * along(d_width, j, j1, near.t));
+  }
 }
 
 }  // namespace
@@ -104,26 +159,20 @@ Params InitialGuess(PathShape shape, const std::vector<Vec2>& pts) {
   return q;
 }
 
-// Levenberg-Marquardt with forward-difference Jacobians; q is the start and the result. A step
+// Levenberg-Marquardt with the Jacobian of the nearest points; q is the start and the result. A step
 // is taken only when it lowers the cost (a non-finite one never does).
 SolverSummary SolveLm(PathShape shape, const std::vector<Vec2>& pts, const PathFitParams& params, Params& q) {
   SolverSummary sum;
   sum.termination = SolverTermination::kMaxIterations;
   CurveBuffers buffers;
-  Eigen::VectorXd r, rn, rk;
+  Eigen::VectorXd r, rn;
   Residuals(shape, q, pts, buffers, r);
-  Eigen::MatrixXd J(r.size(), 5);
+  Eigen::MatrixXd J;
   double cost = r.squaredNorm();
   sum.initial_cost = cost;
   double lambda = 1e-2;
   for (int it = 0; it < params.max_iterations; ++it) {
-    for (int k = 0; k < 5; ++k) {
-      Params qk = q;
-      const double h = kFiniteStep * std::max(1.0, std::abs(q(k)));
-      qk(k) += h;
-      Residuals(shape, qk, pts, buffers, rk);
-      J.col(k) = (rk - r) / h;
-    }
+    Jacobian(shape, q, pts, buffers, J);  // the buffers hold q's curve: its Residuals was the last
     const Eigen::Matrix<double, 5, 5> A = J.transpose() * J;
     const Params g = J.transpose() * r;
     bool improved = false, converged = false;
