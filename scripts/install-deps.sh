@@ -21,7 +21,7 @@ PACKAGES=(
   libmujoco-dev libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libqhull-dev
   cyclonedds-dev cyclonedds-tools libddsc0debian openssl
-  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev rapidjson-dev
   libplplot-dev plplot-driver-cairo
   libssl-dev
   libzstd-dev zlib1g-dev

@@ -121,7 +121,7 @@ add_test(NAME node_mavlink_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/node
 set_tests_properties(node_mavlink_test PROPERTIES LABELS oracle TIMEOUT 120)
 # MCAP: the writer's layout, and a mission's run.mcap against @mcap/core and @foxglove/schemas
 # (npm, installed by scripts/install-deps.sh --test into tools/oracles).
-interceptor_test(mcap_writer_test record/mcap_writer_test.cc interceptor::record ZLIB::ZLIB)
+interceptor_test(mcap_writer_test record/mcap_writer_test.cc interceptor::record ZLIB::ZLIB nlohmann_json::nlohmann_json)
 interceptor_test(palette_test app/palette_test.cc app_lib)
 interceptor_test(replay_test app/replay_test.cc app_lib)
 interceptor_test(plot_test app/plot_test.cc app_lib)

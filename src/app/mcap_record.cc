@@ -27,8 +27,6 @@ constexpr int kStillQuality = 60;
 
 Rgba Of(const Rgb& c, double a = 1.0) { return {c.r, c.g, c.b, a}; }
 
-std::uint64_t Nanoseconds(double t_s) { return static_cast<std::uint64_t>(std::llround(std::max(0.0, t_s) * 1e9)); }
-
 // The vehicle state's own schema (not one of Foxglove's): flat fields for plots.
 std::string UavStateSchema() {
   const nlohmann::json vec = {
@@ -51,12 +49,28 @@ std::string UavStateSchema() {
       .dump();
 }
 
+// A message of UavStateSchema.
+void UavState(foxglove::Json& w, double t, TaskKind task, const VehicleState& st) {
+  w.StartObject();
+  foxglove::Key(w, "timestamp"), foxglove::Time(w, t);
+  foxglove::Key(w, "task"), foxglove::String(w, ToString(task));
+  foxglove::Key(w, "airborne"), w.Bool(st.airborne);
+  foxglove::Key(w, "p_W"), foxglove::Vector3(w, st.p_W);
+  foxglove::Key(w, "v_W"), foxglove::Vector3(w, st.v_W);
+  foxglove::Key(w, "yaw"), foxglove::Number(w, st.yaw);
+  w.EndObject();
+}
+
 // Events that are safety's or a lost ball's are warnings; the rest are the mission's news.
 foxglove::LogLevel LevelOf(const std::string& kind) {
   const EventMark m = EventMarkOf(kind);
   return m == EventMark::kFault || m == EventMark::kSafety ? foxglove::LogLevel::kWarning : foxglove::LogLevel::kInfo;
 }
 }  // namespace
+
+std::uint64_t McapRecord::Nanoseconds(double t_s) {
+  return static_cast<std::uint64_t>(std::llround(std::max(0.0, t_s) * 1e9));
+}
 
 McapRecord::McapRecord(const Scenario& s, const std::string& path) : s_(s) {
   writer_.Open(path);
@@ -74,10 +88,6 @@ McapRecord::McapRecord(const Scenario& s, const std::string& path) : s_(s) {
     pose_[u.id] = writer_.AddChannel(pose, "/" + u.id + "/pose", "json");
     state_[u.id] = writer_.AddChannel(state, "/" + u.id + "/state", "json", {{"role", ToString(u.role)}});
   }
-}
-
-void McapRecord::Put(std::uint16_t channel, double t, const nlohmann::json& message) {
-  writer_.Write(channel, Nanoseconds(t), message.dump());
 }
 
 // The arena's outline and nets, and the take-off zone, in W.
@@ -100,7 +110,7 @@ void McapRecord::StaticScene() {
   Entity zone(0, kWorld, "takeoff_zone");
   zone.Cube(X_WA.apply(Vec3(z.center.x(), z.center.y(), 0.01)), Vec3(z.size.x(), z.size.y(), 0.02),
             {0.0, 0.62, 0.45, 0.5}, q_WA);
-  Put(scene_, 0, foxglove::SceneUpdate(0, {arena, zone}));
+  Put(scene_, 0, [&](foxglove::Json& w) { foxglove::SceneUpdate(w, 0, {arena, zone}); });
 }
 
 void McapRecord::OnStep(const sim::World& world, const std::map<std::string, TaskKind>& tasks) {
@@ -113,11 +123,12 @@ void McapRecord::OnStep(const sim::World& world, const std::map<std::string, Tas
 }
 
 void McapRecord::Transforms(const sim::GroundTruth& gt, double t) {
-  nlohmann::json tf = nlohmann::json::array();
-  for (const auto& [id, b] : gt.uavs) tf.push_back(foxglove::FrameTransform(t, kWorld, id, b.p_W, Quat(b.R_WB)));
-  tf.push_back(foxglove::FrameTransform(t, kWorld, "target", gt.target.p_W, Quat(gt.target.R_WB)));
-  tf.push_back(foxglove::FrameTransform(t, kWorld, "ball", gt.ball.p_W, Quat::Identity()));
-  Put(tf_, t, {{"transforms", tf}});
+  std::vector<foxglove::Transform> tf;
+  tf.reserve(gt.uavs.size() + 2);
+  for (const auto& [id, b] : gt.uavs) tf.push_back({kWorld, id, b.p_W, Quat(b.R_WB)});
+  tf.push_back({kWorld, "target", gt.target.p_W, Quat(gt.target.R_WB)});
+  tf.push_back({kWorld, "ball", gt.ball.p_W, Quat::Identity()});
+  Put(tf_, t, [&](foxglove::Json& w) { foxglove::FrameTransforms(w, t, tf); });
 }
 
 // Each vehicle: its pose and state channels, and a box coloured by its task with its name.
@@ -129,15 +140,8 @@ void McapRecord::Vehicles(const sim::World& world, const std::map<std::string, T
     const sim::BodyTruth& b = world.Truth().uavs.at(u.id);
     const auto it = tasks.find(u.id);
     const TaskKind task = it == tasks.end() ? TaskKind::kIdle : it->second;
-    Put(pose_.at(u.id), t,
-        {{"timestamp", foxglove::Time(t)}, {"frame_id", kWorld}, {"pose", foxglove::PoseJson(b.p_W, Quat(b.R_WB))}});
-    Put(state_.at(u.id), t,
-        {{"timestamp", foxglove::Time(t)},
-         {"task", ToString(task)},
-         {"airborne", st.airborne},
-         {"p_W", foxglove::Vector3(st.p_W)},
-         {"v_W", foxglove::Vector3(st.v_W)},
-         {"yaw", st.yaw}});
+    Put(pose_.at(u.id), t, [&](foxglove::Json& w) { foxglove::PoseInFrame(w, t, kWorld, b.p_W, Quat(b.R_WB)); });
+    Put(state_.at(u.id), t, [&](foxglove::Json& w) { UavState(w, t, task, st); });
     Entity e(t, u.id, u.id);
     e.Cube(Vec3::Zero(), kVehicleBox, Of(TaskColor(task)))
         .Text(Vec3(0, 0, 0.8), u.id + " " + ToString(task), 14, Of(VehicleColor(index)))
@@ -145,7 +149,7 @@ void McapRecord::Vehicles(const sim::World& world, const std::map<std::string, T
     entities.push_back(std::move(e));
     ++index;
   }
-  Put(scene_, t, foxglove::SceneUpdate(t, entities));
+  Put(scene_, t, [&](foxglove::Json& w) { foxglove::SceneUpdate(w, t, entities); });
 }
 
 // The target drone, the ball on its tether (the tether while the link holds), and the balloons
@@ -178,7 +182,7 @@ void McapRecord::Targets(const sim::GroundTruth& gt, double t) {
     entities.push_back(std::move(e));
     balloon_shown_[i] = true;
   }
-  Put(scene_, t, foxglove::SceneUpdate(t, entities, deleted));
+  Put(scene_, t, [&](foxglove::Json& w) { foxglove::SceneUpdate(w, t, entities, deleted); });
 }
 
 bool McapRecord::FrameDue(const std::string& uav, const std::string& camera, double t) const {
@@ -198,7 +202,8 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
   c.last_t = t;
   std::vector<unsigned char> jpeg;
   cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, kJpegQuality});
-  Put(c.image, t, foxglove::CompressedImage(t, frame, "jpeg", Base64(std::string(jpeg.begin(), jpeg.end()))));
+  const std::string data = Base64(std::string(jpeg.begin(), jpeg.end()));
+  Put(c.image, t, [&](foxglove::Json& w) { foxglove::CompressedImage(w, t, frame, "jpeg", data); });
   KeepStill(d, bgr);
   foxglove::Annotations a(t);
   for (const Detection& det : d.items) {
@@ -212,8 +217,8 @@ void McapRecord::OnCameraFrame(const Detections& d, const cv::Mat& bgr) {
                   100 * det.confidence, det.range);
     a.Label(det.center_px + Vec2(0, -det.box_px.y() / 2 - det.radius_px - 4), label, color);
   }
-  Put(c.annotations, t, a.json());
-  Put(tf_, t, {{"transforms", {foxglove::FrameTransform(t, kWorld, frame, d.X_WC.p, Quat(d.X_WC.R))}}});
+  Put(c.annotations, t, [&](foxglove::Json& w) { a.Write(w); });
+  Put(tf_, t, [&](foxglove::Json& w) { foxglove::FrameTransforms(w, t, {{kWorld, frame, d.X_WC.p, Quat(d.X_WC.R)}}); });
 }
 
 // The report's copy of the frame: at most kStillWidth wide, so that a camera run's report stays
@@ -233,7 +238,8 @@ void McapRecord::OnEvent(const nlohmann::json& event) {
   const double t = event.value("t", 0.0);
   const std::string kind = event.value("kind", std::string());
   const std::string uav = event.value("uav", std::string());
-  Put(events_, t, foxglove::Log(t, LevelOf(kind), EventText(event), uav.empty() ? "sim" : uav));
+  const std::string text = EventText(event);
+  Put(events_, t, [&](foxglove::Json& w) { foxglove::Log(w, t, LevelOf(kind), text, uav.empty() ? "sim" : uav); });
 }
 
 }  // namespace interceptor

@@ -59,11 +59,18 @@ class McapRecord {
   void Transforms(const sim::GroundTruth& gt, double t);
   void Vehicles(const sim::World& world, const std::map<std::string, TaskKind>& tasks, double t);
   void Targets(const sim::GroundTruth& gt, double t);
-  void Put(std::uint16_t channel, double t, const nlohmann::json& message);
+  // Writes the message `write` makes (on the writer it is given) on the channel.
+  template <typename F>
+  void Put(std::uint16_t channel, double t, F write) {
+    write(message_.Begin());
+    writer_.Write(channel, Nanoseconds(t), message_.text());
+  }
+  static std::uint64_t Nanoseconds(double t_s);
   void KeepStill(const Detections& d, const cv::Mat& bgr);
 
   const Scenario& s_;
   mcap::Writer writer_;
+  foxglove::Message message_;
   std::uint16_t tf_ = 0, scene_ = 0, events_ = 0;
   std::map<std::string, std::uint16_t> pose_, state_;
   struct CameraChannels {

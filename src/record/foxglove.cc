@@ -1,6 +1,10 @@
 #include "record/foxglove.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
 
 namespace interceptor::foxglove {
 
@@ -51,140 +55,254 @@ std::string JsonSchema(Schema s) {
   return "{}";
 }
 
-nlohmann::json Time(double t_s) {
+void Key(Json& w, std::string_view key) { w.Key(key.data(), static_cast<rapidjson::SizeType>(key.size())); }
+void String(Json& w, std::string_view text) { w.String(text.data(), static_cast<rapidjson::SizeType>(text.size())); }
+void Number(Json& w, double v) {
+  if (std::isfinite(v))
+    w.Double(v);
+  else
+    w.Null();
+}
+
+namespace {
+// "key": number, and the like, for the fields below.
+void Field(Json& w, std::string_view key, double v) { Key(w, key), Number(w, v); }
+void Field(Json& w, std::string_view key, int v) { Key(w, key), w.Int(v); }
+void Field(Json& w, std::string_view key, bool v) { Key(w, key), w.Bool(v); }
+void Field(Json& w, std::string_view key, std::string_view text) { Key(w, key), String(w, text); }
+void Field(Json& w, std::string_view key, const char* text) { Field(w, key, std::string_view(text)); }
+void EmptyArray(Json& w, std::string_view key) { Key(w, key), w.StartArray(), w.EndArray(); }
+void Point2(Json& w, std::string_view key, const Vec2& p) {
+  Key(w, key);
+  w.StartObject();
+  Field(w, "x", p.x()), Field(w, "y", p.y());
+  w.EndObject();
+}
+void TimeField(Json& w, double t_s) { Key(w, "timestamp"), Time(w, t_s); }
+void ColorField(Json& w, std::string_view key, const Rgba& c) { Key(w, key), Color(w, c); }
+void PoseField(Json& w, const Vec3& p, const Quat& q = Quat::Identity()) { Key(w, "pose"), Pose(w, p, q); }
+}  // namespace
+
+void Time(Json& w, double t_s) {
   const double clamped = std::max(0.0, t_s);
-  auto sec = static_cast<long long>(std::floor(clamped));
-  auto nsec = static_cast<long long>(std::llround((clamped - static_cast<double>(sec)) * 1e9));
+  auto sec = static_cast<std::int64_t>(std::floor(clamped));
+  auto nsec = static_cast<std::int64_t>(std::llround((clamped - static_cast<double>(sec)) * 1e9));
   if (nsec >= 1000000000) ++sec, nsec -= 1000000000;
-  return {{"sec", sec}, {"nsec", nsec}};
+  w.StartObject();
+  Key(w, "sec"), w.Int64(sec);
+  Key(w, "nsec"), w.Int64(nsec);
+  w.EndObject();
 }
 
-nlohmann::json Vector3(const Vec3& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
-nlohmann::json Quaternion(const Quat& q) { return {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}; }
-nlohmann::json PoseJson(const Vec3& p, const Quat& q) {
-  return {{"position", Vector3(p)}, {"orientation", Quaternion(q)}};
-}
-nlohmann::json Color(const Rgba& c) { return {{"r", c.r}, {"g", c.g}, {"b", c.b}, {"a", c.a}}; }
-
-nlohmann::json FrameTransform(double t_s, const std::string& parent, const std::string& child, const Vec3& p,
-                              const Quat& q) {
-  return {{"timestamp", Time(t_s)},
-          {"parent_frame_id", parent},
-          {"child_frame_id", child},
-          {"translation", Vector3(p)},
-          {"rotation", Quaternion(q)}};
+void Vector3(Json& w, const Vec3& v) {
+  w.StartObject();
+  Field(w, "x", v.x()), Field(w, "y", v.y()), Field(w, "z", v.z());
+  w.EndObject();
 }
 
-nlohmann::json Log(double t_s, LogLevel level, const std::string& message, const std::string& name) {
-  return {{"timestamp", Time(t_s)},
-          {"level", static_cast<int>(level)},
-          {"message", message},
-          {"name", name},
-          {"file", ""},
-          {"line", 0}};
+void Quaternion(Json& w, const Quat& q) {
+  w.StartObject();
+  Field(w, "x", q.x()), Field(w, "y", q.y()), Field(w, "z", q.z()), Field(w, "w", q.w());
+  w.EndObject();
 }
 
-Entity::Entity(double t_s, const std::string& frame, const std::string& id) {
-  const auto empty = nlohmann::json::array();
-  j_ = {{"timestamp", Time(t_s)}, {"frame_id", frame},  {"id", id},        {"lifetime", {{"sec", 0}, {"nsec", 0}}},
-        {"frame_locked", false},  {"metadata", empty},  {"arrows", empty}, {"cubes", empty},
-        {"spheres", empty},       {"cylinders", empty}, {"lines", empty},  {"triangles", empty},
-        {"texts", empty},         {"models", empty}};
+void Pose(Json& w, const Vec3& p, const Quat& q) {
+  w.StartObject();
+  Key(w, "position"), Vector3(w, p);
+  Key(w, "orientation"), Quaternion(w, q);
+  w.EndObject();
+}
+
+void Color(Json& w, const Rgba& c) {
+  w.StartObject();
+  Field(w, "r", c.r), Field(w, "g", c.g), Field(w, "b", c.b), Field(w, "a", c.a);
+  w.EndObject();
+}
+
+void FrameTransforms(Json& w, double t_s, const std::vector<Transform>& transforms) {
+  w.StartObject();
+  Key(w, "transforms");
+  w.StartArray();
+  for (const Transform& x : transforms) {
+    w.StartObject();
+    TimeField(w, t_s);
+    Field(w, "parent_frame_id", x.parent), Field(w, "child_frame_id", x.child);
+    Key(w, "translation"), Vector3(w, x.p);
+    Key(w, "rotation"), Quaternion(w, x.q);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.EndObject();
+}
+
+void PoseInFrame(Json& w, double t_s, std::string_view frame, const Vec3& p, const Quat& q) {
+  w.StartObject();
+  TimeField(w, t_s);
+  Field(w, "frame_id", frame);
+  PoseField(w, p, q);
+  w.EndObject();
+}
+
+void Log(Json& w, double t_s, LogLevel level, std::string_view message, std::string_view name) {
+  w.StartObject();
+  TimeField(w, t_s);
+  Field(w, "level", static_cast<int>(level));
+  Field(w, "message", message), Field(w, "name", name), Field(w, "file", "");
+  Field(w, "line", 0);
+  w.EndObject();
+}
+
+void CompressedImage(Json& w, double t_s, std::string_view frame, std::string_view format,
+                     std::string_view base64_data) {
+  w.StartObject();
+  TimeField(w, t_s);
+  Field(w, "frame_id", frame), Field(w, "data", base64_data), Field(w, "format", format);
+  w.EndObject();
 }
 
 Entity& Entity::Cube(const Vec3& center, const Vec3& size, const Rgba& color, const Quat& q) {
-  j_["cubes"].push_back({{"pose", PoseJson(center, q)}, {"size", Vector3(size)}, {"color", Color(color)}});
+  cubes_.push_back({center, size, q, color});
   return *this;
 }
 
 Entity& Entity::Sphere(const Vec3& center, double diameter, const Rgba& color) {
-  j_["spheres"].push_back(
-      {{"pose", PoseJson(center)}, {"size", Vector3(Vec3::Constant(diameter))}, {"color", Color(color)}});
+  spheres_.push_back({center, diameter, color});
   return *this;
 }
 
-Entity& Entity::Line(const std::vector<Vec3>& points, double thickness, const Rgba& color, bool closed) {
-  nlohmann::json pts = nlohmann::json::array();
-  for (const Vec3& p : points) pts.push_back(Vector3(p));
-  j_["lines"].push_back({{"type", closed ? 1 : 0},
-                         {"pose", PoseJson(Vec3::Zero())},
-                         {"thickness", thickness},
-                         {"scale_invariant", false},
-                         {"points", pts},
-                         {"color", Color(color)},
-                         {"colors", nlohmann::json::array()},
-                         {"indices", nlohmann::json::array()}});
+Entity& Entity::Line(std::vector<Vec3> points, double thickness, const Rgba& color, bool closed) {
+  lines_.push_back({std::move(points), thickness, color, closed});
   return *this;
 }
 
-Entity& Entity::Text(const Vec3& at, const std::string& text, double font_size, const Rgba& color) {
-  j_["texts"].push_back({{"pose", PoseJson(at)},
-                         {"billboard", true},
-                         {"font_size", font_size},
-                         {"scale_invariant", true},
-                         {"color", Color(color)},
-                         {"text", text}});
+Entity& Entity::Text(const Vec3& at, std::string text, double font_size, const Rgba& color) {
+  texts_.push_back({at, std::move(text), font_size, color});
   return *this;
 }
 
-Entity& Entity::Meta(const std::string& key, const std::string& value) {
-  j_["metadata"].push_back({{"key", key}, {"value", value}});
+Entity& Entity::Meta(std::string key, std::string value) {
+  metadata_.emplace_back(std::move(key), std::move(value));
   return *this;
 }
 
 namespace {
-nlohmann::json Point2(const Vec2& p) { return {{"x", p.x()}, {"y", p.y()}}; }
+// An array field of `items`, each written as an object by `write`.
+template <typename T, typename F>
+void Objects(Json& w, std::string_view key, const std::vector<T>& items, F write) {
+  Key(w, key);
+  w.StartArray();
+  for (const T& x : items) {
+    w.StartObject();
+    write(x);
+    w.EndObject();
+  }
+  w.EndArray();
+}
 }  // namespace
 
+void Entity::Write(Json& w) const {
+  w.StartObject();
+  TimeField(w, t_s_);
+  Field(w, "frame_id", frame_), Field(w, "id", id_);
+  Key(w, "lifetime"), Time(w, 0);
+  Field(w, "frame_locked", false);
+  Objects(w, "metadata", metadata_, [&](const auto& kv) { Field(w, "key", kv.first), Field(w, "value", kv.second); });
+  EmptyArray(w, "arrows");
+  Objects(w, "cubes", cubes_, [&](const Box& b) {
+    PoseField(w, b.center, b.q);
+    Key(w, "size"), Vector3(w, b.size);
+    ColorField(w, "color", b.color);
+  });
+  Objects(w, "spheres", spheres_, [&](const Ball& b) {
+    PoseField(w, b.center);
+    Key(w, "size"), Vector3(w, Vec3::Constant(b.diameter));
+    ColorField(w, "color", b.color);
+  });
+  EmptyArray(w, "cylinders");
+  Objects(w, "lines", lines_, [&](const Polyline& l) {
+    Field(w, "type", l.closed ? 1 : 0);
+    PoseField(w, Vec3::Zero());
+    Field(w, "thickness", l.thickness), Field(w, "scale_invariant", false);
+    Key(w, "points");
+    w.StartArray();
+    for (const Vec3& p : l.points) Vector3(w, p);
+    w.EndArray();
+    ColorField(w, "color", l.color);
+    EmptyArray(w, "colors"), EmptyArray(w, "indices");
+  });
+  EmptyArray(w, "triangles");
+  Objects(w, "texts", texts_, [&](const Label& t) {
+    PoseField(w, t.at);
+    Field(w, "billboard", true), Field(w, "font_size", t.font_size), Field(w, "scale_invariant", true);
+    ColorField(w, "color", t.color);
+    Field(w, "text", t.text);
+  });
+  EmptyArray(w, "models");
+  w.EndObject();
+}
+
+void SceneUpdate(Json& w, double t_s, const std::vector<Entity>& entities, const std::vector<std::string>& deleted) {
+  w.StartObject();
+  Objects(w, "deletions", deleted, [&](const std::string& id) {
+    TimeField(w, t_s);
+    Field(w, "type", 0), Field(w, "id", id);
+  });
+  Key(w, "entities");
+  w.StartArray();
+  for (const Entity& e : entities) e.Write(w);
+  w.EndArray();
+  w.EndObject();
+}
+
 Annotations& Annotations::Circle(const Vec2& center_px, double diameter_px, const Rgba& color) {
-  circles_.push_back({{"timestamp", Time(t_s_)},
-                      {"position", Point2(center_px)},
-                      {"diameter", diameter_px},
-                      {"thickness", 2.0},
-                      {"fill_color", Color({0, 0, 0, 0})},
-                      {"outline_color", Color(color)}});
+  circles_.push_back({center_px, Vec2(diameter_px, diameter_px), color});
   return *this;
 }
 
 Annotations& Annotations::Box(const Vec2& center_px, const Vec2& size_px, const Rgba& color) {
-  const Vec2 h = size_px / 2;
-  nlohmann::json corners = nlohmann::json::array();
-  for (const Vec2& c : {Vec2(-h.x(), -h.y()), Vec2(h.x(), -h.y()), Vec2(h.x(), h.y()), Vec2(-h.x(), h.y())})
-    corners.push_back(Point2(center_px + c));
-  points_.push_back({{"timestamp", Time(t_s_)},
-                     {"type", 2},  // LINE_LOOP
-                     {"points", corners},
-                     {"outline_color", Color(color)},
-                     {"outline_colors", nlohmann::json::array()},
-                     {"fill_color", Color({0, 0, 0, 0})},
-                     {"thickness", 2.0}});
+  boxes_.push_back({center_px, size_px, color});
   return *this;
 }
 
-Annotations& Annotations::Label(const Vec2& at_px, const std::string& text, const Rgba& color) {
-  texts_.push_back({{"timestamp", Time(t_s_)},
-                    {"position", Point2(at_px)},
-                    {"text", text},
-                    {"font_size", 12.0},
-                    {"text_color", Color(color)},
-                    {"background_color", Color({0, 0, 0, 0.5})}});
+Annotations& Annotations::Label(const Vec2& at_px, std::string text, const Rgba& color) {
+  texts_.push_back({at_px, std::move(text), color});
   return *this;
 }
 
-nlohmann::json Annotations::json() const {
-  return {{"timestamp", Time(t_s_)}, {"circles", circles_}, {"points", points_}, {"texts", texts_}};
-}
-
-nlohmann::json CompressedImage(double t_s, const std::string& frame, const std::string& format,
-                               const std::string& base64_data) {
-  return {{"timestamp", Time(t_s)}, {"frame_id", frame}, {"data", base64_data}, {"format", format}};
-}
-
-nlohmann::json SceneUpdate(double t_s, const std::vector<Entity>& entities, const std::vector<std::string>& deleted) {
-  nlohmann::json d = nlohmann::json::array(), e = nlohmann::json::array();
-  for (const std::string& id : deleted) d.push_back({{"timestamp", Time(t_s)}, {"type", 0}, {"id", id}});
-  for (const Entity& x : entities) e.push_back(x.json());
-  return {{"deletions", d}, {"entities", e}};
+void Annotations::Write(Json& w) const {
+  const Rgba clear{0, 0, 0, 0};
+  w.StartObject();
+  TimeField(w, t_s_);
+  Objects(w, "circles", circles_, [&](const Mark& c) {
+    TimeField(w, t_s_);
+    Point2(w, "position", c.center_px);
+    Field(w, "diameter", c.size_px.x()), Field(w, "thickness", 2.0);
+    ColorField(w, "fill_color", clear), ColorField(w, "outline_color", c.color);
+  });
+  Objects(w, "points", boxes_, [&](const Mark& b) {
+    TimeField(w, t_s_);
+    Field(w, "type", 2);  // LINE_LOOP
+    const Vec2 h = b.size_px / 2;
+    Key(w, "points");
+    w.StartArray();
+    for (const Vec2& c : {Vec2(-h.x(), -h.y()), Vec2(h.x(), -h.y()), Vec2(h.x(), h.y()), Vec2(-h.x(), h.y())}) {
+      w.StartObject();
+      Field(w, "x", b.center_px.x() + c.x()), Field(w, "y", b.center_px.y() + c.y());
+      w.EndObject();
+    }
+    w.EndArray();
+    ColorField(w, "outline_color", b.color);
+    EmptyArray(w, "outline_colors");
+    ColorField(w, "fill_color", clear);
+    Field(w, "thickness", 2.0);
+  });
+  Objects(w, "texts", texts_, [&](const Text& t) {
+    TimeField(w, t_s_);
+    Point2(w, "position", t.at_px);
+    Field(w, "text", t.text), Field(w, "font_size", 12.0);
+    ColorField(w, "text_color", t.color), ColorField(w, "background_color", {0, 0, 0, 0.5});
+  });
+  w.EndObject();
 }
 
 }  // namespace interceptor::foxglove

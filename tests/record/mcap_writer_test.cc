@@ -12,6 +12,9 @@
 
 #include "record/foxglove.h"
 
+#include <cmath>
+#include <nlohmann/json.hpp>
+
 namespace interceptor::mcap {
 namespace {
 
@@ -33,9 +36,11 @@ std::string WriteSample(const std::string& name) {
   w.Open(path, o);
   const auto schema = w.AddSchema("foxglove.Log", "jsonschema", foxglove::JsonSchema(foxglove::Schema::kLog));
   const auto channel = w.AddChannel(schema, "/events", "json", {{"k", "v"}});
-  for (int i = 0; i < 10; ++i)
-    w.Write(channel, 1000u * static_cast<unsigned>(i),
-            foxglove::Log(i, foxglove::LogLevel::kInfo, "event " + std::to_string(i), "test").dump());
+  foxglove::Message m;
+  for (int i = 0; i < 10; ++i) {
+    foxglove::Log(m.Begin(), i, foxglove::LogLevel::kInfo, "event " + std::to_string(i), "test");
+    w.Write(channel, 1000u * static_cast<unsigned>(i), m.text());
+  }
   EXPECT_EQ(w.messages(), 10u);
   w.Close();
   std::ifstream in(path, std::ios::binary);
@@ -101,10 +106,58 @@ TEST(McapWriter, AChannelWithoutItsSchemaOrAMessageWithoutItsChannelIsRefused) {
   std::filesystem::remove(path);
 }
 
+// A message's text, parsed back by nlohmann-json (a reader that is not the writer).
+template <typename F>
+nlohmann::json Written(F write) {
+  foxglove::Message m;
+  write(m.Begin());
+  return nlohmann::json::parse(m.text());
+}
+
 TEST(Foxglove, TimesAreWholeNanosecondsCarriedIntoSeconds) {
-  EXPECT_EQ(foxglove::Time(1.5), (nlohmann::json{{"sec", 1}, {"nsec", 500000000}}));
-  EXPECT_EQ(foxglove::Time(2.9999999999), (nlohmann::json{{"sec", 3}, {"nsec", 0}}));
-  EXPECT_EQ(foxglove::Time(-1), (nlohmann::json{{"sec", 0}, {"nsec", 0}}));
+  const auto time = [](double t) { return Written([t](foxglove::Json& w) { foxglove::Time(w, t); }); };
+  EXPECT_EQ(time(1.5), (nlohmann::json{{"sec", 1}, {"nsec", 500000000}}));
+  EXPECT_EQ(time(2.9999999999), (nlohmann::json{{"sec", 3}, {"nsec", 0}}));
+  EXPECT_EQ(time(-1), (nlohmann::json{{"sec", 0}, {"nsec", 0}}));
+}
+
+// Text is escaped, numbers come back to the bit, and a number that is not finite is null.
+TEST(Foxglove, MessagesParseBackWithTheirValues) {
+  const nlohmann::json log = Written(
+      [](foxglove::Json& w) { foxglove::Log(w, 2.25, foxglove::LogLevel::kWarning, "a \"quoted\"\nline", "uav1"); });
+  EXPECT_EQ(log["message"], "a \"quoted\"\nline");
+  EXPECT_EQ(log["level"], 3);
+  EXPECT_EQ(log["timestamp"]["nsec"], 250000000);
+  const Vec3 p(0.1, -2.0 / 3.0, 1e-300);
+  const nlohmann::json pose =
+      Written([&](foxglove::Json& w) { foxglove::PoseInFrame(w, 0, "W", p, Quat::Identity()); });
+  EXPECT_EQ(pose["pose"]["position"]["x"].get<double>(), p.x());
+  EXPECT_EQ(pose["pose"]["position"]["y"].get<double>(), p.y());
+  EXPECT_EQ(pose["pose"]["position"]["z"].get<double>(), p.z());
+  EXPECT_EQ(pose["pose"]["orientation"]["w"].get<double>(), 1.0);
+  const nlohmann::json bad = Written([](foxglove::Json& w) { foxglove::Vector3(w, Vec3(std::nan(""), INFINITY, 1)); });
+  EXPECT_TRUE(bad["x"].is_null());
+  EXPECT_TRUE(bad["y"].is_null());
+  EXPECT_EQ(bad["z"], 1.0);
+}
+
+// An entity's primitives land in their arrays; the arrays a scene entity requires are there.
+TEST(Foxglove, ASceneUpdateCarriesItsEntitiesAndDeletions) {
+  foxglove::Entity e(1.0, "uav1", "uav1");
+  e.Cube(Vec3::Zero(), Vec3(1, 1, 0.3), {1, 0, 0, 1}).Text(Vec3(0, 0, 0.8), "uav1 grab", 14, {0, 1, 0, 1});
+  e.Line({Vec3::Zero(), Vec3(1, 2, 3)}, 0.02, {0, 0, 0, 1}, true).Meta("task", "grab");
+  const nlohmann::json j = Written([&](foxglove::Json& w) { foxglove::SceneUpdate(w, 1.0, {e}, {"balloon/2"}); });
+  ASSERT_EQ(j["entities"].size(), 1u);
+  const nlohmann::json& x = j["entities"][0];
+  for (const char* key :
+       {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models", "metadata"})
+    EXPECT_TRUE(x[key].is_array()) << key;
+  EXPECT_EQ(x["cubes"][0]["size"]["z"], 0.3);
+  EXPECT_EQ(x["texts"][0]["text"], "uav1 grab");
+  EXPECT_EQ(x["lines"][0]["type"], 1);
+  EXPECT_EQ(x["lines"][0]["points"][1]["z"], 3.0);
+  EXPECT_EQ(x["metadata"][0]["value"], "grab");
+  EXPECT_EQ(j["deletions"][0]["id"], "balloon/2");
 }
 
 }  // namespace
