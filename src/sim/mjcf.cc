@@ -200,7 +200,7 @@ void Arena(std::ostringstream& x, const Scenario& s, const MjcfOptions& o, const
   const std::string net_rgba = o.render_net ? "0.3 0.3 0.3 0.12" : "0 0 0 0";
   const std::string net = Contact(kStatic, kUavBit | kBallBit) + " group=\"3\"";
   const double hx = size.x() / 2, hy = size.y() / 2, h = size.z();
-  x << "    <body name=\"arena\" quat=\"" << Q(X_WA.R) << "\">\n";
+  x << "    <body name=\"" << names::kArena << "\" quat=\"" << Q(X_WA.R) << "\">\n";
   x << "      <geom name=\"net/north\" type=\"box\" size=\"" << F(hx) << " " << kNetThickness << " " << F(h / 2)
     << "\" pos=\"0 " << F(hy + kNetThickness) << " " << F(h / 2) << "\" rgba=\"" << net_rgba << "\"" << net << "/>\n";
   x << "      <geom name=\"net/south\" type=\"box\" size=\"" << F(hx) << " " << kNetThickness << " " << F(h / 2)
@@ -211,6 +211,11 @@ void Arena(std::ostringstream& x, const Scenario& s, const MjcfOptions& o, const
     << "\" pos=\"" << F(-hx - kNetThickness) << " 0 " << F(h / 2) << "\" rgba=\"" << net_rgba << "\"" << net << "/>\n";
   x << "      <geom name=\"net/ceiling\" type=\"box\" size=\"" << F(hx) << " " << F(hy) << " " << kNetThickness
     << "\" pos=\"0 0 " << F(h + kNetThickness) << "\" rgba=\"0 0 0 0\"" << net << "/>\n";
+  // The zone's lines in a body of their own: with no geom that collides, MuJoCo's broad phase
+  // leaves it out, where in the arena's body each line was a geom pair with every vehicle's geom
+  // at every step. The geoms keep their order, hence their ids.
+  x << "    </body>\n";
+  x << "    <body name=\"" << names::kZone << "\" quat=\"" << Q(X_WA.R) << "\">\n";
   const Vec2 zc = s.arena.takeoff_zone.center, zh = s.arena.takeoff_zone.size / 2;
   const double lw = kZoneLine / 2;
   for (int side = -1; side <= 1; side += 2) {
@@ -310,6 +315,23 @@ void Cameras(std::ostringstream& x, const Scenario& s) {
   }
 }
 
+// Body pairs MuJoCo's broad phase would hand to the narrow phase, geom pair by geom pair, though
+// the built-in filter refuses every one of them: a vehicle and its own arm (parent and child, 13
+// by 9 geoms at every step) and the static bodies among themselves (one weld). Excluded, they are
+// dropped before their geoms are visited; the contacts are the same, in the same order
+// (World.ExcludedBodyPairsAreOnesTheFilterRefuses).
+void ExcludedPairs(std::ostringstream& x, const Scenario& s) {
+  x << "  <contact>\n";
+  const auto exclude = [&](const std::string& a, const std::string& b) {
+    x << "    <exclude body1=\"" << a << "\" body2=\"" << b << "\"/>\n";
+  };
+  exclude("world", names::kArena);
+  exclude("world", names::kTarget);
+  exclude(names::kArena, names::kTarget);
+  for (const UavConfig& u : s.uavs) exclude(names::Uav(u.id), names::UavArm(u.id));
+  x << "  </contact>\n";
+}
+
 // The tether's hook and the magnetic link; each manipulator's slide servo.
 void EqualitiesAndActuators(std::ostringstream& x, const Scenario& s, const MjcfOptions& o) {
   x << "  <equality>\n"
@@ -345,6 +367,7 @@ std::string BuildMjcf(const Scenario& s, const MjcfOptions& o) {
   for (const UavConfig& u : s.uavs) Interceptor(x, s, u, X_WA, o);
   Cameras(x, s);
   x << "  </worldbody>\n";
+  ExcludedPairs(x, s);
   EqualitiesAndActuators(x, s, o);
   return x.str();
 }

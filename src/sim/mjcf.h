@@ -38,6 +38,8 @@ inline const char* kHook = "hook";
 inline const char* kHookPoint = "target/hook_point";  // the mocap body the hook is tied to
 inline const char* kMagnet = "magnet";
 inline const char* kGround = "ground";
+inline const char* kArena = "arena";  // the nets
+inline const char* kZone = "zone";    // the take-off zone's painted lines
 }  // namespace names
 
 // Geometry of the interceptor airframe that the world and the tests need [m], in B.

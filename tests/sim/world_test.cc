@@ -411,5 +411,31 @@ TEST(World, TheNetsReachCullsNoContactMujocoFinds) {
   EXPECT_TRUE(w.NetOutOfReach(rotor, net));
 }
 
+// The model's excluded body pairs are ones MuJoCo's own filter refuses geom pair by geom pair (one
+// weld, or parent and child), so excluding them changes no contact; and the zone's lines, which
+// never collide, are in a body the broad phase leaves out.
+TEST(World, ExcludedBodyPairsAreOnesTheFilterRefuses) {
+  World w(Default());
+  const mjModel* m = w.model().m();
+  ASSERT_GE(m->nexclude, 3 + 3);  // the static bodies among themselves, each vehicle and its arm
+  const auto refused = [m](int g1, int g2) {
+    const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+    const int p1 = m->body_weldid[m->body_parentid[w1]], p2 = m->body_weldid[m->body_parentid[w2]];
+    const bool bits =
+        (m->geom_contype[g1] & m->geom_conaffinity[g2]) || (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+    return !bits || w1 == w2 || (w1 && w2 && (w1 == p2 || w2 == p1));
+  };
+  for (int e = 0; e < m->nexclude; ++e) {
+    const int b1 = (m->exclude_signature[e] >> 16) - 1, b2 = (m->exclude_signature[e] & 0xFFFF) - 1;
+    for (int g1 = m->body_geomadr[b1]; g1 < m->body_geomadr[b1] + m->body_geomnum[b1]; ++g1)
+      for (int g2 = m->body_geomadr[b2]; g2 < m->body_geomadr[b2] + m->body_geomnum[b2]; ++g2)
+        EXPECT_TRUE(refused(g1, g2)) << mj_id2name(m, mjOBJ_BODY, b1) << " / " << mj_id2name(m, mjOBJ_BODY, b2);
+  }
+  const int zone = mj_name2id(m, mjOBJ_BODY, names::kZone);
+  ASSERT_GE(zone, 0);
+  for (int g = m->body_geomadr[zone]; g < m->body_geomadr[zone] + m->body_geomnum[zone]; ++g)
+    EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0);
+}
+
 }  // namespace
 }  // namespace interceptor::sim
