@@ -63,9 +63,8 @@ bool BuiltinFilter(const mjModel* m, int g1, int g2) {
 // 1: no contact between the geoms. The built-in rule, nothing with a geom that is gone, and no
 // net with what is out of its reach.
 int ContactFilter(const mjModel* m, mjData* /*d*/, int g1, int g2) {
-  if (g_colliding && (g_colliding->GeomGone(g1) || g_colliding->GeomGone(g2))) return 1;
-  if (BuiltinFilter(m, g1, g2)) return 1;
-  return g_colliding && g_colliding->NetOutOfReach(g1, g2) ? 1 : 0;
+  if (!g_colliding) return BuiltinFilter(m, g1, g2) ? 1 : 0;
+  return g_colliding->ContactRefused(g1, g2) ? 1 : 0;
 }
 }  // namespace
 
@@ -238,6 +237,12 @@ void World::BuildGeomTables() {
     }
   }
   for (const int g : net_geoms_) geoms_[static_cast<size_t>(g)].net = true;
+  const auto n = static_cast<size_t>(m->ngeom);
+  pair_rules_.assign(n * n, PairRule::kRefused);
+  for (size_t g1 = 0; g1 < n; ++g1)
+    for (size_t g2 = 0; g2 < n; ++g2)
+      if (!BuiltinFilter(m, static_cast<int>(g1), static_cast<int>(g2)))
+        pair_rules_[g1 * n + g2] = geoms_[g1].net != geoms_[g2].net ? PairRule::kWithNet : PairRule::kAllowed;
   for (size_t i = 0; i < balloon_geoms_.size(); ++i)
     geoms_[static_cast<size_t>(balloon_geoms_[i])].balloon = static_cast<int>(i);
   for (const auto& u : uavs_) {
@@ -267,6 +272,12 @@ bool World::GeomGone(int geom) const {
   const GeomInfo& g = geoms_[static_cast<size_t>(geom)];
   if (g.balloon >= 0) return balloon_popped_[static_cast<size_t>(g.balloon)];
   return g.gate && !uavs_[static_cast<size_t>(g.owner)]->gate_closed;
+}
+
+bool World::ContactRefused(int g1, int g2) const {
+  const PairRule rule = pair_rules_[static_cast<size_t>(g1) * geoms_.size() + static_cast<size_t>(g2)];
+  if (rule == PairRule::kRefused || GeomGone(g1) || GeomGone(g2)) return true;
+  return rule == PairRule::kWithNet && NetOutOfReach(g1, g2);
 }
 
 bool World::NetOutOfReach(int g1, int g2) const {

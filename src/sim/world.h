@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -141,6 +142,10 @@ class World {
   // MuJoCo's sphere test passes every pair with them. Exact: world_test checks that the contacts
   // are those MuJoCo finds without it.
   bool NetOutOfReach(int g1, int g2) const;
+  // Whether the pair makes no contact now: MuJoCo's built-in rule (bitmasks, one weld, parent and
+  // child), a geom gone, or a net out of reach. The world's contact filter (MuJoCo asks it of every
+  // geom pair its broad phase finds); the built-in rule is looked up, built once from the model.
+  bool ContactRefused(int g1, int g2) const;
   const std::vector<std::string>& uav_ids() const { return uav_ids_; }
 
  private:
@@ -194,7 +199,9 @@ class World {
   };
   static constexpr int kTargetOwner = -2;
   std::vector<GeomInfo> geoms_;
-  std::vector<int> ray_geoms_;  // the geoms a line of sight can hit (mj_ray's rules for its groups)
+  enum class PairRule : std::uint8_t { kRefused, kAllowed, kWithNet };  // kWithNet: one of them a net
+  std::vector<PairRule> pair_rules_;  // by g1 * ngeom + g2, MuJoCo's built-in rule and the nets
+  std::vector<int> ray_geoms_;        // the geoms a line of sight can hit (mj_ray's rules for its groups)
   std::vector<bool> balloon_popped_;
   std::vector<double> step_switch_force_;  // per UAV, this physics step's contacts
   std::vector<bool> step_on_ground_;
