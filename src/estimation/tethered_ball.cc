@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -60,6 +61,11 @@ struct TetheredBallFitter::Problem {
   Vec3 f = Vec3::UnitX(), across = Vec3::UnitY(), up = Vec3::UnitZ();
   Vec3 base = Vec3::Zero();
   double t_a = 0;
+  // The anchor at each integration step of the window, in the order Residuals' predictions ask
+  // for it: the steps' times depend on the fixes' times alone, never on the unknowns, so every
+  // evaluation after the first replays them (the path is not evaluated again). Filled by the
+  // first Residuals.
+  mutable std::vector<Vec3> anchor_steps = {};
 
   Vec3 Anchor(double t) const { return Vec3(base + shift(t)); }
   Vec3 AnchorVelocity(double t) const { return Vec3((Anchor(t + 0.01) - Anchor(t - 0.01)) / 0.02); }
@@ -106,7 +112,12 @@ void TetheredBallFitter::Residuals(const Problem& p, const Eigen::Vector4d& x, E
   r.resize(3 * p.n);
   BallState s = p.State(x);
   double t = p.t_a;
-  const auto anchor = [&p](double tt) { return p.Anchor(tt); };
+  const bool record = p.anchor_steps.empty();
+  size_t next = 0;
+  const std::function<Vec3(double)> anchor = [&p, &next, record](double tt) {
+    if (record) p.anchor_steps.push_back(p.Anchor(tt));
+    return p.anchor_steps[next++];
+  };
   for (Eigen::Index i = 0; i < p.n; ++i) {
     const TetherFix& fx = p.fixes[p.first + static_cast<size_t>(i)];
     s = PredictTetheredBall(s, t, fx.t, anchor, p.prm);
