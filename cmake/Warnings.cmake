@@ -41,6 +41,11 @@ function(interceptor_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   interceptor_warnings(${name})
+  # A test's own code is assertions and set-up; the work it checks is in the libraries, built as
+  # the build type says. -O1 compiles a test file in about 0.75 of -O3's time.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   set(labels unit)
   if(INTERCEPTOR_TEST_LABEL)
