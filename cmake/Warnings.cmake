@@ -46,6 +46,12 @@ function(interceptor_test name source)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(${name} PRIVATE -O1)
   endif()
+  # Under the sanitizers the test files carry no debug information (a fifth of their compile
+  # time): a report's frames in the libraries keep their files and lines, a test's frames their
+  # function names (and gtest names the test).
+  if(INTERCEPTOR_SANITIZE)
+    target_compile_options(${name} PRIVATE -g0)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   set(labels unit)
   if(INTERCEPTOR_TEST_LABEL)

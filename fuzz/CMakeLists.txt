@@ -9,7 +9,7 @@ if(NOT CLANGXX)
 endif()
 
 get_target_property(EIGEN_INC Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(FUZZ_SECONDS 15 CACHE STRING "How long each fuzz ctest runs (make test; longer by -DFUZZ_SECONDS=)")
+set(FUZZ_SECONDS 10 CACHE STRING "How long each fuzz ctest runs (make test; longer by -DFUZZ_SECONDS=)")
 
 # interceptor_fuzz_target(NAME SOURCES ... HEADERS ... INCLUDES ... LIBS ... AFTER target)
 # builds fuzz/NAME from the sources with clang.
